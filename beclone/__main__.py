@@ -1,0 +1,5 @@
+import sys
+
+from beclone.cli import main
+
+sys.exit(main())

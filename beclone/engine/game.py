@@ -1,0 +1,656 @@
+"""The game state of microRTS and its two rule-bearing operations: issue and cycle.
+
+:meth:`GameState.issue` is microRTS's ``issueSafe`` followed by ``issue``:
+
+1. an action for a unit that does not exist, belongs to the other player or is
+   busy (has a pending action) is ignored and counted;
+2. an action that is not in the unit's legal list becomes ``wait`` of the
+   illegal action's own duration;
+3. the action's reservations (the target cell of a move or produce, the cost of
+   a produce) are checked pairwise against every pending action of both
+   players. Against an action issued in the same cycle, the conflict policy
+   decides and a cancelled action becomes ``wait(min(d_old, d_new))``; against
+   an action from an earlier cycle only the new one is cancelled, into
+   ``wait(-1)`` (idle again after the next cycle).
+
+:meth:`GameState.cycle` is microRTS's ``cycle``: the clock ticks first, then every
+action whose duration has elapsed takes effect, in issue order, even the
+action of a unit killed earlier in the same cycle.
+
+Work is proportional to events: pending actions are indexed by the cycle they
+finish in, cells by an occupancy list, and reservations by a cell map and a
+per-player table of pending productions.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+
+from beclone.engine.actions import (
+    ATTACK,
+    DX,
+    DY,
+    HARVEST,
+    MOVE,
+    NONE,
+    PRODUCE,
+    RETURN,
+    UnitAction,
+)
+from beclone.engine.state import Assignment, Unit
+from beclone.engine.units import UnitType, UnitTypeTable, unit_type_table
+
+CANCEL_BOTH, CANCEL_RANDOM, CANCEL_ALTERNATING = 1, 2, 3
+CONFLICT_POLICIES = {
+    "cancel-both": CANCEL_BOTH,
+    "cancel-random": CANCEL_RANDOM,
+    "alternating": CANCEL_ALTERNATING,
+}
+
+# Event kinds (tuples appended to GameState.events when it is a list).
+EV_ISSUE = "issue"  # (kind, player, unit_id, effective action, requested action)
+EV_HARVEST = "harvest"  # (kind, player, unit_id, amount)
+EV_RETURN = "return"  # (kind, player, unit_id, amount)
+EV_PRODUCE = "produce"  # (kind, player, new unit_id, type name)
+EV_ATTACK = "attack"  # (kind, player, unit_id, target_id, target_player, damage)
+EV_DEATH = "death"  # (kind, player, unit_id, type name)
+
+
+def conflict_policy_id(policy: str | int) -> int:
+    """Accept 'cancel-both' | 'cancel-random' | 'alternating' or microRTS's 1, 2, 3."""
+    if isinstance(policy, int) and policy in (1, 2, 3):
+        return policy
+    try:
+        return CONFLICT_POLICIES[str(policy)]
+    except KeyError:
+        raise ValueError(
+            f"conflict policy must be one of {', '.join(CONFLICT_POLICIES)}, not {policy!r}"
+        ) from None
+
+
+@dataclass
+class PlayerStats:
+    """What happened to one player over a game (completed effects and issue faults)."""
+
+    harvested: int = 0
+    returned: int = 0
+    produced: int = 0
+    lost: int = 0
+    killed: int = 0
+    damage_dealt: int = 0
+    illegal: int = 0
+    unknown_unit: int = 0
+    foreign_unit: int = 0
+    busy_unit: int = 0
+    cancelled: int = 0
+    produced_by_type: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def invalid(self) -> int:
+        """Actions the engine did not carry out as asked."""
+        return self.illegal + self.unknown_unit + self.foreign_unit + self.busy_unit
+
+
+@dataclass
+class IssueReport:
+    """What happened to the actions of one ``issue`` call."""
+
+    issued: int = 0
+    illegal: int = 0
+    unknown_unit: int = 0
+    foreign_unit: int = 0
+    busy_unit: int = 0
+    cancelled: int = 0
+
+    @property
+    def invalid(self) -> int:
+        return self.illegal + self.unknown_unit + self.foreign_unit + self.busy_unit
+
+
+class GameState:
+    """A microRTS game: the board, the clock, both players' money and pending actions.
+
+    Units live in ``units`` in unit-list order (map order, then produced units in
+    the order they appeared). ``events`` may be set to a list to collect event
+    tuples (see the ``EV_*`` constants); it is ``None`` by default.
+    """
+
+    def __init__(
+        self,
+        width: int,
+        height: int,
+        terrain: bytes | bytearray | list[int],
+        resources: list[int],
+        units: list[Unit],
+        utt: UnitTypeTable | None = None,
+        conflict_policy: str | int = CANCEL_BOTH,
+        seed: int | None = 0,
+        next_id: int | None = None,
+        name: str = "",
+    ):
+        self.width = width
+        self.height = height
+        self.terrain = bytes(terrain)
+        self.utt = utt or unit_type_table(2)
+        self.conflict_policy = conflict_policy_id(conflict_policy)
+        self.name = name
+        self.time = 0
+        self.res = list(resources)
+        self.units: list[Unit] = []
+        self._grid: list[Unit | None] = [None] * (width * height)
+        self._by_id: dict[int, Unit] = {}
+        self._counts = [0] * len(self.res)
+        self.pending: dict[int, Assignment] = {}
+        self._by_finish: dict[int, list[Assignment]] = {}
+        self._reserved: dict[int, Assignment] = {}
+        self._producing: list[dict[int, Assignment]] = [{} for _ in self.res]
+        self._seq = 0
+        self._cancel_counter = 0
+        self.rng = random.Random(seed)
+        self.stats = [PlayerStats() for _ in self.res]
+        self.events: list | None = None
+        for u in units:
+            self._place(u)
+        self.next_id = next_id if next_id is not None else max((u.id for u in units), default=-1) + 1
+
+    # ------------------------------------------------------------------ queries
+    def in_bounds(self, x: int, y: int) -> bool:
+        return 0 <= x < self.width and 0 <= y < self.height
+
+    def unit_at(self, x: int, y: int) -> Unit | None:
+        if 0 <= x < self.width and 0 <= y < self.height:
+            return self._grid[x + y * self.width]
+        return None
+
+    def unit(self, uid: int) -> Unit | None:
+        """The live unit with this ID, or None."""
+        return self._by_id.get(uid)
+
+    def is_wall(self, x: int, y: int) -> bool:
+        return not (0 <= x < self.width and 0 <= y < self.height) or self.terrain[x + y * self.width] != 0
+
+    def free(self, x: int, y: int) -> bool:
+        """microRTS's ``free``: in the map, no wall, no unit, not the target of a pending move or produce."""
+        if not (0 <= x < self.width and 0 <= y < self.height):
+            return False
+        c = x + y * self.width
+        return self.terrain[c] == 0 and self._grid[c] is None and c not in self._reserved
+
+    def is_idle(self, unit: Unit) -> bool:
+        return unit._id not in self.pending
+
+    def assignment(self, unit: Unit) -> Assignment | None:
+        return self.pending.get(unit._id)
+
+    def reserved_cells(self):
+        """Cells targeted by a pending move or produce (a read-only view of keys)."""
+        return self._reserved.keys()
+
+    def reserved_money(self, player: int) -> int:
+        return sum(a.cost for a in self._producing[player].values())
+
+    def unit_counts(self) -> tuple[int, ...]:
+        return tuple(self._counts)
+
+    def gameover(self) -> bool:
+        """True when no player-owned unit is left or only one player has units."""
+        alive = sum(1 for c in self._counts if c > 0)
+        return alive <= 1
+
+    def winner(self) -> int:
+        """The only player with units left, else -1."""
+        w = -1
+        for p, c in enumerate(self._counts):
+            if c > 0:
+                if w != -1:
+                    return -1
+                w = p
+        return w
+
+    def next_completion(self) -> int | None:
+        """The earliest cycle at which a pending action finishes, or None."""
+        return min(self._by_finish) if self._by_finish else None
+
+    def duration(self, unit: Unit, action: UnitAction) -> int:
+        """How long ``action`` lasts for ``unit`` (an unknown produce type counts 10)."""
+        try:
+            return action.duration(unit._type, self.utt)
+        except KeyError:
+            return 10
+
+    # ---------------------------------------------------------------- legality
+    def is_legal(self, unit: Unit, action: UnitAction) -> bool:
+        """Whether ``action`` is in the unit's legal list (microRTS's ``canExecuteAction``)."""
+        t = action.type
+        if t == NONE:
+            return type(action.parameter) is int
+        ut = unit._type
+        w = self.width
+        x, y = unit._x, unit._y
+        if t == ATTACK:
+            if not ut.can_attack:
+                return False
+            tx, ty = action.x, action.y
+            if not (0 <= tx < w and 0 <= ty < self.height):
+                return False
+            target = self._grid[tx + ty * w]
+            if target is None or target._player < 0 or target._player == unit._player:
+                return False
+            dx, dy = tx - x, ty - y
+            if ut.attack_range == 1:
+                return abs(dx) + abs(dy) == 1
+            return dx * dx + dy * dy <= ut.attack_range * ut.attack_range
+        d = action.parameter
+        if not (isinstance(d, int) and 0 <= d < 4):
+            return False
+        nx, ny = x + DX[d], y + DY[d]
+        if not (0 <= nx < w and 0 <= ny < self.height):
+            return False
+        c = nx + ny * w
+        if t == MOVE:
+            return ut.can_move and self.terrain[c] == 0 and self._grid[c] is None
+        if t == HARVEST:
+            other = self._grid[c]
+            return ut.can_harvest and unit._res == 0 and other is not None and other._type.is_resource
+        if t == RETURN:
+            other = self._grid[c]
+            return (
+                ut.can_harvest
+                and unit._res > 0
+                and other is not None
+                and other._type.is_stockpile
+                and other._player == unit._player
+            )
+        if t == PRODUCE:
+            name = action.unit_type
+            if name not in self.utt:
+                return False
+            pt = self.utt[name]
+            return (
+                pt.id in ut.produces_ids
+                and self.res[unit._player] >= pt.cost
+                and self.terrain[c] == 0
+                and self._grid[c] is None
+            )
+        return False
+
+    def legal_actions(self, unit: Unit, none_duration: int = 10) -> list[UnitAction]:
+        """The unit's legal actions in microRTS's order (``Unit.getUnitActions``)."""
+        ut = unit._type
+        x, y, w, h = unit._x, unit._y, self.width, self.height
+        grid = self._grid
+        out: list[UnitAction] = []
+        nbr: list[Unit | None] = []
+        for d in range(4):
+            nx, ny = x + DX[d], y + DY[d]
+            nbr.append(grid[nx + ny * w] if 0 <= nx < w and 0 <= ny < h else None)
+        if ut.can_attack:
+            if ut.attack_range == 1:
+                for o in nbr:
+                    if o is not None and o._player >= 0 and o._player != unit._player:
+                        out.append(UnitAction(ATTACK, -1, o._x, o._y))
+            else:
+                r2 = ut.attack_range * ut.attack_range
+                for o in self.units:
+                    if o._player < 0 or o._player == unit._player:
+                        continue
+                    dx, dy = o._x - x, o._y - y
+                    if dx * dx + dy * dy <= r2:
+                        out.append(UnitAction(ATTACK, -1, o._x, o._y))
+        if ut.can_harvest:
+            if unit._res == 0:
+                for d, o in enumerate(nbr):
+                    if o is not None and o._type.is_resource:
+                        out.append(UnitAction(HARVEST, d))
+            else:
+                for d, o in enumerate(nbr):
+                    if o is not None and o._type.is_stockpile and o._player == unit._player:
+                        out.append(UnitAction(RETURN, d))
+        open_cells = []
+        for d in range(4):
+            nx, ny = x + DX[d], y + DY[d]
+            if 0 <= nx < w and 0 <= ny < h and self.terrain[nx + ny * w] == 0 and nbr[d] is None:
+                open_cells.append(d)
+        for name in ut.produces:
+            if self.res[unit._player] >= self.utt[name].cost:
+                for d in open_cells:
+                    out.append(UnitAction(PRODUCE, d, -1, -1, name))
+        if ut.can_move:
+            for d in open_cells:
+                out.append(UnitAction(MOVE, d))
+        out.append(UnitAction(NONE, none_duration))
+        return out
+
+    def usage(self, unit: Unit, action: UnitAction) -> tuple[int, int]:
+        """(reserved cell or -1, reserved money) of an action, as microRTS's ``resourceUsage``."""
+        t = action.type
+        if t == MOVE or t == PRODUCE:
+            d = action.parameter
+            cell = unit._x + DX[d] + (unit._y + DY[d]) * self.width
+            cost = self.utt[action.unit_type].cost if t == PRODUCE else 0
+            return cell, cost
+        return -1, 0
+
+    def action_allowed(self, unit: Unit, action: UnitAction) -> bool:
+        """microRTS's ``isUnitActionAllowed``: consistent with all reservations of both players.
+
+        For a move the target must also be in the map, free terrain and empty.
+        The money check, as in the reference, applies only when the player has
+        some money reserved already.
+        """
+        t = action.type
+        if t == MOVE:
+            d = action.parameter
+            nx, ny = unit._x + DX[d], unit._y + DY[d]
+            if not (0 <= nx < self.width and 0 <= ny < self.height):
+                return False
+            c = nx + ny * self.width
+            if self.terrain[c] != 0 or self._grid[c] is not None:
+                return False
+        cell, cost = self.usage(unit, action)
+        if cell >= 0 and cell in self._reserved:
+            return False
+        if cost:
+            reserved = self.reserved_money(unit._player)
+            if reserved != 0 and cost + reserved > self.res[unit._player]:
+                return False
+        return True
+
+    # ------------------------------------------------------------------- issue
+    def issue(self, player: int, actions) -> IssueReport:
+        """Issue one player's actions, a sequence of ``(unit_id, UnitAction)`` pairs."""
+        rep = IssueReport()
+        stats = self.stats[player]
+        events = self.events
+        for uid, action in actions:
+            u = self._by_id.get(uid)
+            if u is None:
+                rep.unknown_unit += 1
+                continue
+            if u._player != player:
+                rep.foreign_unit += 1
+                continue
+            if uid in self.pending:
+                rep.busy_unit += 1
+                continue
+            requested = action
+            if not self.is_legal(u, action):
+                action = UnitAction(NONE, self.duration(u, action))
+                rep.illegal += 1
+            else:
+                action = _canonical(action)
+            action = self._assign(u, action, rep)
+            rep.issued += 1
+            if events is not None:
+                events.append((EV_ISSUE, player, uid, action, requested))
+        stats.illegal += rep.illegal
+        stats.unknown_unit += rep.unknown_unit
+        stats.foreign_unit += rep.foreign_unit
+        stats.busy_unit += rep.busy_unit
+        stats.cancelled += rep.cancelled
+        return rep
+
+    def _assign(self, u: Unit, action: UnitAction, rep: IssueReport) -> UnitAction:
+        t = self.time
+        p = u._player
+        cell, cost = -1, 0
+        if action.type == MOVE or action.type == PRODUCE:
+            cell, cost = self.usage(u, action)
+        conflicts: list[Assignment] = []
+        if cell >= 0:
+            o = self._reserved.get(cell)
+            if o is not None:
+                conflicts.append(o)
+        if cost > 0:
+            money = self.res[p]
+            for o in self._producing[p].values():
+                if o.cost + cost > money and o not in conflicts:
+                    conflicts.append(o)
+            if len(conflicts) > 1:
+                conflicts.sort(key=_seq_key)
+        for o in conflicts:
+            if o.time == t:
+                policy = self.conflict_policy
+                if policy == CANCEL_RANDOM:
+                    cancel_new = self.rng.randrange(2) == 0
+                    cancel_old = not cancel_new
+                elif policy == CANCEL_ALTERNATING:
+                    cancel_new = self._cancel_counter % 2 == 0
+                    cancel_old = not cancel_new
+                    self._cancel_counter += 1
+                else:
+                    cancel_new = cancel_old = True
+                m = min(self.duration(o.unit, o.action), self.duration(u, action))
+                if cancel_old:
+                    self._cancel(o, m)
+                    rep.cancelled += 1
+                if cancel_new:
+                    action = UnitAction(NONE, m)
+                    rep.cancelled += 1
+            else:
+                action = UnitAction(NONE, -1)
+                rep.cancelled += 1
+        a = Assignment(u, action, t, self._seq)
+        self._seq += 1
+        if action.type == MOVE or action.type == PRODUCE:
+            a.cell = cell
+            self._reserved[cell] = a
+            if cost:
+                a.cost = cost
+                self._producing[p][a.seq] = a
+        self.pending[u._id] = a
+        self._schedule(a, max(t + self.duration(u, action), t + 1))
+        return action
+
+    def _schedule(self, a: Assignment, finish: int) -> None:
+        a.finish = finish
+        lst = self._by_finish.get(finish)
+        if lst is None:
+            self._by_finish[finish] = [a]
+        else:
+            lst.append(a)
+
+    def _unreserve(self, a: Assignment) -> None:
+        if a.cell >= 0:
+            if self._reserved.get(a.cell) is a:
+                del self._reserved[a.cell]
+            a.cell = -1
+        if a.cost:
+            self._producing[a.unit._player].pop(a.seq, None)
+            a.cost = 0
+
+    def _cancel(self, a: Assignment, duration: int) -> None:
+        self._unreserve(a)
+        a.action = UnitAction(NONE, duration)
+        lst = self._by_finish[a.finish]
+        lst.remove(a)
+        if not lst:
+            del self._by_finish[a.finish]
+        self._schedule(a, max(a.time + duration, self.time + 1))
+
+    # ------------------------------------------------------------------- cycle
+    def cycle(self) -> bool:
+        """Advance one cycle; return whether the game is over."""
+        self.time = t = self.time + 1
+        ready = self._by_finish.pop(t, None)
+        if ready:
+            if len(ready) > 1:
+                ready.sort(key=_seq_key)
+            pending = self.pending
+            for a in ready:
+                if not a.live:
+                    continue
+                uid = a.unit._id
+                if pending.get(uid) is a:
+                    del pending[uid]
+                    self._unreserve(a)
+                self._execute(a)
+        return self.gameover()
+
+    def _execute(self, a: Assignment) -> None:
+        u = a.unit
+        act = a.action
+        t = act.type
+        if t == NONE:
+            return
+        w = self.width
+        if t == MOVE:
+            d = act.parameter
+            nx, ny = u._x + DX[d], u._y + DY[d]
+            if u._alive:
+                grid = self._grid
+                if grid[u._x + u._y * w] is u:
+                    grid[u._x + u._y * w] = None
+                grid[nx + ny * w] = u
+            u._x, u._y = nx, ny
+            return
+        if t == ATTACK:
+            target = self.unit_at(act.x, act.y)
+            if target is None:
+                return
+            ut = u._type
+            lo, hi = ut.min_damage, ut.max_damage
+            dmg = lo if lo == hi else self.rng.randint(lo, hi)
+            target._hp -= dmg
+            self.stats[u._player].damage_dealt += dmg
+            if self.events is not None:
+                self.events.append((EV_ATTACK, u._player, u._id, target._id, target._player, dmg))
+            if target._hp <= 0:
+                if target._player >= 0 and target._player != u._player:
+                    self.stats[u._player].killed += 1
+                self.remove_unit(target)
+            return
+        d = act.parameter
+        tx, ty = u._x + DX[d], u._y + DY[d]
+        if t == HARVEST:
+            pile = self.unit_at(tx, ty)
+            if pile is not None and pile._type.is_resource and u._type.can_harvest and u._res == 0:
+                amount = u._type.harvest_amount
+                pile._res -= amount
+                if pile._res <= 0:
+                    self.remove_unit(pile)
+                u._res = amount
+                self.stats[u._player].harvested += amount
+                if self.events is not None:
+                    self.events.append((EV_HARVEST, u._player, u._id, amount))
+            return
+        if t == RETURN:
+            base = self.unit_at(tx, ty)
+            if base is not None and base._type.is_stockpile and u._res > 0:
+                amount = u._res
+                self.res[u._player] += amount
+                u._res = 0
+                self.stats[u._player].returned += amount
+                if self.events is not None:
+                    self.events.append((EV_RETURN, u._player, u._id, amount))
+            return
+        if t == PRODUCE:
+            ptype = self.utt[act.unit_type]
+            uid = self.next_id
+            self.next_id += 1
+            p = u._player
+            if self.res[p] - ptype.cost < 0:
+                return
+            if not self.in_bounds(tx, ty) or self._grid[tx + ty * w] is not None:
+                return
+            new = Unit(uid, ptype, p, tx, ty, ptype.hp, 0)
+            self._place(new)
+            self.res[p] -= ptype.cost
+            st = self.stats[p]
+            st.produced += 1
+            st.produced_by_type[ptype.name] = st.produced_by_type.get(ptype.name, 0) + 1
+            if self.events is not None:
+                self.events.append((EV_PRODUCE, p, uid, ptype.name))
+
+    # ------------------------------------------------------- board mutations
+    def _place(self, u: Unit) -> None:
+        c = u._x + u._y * self.width
+        if self._grid[c] is not None:
+            raise ValueError(f"two units on cell ({u._x},{u._y})")
+        self._grid[c] = u
+        self.units.append(u)
+        self._by_id[u._id] = u
+        if u._player >= 0:
+            self._counts[u._player] += 1
+
+    def remove_unit(self, u: Unit) -> None:
+        """Take a unit off the board, with its pending action (engine use)."""
+        if not u._alive:
+            return
+        u._alive = False
+        self.units.remove(u)
+        del self._by_id[u._id]
+        c = u._x + u._y * self.width
+        if self._grid[c] is u:
+            self._grid[c] = None
+        if u._player >= 0:
+            self._counts[u._player] -= 1
+            self.stats[u._player].lost += 1
+        a = self.pending.pop(u._id, None)
+        if a is not None:
+            self._unreserve(a)
+            if a.finish > self.time:
+                a.live = False
+                lst = self._by_finish.get(a.finish)
+                if lst is not None:
+                    lst.remove(a)
+                    if not lst:
+                        del self._by_finish[a.finish]
+        if self.events is not None:
+            self.events.append((EV_DEATH, u._player, u._id, u._type.name))
+
+    # ------------------------------------------------------------------- copy
+    def clone(self) -> GameState:
+        """A deep copy (same rules, same generator state)."""
+        g = GameState(
+            self.width,
+            self.height,
+            self.terrain,
+            self.res,
+            [u.copy() for u in self.units],
+            self.utt,
+            self.conflict_policy,
+            None,
+            self.next_id,
+            self.name,
+        )
+        g.time = self.time
+        g.rng.setstate(self.rng.getstate())
+        g._cancel_counter = self._cancel_counter
+        g._seq = self._seq
+        for a in sorted(self.pending.values(), key=_seq_key):
+            b = Assignment(g._by_id[a.unit._id], a.action, a.time, a.seq)
+            if a.cell >= 0:
+                b.cell = a.cell
+                g._reserved[a.cell] = b
+            if a.cost:
+                b.cost = a.cost
+                g._producing[b.unit._player][b.seq] = b
+            g.pending[b.unit._id] = b
+            g._schedule(b, a.finish)
+        g.stats = [PlayerStats(**{**vars(s), "produced_by_type": dict(s.produced_by_type)}) for s in self.stats]
+        return g
+
+    def __repr__(self) -> str:
+        return f"GameState({self.name or 'map'} {self.width}x{self.height}, t={self.time}, units={len(self.units)})"
+
+
+def _seq_key(a: Assignment) -> int:
+    return a.seq
+
+
+def _canonical(a: UnitAction) -> UnitAction:
+    t = a.type
+    if t == ATTACK:
+        return UnitAction(ATTACK, -1, a.x, a.y)
+    if t == PRODUCE:
+        return UnitAction(PRODUCE, a.parameter, -1, -1, a.unit_type)
+    if a.x != -1 or a.y != -1 or a.unit_type is not None:
+        return UnitAction(t, a.parameter)
+    return a
+
+
+def new_unit(uid: int, utype: UnitType, player: int, x: int, y: int, hp: int | None = None, res: int = 0) -> Unit:
+    """A unit for building states by hand (tests, scenario maps)."""
+    return Unit(uid, utype, player, x, y, utype.hp if hp is None else hp, res)

@@ -1,0 +1,183 @@
+"""Game traces in the golden JSON-lines schema, and replay of a trace on a map.
+
+Schema (one JSON object per line)::
+
+    {"t":0,"tag":"init","res":[r0,r1],"units":[UNIT,...]}
+    {"t":T,"issue_player":0,"actions":[[unitID,"action"],...]}   actions as returned
+    {"t":T,"issue_player":1,"actions":[...]}                      by the policies
+    {"t":T+1,"tag":"after_cycle","res":[r0,r1],"units":[...]}      state after the cycle
+
+    UNIT = [ID, "Type", player, x, y, hitpoints, carried, "action@issue_time" or "-"]
+
+Files ending in ``.gz`` are gzip-compressed. Writers write to a temporary file
+and rename it on close, so an interrupted game leaves no trace that looks
+complete.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Iterator
+
+from beclone.errors import BecloneError
+from beclone.engine.actions import UnitAction, parse_action
+from beclone.engine.game import GameState
+
+
+def unit_records(gs: GameState) -> list[list]:
+    """The state's units in the trace's unit layout."""
+    out = []
+    pending = gs.pending
+    for u in gs.units:
+        a = pending.get(u.id)
+        out.append(
+            [u.id, u.type.name, u.player, u.x, u.y, u.hp, u.resources, f"{a.action}@{a.time}" if a else "-"]
+        )
+    return out
+
+
+def state_record(gs: GameState, tag: str) -> dict:
+    return {"t": gs.time, "tag": tag, "res": list(gs.res), "units": unit_records(gs)}
+
+
+def _open(path: Path, mode: str) -> IO[str]:
+    if path.name.endswith(".gz"):
+        return gzip.open(path, mode + "t", encoding="utf-8")
+    return open(path, mode, encoding="utf-8")
+
+
+class TraceWriter:
+    """Writes a trace line by line; the file appears only when :meth:`close` succeeds."""
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = Path(path)
+        self._tmp = self.path.with_name(self.path.name + ".part")
+        if self.path.name.endswith(".gz"):
+            self._fh = gzip.open(self._tmp, "wt", encoding="utf-8")
+        else:
+            self._fh = open(self._tmp, "w", encoding="utf-8")
+
+    def _line(self, obj: dict) -> None:
+        self._fh.write(json.dumps(obj, separators=(",", ":")) + "\n")
+
+    def init(self, gs: GameState) -> None:
+        self._line(state_record(gs, "init"))
+
+    def actions(self, time: int, player: int, actions) -> None:
+        self._line(
+            {"t": time, "issue_player": player, "actions": [[uid, _action_text(a)] for uid, a in actions]}
+        )
+
+    def after_cycle(self, gs: GameState) -> None:
+        self._line(state_record(gs, "after_cycle"))
+
+    def close(self) -> None:
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+            os.replace(self._tmp, self.path)
+
+    def abort(self) -> None:
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+            self._tmp.unlink(missing_ok=True)
+
+    def __enter__(self) -> TraceWriter:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+def _action_text(a) -> str:
+    return str(a) if isinstance(a, UnitAction) else repr(a)
+
+
+class TraceError(BecloneError, ValueError):
+    """A trace file that does not follow the schema."""
+
+
+def read_trace(path: str | os.PathLike) -> Iterator[dict]:
+    """The trace's records, one dict per line."""
+    path = Path(path)
+    try:
+        with _open(path, "r") as fh:
+            for n, line in enumerate(fh, 1):
+                if not line.strip():
+                    continue
+                try:
+                    yield json.loads(line)
+                except json.JSONDecodeError as e:
+                    raise TraceError(f"{path}: line {n} is not JSON ({e.msg})") from None
+    except OSError as e:
+        raise TraceError(f"{path}: cannot read trace ({e})") from None
+
+
+@dataclass
+class ReplayResult:
+    """Outcome of a replay: ``identical`` or the first difference found."""
+
+    identical: bool
+    cycles: int
+    message: str
+    time: int | None = None
+    unit_id: int | None = None
+
+    def __str__(self) -> str:
+        return self.message
+
+
+def replay(path: str | os.PathLike, gs: GameState) -> ReplayResult:
+    """Re-simulate the actions of a trace on ``gs`` and compare every recorded state."""
+    path = Path(path)
+    cycles = 0
+    for n, rec in enumerate(read_trace(path), 1):
+        if "issue_player" in rec:
+            try:
+                player = int(rec["issue_player"])
+                actions = [(int(uid), parse_action(text)) for uid, text in rec["actions"]]
+            except (KeyError, TypeError, ValueError) as e:
+                raise TraceError(f"{path}: line {n}: malformed actions record ({e})") from None
+            if rec.get("t") != gs.time:
+                return ReplayResult(False, cycles, f"line {n}: actions for t={rec.get('t')} but the game is at t={gs.time}", gs.time)
+            gs.issue(player, actions)
+            continue
+        tag = rec.get("tag")
+        if tag == "after_cycle":
+            gs.cycle()
+            cycles += 1
+        elif tag != "init":
+            raise TraceError(f"{path}: line {n}: record has neither 'issue_player' nor a known 'tag'")
+        diff = compare_state(gs, rec)
+        if diff is not None:
+            return ReplayResult(False, cycles, diff[0], gs.time, diff[1])
+    return ReplayResult(True, cycles, "identical")
+
+
+def compare_state(gs: GameState, rec: dict) -> tuple[str, int | None] | None:
+    """None if ``gs`` matches a state record, else (message, unit ID or None)."""
+    if rec.get("t") != gs.time:
+        return f"t={rec.get('t')}: the game is at t={gs.time}", None
+    if list(rec.get("res", [])) != list(gs.res):
+        return f"t={gs.time}: resources {gs.res} but the trace has {rec.get('res')}", None
+    mine = unit_records(gs)
+    theirs = rec.get("units", [])
+    for a, b in zip(mine, theirs):
+        if a != b:
+            uid = b[0] if b else a[0]
+            return f"t={gs.time}: unit {uid}: engine has {a}, trace has {b}", uid
+    if len(mine) != len(theirs):
+        if len(mine) > len(theirs):
+            extra = mine[len(theirs)]
+            return f"t={gs.time}: unit {extra[0]}: engine has {extra}, trace has no such unit", extra[0]
+        extra = theirs[len(mine)]
+        return f"t={gs.time}: unit {extra[0]}: trace has {extra}, engine has no such unit", extra[0]
+    return None

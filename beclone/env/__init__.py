@@ -1,0 +1,1 @@
+"""The PettingZoo face of the engine (see parallel.py)."""

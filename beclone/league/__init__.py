@@ -1,0 +1,1 @@
+"""Leagues: plans, the opponent pool, opponent sampling, snapshots and stages."""

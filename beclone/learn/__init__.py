@@ -1,0 +1,1 @@
+"""Everything that imports torch: networks, checkpoints, demonstrations, BC, A2C, evaluation."""

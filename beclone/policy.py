@@ -1,0 +1,216 @@
+"""The policy interface every participant implements, and the registry that finds policies.
+
+A policy is any object with two methods::
+
+    reset(player: int, view: View) -> None     called once before each game
+    act(view: View) -> list[tuple[int, UnitAction]]   called every cycle
+
+``act`` returns ``(unit_id, action)`` pairs for its own idle units; units it
+leaves out keep doing nothing (the engine only runs what it is given). The
+view is read-only: nothing a policy does changes the game except through the
+actions it returns. :class:`Policy` is an optional base class that adds a
+name, cloning and a seeded generator.
+
+Specs the registry understands (:func:`make_policy`):
+
+=====================  =====================================================
+ ``WorkerRush``         a registered name (see :func:`registered`)
+ ``pkg.module:Class``   a class in an importable module
+ ``path/to/bot.py:Cls`` a class in a Python file
+ ``checkpoint:PATH``    a trained network checkpoint as a policy
+=====================  =====================================================
+
+Keyword arguments are passed to the class. Nothing is ``eval``ed; modules are
+imported only when a spec names them.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib
+import importlib.util
+import inspect
+import random
+import sys
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+from beclone.errors import BecloneError
+from beclone.engine.actions import UnitAction
+from beclone.engine.view import View
+
+
+@runtime_checkable
+class PolicyLike(Protocol):
+    def reset(self, player: int, view: View) -> None: ...
+
+    def act(self, view: View) -> list[tuple[int, UnitAction]]: ...
+
+
+class Policy:
+    """Optional base class: a display name, a seeded ``self.rng`` and ``clone()``.
+
+    ``self.rng`` is re-seeded in :meth:`reset` from the constructor's ``seed``
+    if one was given, else from the per-game seed in the view, so the same game
+    seed always gives the same game.
+    """
+
+    name: str = ""
+    #: True when act() only ever commands idle units and keeps no state that
+    #: depends on being called in cycles where none of its units is idle; the
+    #: match loop may then skip calling it in such cycles.
+    acts_only_when_idle: bool = False
+
+    def __init__(self, seed: int | None = None):
+        self.seed = seed
+        self.rng = random.Random(seed)
+        self.player = -1
+
+    def reset(self, player: int, view: View) -> None:
+        self.player = player
+        self.rng = random.Random(self.seed if self.seed is not None else view.seed)
+
+    def act(self, view: View) -> list[tuple[int, UnitAction]]:
+        raise NotImplementedError
+
+    def clone(self) -> Policy:
+        return copy.deepcopy(self)
+
+    def __repr__(self) -> str:
+        return self.name or type(self).__name__
+
+
+class PolicyError(BecloneError, ValueError):
+    """A policy spec that does not resolve, or a class that is not a policy."""
+
+
+# name -> "module:Class"; resolved lazily so that nothing here imports agents/.
+_REGISTRY: dict[str, str] = {
+    "Idle": "agents.passive:PassiveAI",
+    "Passive": "agents.passive:PassiveAI",
+    "PassiveAI": "agents.passive:PassiveAI",
+}
+
+
+def register(name: str, target: str | type) -> None:
+    """Register a policy class (or a ``module:Class`` string) under ``name``."""
+    if isinstance(target, type):
+        target = f"{target.__module__}:{target.__qualname__}"
+    _REGISTRY[name] = target
+
+
+def registered() -> list[str]:
+    """The registered policy names (built-in bots are registered by ``agents``)."""
+    _load_builtin()
+    return sorted(_REGISTRY)
+
+
+_builtin_loaded = False
+
+
+def _load_builtin() -> None:
+    global _builtin_loaded
+    if not _builtin_loaded:
+        _builtin_loaded = True
+        try:
+            importlib.import_module("agents")
+        except ModuleNotFoundError as e:
+            if e.name != "agents":
+                raise
+
+
+def _load_attr(module_name: str, attr: str, spec: str) -> Any:
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as e:
+        raise PolicyError(f"policy {spec!r}: cannot import module {module_name!r} ({e})") from None
+    obj = module
+    for part in attr.split("."):
+        if not hasattr(obj, part):
+            raise PolicyError(f"policy {spec!r}: module {module_name!r} has no attribute {attr!r}")
+        obj = getattr(obj, part)
+    return obj
+
+
+def _load_file(path: str, attr: str, spec: str) -> Any:
+    p = Path(path)
+    if not p.is_file():
+        raise PolicyError(f"policy {spec!r}: no such file {path!r}")
+    mod_name = f"beclone_user_{abs(hash(str(p.resolve())))}"
+    if mod_name in sys.modules:
+        module = sys.modules[mod_name]
+    else:
+        s = importlib.util.spec_from_file_location(mod_name, p)
+        if s is None or s.loader is None:
+            raise PolicyError(f"policy {spec!r}: cannot load {path!r} as Python")
+        module = importlib.util.module_from_spec(s)
+        sys.modules[mod_name] = module
+        try:
+            s.loader.exec_module(module)
+        except Exception as e:
+            del sys.modules[mod_name]
+            raise PolicyError(f"policy {spec!r}: {path} failed to import: {type(e).__name__}: {e}") from None
+    if not hasattr(module, attr):
+        raise PolicyError(f"policy {spec!r}: {path} defines no {attr!r}")
+    return getattr(module, attr)
+
+
+def resolve(spec: str) -> Any:
+    """The class (or factory) a spec names, without instantiating it."""
+    if not isinstance(spec, str) or not spec.strip():
+        raise PolicyError(f"policy spec must be a non-empty string, got {spec!r}")
+    spec = spec.strip()
+    if spec.startswith("checkpoint:"):
+        return _load_attr("beclone.learn.policy", "CheckpointPolicy", spec)
+    if ":" in spec:
+        left, attr = spec.rsplit(":", 1)
+        if left.endswith(".py") or "/" in left or "\\" in left:
+            return _load_file(left, attr, spec)
+        return _load_attr(left, attr, spec)
+    _load_builtin()
+    target = _REGISTRY.get(spec)
+    if target is None:
+        raise PolicyError(
+            f"unknown policy {spec!r}; known names: {', '.join(sorted(_REGISTRY))} "
+            "(or use module:Class, path/to/file.py:Class, checkpoint:PATH)"
+        )
+    module_name, attr = target.split(":", 1)
+    return _load_attr(module_name, attr, spec)
+
+
+def check_policy(obj: Any, spec: str = "") -> None:
+    """Raise PolicyError unless ``obj`` has callable ``reset`` and ``act``."""
+    missing = [m for m in ("reset", "act") if not callable(getattr(obj, m, None))]
+    if missing:
+        raise PolicyError(
+            f"policy {spec or type(obj).__name__!r} is not a policy: it lacks {' and '.join(missing)}() "
+            "(a policy needs reset(player, view) and act(view))"
+        )
+
+
+def make_policy(spec: str, **kwargs: Any) -> PolicyLike:
+    """Instantiate the policy a spec names, with keyword arguments."""
+    target = resolve(spec)
+    if spec.strip().startswith("checkpoint:"):
+        kwargs = {"path": spec.strip()[len("checkpoint:") :], **kwargs}
+    if inspect.isclass(target) or callable(target):
+        try:
+            obj = target(**kwargs)
+        except TypeError as e:
+            raise PolicyError(f"policy {spec!r}: bad arguments {kwargs}: {e}") from None
+    else:
+        raise PolicyError(f"policy {spec!r} names {target!r}, which is not a class")
+    check_policy(obj, spec)
+    if isinstance(obj, Policy) and not obj.name:
+        obj.name = spec
+    return obj
+
+
+def clone_policy(p: PolicyLike) -> PolicyLike:
+    """A fresh copy of a policy for a new game."""
+    c = getattr(p, "clone", None)
+    return c() if callable(c) else copy.deepcopy(p)
+
+
+def policy_name(p: Any) -> str:
+    return getattr(p, "name", "") or type(p).__name__

@@ -1,0 +1,1 @@
+"""Tournaments: schedule, runner, results store, ratings and reports."""
