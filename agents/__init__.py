@@ -1,6 +1,28 @@
 """BeClone's policy classes: microRTS's scripted AIs, random players and the example bot.
 
-Importing this package registers the built-in bots with :mod:`beclone.policy`.
+Importing this package registers the built-in bots with :mod:`beclone.policy`:
+
+=======================  ==========================================  ======================
+ name                     class                                       reference
+=======================  ==========================================  ======================
+ WorkerRush               ``agents.rush:WorkerRush``                  exact (golden traces)
+ WorkerRushPlusPlus       ``agents.rush:WorkerRushPlusPlus``          ported
+ WorkerDefense            ``agents.rush:WorkerDefense``               exact (golden traces)
+ LightRush                ``agents.rush:LightRush``                   exact (golden traces)
+ LightDefense             ``agents.rush:LightDefense``                exact (golden traces)
+ HeavyRush                ``agents.rush:HeavyRush``                   exact (golden traces)
+ RangedRush               ``agents.rush:RangedRush``                  exact (golden traces)
+ HeavyDefense             ``agents.rush:HeavyDefense``                ported
+ RangedDefense            ``agents.rush:RangedDefense``               ported
+ Idle, Passive,           ``agents.passive:PassiveAI``                exact (golden traces)
+ PassiveAI
+ Random                   ``agents.random_ai:RandomAI``               seeded, same rules
+ RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
+ ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
+=======================  ==========================================  ======================
+
+The scripted bots take ``pathfinding="astar"`` (default) or ``"bfs"``; the
+random ones take ``seed``.
 """
 
 from beclone.policy import register
@@ -9,6 +31,20 @@ _BUILTIN = {
     "Idle": "agents.passive:PassiveAI",
     "Passive": "agents.passive:PassiveAI",
     "PassiveAI": "agents.passive:PassiveAI",
+    "WorkerRush": "agents.rush:WorkerRush",
+    "WorkerRushPlusPlus": "agents.rush:WorkerRushPlusPlus",
+    "WorkerDefense": "agents.rush:WorkerDefense",
+    "LightRush": "agents.rush:LightRush",
+    "LightDefense": "agents.rush:LightDefense",
+    "HeavyRush": "agents.rush:HeavyRush",
+    "HeavyDefense": "agents.rush:HeavyDefense",
+    "RangedRush": "agents.rush:RangedRush",
+    "RangedDefense": "agents.rush:RangedDefense",
+    "Random": "agents.random_ai:RandomAI",
+    "RandomAI": "agents.random_ai:RandomAI",
+    "RandomBiased": "agents.random_ai:RandomBiasedAI",
+    "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
+    "ExampleBot": "agents.example_bot:ExampleBot",
 }
 
 for _name, _target in _BUILTIN.items():

@@ -116,7 +116,8 @@ def parse_action(text: str) -> UnitAction:
             return wait(int(args[0]))
         if name == "attack_location":
             return attack(int(args[0]), int(args[1]))
-        direction = DIRECTION_NAMES.index(args[0])
+        # out-of-range directions are written as numbers; they read back unchanged
+        direction = DIRECTION_NAMES.index(args[0]) if args[0] in DIRECTION_NAMES else int(args[0])
         if name == "move":
             return move(direction)
         if name == "harvest":

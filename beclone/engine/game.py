@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass, field
+from functools import lru_cache
+from numbers import Integral
 
 from beclone.engine.actions import (
     ATTACK,
@@ -64,9 +66,7 @@ def conflict_policy_id(policy: str | int) -> int:
     try:
         return CONFLICT_POLICIES[str(policy)]
     except KeyError:
-        raise ValueError(
-            f"conflict policy must be one of {', '.join(CONFLICT_POLICIES)}, not {policy!r}"
-        ) from None
+        raise ValueError(f"conflict policy must be one of {', '.join(CONFLICT_POLICIES)}, not {policy!r}") from None
 
 
 @dataclass
@@ -141,6 +141,7 @@ class GameState:
         self._grid: list[Unit | None] = [None] * (width * height)
         self._by_id: dict[int, Unit] = {}
         self._counts = [0] * len(self.res)
+        self._busy = [0] * len(self.res)  # units with a pending action, per player
         self.pending: dict[int, Assignment] = {}
         self._by_finish: dict[int, list[Assignment]] = {}
         self._reserved: dict[int, Assignment] = {}
@@ -150,6 +151,9 @@ class GameState:
         self.rng = random.Random(seed)
         self.stats = [PlayerStats() for _ in self.res]
         self.events: list | None = None
+        self._nbrs = _neighbour_table(width, height)
+        self._attacks = _attack_table(width, height)
+        self._produce = _produce_table(self.utt)
         for u in units:
             self._place(u)
         self.next_id = next_id if next_id is not None else max((u.id for u in units), default=-1) + 1
@@ -195,8 +199,14 @@ class GameState:
 
     def gameover(self) -> bool:
         """True when no player-owned unit is left or only one player has units."""
-        alive = sum(1 for c in self._counts if c > 0)
-        return alive <= 1
+        c = self._counts
+        if len(c) == 2:
+            return not (c[0] and c[1])
+        return sum(1 for n in c if n > 0) <= 1
+
+    def idle_count(self, player: int) -> int:
+        """How many of the player's units have no pending action (O(1))."""
+        return self._counts[player] - self._busy[player]
 
     def winner(self) -> int:
         """The only player with units left, else -1."""
@@ -224,7 +234,7 @@ class GameState:
         """Whether ``action`` is in the unit's legal list (microRTS's ``canExecuteAction``)."""
         t = action.type
         if t == NONE:
-            return type(action.parameter) is int
+            return type(action.parameter) is int or isinstance(action.parameter, Integral)
         ut = unit._type
         w = self.width
         x, y = unit._x, unit._y
@@ -242,7 +252,7 @@ class GameState:
                 return abs(dx) + abs(dy) == 1
             return dx * dx + dy * dy <= ut.attack_range * ut.attack_range
         d = action.parameter
-        if not (isinstance(d, int) and 0 <= d < 4):
+        if not ((type(d) is int or isinstance(d, Integral)) and 0 <= d < 4):
             return False
         nx, ny = x + DX[d], y + DY[d]
         if not (0 <= nx < w and 0 <= ny < self.height):
@@ -276,50 +286,59 @@ class GameState:
         return False
 
     def legal_actions(self, unit: Unit, none_duration: int = 10) -> list[UnitAction]:
-        """The unit's legal actions in microRTS's order (``Unit.getUnitActions``)."""
+        """The unit's legal actions in microRTS's order (``Unit.getUnitActions``).
+
+        The actions are shared immutable values (see ``_action_tables``).
+        """
         ut = unit._type
-        x, y, w, h = unit._x, unit._y, self.width, self.height
+        me = unit._player
         grid = self._grid
+        w = self.width
+        nbrs = self._nbrs[unit._x + unit._y * w]
         out: list[UnitAction] = []
-        nbr: list[Unit | None] = []
-        for d in range(4):
-            nx, ny = x + DX[d], y + DY[d]
-            nbr.append(grid[nx + ny * w] if 0 <= nx < w and 0 <= ny < h else None)
         if ut.can_attack:
+            attacks = self._attacks
             if ut.attack_range == 1:
-                for o in nbr:
-                    if o is not None and o._player >= 0 and o._player != unit._player:
-                        out.append(UnitAction(ATTACK, -1, o._x, o._y))
+                for _, c in nbrs:
+                    o = grid[c]
+                    if o is not None and o._player >= 0 and o._player != me:
+                        out.append(attacks[c])
             else:
+                x, y = unit._x, unit._y
                 r2 = ut.attack_range * ut.attack_range
                 for o in self.units:
-                    if o._player < 0 or o._player == unit._player:
+                    if o._player < 0 or o._player == me:
                         continue
                     dx, dy = o._x - x, o._y - y
                     if dx * dx + dy * dy <= r2:
-                        out.append(UnitAction(ATTACK, -1, o._x, o._y))
+                        out.append(attacks[o._x + o._y * w])
         if ut.can_harvest:
             if unit._res == 0:
-                for d, o in enumerate(nbr):
+                for d, c in nbrs:
+                    o = grid[c]
                     if o is not None and o._type.is_resource:
-                        out.append(UnitAction(HARVEST, d))
+                        out.append(_HARVEST_ACTIONS[d])
             else:
-                for d, o in enumerate(nbr):
-                    if o is not None and o._type.is_stockpile and o._player == unit._player:
-                        out.append(UnitAction(RETURN, d))
-        open_cells = []
-        for d in range(4):
-            nx, ny = x + DX[d], y + DY[d]
-            if 0 <= nx < w and 0 <= ny < h and self.terrain[nx + ny * w] == 0 and nbr[d] is None:
-                open_cells.append(d)
-        for name in ut.produces:
-            if self.res[unit._player] >= self.utt[name].cost:
-                for d in open_cells:
-                    out.append(UnitAction(PRODUCE, d, -1, -1, name))
-        if ut.can_move:
-            for d in open_cells:
-                out.append(UnitAction(MOVE, d))
-        out.append(UnitAction(NONE, none_duration))
+                for d, c in nbrs:
+                    o = grid[c]
+                    if o is not None and o._type.is_stockpile and o._player == me:
+                        out.append(_RETURN_ACTIONS[d])
+        terrain = self.terrain
+        open_dirs = [d for d, c in nbrs if terrain[c] == 0 and grid[c] is None]
+        if open_dirs:
+            if ut.produces:
+                money = self.res[me]
+                for cost, acts in self._produce[ut.id]:
+                    if money >= cost:
+                        for d in open_dirs:
+                            out.append(acts[d])
+            if ut.can_move:
+                for d in open_dirs:
+                    out.append(_MOVE_ACTIONS[d])
+        if type(none_duration) is int and 0 <= none_duration < 256:
+            out.append(_WAIT_ACTIONS[none_duration])
+        else:
+            out.append(UnitAction(NONE, none_duration))
         return out
 
     def usage(self, unit: Unit, action: UnitAction) -> tuple[int, int]:
@@ -394,21 +413,50 @@ class GameState:
     def _assign(self, u: Unit, action: UnitAction, rep: IssueReport) -> UnitAction:
         t = self.time
         p = u._player
+        at = action.type
         cell, cost = -1, 0
-        if action.type == MOVE or action.type == PRODUCE:
-            cell, cost = self.usage(u, action)
-        conflicts: list[Assignment] = []
-        if cell >= 0:
+        if at == MOVE or at == PRODUCE:
+            d = action.parameter
+            cell = u._x + DX[d] + (u._y + DY[d]) * self.width
             o = self._reserved.get(cell)
-            if o is not None:
-                conflicts.append(o)
-        if cost > 0:
-            money = self.res[p]
-            for o in self._producing[p].values():
-                if o.cost + cost > money and o not in conflicts:
-                    conflicts.append(o)
-            if len(conflicts) > 1:
-                conflicts.sort(key=_seq_key)
+            conflicts = [o] if o is not None else []
+            if at == PRODUCE:
+                cost = self.utt[action.unit_type].cost
+                producing = self._producing[p]
+                if cost > 0 and producing:
+                    money = self.res[p]
+                    for o in producing.values():
+                        if o.cost + cost > money and o not in conflicts:
+                            conflicts.append(o)
+                    if len(conflicts) > 1:
+                        conflicts.sort(key=_seq_key)
+            if conflicts:
+                action = self._resolve(u, action, conflicts, rep)
+        a = Assignment(u, action, t, self._seq)
+        self._seq += 1
+        at = action.type
+        if at == MOVE or at == PRODUCE:
+            a.cell = cell
+            self._reserved[cell] = a
+            if cost:
+                a.cost = cost
+                self._producing[p][a.seq] = a
+        self.pending[u._id] = a
+        if p >= 0:
+            self._busy[p] += 1
+        dur = action.parameter if at == NONE else self.duration(u, action)
+        finish = t + dur if dur > 1 else t + 1
+        a.finish = finish
+        lst = self._by_finish.get(finish)
+        if lst is None:
+            self._by_finish[finish] = [a]
+        else:
+            lst.append(a)
+        return action
+
+    def _resolve(self, u: Unit, action: UnitAction, conflicts: list[Assignment], rep: IssueReport) -> UnitAction:
+        """Apply the conflict rules of ``issue`` to a new action against the pending ones it clashes with."""
+        t = self.time
         for o in conflicts:
             if o.time == t:
                 policy = self.conflict_policy
@@ -431,16 +479,6 @@ class GameState:
             else:
                 action = UnitAction(NONE, -1)
                 rep.cancelled += 1
-        a = Assignment(u, action, t, self._seq)
-        self._seq += 1
-        if action.type == MOVE or action.type == PRODUCE:
-            a.cell = cell
-            self._reserved[cell] = a
-            if cost:
-                a.cost = cost
-                self._producing[p][a.seq] = a
-        self.pending[u._id] = a
-        self._schedule(a, max(t + self.duration(u, action), t + 1))
         return action
 
     def _schedule(self, a: Assignment, finish: int) -> None:
@@ -484,9 +522,27 @@ class GameState:
                 uid = a.unit._id
                 if pending.get(uid) is a:
                     del pending[uid]
+                    if a.unit._player >= 0:
+                        self._busy[a.unit._player] -= 1
                     self._unreserve(a)
                 self._execute(a)
         return self.gameover()
+
+    def skip_quiet_cycles(self, until: int) -> int:
+        """Move the clock over the cycles in which no action would finish; return how many were skipped.
+
+        The clock stops one cycle before the next completion, and at ``until`` at
+        the latest. Calling :meth:`cycle` that many times would change nothing but
+        the time, so this is exact while no policy needs to act (no unit is idle,
+        or the policies act only on idle units).
+        """
+        nxt = min(self._by_finish) if self._by_finish else until + 1
+        target = min(nxt - 1, until)
+        if target <= self.time:
+            return 0
+        skipped = target - self.time
+        self.time = target
+        return skipped
 
     def _execute(self, a: Assignment) -> None:
         u = a.unit
@@ -589,6 +645,8 @@ class GameState:
             self.stats[u._player].lost += 1
         a = self.pending.pop(u._id, None)
         if a is not None:
+            if u._player >= 0:
+                self._busy[u._player] -= 1
             self._unreserve(a)
             if a.finish > self.time:
                 a.live = False
@@ -628,6 +686,8 @@ class GameState:
                 b.cost = a.cost
                 g._producing[b.unit._player][b.seq] = b
             g.pending[b.unit._id] = b
+            if b.unit._player >= 0:
+                g._busy[b.unit._player] += 1
             g._schedule(b, a.finish)
         g.stats = [PlayerStats(**{**vars(s), "produced_by_type": dict(s.produced_by_type)}) for s in self.stats]
         return g
@@ -649,6 +709,41 @@ def _canonical(a: UnitAction) -> UnitAction:
     if a.x != -1 or a.y != -1 or a.unit_type is not None:
         return UnitAction(t, a.parameter)
     return a
+
+
+_MOVE_ACTIONS = tuple(UnitAction(MOVE, d) for d in range(4))
+_HARVEST_ACTIONS = tuple(UnitAction(HARVEST, d) for d in range(4))
+_RETURN_ACTIONS = tuple(UnitAction(RETURN, d) for d in range(4))
+_WAIT_ACTIONS = tuple(UnitAction(NONE, n) for n in range(256))
+
+
+@lru_cache(maxsize=64)
+def _neighbour_table(width: int, height: int) -> tuple[tuple[tuple[int, int], ...], ...]:
+    """Per cell, the ``(direction, cell)`` pairs of its in-map neighbours, in the order up, right, down, left."""
+    table = []
+    for c in range(width * height):
+        x, y = c % width, c // width
+        row = []
+        for d in range(4):
+            nx, ny = x + DX[d], y + DY[d]
+            if 0 <= nx < width and 0 <= ny < height:
+                row.append((d, nx + ny * width))
+        table.append(tuple(row))
+    return tuple(table)
+
+
+@lru_cache(maxsize=64)
+def _attack_table(width: int, height: int) -> tuple[UnitAction, ...]:
+    """Per cell, the attack action that targets it."""
+    return tuple(UnitAction(ATTACK, -1, c % width, c // width) for c in range(width * height))
+
+
+def _produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, tuple[UnitAction, ...]], ...], ...]:
+    """Per type ID, for each type it produces in ``produces`` order: (cost, the produce action per direction)."""
+    return tuple(
+        tuple((utt[name].cost, tuple(UnitAction(PRODUCE, d, -1, -1, name) for d in range(4))) for name in ut.produces)
+        for ut in utt.types
+    )
 
 
 def new_unit(uid: int, utype: UnitType, player: int, x: int, y: int, hp: int | None = None, res: int = 0) -> Unit:

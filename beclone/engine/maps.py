@@ -32,9 +32,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from beclone.errors import BecloneError
 from beclone.engine.state import Unit
 from beclone.engine.units import TYPE_NAMES, UnitTypeTable, unit_type_table
+from beclone.errors import BecloneError
 
 
 class MapError(BecloneError, ValueError):
@@ -205,7 +205,11 @@ def parse_map(text: str, source: str = "<string>", name: str = "") -> GameMap:
         where = f"{source}: unit #{i} <{uel.tag}>"
         tname = uel.get("type")
         if tname is None:
-            hint = " (legacy element-named format, which microRTS cannot load either)" if uel.tag.rsplit(".", 1)[-1] in TYPE_NAMES else ""
+            hint = (
+                " (legacy element-named format, which microRTS cannot load either)"
+                if uel.tag.rsplit(".", 1)[-1] in TYPE_NAMES
+                else ""
+            )
             raise MapError(f"{where}: missing attribute 'type'{hint}")
         tname = tname.strip()
         if tname not in TYPE_NAMES:
@@ -241,15 +245,11 @@ def maps_dir() -> Path:
 
 @lru_cache(maxsize=1)
 def _maps_dir() -> Path:
-    try:
-        from importlib.resources import files
-
-        p = Path(str(files("beclone.maps")))
-        if p.is_dir() and any(p.iterdir()):
-            return p
-    except (ModuleNotFoundError, TypeError):
-        pass
-    return Path(__file__).resolve().parents[2] / "maps"
+    here = Path(__file__).resolve().parents[1]
+    installed = here / "maps"  # a wheel ships maps/ inside the beclone package
+    if installed.is_dir():
+        return installed
+    return here.parent / "maps"  # a checkout (or an editable install) has it at the top
 
 
 def resolve_map_path(name: str | os.PathLike) -> Path:

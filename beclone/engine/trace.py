@@ -19,13 +19,14 @@ from __future__ import annotations
 import gzip
 import json
 import os
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Iterator
+from typing import IO
 
-from beclone.errors import BecloneError
 from beclone.engine.actions import UnitAction, parse_action
 from beclone.engine.game import GameState
+from beclone.errors import BecloneError
 
 
 def unit_records(gs: GameState) -> list[list]:
@@ -34,9 +35,7 @@ def unit_records(gs: GameState) -> list[list]:
     pending = gs.pending
     for u in gs.units:
         a = pending.get(u.id)
-        out.append(
-            [u.id, u.type.name, u.player, u.x, u.y, u.hp, u.resources, f"{a.action}@{a.time}" if a else "-"]
-        )
+        out.append([u.id, u.type.name, u.player, u.x, u.y, u.hp, u.resources, f"{a.action}@{a.time}" if a else "-"])
     return out
 
 
@@ -68,9 +67,7 @@ class TraceWriter:
         self._line(state_record(gs, "init"))
 
     def actions(self, time: int, player: int, actions) -> None:
-        self._line(
-            {"t": time, "issue_player": player, "actions": [[uid, _action_text(a)] for uid, a in actions]}
-        )
+        self._line({"t": time, "issue_player": player, "actions": [[uid, _action_text(a)] for uid, a in actions]})
 
     def after_cycle(self, gs: GameState) -> None:
         self._line(state_record(gs, "after_cycle"))
@@ -114,10 +111,13 @@ def read_trace(path: str | os.PathLike) -> Iterator[dict]:
                 if not line.strip():
                     continue
                 try:
-                    yield json.loads(line)
+                    rec = json.loads(line)
                 except json.JSONDecodeError as e:
                     raise TraceError(f"{path}: line {n} is not JSON ({e.msg})") from None
-    except OSError as e:
+                if not isinstance(rec, dict):
+                    raise TraceError(f"{path}: line {n} is not a JSON object (expected a trace record)")
+                yield rec
+    except (OSError, EOFError) as e:
         raise TraceError(f"{path}: cannot read trace ({e})") from None
 
 
@@ -135,8 +135,11 @@ class ReplayResult:
         return self.message
 
 
-def replay(path: str | os.PathLike, gs: GameState) -> ReplayResult:
-    """Re-simulate the actions of a trace on ``gs`` and compare every recorded state."""
+def replay(path: str | os.PathLike, gs: GameState, on_state: Callable[[GameState], None] | None = None) -> ReplayResult:
+    """Re-simulate the actions of a trace on ``gs`` and compare every recorded state.
+
+    ``on_state``, if given, is called with ``gs`` after each recorded state that matched.
+    """
     path = Path(path)
     cycles = 0
     for n, rec in enumerate(read_trace(path), 1):
@@ -147,7 +150,9 @@ def replay(path: str | os.PathLike, gs: GameState) -> ReplayResult:
             except (KeyError, TypeError, ValueError) as e:
                 raise TraceError(f"{path}: line {n}: malformed actions record ({e})") from None
             if rec.get("t") != gs.time:
-                return ReplayResult(False, cycles, f"line {n}: actions for t={rec.get('t')} but the game is at t={gs.time}", gs.time)
+                return ReplayResult(
+                    False, cycles, f"line {n}: actions for t={rec.get('t')} but the game is at t={gs.time}", gs.time
+                )
             gs.issue(player, actions)
             continue
         tag = rec.get("tag")
@@ -159,6 +164,8 @@ def replay(path: str | os.PathLike, gs: GameState) -> ReplayResult:
         diff = compare_state(gs, rec)
         if diff is not None:
             return ReplayResult(False, cycles, diff[0], gs.time, diff[1])
+        if on_state is not None:
+            on_state(gs)
     return ReplayResult(True, cycles, "identical")
 
 

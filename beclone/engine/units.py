@@ -26,7 +26,7 @@ lasts the unit's ``move_time``, as in the reference engine.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 
 RESOURCE, BASE, BARRACKS, WORKER, LIGHT, HEAVY, RANGED = range(7)
 TYPE_NAMES = ("Resource", "Base", "Barracks", "Worker", "Light", "Heavy", "Ranged")
@@ -72,17 +72,21 @@ class UnitTypeTable:
 
     version: int
     types: tuple[UnitType, ...]
+    _by_name: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        self._by_name.update((t.name, t) for t in self.types)
 
     def __getitem__(self, key: str | int) -> UnitType:
         if isinstance(key, int):
             return self.types[key]
-        for t in self.types:
-            if t.name == key:
-                return t
-        raise KeyError(f"unknown unit type {key!r}; known: {', '.join(TYPE_NAMES)}")
+        t = self._by_name.get(key)
+        if t is None:
+            raise KeyError(f"unknown unit type {key!r}; known: {', '.join(TYPE_NAMES)}")
+        return t
 
     def __contains__(self, name: object) -> bool:
-        return any(t.name == name for t in self.types)
+        return name in self._by_name
 
     def __iter__(self):
         return iter(self.types)
@@ -97,36 +101,82 @@ def _rows(version: int) -> list[dict]:
     return [
         dict(name="Resource", is_resource=True, can_move=False, can_attack=False, sight_radius=0),
         dict(
-            name="Base", cost=10, hp=10, produce_time=base_prod, is_stockpile=True,
-            can_move=False, can_attack=False, sight_radius=5, produces=("Worker",),
+            name="Base",
+            cost=10,
+            hp=10,
+            produce_time=base_prod,
+            is_stockpile=True,
+            can_move=False,
+            can_attack=False,
+            sight_radius=5,
+            produces=("Worker",),
         ),
         dict(
-            name="Barracks", cost=5, hp=4, produce_time=200 if v1 else 100,
-            can_move=False, can_attack=False, sight_radius=3,
+            name="Barracks",
+            cost=5,
+            hp=4,
+            produce_time=200 if v1 else 100,
+            can_move=False,
+            can_attack=False,
+            sight_radius=3,
             produces=("Light", "Heavy", "Ranged"),
         ),
         dict(
-            name="Worker", cost=1, hp=1, min_damage=0 if v3 else 1, max_damage=2 if v3 else 1,
-            attack_range=1, produce_time=50, move_time=10, attack_time=5, harvest_time=20,
-            return_time=10, can_harvest=True, sight_radius=3, produces=("Base", "Barracks"),
+            name="Worker",
+            cost=1,
+            hp=1,
+            min_damage=0 if v3 else 1,
+            max_damage=2 if v3 else 1,
+            attack_range=1,
+            produce_time=50,
+            move_time=10,
+            attack_time=5,
+            harvest_time=20,
+            return_time=10,
+            can_harvest=True,
+            sight_radius=3,
+            produces=("Base", "Barracks"),
         ),
         dict(
-            name="Light", cost=2, hp=4, min_damage=1 if v3 else 2, max_damage=3 if v3 else 2,
-            attack_range=1, produce_time=80, move_time=8, attack_time=5, sight_radius=2,
+            name="Light",
+            cost=2,
+            hp=4,
+            min_damage=1 if v3 else 2,
+            max_damage=3 if v3 else 2,
+            attack_range=1,
+            produce_time=80,
+            move_time=8,
+            attack_time=5,
+            sight_radius=2,
         ),
         dict(
-            name="Heavy", cost=2 if v1 else 3, hp=4 if v1 else 8,
-            min_damage=0 if v3 else 4, max_damage=6 if v3 else 4, attack_range=1,
-            produce_time=120, move_time=12 if v1 else 10, attack_time=5, sight_radius=2,
+            name="Heavy",
+            cost=2 if v1 else 3,
+            hp=4 if v1 else 8,
+            min_damage=0 if v3 else 4,
+            max_damage=6 if v3 else 4,
+            attack_range=1,
+            produce_time=120,
+            move_time=12 if v1 else 10,
+            attack_time=5,
+            sight_radius=2,
         ),
         dict(
-            name="Ranged", cost=2, hp=1, min_damage=1, max_damage=2 if v3 else 1,
-            attack_range=3, produce_time=100, move_time=10, attack_time=5, sight_radius=3,
+            name="Ranged",
+            cost=2,
+            hp=1,
+            min_damage=1,
+            max_damage=2 if v3 else 1,
+            attack_range=3,
+            produce_time=100,
+            move_time=10,
+            attack_time=5,
+            sight_radius=3,
         ),
     ]
 
 
-@lru_cache(maxsize=None)
+@cache
 def unit_type_table(version: int = 2) -> UnitTypeTable:
     """The table of microRTS version 1, 2 (default) or 3."""
     if version not in VERSIONS:

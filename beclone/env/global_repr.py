@@ -1,0 +1,277 @@
+"""The paper's global representation: the whole board in, one command per cycle out.
+
+This is the representation of BeClone and of Huang & Ontañón (2019): five
+feature maps, each one-hot encoded over ``n_classes`` values (7 in the paper,
+the size of the largest feature), and an action that names one unit by its
+cell and tells it what to do.
+
+Observation, ``(height, width, 5 * n_classes)`` float32 (value ``v`` of group
+``g`` sets plane ``g * n_classes + min(v, n_classes - 1)``; an empty cell sets
+value 0 of every group):
+
+=====  ==============  ===============================================================
+ g      feature         values
+=====  ==============  ===============================================================
+ 0      hit points      0 (empty), 1, 2, ..., clipped at n_classes - 1
+ 1      resources       carried by a unit, or a pile's amount; clipped likewise
+ 2      owner           0 none (empty or resource pile); egocentric (default): 1 the
+                        observer, 2 the opponent; absolute: 1 player 0, 2 player 1
+ 3      unit type       0 empty, 1 Resource, 2 Base, 3 Barracks, 4 Worker, 5 Light,
+                        6 Heavy, 7 Ranged (type id + 1; with 7 classes Ranged reads 6)
+ 4      action          pending action type: 0 none or wait, 1 move, 2 harvest,
+                        3 return, 4 produce, 5 attack
+=====  ==============  ===============================================================
+
+Action, ``MultiDiscrete([width, height, n_action_types, 4])``:
+
+=====  ============  ===========================================================
+ i      component     meaning
+=====  ============  ===========================================================
+ 0      x             column of the unit to command
+ 1      y             row of the unit to command
+ 2      action type   0 wait, 1 move, 2 harvest, 3 return; with ``full_actions``
+                      then one ``produce <Type>`` per producible type in type-id
+                      order (Base, Barracks, Worker, Light, Heavy, Ranged), and
+                      last ``attack`` (the adjacent cell in the direction)
+ 3      direction     0 up, 1 right, 2 down, 3 left (ignored by wait)
+=====  ============  ===========================================================
+
+A wait lasts ``wait_duration`` cycles (default 1: the unit can be commanded
+again next cycle). Units the action does not name receive nothing and stay
+idle, as in the paper (one command per cycle).
+
+Masks, one ``int8`` array per component, from the engine's legal actions of
+the player's *idle* units (busy units cannot be commanded):
+
+* ``x``/``y``: the columns / rows holding an own idle unit;
+* ``action type``: the union over own idle units of the types of their legal
+  commands;
+* ``direction``: the union over own idle units of the directions of their
+  legal non-wait commands (only direction 0 when there are none).
+
+A factored mask cannot say "this type only for that unit": a combination
+every component allows may still be illegal for the unit actually selected
+(or name a cell without an own idle unit). Such a command is not refused: an
+illegal command goes to the engine, which turns it into a wait of its own
+duration and counts it; a cell without an own idle unit gives no command.
+Both are counted as invalid in the env's ``infos``. When the player has no
+idle unit, every component allows only 0 and the action is a no-op.
+
+With ``rotate=True`` player 1 sees the board turned 180 degrees (cell
+``(x, y)`` at ``(w-1-x, h-1-y)``, directions up/down and left/right swapped)
+and its actions are mapped back, so one network can play both seats.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
+from beclone.engine.game import GameState
+from beclone.engine.units import TYPE_NAMES
+from beclone.env.features import empty_template, write_observation
+
+N_FEATURES = 5
+
+
+class GlobalRepresentation:
+    """Observation, action and mask layout of the paper (see the module docstring)."""
+
+    name = "global"
+    version = 1
+
+    def __init__(
+        self,
+        width: int,
+        height: int,
+        *,
+        full_actions: bool = False,
+        egocentric: bool = True,
+        n_classes: int = 7,
+        rotate: bool = False,
+        wait_duration: int = 1,
+        partial: bool = False,
+    ):
+        if width < 1 or height < 1:
+            raise ValueError(f"global representation: width and height must be positive, not {width}x{height}")
+        if n_classes < 3:
+            raise ValueError(f"global representation: n_classes must be at least 3, not {n_classes}")
+        self.width, self.height = int(width), int(height)
+        self.full_actions = bool(full_actions)
+        self.egocentric = bool(egocentric)
+        self.n_classes = int(n_classes)
+        self.rotate = bool(rotate)
+        self.wait_duration = int(wait_duration)
+        self.partial = bool(partial)
+        # (engine action type, produced type name or None) per action-type index
+        types: list[tuple[int, str | None]] = [(NONE, None), (MOVE, None), (HARVEST, None), (RETURN, None)]
+        if self.full_actions:
+            types += [(PRODUCE, name) for name in TYPE_NAMES[1:]]
+            types.append((ATTACK, None))
+        self.action_types = tuple(types)
+        self.action_type_names = tuple(
+            ("wait", "move", "harvest", "return")[t] if t <= RETURN else (f"produce_{n}" if t == PRODUCE else "attack")
+            for t, n in types
+        )
+        self._type_index = {k: i for i, k in enumerate(types)}
+        self.observation_shape = (self.height, self.width, N_FEATURES * self.n_classes)
+        self.action_nvec = np.array([self.width, self.height, len(types), 4], dtype=np.int64)
+        self.mask_size = int(self.action_nvec.sum())
+        self._splits = np.cumsum(self.action_nvec)[:-1]
+        self._offsets = np.arange(N_FEATURES, dtype=np.int64) * self.n_classes
+        self._tops = np.full(N_FEATURES, self.n_classes - 1, dtype=np.int64)
+        self._template = empty_template(
+            self.width * self.height, N_FEATURES * self.n_classes, range(0, 5 * n_classes, n_classes)
+        )
+
+    # ----------------------------------------------------------------- info
+    def describe(self) -> dict:
+        return {
+            "name": self.name,
+            "version": self.version,
+            "width": self.width,
+            "height": self.height,
+            "observation_shape": list(self.observation_shape),
+            "action_nvec": [int(v) for v in self.action_nvec],
+            "action_types": list(self.action_type_names),
+            "options": {
+                "full_actions": self.full_actions,
+                "egocentric": self.egocentric,
+                "n_classes": self.n_classes,
+                "rotate": self.rotate,
+                "wait_duration": self.wait_duration,
+                "partial": self.partial,
+            },
+        }
+
+    def _flipped(self, player: int) -> bool:
+        return self.rotate and player == 1
+
+    # ---------------------------------------------------------- observation
+    def observe(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
+        """The observation of ``player`` (written into ``out``, C-contiguous, when given)."""
+        return write_observation(self, gs, player, out)
+
+    # -------------------------------------------------------------- actions
+    def _encode_parts(self, gs: GameState, unit, action: UnitAction) -> tuple[int, int] | None:
+        """(action-type index, direction) in the board's own orientation, or None."""
+        t = action.type
+        if t == NONE:
+            return 0, 0
+        if t in (MOVE, HARVEST, RETURN):
+            d = action.parameter
+            return (t, d) if isinstance(d, int) and 0 <= d < 4 else None
+        if not self.full_actions:
+            return None
+        if t == PRODUCE:
+            i = self._type_index.get((PRODUCE, action.unit_type))
+            d = action.parameter
+            return (i, d) if i is not None and isinstance(d, int) and 0 <= d < 4 else None
+        if t == ATTACK:
+            dx, dy = action.x - unit._x, action.y - unit._y
+            for d in range(4):
+                if DX[d] == dx and DY[d] == dy:
+                    return len(self.action_types) - 1, d
+        return None
+
+    def encode(self, gs: GameState, player: int, unit_id: int, action: UnitAction) -> np.ndarray | None:
+        """The action vector that commands ``unit_id`` to do ``action``, or None if not expressible."""
+        u = gs.unit(unit_id)
+        if u is None:
+            return None
+        parts = self._encode_parts(gs, u, action)
+        if parts is None:
+            return None
+        i, d = parts
+        x, y = u._x, u._y
+        if self._flipped(player):
+            x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
+        return np.array([x, y, i, d], dtype=np.int64)
+
+    def decode_counted(self, gs: GameState, player: int, action) -> tuple[list[tuple[int, UnitAction]], int]:
+        """The command an action vector stands for, and 1 when it names no own idle unit."""
+        try:
+            x, y, i, d = (int(v) for v in np.asarray(action).reshape(-1)[:4])
+        except (TypeError, ValueError):
+            return [], 1
+        if self._flipped(player):
+            x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
+        u = gs.unit_at(x, y)
+        if u is None or u._player != player or u._id in gs.pending:
+            has_idle = any(v._player == player and v._id not in gs.pending for v in gs.units)
+            return [], 1 if has_idle else 0
+        if not (0 <= i < len(self.action_types)):
+            return [], 1
+        t, name = self.action_types[i]
+        if t == NONE:
+            return [(u._id, UnitAction(NONE, self.wait_duration))], 0
+        if not (0 <= d < 4):
+            return [], 1
+        if t == PRODUCE:
+            return [(u._id, UnitAction(PRODUCE, d, -1, -1, name))], 0
+        if t == ATTACK:
+            return [(u._id, UnitAction(ATTACK, -1, u._x + DX[d], u._y + DY[d]))], 0
+        return [(u._id, UnitAction(t, d))], 0
+
+    def decode(self, gs: GameState, player: int, action) -> list[tuple[int, UnitAction]]:
+        """``[]`` or one ``(unit_id, UnitAction)`` command."""
+        return self.decode_counted(gs, player, action)[0]
+
+    # ---------------------------------------------------------------- masks
+    def flat_mask(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
+        """All component masks joined, ``(sum(action_nvec),)`` bool."""
+        if out is None:
+            out = np.zeros(self.mask_size, dtype=bool)
+        else:
+            out.fill(0)
+        out[self.mask_indices(gs, player)] = True
+        return out
+
+    def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
+        """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``."""
+        if out is None:
+            out = []
+        add = out.append
+        w, h = self.width, self.height
+        flip = self._flipped(player)
+        ot = base + w + h
+        od = ot + len(self.action_types)
+        pending = gs.pending
+        any_unit = any_dir = False
+        xs, ys, types, dirs = set(), set(), set(), set()
+        for u in gs.units:
+            if u._player != player or u._id in pending:
+                continue
+            any_unit = True
+            if flip:
+                xs.add(w - 1 - u._x)
+                ys.add(h - 1 - u._y)
+            else:
+                xs.add(u._x)
+                ys.add(u._y)
+            for a in gs.legal_actions(u, self.wait_duration):
+                parts = self._encode_parts(gs, u, a)
+                if parts is None:
+                    continue
+                i, d = parts
+                types.add(i)
+                if i:
+                    any_dir = True
+                    dirs.add((d + 2) % 4 if flip else d)
+        if not any_unit:
+            xs, ys, types = {0}, {0}, {0}
+        if not any_dir:
+            dirs = {0}
+        for x in xs:
+            add(base + x)
+        for y in ys:
+            add(base + w + y)
+        for i in types:
+            add(ot + i)
+        for d in dirs:
+            add(od + d)
+        return out
+
+    def masks(self, gs: GameState, player: int) -> tuple[np.ndarray, ...]:
+        """One int8 array per component (the layout gymnasium's ``MultiDiscrete.sample(mask=)`` takes)."""
+        return tuple(np.split(self.flat_mask(gs, player).astype(np.int8), self._splits))

@@ -1,0 +1,472 @@
+"""A fast batched runner: N games at once, rows of observations, masks and rewards, self-play or vs bots.
+
+Each game contributes one row per learning seat: vs a bot (``opponent`` a
+policy spec or object) one row, the learner's seat; in self-play
+(``opponent=None``) two rows, seat 0 then seat 1. The seat and the game of
+every row are recorded in :attr:`VecEnv.seats` and :attr:`VecEnv.env_index`;
+nothing relies on a row's parity.
+
+=================  ==================================  ============================================
+ name               shape                               meaning
+=================  ==================================  ============================================
+ obs                (num_rows, *observation_shape)      float32, the representation's observation
+ masks              (num_rows, sum(action_nvec))        bool, the flat mask of every component
+ actions            (num_rows, len(action_nvec))        int, one action vector per row
+ rewards            (num_rows,)                         float32, weighted sum of the components
+ dones              (num_rows,)                         bool, the row's game ended (and was reset)
+ infos              dict                                ``reward_components`` (num_rows, n_components),
+                                                        ``invalid`` (num_rows,) commands dropped or
+                                                        illegal, ``truncated`` (num_rows,) ended by the
+                                                        cycle limit, ``learning`` (num_rows,) rows
+                                                        whose actions are used, ``episodes`` a list of
+                                                        dicts for the games that ended this step
+=================  ==================================  ============================================
+
+One step is one game cycle, as in :func:`beclone.env.parallel_env`: the
+learners' actions are decoded (gym-microrts order: seat 0 is decoded and
+issued first, then seat 1 sees seat 0's reservations), a bot acts on its
+:class:`~beclone.engine.view.View` of the same state before anything is
+issued, player 0's actions are issued first, then the game cycles. A game
+that ends (elimination or the cycle limit) is reset at once; the returned
+observation is the new game's first one, and ``episodes`` holds the ended
+game's record: ``row, env, seat, return, length, winner, harvested, returned,
+first_harvest_cycle, first_return_cycle (-1 when none), reward_components``
+(totals by name), plus ``truncated`` and ``invalid``.
+
+Game seeds: ``reset(seed)`` gives game ``i`` the seed ``seed + i`` for its
+first episode and derives later episodes' seeds from ``(seed, i, episode)``,
+so a run is reproducible from its seed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from beclone.engine.game import EV_HARVEST, EV_RETURN, GameState
+from beclone.engine.maps import GameMap, load_map
+from beclone.engine.view import View
+from beclone.env import rewards as R
+from beclone.env.features import unit_table, write_observations
+from beclone.policy import PolicyLike, check_policy, clone_policy, make_policy
+
+
+def make_representation(name: str, width: int, height: int, **options: Any):
+    """The representation called ``name`` ("global" or "gridnet") for a board of this size."""
+    if name == "global":
+        from beclone.env.global_repr import GlobalRepresentation
+
+        return GlobalRepresentation(width, height, **options)
+    if name == "gridnet":
+        from beclone.env.gridnet import GridnetRepresentation
+
+        return GridnetRepresentation(width, height, **options)
+    raise ValueError(f"representation must be 'global' or 'gridnet', not {name!r}")
+
+
+def _episode_seed(seed: int, env: int, episode: int) -> int:
+    if episode == 0:
+        return (seed + env) & 0x7FFFFFFF
+    return int(np.random.SeedSequence([seed & 0xFFFFFFFF, env, episode]).generate_state(1)[0]) & 0x7FFFFFFF
+
+
+def _as_policy(opponent: str | PolicyLike) -> PolicyLike:
+    if isinstance(opponent, str):
+        return make_policy(opponent)
+    check_policy(opponent)
+    return clone_policy(opponent)
+
+
+class _Game:
+    __slots__ = (
+        "index",
+        "map",
+        "gs",
+        "episode",
+        "seed",
+        "controllers",
+        "next_controllers",
+        "views",
+        "rows",
+        "ret",
+        "comp",
+        "invalid",
+        "first_harvest",
+        "first_return",
+    )
+
+
+class VecEnv:
+    """N games stepped together (see the module docstring for the layouts)."""
+
+    def __init__(
+        self,
+        map: str | GameMap | Sequence[str | GameMap] = "4x4/baseTwoWorkersMaxResources4x4.xml",
+        num_envs: int = 8,
+        representation: str = "global",
+        repr_options: dict | None = None,
+        opponent: str | PolicyLike | None = "Idle",
+        max_cycles: int = 2000,
+        reward_weights: dict[str, float] | None = None,
+        utt: int = 2,
+        conflicts: str = "cancel-both",
+        partial: bool = False,
+        seed: int = 0,
+        learner_seat: int = 0,
+    ):
+        if num_envs < 1:
+            raise ValueError(f"VecEnv: num_envs must be at least 1, not {num_envs}")
+        if max_cycles < 1:
+            raise ValueError(f"VecEnv: max_cycles must be at least 1, not {max_cycles}")
+        if learner_seat not in (0, 1):
+            raise ValueError(f"VecEnv: learner_seat must be 0 or 1, not {learner_seat}")
+        maps = [map] if isinstance(map, (str, GameMap)) else list(map)
+        if not maps:
+            raise ValueError("VecEnv: map must name at least one map")
+        self.maps = [m if isinstance(m, GameMap) else load_map(m) for m in maps]
+        w, h = self.maps[0].width, self.maps[0].height
+        for m in self.maps[1:]:
+            if (m.width, m.height) != (w, h):
+                raise ValueError(
+                    f"VecEnv: map {m.name!r} is {m.width}x{m.height} but {self.maps[0].name!r} is {w}x{h}; "
+                    "all maps of one VecEnv must have the same size"
+                )
+        self.width, self.height = w, h
+        self.num_envs = int(num_envs)
+        self.max_cycles = int(max_cycles)
+        self.utt = utt
+        self.conflicts = conflicts
+        self.partial = bool(partial)
+        self.self_play = opponent is None
+        self.learner_seat = learner_seat
+        options = dict(repr_options or {})
+        options.setdefault("partial", self.partial)
+        self.representation = make_representation(representation, w, h, **options)
+        self.observation_shape = tuple(self.representation.observation_shape)
+        self.action_nvec = np.asarray(self.representation.action_nvec)
+        self.weights = R.weight_vector(reward_weights)
+        self.reward_names = R.REWARD_NAMES
+        seats, env_index = [], []
+        self.games: list[_Game] = []
+        for i in range(self.num_envs):
+            g = _Game()
+            g.index = i
+            g.map = self.maps[i % len(self.maps)]
+            g.gs = None
+            g.episode = 0
+            g.seed = 0
+            if self.self_play:
+                g.controllers = [None, None]
+                g.rows = [len(seats), len(seats) + 1]
+                seats += [0, 1]
+                env_index += [i, i]
+            else:
+                ctl: list[PolicyLike | None] = [None, None]
+                ctl[1 - learner_seat] = _as_policy(opponent)
+                g.controllers = ctl
+                g.rows = [-1, -1]
+                g.rows[learner_seat] = len(seats)
+                seats.append(learner_seat)
+                env_index.append(i)
+            g.next_controllers = None
+            self.games.append(g)
+        self.seats = np.array(seats, dtype=np.int64)
+        self.env_index = np.array(env_index, dtype=np.int64)
+        self.num_rows = len(seats)
+        n = self.num_rows
+        self._obs = np.zeros((n, *self.observation_shape), dtype=np.float32)
+        self._masks = np.zeros((n, self.representation.mask_size), dtype=bool)
+        self._rewards = np.zeros(n, dtype=np.float32)
+        self._dones = np.zeros(n, dtype=bool)
+        self._trunc = np.zeros(n, dtype=bool)
+        self._comp = np.zeros((n, R.N_COMPONENTS), dtype=np.float32)
+        self._invalid = np.zeros(n, dtype=np.int64)
+        self._seed = int(seed)
+        self._started = False
+
+    # ------------------------------------------------------------- control
+    @property
+    def learning(self) -> np.ndarray:
+        """Per row: whether the row's seat is currently played by the learner (its actions are used)."""
+        out = np.zeros(self.num_rows, dtype=bool)
+        for g in self.games:
+            for seat, row in enumerate(g.rows):
+                if row >= 0:
+                    out[row] = g.controllers[seat] is None
+        return out
+
+    def set_opponent(self, env_index: int, policy: str | PolicyLike | None) -> None:
+        """Change who plays game ``env_index``'s non-learner seat from its next reset on.
+
+        ``None`` (self-play VecEnv only) gives the seat back to the learner.
+        In a self-play VecEnv the bot takes seat 1 and that row's actions are
+        ignored (see :attr:`learning`).
+        """
+        if not 0 <= env_index < self.num_envs:
+            raise IndexError(f"set_opponent: env_index {env_index} out of range 0..{self.num_envs - 1}")
+        g = self.games[env_index]
+        if self.self_play:
+            g.next_controllers = [None, None if policy is None else _as_policy(policy)]
+        else:
+            if policy is None:
+                raise ValueError(
+                    "set_opponent: this VecEnv plays against bots (one row per game); None (self-play) "
+                    "needs a VecEnv made with opponent=None"
+                )
+            ctl: list[PolicyLike | None] = [None, None]
+            ctl[1 - self.learner_seat] = _as_policy(policy)
+            g.next_controllers = ctl
+
+    def _new_game(self, g: _Game) -> None:
+        g.seed = _episode_seed(self._seed, g.index, g.episode)
+        if g.next_controllers is not None:
+            g.controllers = g.next_controllers
+            g.next_controllers = None
+        g.gs = gs = g.map.new_game(self.utt, self.conflicts, seed=g.seed)
+        g.views = [None, None]
+        for seat in (0, 1):
+            pol = g.controllers[seat]
+            if pol is not None:
+                v = View(gs, seat, self.partial, seed=(g.seed * 2 + seat) & 0x7FFFFFFF)
+                g.views[seat] = v
+                pol.reset(seat, v)
+        g.ret = np.zeros(2, dtype=np.float64)
+        g.comp = np.zeros((2, R.N_COMPONENTS), dtype=np.float64)
+        g.invalid = [0, 0]
+        g.first_harvest = [-1, -1]
+        g.first_return = [-1, -1]
+
+    def _write_rows(self, games: list[_Game]) -> None:
+        """The observations and masks of these games' rows, in a few numpy operations for all of them."""
+        rep = self.representation
+        rows: list[int] = []
+        tables: list[list] = []
+        seats: list[int] = []
+        midx: list[int] = []
+        msize = rep.mask_size
+        for g in games:
+            gs = g.gs
+            shared = None if self.partial else unit_table(gs)
+            for seat, row in enumerate(g.rows):
+                if row >= 0:
+                    rows.append(row)
+                    seats.append(seat)
+                    tables.append(shared if shared is not None else unit_table(gs, seat, True))
+                    rep.mask_indices(gs, seat, row * msize, midx)
+        if not rows:
+            return
+        write_observations(rep, self._obs, rows, tables, seats)
+        if len(rows) == self.num_rows:
+            self._masks.fill(False)
+        else:
+            self._masks[rows] = False
+        if midx:
+            self._masks.reshape(-1)[midx] = True
+
+    def reset(self, seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Start every game afresh; returns ``(obs, masks)`` (views of internal buffers, copy to keep)."""
+        if seed is not None:
+            self._seed = int(seed)
+        for g in self.games:
+            g.episode = 0
+            self._new_game(g)
+        self._write_rows(self.games)
+        self._started = True
+        return self._obs, self._masks
+
+    # ---------------------------------------------------------------- step
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Advance every game one cycle with one action vector per row."""
+        if not self._started:
+            raise RuntimeError("VecEnv.step called before reset()")
+        actions = np.asarray(actions)
+        if actions.shape != (self.num_rows, len(self.action_nvec)):
+            raise ValueError(
+                f"VecEnv.step: actions must have shape {(self.num_rows, len(self.action_nvec))}, not {actions.shape}"
+            )
+        rep = self.representation
+        rewards, dones, trunc, comp, invalid = self._rewards, self._dones, self._trunc, self._comp, self._invalid
+        dones.fill(False)
+        trunc.fill(False)
+        invalid.fill(0)
+        episodes: list[dict] = []
+        weights = self.weights
+        changed: list[_Game] = []
+        for g in self.games:
+            gs = g.gs
+            gs.events = events = []
+            ctl = g.controllers
+            bot_cmds: list = [None, None]
+            for seat in (0, 1):
+                pol = ctl[seat]
+                if pol is not None:
+                    if getattr(pol, "acts_only_when_idle", False) and not _has_idle(gs, seat):
+                        bot_cmds[seat] = ()
+                    else:
+                        bot_cmds[seat] = pol.act(g.views[seat])
+            for seat in (0, 1):
+                row = g.rows[seat]
+                if ctl[seat] is None:
+                    cmds, bad = rep.decode_counted(gs, seat, actions[row])
+                    if cmds:
+                        bad += gs.issue(seat, cmds).invalid
+                    if row >= 0:
+                        invalid[row] = bad
+                    g.invalid[seat] += bad
+                else:
+                    if bot_cmds[seat]:
+                        gs.issue(seat, bot_cmds[seat])
+            nxt = gs.next_completion()
+            completes = nxt is not None and nxt <= gs.time + 1
+            gs.cycle()
+            gs.events = None
+            t = gs.time
+            over = gs.gameover()
+            ended = over or t >= self.max_cycles
+            for seat in (0, 1):
+                for ev in events:
+                    if ev[1] == seat:
+                        if ev[0] == EV_HARVEST and g.first_harvest[seat] < 0:
+                            g.first_harvest[seat] = t
+                        elif ev[0] == EV_RETURN and g.first_return[seat] < 0:
+                            g.first_return[seat] = t
+                row = g.rows[seat]
+                c = R.compute(events, seat, gs)
+                r = float(c @ weights)
+                g.comp[seat] += c
+                g.ret[seat] += r
+                if row >= 0:
+                    comp[row] = c
+                    rewards[row] = r
+                    dones[row] = ended
+                    trunc[row] = ended and not over
+            if ended:
+                winner = gs.winner() if over else -1
+                for seat in (0, 1):
+                    row = g.rows[seat]
+                    if row < 0:
+                        continue
+                    st = gs.stats[seat]
+                    episodes.append(
+                        {
+                            "row": row,
+                            "env": g.index,
+                            "seat": seat,
+                            "return": float(g.ret[seat]),
+                            "length": t,
+                            "winner": winner,
+                            "harvested": st.harvested,
+                            "returned": st.returned,
+                            "first_harvest_cycle": g.first_harvest[seat],
+                            "first_return_cycle": g.first_return[seat],
+                            "reward_components": {n: float(v) for n, v in zip(R.REWARD_NAMES, g.comp[seat])},
+                            "truncated": not over,
+                            "invalid": g.invalid[seat],
+                            "map": g.map.name,
+                            "seed": g.seed,
+                            "learner": g.controllers[seat] is None,
+                        }
+                    )
+                g.episode += 1
+                self._new_game(g)
+            if ended or completes or events:
+                changed.append(g)
+        # a game in which nothing was issued and nothing finished looks exactly as before: its rows stay
+        self._write_rows(changed)
+        infos = {
+            "reward_components": comp,
+            "invalid": invalid,
+            "truncated": trunc,
+            "learning": self.learning,
+            "episodes": episodes,
+        }
+        return self._obs, self._masks, rewards, dones, infos
+
+    def game_states(self) -> list[GameState]:
+        """The current game of every env (read-only use)."""
+        return [g.gs for g in self.games]
+
+    def close(self) -> None:
+        self.games = []
+        self._started = False
+
+
+def _has_idle(gs: GameState, player: int) -> bool:
+    pending = gs.pending
+    for u in gs.units:
+        if u._player == player and u._id not in pending:
+            return True
+    return False
+
+
+def sample_masked(rng: np.random.Generator, masks: np.ndarray, nvec: np.ndarray) -> np.ndarray:
+    """Uniformly random actions allowed by flat ``masks`` (rows, sum(nvec)); 0 where a component allows nothing.
+
+    When ``nvec`` repeats a block (GridNet's seven components per cell), only
+    the blocks whose first component allows something are sampled.
+    """
+    masks = np.asarray(masks, dtype=bool)
+    nvec = np.asarray(nvec)
+    rows = masks.shape[0]
+    period = len(nvec)
+    for p in range(1, len(nvec)):
+        if len(nvec) % p == 0 and np.array_equal(np.tile(nvec[:p], len(nvec) // p), nvec):
+            period = p
+            break
+    block = nvec[:period]
+    width = int(block.sum())
+    n_blocks = len(nvec) // period
+    m = masks.reshape(rows, n_blocks, width)
+    out = np.zeros((rows, n_blocks, period), dtype=np.int64)
+    active = m[:, :, : int(block[0])].any(axis=2) if n_blocks > 1 else np.ones((rows, 1), dtype=bool)
+    sub = m[active]
+    if len(sub):
+        noise = rng.random(sub.shape) + 1.0
+        noise *= sub
+        picks = np.empty((len(sub), period), dtype=np.int64)
+        start = 0
+        for k, n in enumerate(block):
+            picks[:, k] = noise[:, start : start + n].argmax(axis=1)
+            start += n
+        out[active] = picks
+    return out.reshape(rows, len(nvec))
+
+
+def supersuit_vec_env(num_envs: int = 8, *, num_cpus: int = 0, base_class: str = "gymnasium", **env_options: Any):
+    """``num_envs`` copies of :func:`beclone.env.parallel_env` through SuperSuit's vector constructors.
+
+    ``pettingzoo_env_to_vec_env_v1`` then ``concat_vec_envs_v1``: rows are
+    the agents of copy 0, then of copy 1, ...; the returned object carries
+    ``seats`` and ``env_index`` arrays saying which seat and copy each row
+    is. Known SuperSuit 3.11 pitfalls, and how this helper meets them:
+
+    * ``infos`` is a list of per-row dicts, not gymnasium's dict of arrays
+      (``gymnasium.wrappers.vector.RecordEpisodeStatistics`` refuses it);
+    * with ``num_cpus > 1`` the copies' seeds overlap (process ``i`` gives
+      its copies ``seed + i + j``), so identical games appear: this helper
+      refuses ``num_cpus > 1`` -- use :class:`VecEnv`, which seeds each game
+      itself and is faster in one process;
+    * ``black_death_v3`` fails on Dict observations; it is not needed here,
+      because both agents of a game always end in the same step;
+    * masks travel inside the observation dict (a tuple of batched int8
+      arrays); SuperSuit applies none of them.
+    """
+    import supersuit as ss
+
+    from beclone.env.parallel import MicroRTSParallelEnv
+
+    if num_cpus > 1:
+        raise ValueError(
+            "supersuit_vec_env: num_cpus > 1 gives copies overlapping seeds in SuperSuit 3.11; use num_cpus=0 "
+            "or beclone.env.vector.VecEnv"
+        )
+    env = MicroRTSParallelEnv(**env_options)
+    agents = list(env.possible_agents)
+    venv = ss.pettingzoo_env_to_vec_env_v1(env)
+    venv = ss.concat_vec_envs_v1(venv, num_envs, num_cpus=num_cpus, base_class=base_class)
+    seats = [int(a.rsplit("_", 1)[1]) for a in agents]
+    venv.seats = np.array(seats * num_envs, dtype=np.int64)
+    venv.env_index = np.repeat(np.arange(num_envs), len(agents))
+    return venv

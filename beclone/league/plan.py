@@ -1,0 +1,350 @@
+"""League plans: a TOML file read into typed, frozen settings.
+
+A plan names everything a league does; the league folder keeps a copy of it so
+that a run can always be traced back to its plan. Unknown tables or keys, wrong
+types and impossible values stop with one :class:`PlanError` that names the
+file, the field and what was expected.
+
+========================  ==========================================================================
+ table                     keys (defaults)
+========================  ==========================================================================
+ ``[league]``              ``name`` (required), ``maps`` (required, list), ``seed`` (0), ``utt`` (2),
+                           ``conflicts`` ("cancel-both"), ``max_cycles`` (2000), ``generations`` (3),
+                           ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
+                           ``payoff_decay`` (0.99)
+ ``[demos]``               ``experts`` (required), ``opponent`` ("Idle"), ``games`` (20 per expert and map),
+                           ``options`` (table passed to the demo recorder), ``dataset`` ("" = record
+                           into the league folder; a path = reuse that dataset when it matches)
+ ``[bc]``                  ``options`` (table passed to behaviour cloning)
+ ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
+                           ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
+                           ``options`` (table passed to the A2C trainer)
+ ``[pool]``                ``scripted`` (required: fixed members), ``max_snapshots`` (0 = all)
+ ``[mix]``                 ``self_play`` (0.35), ``pfsp`` (0.5), ``scripted`` (0.15), ``weighting``
+                           ("hard" | "var" | "linear" | "linear_capped"), ``hard_power`` (2.0),
+                           ``pfsp_scripted`` (true), ``scripted_weights`` ({name = weight})
+ ``[snapshots]``           ``every_steps`` (0 = off), ``win_rate`` (0 = off), ``window`` (100),
+                           ``min_steps`` (0), ``max_steps`` (0 = none)
+ ``[evaluation]``          ``games`` (20 per opponent, even: seats swapped), ``max_cycles``
+                           (0 = the league's), ``opponents`` ([] = the whole pool), ``bc`` (true:
+                           rate the BC start as a member), ``workers`` (1 game
+                           process; 0 = in this process)
+ ``[exploiter]``           ``enabled`` (false), ``steps`` (per generation), ``vs_main`` (0.5),
+                           ``weighting`` ("var")
+========================  ==========================================================================
+
+Step counts are the A2C trainer's: game cycles summed over all envs of the
+vector env (8 envs stepped once = 8 steps). The shares of ``[mix]`` are normalised; a branch without
+candidates (no snapshot yet, for example) hands its share to the others.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import MISSING, asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+from beclone.engine.game import CONFLICT_POLICIES
+from beclone.errors import BecloneError
+
+WEIGHTINGS = ("hard", "var", "linear", "linear_capped")
+REPRESENTATIONS = ("global", "gridnet")
+
+
+class PlanError(BecloneError, ValueError):
+    """A league plan that cannot be read or does not make sense."""
+
+
+@dataclass(frozen=True)
+class LeagueSettings:
+    name: str
+    maps: tuple[str, ...]
+    seed: int = 0
+    utt: int = 2
+    conflicts: str = "cancel-both"
+    max_cycles: int = 2000
+    generations: int = 3
+    time_limit_s: float = 0.0
+    total_steps: int = 0
+    payoff_decay: float = 0.99
+
+
+@dataclass(frozen=True)
+class DemoSettings:
+    experts: tuple[str, ...]
+    opponent: str = "Idle"
+    games: int = 20
+    options: dict[str, Any] = field(default_factory=dict)
+    dataset: str = ""
+
+
+@dataclass(frozen=True)
+class BCSettings:
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class A2CSettings:
+    representation: str = "global"
+    repr_options: dict[str, Any] = field(default_factory=dict)
+    num_envs: int = 8
+    chunk_steps: int = 4096
+    reward_weights: dict[str, float] = field(default_factory=dict)
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class PoolSettings:
+    scripted: tuple[str, ...]
+    max_snapshots: int = 0
+
+
+@dataclass(frozen=True)
+class MixSettings:
+    self_play: float = 0.35
+    pfsp: float = 0.5
+    scripted: float = 0.15
+    weighting: str = "hard"
+    hard_power: float = 2.0
+    pfsp_scripted: bool = True
+    scripted_weights: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class SnapshotSettings:
+    every_steps: int = 0
+    win_rate: float = 0.0
+    window: int = 100
+    min_steps: int = 0
+    max_steps: int = 0
+
+
+@dataclass(frozen=True)
+class EvaluationSettings:
+    games: int = 20
+    max_cycles: int = 0
+    opponents: tuple[str, ...] = ()
+    bc: bool = True
+    workers: int = 1
+
+
+@dataclass(frozen=True)
+class ExploiterSettings:
+    enabled: bool = False
+    steps: int = 0
+    vs_main: float = 0.5
+    weighting: str = "var"
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A whole league plan; ``source`` is the file it came from."""
+
+    league: LeagueSettings
+    demos: DemoSettings
+    bc: BCSettings
+    a2c: A2CSettings
+    pool: PoolSettings
+    mix: MixSettings
+    snapshots: SnapshotSettings
+    evaluation: EvaluationSettings
+    exploiter: ExploiterSettings
+    source: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d.pop("source")
+        return json.loads(json.dumps(d))  # tuples -> lists
+
+    def identity(self) -> str:
+        """A hash of everything that shapes the league except how long it runs."""
+        d = self.to_dict()
+        for key in ("generations", "time_limit_s", "total_steps"):
+            d["league"].pop(key)
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+    @property
+    def eval_max_cycles(self) -> int:
+        return self.evaluation.max_cycles or self.league.max_cycles
+
+
+_SECTIONS: dict[str, type] = {
+    "league": LeagueSettings,
+    "demos": DemoSettings,
+    "bc": BCSettings,
+    "a2c": A2CSettings,
+    "pool": PoolSettings,
+    "mix": MixSettings,
+    "snapshots": SnapshotSettings,
+    "evaluation": EvaluationSettings,
+    "exploiter": ExploiterSettings,
+}
+_REQUIRED_SECTIONS = ("league", "demos", "pool")
+
+
+def _convert(value: Any, annotation: str, where: str) -> Any:
+    """Check ``value`` against a field annotation (as written in this module)."""
+    if annotation == "str":
+        if not isinstance(value, str):
+            raise PlanError(f"{where}: expected a string, got {value!r}")
+        return value
+    if annotation == "bool":
+        if not isinstance(value, bool):
+            raise PlanError(f"{where}: expected true or false, got {value!r}")
+        return value
+    if annotation == "int":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise PlanError(f"{where}: expected an integer, got {value!r}")
+        return value
+    if annotation == "float":
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise PlanError(f"{where}: expected a number, got {value!r}")
+        return float(value)
+    if annotation == "tuple[str, ...]":
+        if isinstance(value, str):
+            value = [value]
+        if not isinstance(value, list) or not all(isinstance(v, str) and v.strip() for v in value):
+            raise PlanError(f"{where}: expected a list of non-empty strings, got {value!r}")
+        return tuple(v.strip() for v in value)
+    if annotation == "dict[str, float]":
+        if not isinstance(value, dict):
+            raise PlanError(f"{where}: expected a table of numbers, got {value!r}")
+        return {k: _convert(v, "float", f"{where}.{k}") for k, v in value.items()}
+    if annotation == "dict[str, Any]":
+        if not isinstance(value, dict):
+            raise PlanError(f"{where}: expected a table, got {value!r}")
+        return dict(value)
+    raise AssertionError(f"unhandled annotation {annotation}")  # pragma: no cover
+
+
+def _section(cls: type, data: Any, source: str, name: str) -> Any:
+    if not isinstance(data, dict):
+        raise PlanError(f"{source}: [{name}] must be a table")
+    known = {f.name: f for f in fields(cls)}
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise PlanError(f"{source}: [{name}] has unknown key {unknown[0]!r}; expected one of {', '.join(known)}")
+    kwargs = {}
+    for f in fields(cls):
+        if f.name in data:
+            kwargs[f.name] = _convert(data[f.name], str(f.type), f"{source}: {name}.{f.name}")
+        elif f.default is MISSING and f.default_factory is MISSING:
+            raise PlanError(f"{source}: [{name}] needs {f.name!r}")
+    return cls(**kwargs)
+
+
+def _check(plan: Plan) -> None:
+    s = plan.source
+    lg = plan.league
+    if not lg.name.strip() or any(c in lg.name for c in "/\\"):
+        raise PlanError(f"{s}: league.name must be a non-empty name without slashes, got {lg.name!r}")
+    if not lg.maps:
+        raise PlanError(f"{s}: league.maps must name at least one map")
+    if lg.utt not in (1, 2, 3):
+        raise PlanError(f"{s}: league.utt must be 1, 2 or 3, got {lg.utt}")
+    if lg.conflicts not in CONFLICT_POLICIES:
+        raise PlanError(f"{s}: league.conflicts must be one of {', '.join(CONFLICT_POLICIES)}, got {lg.conflicts!r}")
+    if lg.max_cycles < 1:
+        raise PlanError(f"{s}: league.max_cycles must be at least 1, got {lg.max_cycles}")
+    if lg.generations < 1:
+        raise PlanError(f"{s}: league.generations must be at least 1, got {lg.generations}")
+    if lg.time_limit_s < 0 or lg.total_steps < 0:
+        raise PlanError(f"{s}: league.time_limit_s and league.total_steps must be 0 (none) or positive")
+    if not 0.0 < lg.payoff_decay <= 1.0:
+        raise PlanError(f"{s}: league.payoff_decay must be in (0, 1], got {lg.payoff_decay}")
+    if not plan.demos.experts:
+        raise PlanError(f"{s}: demos.experts must name at least one bot")
+    if not plan.demos.opponent.strip():
+        raise PlanError(f"{s}: demos.opponent must name a bot")
+    if plan.demos.games < 1:
+        raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
+    a = plan.a2c
+    if a.representation not in REPRESENTATIONS:
+        raise PlanError(
+            f"{s}: a2c.representation must be one of {', '.join(REPRESENTATIONS)}, got {a.representation!r}"
+        )
+    if a.num_envs < 1 or a.chunk_steps < 1:
+        raise PlanError(f"{s}: a2c.num_envs and a2c.chunk_steps must be at least 1")
+    if not plan.pool.scripted:
+        raise PlanError(f"{s}: pool.scripted must name at least one fixed member")
+    if len(set(plan.pool.scripted)) != len(plan.pool.scripted):
+        raise PlanError(f"{s}: pool.scripted names a bot twice")
+    if plan.pool.max_snapshots < 0:
+        raise PlanError(f"{s}: pool.max_snapshots must be 0 (all) or positive")
+    m = plan.mix
+    shares = {"self_play": m.self_play, "pfsp": m.pfsp, "scripted": m.scripted}
+    for k, v in shares.items():
+        if v < 0:
+            raise PlanError(f"{s}: mix.{k} must be 0 or more, got {v}")
+    if sum(shares.values()) <= 0:
+        raise PlanError(f"{s}: mix.self_play, mix.pfsp and mix.scripted must not all be 0")
+    for key, w in (("mix.weighting", m.weighting), ("exploiter.weighting", plan.exploiter.weighting)):
+        if w not in WEIGHTINGS:
+            raise PlanError(f"{s}: {key} must be one of {', '.join(WEIGHTINGS)}, got {w!r}")
+    if m.hard_power <= 0:
+        raise PlanError(f"{s}: mix.hard_power must be positive, got {m.hard_power}")
+    for k, v in m.scripted_weights.items():
+        if k not in plan.pool.scripted:
+            raise PlanError(f"{s}: mix.scripted_weights names {k!r}, which is not in pool.scripted")
+        if v < 0:
+            raise PlanError(f"{s}: mix.scripted_weights.{k} must be 0 or more, got {v}")
+    sn = plan.snapshots
+    if sn.every_steps < 0 or sn.min_steps < 0 or sn.max_steps < 0:
+        raise PlanError(f"{s}: snapshots.every_steps, min_steps and max_steps must be 0 or more")
+    if not 0.0 <= sn.win_rate <= 1.0:
+        raise PlanError(f"{s}: snapshots.win_rate must be in [0, 1] (0 = off), got {sn.win_rate}")
+    if sn.window < 1:
+        raise PlanError(f"{s}: snapshots.window must be at least 1, got {sn.window}")
+    if sn.every_steps == 0 and sn.win_rate == 0 and sn.max_steps == 0:
+        raise PlanError(f"{s}: [snapshots] needs every_steps, win_rate or max_steps, or no snapshot is ever taken")
+    if sn.max_steps and sn.max_steps < sn.min_steps:
+        raise PlanError(f"{s}: snapshots.max_steps ({sn.max_steps}) is below snapshots.min_steps ({sn.min_steps})")
+    ev = plan.evaluation
+    if ev.games < 0 or ev.games % 2:
+        raise PlanError(f"{s}: evaluation.games must be an even number (seats are swapped), got {ev.games}")
+    if ev.workers < 0:
+        raise PlanError(f"{s}: evaluation.workers must be 0 (in this process) or more, got {ev.workers}")
+    if ev.max_cycles < 0:
+        raise PlanError(f"{s}: evaluation.max_cycles must be 0 (the league's) or positive")
+    ex = plan.exploiter
+    if ex.enabled and ex.steps < 1:
+        raise PlanError(f"{s}: exploiter.steps must be at least 1 when the exploiter is enabled")
+    if not 0.0 <= ex.vs_main <= 1.0:
+        raise PlanError(f"{s}: exploiter.vs_main must be in [0, 1], got {ex.vs_main}")
+
+
+def parse_plan(data: dict[str, Any], source: str = "<plan>") -> Plan:
+    """Build a :class:`Plan` from parsed TOML (a dict)."""
+    unknown = sorted(set(data) - set(_SECTIONS))
+    if unknown:
+        raise PlanError(f"{source}: unknown table [{unknown[0]}]; expected {', '.join(_SECTIONS)}")
+    for name in _REQUIRED_SECTIONS:
+        if name not in data:
+            raise PlanError(f"{source}: missing table [{name}]")
+    parts = {name: _section(cls, data.get(name, {}), source, name) for name, cls in _SECTIONS.items()}
+    plan = Plan(**parts, source=source)
+    _check(plan)
+    return plan
+
+
+def load_plan(path: str | Path) -> Plan:
+    """Read and check a league plan file."""
+    p = Path(path)
+    if not p.is_file():
+        raise PlanError(f"{p}: no such league plan")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as e:
+        raise PlanError(f"{p}: not valid TOML ({e})") from None
+    except UnicodeDecodeError:
+        raise PlanError(f"{p}: not a UTF-8 text file") from None
+    return parse_plan(data, str(p))
+
+
+def plan_from_dict(d: dict[str, Any], source: str) -> Plan:
+    """Rebuild a plan from :meth:`Plan.to_dict` output (as stored in a league folder)."""
+    return parse_plan(d, source)

@@ -1,0 +1,368 @@
+"""What a league folder shows: ``beclone league status`` text and ``beclone league report`` files.
+
+Everything is rebuilt from the folder: the state (members, payoff, history,
+ratings after each gauntlet) and the stored evaluation games. Ratings are the
+tournament code's batch Bradley-Terry fit over all games (the last entry of
+the state's rating list; the report refits them from the games).
+
+``beclone league report DIR`` writes ``DIR/report/``:
+
+=================  ====================================================================
+ file               content
+=================  ====================================================================
+ ``report.md``      members (kind, generation, step, rating with 95% interval, games,
+                    score, resources returned per game), each member's W-D-L and score
+                    against every scripted bot, the ratings after each gauntlet, the
+                    main agent's training curve by chunk, the current opponent mix
+ ``ratings.png``    the rating (with its interval) of the BC start and every main
+                    snapshot by generation, scripted bots as dashed lines; beside it
+                    the resources returned per game against scripted members
+ ``payoff.png``     the payoff matrix of all evaluation games: row's score against column
+ ``training.png``   the main agent's training games by chunk: score and returned resources
+ ``summary.json``   the tables above as data
+=================  ====================================================================
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from beclone.league.payoff import Payoff
+from beclone.league.pool import Pool
+from beclone.league.run import stored_plan
+from beclone.league.sampling import exploiter_mix, main_mix
+from beclone.league.state import load_state, write_atomic, write_json_atomic
+
+
+def _score(rec: dict[str, Any], seat: int) -> float:
+    w = rec["winner"]
+    return 0.5 if w == -1 else (1.0 if w == seat else 0.0)
+
+
+def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """One row per member (with evaluation figures), and the evaluation game records."""
+    from beclone.league.stages import league_ratings, league_records
+
+    state = load_state(folder)
+    plan = stored_plan(folder)
+    records = league_records(Path(folder) / "games")
+    ratings = league_ratings(plan, Path(folder) / "games") if records else {}
+    pool = Pool.from_list(state.members)
+    scripted = [m.name for m in pool.scripted()]
+    rows = []
+    for m in pool:
+        games = wins = draws = 0
+        points = 0.0
+        returned: list[float] = []
+        returned_vs_scripted: list[float] = []
+        vs: dict[str, list[int]] = {b: [0, 0, 0] for b in scripted if b != m.name}
+        for r in records:
+            for seat in (0, 1):
+                if r[f"p{seat}"] != m.name or r[f"p{1 - seat}"] == m.name:
+                    continue
+                s = _score(r, seat)
+                games += 1
+                points += s
+                wins += s == 1.0
+                draws += s == 0.5
+                players = r.get("players") or []
+                if len(players) == 2:
+                    returned.append(float(players[seat].get("returned", 0)))
+                other = r[f"p{1 - seat}"]
+                if other in vs:
+                    vs[other][0 if s == 1.0 else (1 if s == 0.5 else 2)] += 1
+                    if len(players) == 2:
+                        returned_vs_scripted.append(float(players[seat].get("returned", 0)))
+        rt = ratings.get(m.name, {})
+        rows.append(
+            {
+                "name": m.name,
+                "kind": m.kind,
+                "role": m.role,
+                "generation": m.generation,
+                "parent": m.parent,
+                "step": m.step,
+                "rating": rt.get("rating"),
+                "ci95": rt.get("ci95"),
+                "games": games,
+                "score": points / games if games else None,
+                "wins": wins,
+                "draws": draws,
+                "returned": sum(returned) / len(returned) if returned else None,
+                "returned_vs_scripted": sum(returned_vs_scripted) / len(returned_vs_scripted)
+                if returned_vs_scripted
+                else None,
+                "vs_scripted": {b: {"w": c[0], "d": c[1], "l": c[2]} for b, c in vs.items()},
+            }
+        )
+    return rows, records
+
+
+def current_mixes(folder: Path) -> dict[str, dict[str, Any]]:
+    """The opponent mix each learner would draw from now (from the pool and the decayed payoff)."""
+    state = load_state(folder)
+    plan = stored_plan(folder)
+    pool = Pool.from_list(state.members)
+    payoff = Payoff.from_dict(state.payoff) if state.payoff else Payoff(plan.league.payoff_decay)
+    out = {}
+    if "main" in state.learners:
+        out["main"] = main_mix(
+            plan.mix, "main", pool, payoff, latest="self", max_snapshots=plan.pool.max_snapshots
+        ).to_dict()
+    if "exploiter" in state.learners and pool.snapshots("main"):
+        out["exploiter"] = exploiter_mix(plan.exploiter, "exploiter", pool, payoff).to_dict()
+    return out
+
+
+def _fmt(x: Any, spec: str = ".0f", empty: str = "-") -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return empty
+    return format(x, spec)
+
+
+def _table(header: list[str], rows: list[list[str]]) -> list[str]:
+    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(header)]
+    out = ["  ".join(h.ljust(w) for h, w in zip(header, widths))]
+    out += ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
+    return out
+
+
+def status_text(folder: Path) -> str:
+    """What ``beclone league status DIR`` prints."""
+    folder = Path(folder)
+    state = load_state(folder)
+    plan = stored_plan(folder)
+    rows, _ = member_rows(folder)
+    payoff = Payoff.from_dict(state.payoff) if state.payoff else Payoff()
+    lines = [
+        f"league {plan.league.name} in {folder}",
+        f"stage {state.stage}, generation {state.generation} of {plan.league.generations}, "
+        f"{state.elapsed_s:.0f} s run so far",
+    ]
+    for role, ls in state.learners.items():
+        lines.append(f"learner {role}: {ls.steps} steps in {ls.chunk} chunks, weights {ls.checkpoint}")
+    lines.append("")
+    header = [
+        "member",
+        "kind",
+        "gen",
+        "step",
+        "rating",
+        "95%",
+        "games",
+        "score",
+        "returned",
+        "train games",
+        "train win",
+    ]
+    table = []
+    for r in rows:
+        tg = payoff.games("main", r["name"])
+        table.append(
+            [
+                r["name"],
+                r["kind"] if r["kind"] != "snapshot" else r["role"],
+                str(r["generation"]) if r["kind"] == "snapshot" else "-",
+                str(r["step"]) if r["kind"] == "snapshot" else "-",
+                _fmt(r["rating"]),
+                "±" + _fmt(r["ci95"]) if r["ci95"] is not None else "-",
+                str(r["games"]),
+                _fmt(None if r["score"] is None else 100 * r["score"], ".0f") + ("%" if r["score"] is not None else ""),
+                _fmt(r["returned"], ".1f"),
+                _fmt(tg, ".1f") if tg else "0",
+                _fmt(100 * payoff.win_rate("main", r["name"]), ".0f") + "%" if tg else "-",
+            ]
+        )
+    lines += _table(header, table)
+    lines.append("(rating: Elo scale, anchored at the first scripted member; train: decayed counts of the main agent)")
+    for role, mix in current_mixes(folder).items():
+        lines.append("")
+        lines.append(f"opponent mix of {role}:")
+        for b in mix["branches"]:
+            cands = ", ".join(f"{c} {100 * p:.1f}%" for c, p in b["candidates"].items())
+            lines.append(f"  {b['name']:<10} {100 * b['share']:5.1f}%  {cands}")
+        probs = sorted(mix["probabilities"].items(), key=lambda kv: -kv[1])
+        lines.append("  overall    " + ", ".join(f"{c} {100 * p:.1f}%" for c, p in probs))
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------ the report files
+
+
+def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    line = [r for r in rows if r["kind"] == "bc" or (r["kind"] == "snapshot" and r["role"] == "main")]
+    line.sort(key=lambda r: r["generation"])
+    ex = [r for r in rows if r["kind"] == "snapshot" and r["role"] == "exploiter"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    try:
+        ax = axes[0]
+        pts = [r for r in line if r["rating"] is not None]
+        if pts:
+            ax.errorbar(
+                [r["generation"] for r in pts],
+                [r["rating"] for r in pts],
+                yerr=[r["ci95"] or 0 for r in pts],
+                marker="o",
+                capsize=3,
+                label="main (generation 0 = BC start)",
+            )
+        pts = [r for r in ex if r["rating"] is not None]
+        if pts:
+            ax.errorbar(
+                [r["generation"] for r in pts],
+                [r["rating"] for r in pts],
+                yerr=[r["ci95"] or 0 for r in pts],
+                marker="s",
+                linestyle=":",
+                capsize=3,
+                label="main exploiter",
+            )
+        for r in rows:
+            if r["kind"] == "scripted" and r["rating"] is not None:
+                ax.axhline(r["rating"], linestyle="--", linewidth=0.8, color="grey")
+                ax.annotate(r["name"], (0, r["rating"]), fontsize=7, color="grey", va="bottom")
+        ax.set_xlabel("generation")
+        ax.set_ylabel("rating (Elo scale, 95% interval)")
+        ax.set_title("ratings by generation")
+        ax.legend(fontsize=8)
+        ax = axes[1]
+        pts = [r for r in line if r["returned_vs_scripted"] is not None]
+        if pts:
+            ax.plot([r["generation"] for r in pts], [r["returned_vs_scripted"] for r in pts], marker="o")
+        ax.set_xlabel("generation")
+        ax.set_ylabel("resources returned per game")
+        ax.set_title("harvest against the scripted members")
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+    finally:
+        plt.close(fig)
+    return buf.getvalue()
+
+
+def _training_png(history: list[dict[str, Any]]) -> bytes:
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    main = [h for h in history if h["role"] == "main"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.0))
+    try:
+        xs, ys = [], []
+        for h in main:
+            pool_scores = [v for k, v in h["win_rate"].items() if k != "self"]
+            if pool_scores:
+                xs.append(h["steps"])
+                ys.append(sum(pool_scores) / len(pool_scores))
+        axes[0].plot(xs, ys, marker=".")
+        axes[0].set_ylim(-0.05, 1.05)
+        axes[0].set_xlabel("main agent steps")
+        axes[0].set_ylabel("score against pool opponents (chunk mean)")
+        pts = [(h["steps"], h["returned"]) for h in main if "returned" in h]
+        if pts:
+            axes[1].plot(*zip(*pts), marker=".")
+        axes[1].set_xlabel("main agent steps")
+        axes[1].set_ylabel("resources returned per training game")
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+    finally:
+        plt.close(fig)
+    return buf.getvalue()
+
+
+def write_report(folder: Path) -> list[Path]:
+    """Write ``DIR/report/`` (see the module docstring) and return the files written."""
+    from beclone.tournament.report import heatmap_png, summarize
+
+    folder = Path(folder)
+    state = load_state(folder)
+    plan = stored_plan(folder)
+    rows, records = member_rows(folder)
+    out = folder / "report"
+    written: list[Path] = []
+    scripted = [r["name"] for r in rows if r["kind"] == "scripted"]
+
+    md = [f"# League {plan.league.name}", ""]
+    md.append(
+        f"Stage `{state.stage}`, generation {state.generation} of {plan.league.generations}; "
+        f"{state.elapsed_s:.0f} s of running; maps {', '.join(plan.league.maps)}; "
+        f"representation `{plan.a2c.representation}`; {len(records)} evaluation games "
+        f"({plan.evaluation.games} per pairing and map, seats swapped)."
+    )
+    for role, ls in state.learners.items():
+        md.append(f"- learner `{role}`: {ls.steps} steps in {ls.chunk} chunks")
+    md += ["", "## Members", ""]
+    md.append("| member | kind | gen | step | rating | 95% | games | W-D-L | score | returned/game |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        md.append(
+            f"| {r['name']} | {r['kind'] if r['kind'] != 'snapshot' else r['role']} "
+            f"| {r['generation'] if r['kind'] == 'snapshot' else '-'} | {r['step'] if r['kind'] == 'snapshot' else '-'} "
+            f"| {_fmt(r['rating'])} | ±{_fmt(r['ci95'])} | {r['games']} "
+            f"| {r['wins']}-{r['draws']}-{r['games'] - r['wins'] - r['draws']} "
+            f"| {_fmt(None if r['score'] is None else 100 * r['score'])}% | {_fmt(r['returned'], '.1f')} |"
+        )
+    md += ["", "Ratings: Bradley-Terry on the Elo scale over all evaluation games, anchored at "]
+    md[-1] += f"`{plan.pool.scripted[0]}` = 0."
+    if scripted:
+        md += ["", "## Against the scripted bots", ""]
+        md.append("| member | " + " | ".join(scripted) + " |")
+        md.append("|---|" + "---|" * len(scripted))
+        for r in rows:
+            if r["kind"] == "scripted":
+                continue
+            cells = []
+            for b in scripted:
+                c = r["vs_scripted"].get(b)
+                n = sum(c.values()) if c else 0
+                cells.append(f"{100 * (c['w'] + 0.5 * c['d']) / n:.0f}% ({c['w']}-{c['d']}-{c['l']})" if n else "-")
+            md.append(f"| {r['name']} | " + " | ".join(cells) + " |")
+        md += ["", "Score (wins + half the draws) and W-D-L."]
+    md += ["", "## Ratings after each gauntlet", ""]
+    for entry in state.ratings:
+        top = sorted(entry["ratings"].items(), key=lambda kv: -kv[1]["rating"])
+        md.append(
+            f"- after `{entry['after']}` (generation {entry['generation']}): "
+            + ", ".join(f"{n} {v['rating']:.0f}±{v['ci95']:.0f}" for n, v in top)
+        )
+    md += ["", "## Opponent mix now", ""]
+    for role, mix in current_mixes(folder).items():
+        probs = sorted(mix["probabilities"].items(), key=lambda kv: -kv[1])
+        md.append(f"- `{role}`: " + ", ".join(f"{c} {100 * p:.1f}%" for c, p in probs))
+    md += [
+        "",
+        "## Figures",
+        "",
+        "![ratings](ratings.png)",
+        "",
+        "![payoff](payoff.png)",
+        "",
+        "![training](training.png)",
+    ]
+
+    out.mkdir(parents=True, exist_ok=True)
+    write_atomic(out / "ratings.png", _ratings_png(rows))
+    write_atomic(out / "training.png", _training_png(state.history))
+    written += [out / "ratings.png", out / "training.png"]
+    if records:
+        order = [r["name"] for r in rows if r["games"]]
+        write_atomic(out / "payoff.png", heatmap_png(summarize(records, order, anchor=None)))
+        written.append(out / "payoff.png")
+    write_atomic(out / "report.md", "\n".join(md) + "\n")
+    write_json_atomic(out / "summary.json", json.loads(json.dumps({"members": rows, "mix": current_mixes(folder)})))
+    written += [out / "report.md", out / "summary.json"]
+    return written

@@ -1,0 +1,416 @@
+"""The league's work, done for real: demos, BC and A2C from ``beclone.learn``, games from ``beclone.tournament``.
+
+:class:`LocalBackend` is what :func:`beclone.league.run.run` uses unless told
+otherwise; each method is one stage's work, and each maps the plan onto the
+config of the phase it calls:
+
+=================  =====================================================================
+ method             calls
+=================  =====================================================================
+ collect_demos      :func:`beclone.learn.demos.record` with the league's maps, cycle limit,
+                    rules and representation, plus ``[demos].options``
+ dataset_matches    :func:`beclone.learn.demos.read_manifest`: a dataset is reused when its
+                    manifest records the same representation, maps, experts, opponent,
+                    games, cycle limit, action types and unit filter
+ train_bc           :func:`beclone.learn.bc.run` into ``DIR/bc`` (resumable by epoch), plus
+                    ``[bc].options``
+ train              the A2C trainer of ``beclone.learn.a2c`` for one chunk, each env's
+                    opponent set from the mix with ``VecEnv.set_opponent``; the learner
+                    plays seat 0 in even-numbered chunks and seat 1 in odd ones
+ evaluate           :func:`beclone.tournament.runner.run_tournament`: a gauntlet of the
+                    challenger against the opponents, ``evaluation.games`` per opponent
+                    and map, seats swapped, into ``DIR/games/<challenger>/results.jsonl``
+                    (resumable game by game)
+ ratings            :func:`beclone.tournament.ratings.fit_ratings` over every stored
+                    game, anchored at the first scripted member (rating 0)
+=================  =====================================================================
+
+Keys of the ``options`` tables that the league sets itself (the maps, the
+representation, the folders, the seeds) are refused with an error naming the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from beclone.errors import BecloneError
+from beclone.league.plan import Plan, PlanError
+from beclone.league.run import GameOutcome, TrainRequest, TrainResult
+
+# keys of the phase configs that the league fills in from the plan
+_DEMO_OWNED = {"out", "maps", "experts", "opponent", "games", "max_cycles", "seed", "representation", "repr_options"}
+_DEMO_OWNED |= {"utt", "conflicts", "force"}
+_BC_OWNED = {"data", "out", "seed", "resume", "init"}
+_A2C_OWNED = {"map", "out", "steps", "num_envs", "seed", "init", "opponent", "max_cycles", "representation"}
+_A2C_OWNED |= {"repr_options", "reward_weights", "resume", "progress", "tensorboard", "log_every", "checkpoint_every"}
+
+
+def _options(cls: type, options: dict[str, Any], owned: set[str], where: str, source: str) -> dict[str, Any]:
+    """Check an ``options`` table against a phase's config dataclass."""
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    out = {}
+    for k, v in options.items():
+        if k in owned:
+            raise PlanError(f"{source}: {where}.{k} is set by the league itself; remove it from {where}")
+        if k not in known:
+            allowed = ", ".join(sorted(set(known) - owned))
+            raise PlanError(f"{source}: {where}.{k} is not a setting of {cls.__name__}; expected one of {allowed}")
+        default = known[k].default
+        out[k] = tuple(v) if isinstance(default, tuple) and isinstance(v, list) else v
+    return out
+
+
+def demo_config(plan: Plan, out: Path):
+    """The :class:`~beclone.learn.demos.DemoConfig` a plan records its demonstrations with."""
+    from beclone.learn.demos import DemoConfig
+
+    extra = _options(DemoConfig, plan.demos.options, _DEMO_OWNED, "demos.options", plan.source)
+    return DemoConfig(
+        out=str(out),
+        maps=plan.league.maps,
+        experts=plan.demos.experts,
+        opponent=plan.demos.opponent,
+        games=plan.demos.games,
+        max_cycles=plan.league.max_cycles,
+        seed=plan.league.seed,
+        representation=plan.a2c.representation,
+        repr_options=dict(plan.a2c.repr_options),
+        utt=plan.league.utt,
+        conflicts=plan.league.conflicts,
+        force=True,
+        **extra,
+    )
+
+
+def bc_config(plan: Plan, dataset: Path, out: Path):
+    from beclone.learn.bc import BCConfig
+
+    extra = _options(BCConfig, plan.bc.options, _BC_OWNED, "bc.options", plan.source)
+    return BCConfig(data=str(dataset), out=str(out), seed=plan.league.seed, resume=True, **extra)
+
+
+def _expected_manifest(plan: Plan) -> dict[str, Any]:
+    from beclone.engine.maps import load_map
+    from beclone.learn.common import make_representation
+    from beclone.learn.evaluate import map_path
+
+    cfg = demo_config(plan, Path("unused"))
+    gm = load_map(map_path(cfg.maps[0]))
+    rep = make_representation(cfg.representation, gm.width, gm.height, cfg.repr_options)
+    return {
+        "representation": rep.describe(),
+        "maps": [map_path(m) for m in cfg.maps],
+        "experts": list(cfg.experts),
+        "opponent": cfg.opponent,
+        "games_per_expert": cfg.games,
+        "max_cycles": cfg.max_cycles,
+        "keep_types": list(cfg.keep_types),
+        "units": cfg.units,
+        "seeds": {"first": cfg.seed, "count": cfg.games},
+        "has_actions": not cfg.state_only,
+    }
+
+
+def a2c_config(plan: Plan, init: Path, seed: int):
+    from beclone.learn.a2c import A2CConfig
+
+    extra = _options(A2CConfig, plan.a2c.options, _A2C_OWNED, "a2c.options", plan.source)
+    return A2CConfig(
+        map=plan.league.maps[0],
+        num_envs=plan.a2c.num_envs,
+        seed=seed,
+        init=str(init),
+        max_cycles=plan.league.max_cycles,
+        representation=plan.a2c.representation,
+        repr_options=dict(plan.a2c.repr_options),
+        reward_weights=dict(plan.a2c.reward_weights),
+        **extra,
+    )
+
+
+class SeatSwappedVecEnv:
+    """Two vector envs side by side, the learner in seat 0 in the first and in seat 1 in the second.
+
+    It offers what :class:`~beclone.learn.a2c.A2CTrainer` uses of a
+    :class:`~beclone.env.vector.VecEnv` (rows, seats, reset, step, set_opponent),
+    with rows, envs and the ``row``/``env`` fields of episode records numbered
+    across both halves: envs ``0 .. n0-1`` are the first half, the rest the second.
+    """
+
+    def __init__(self, halves: list[Any]):
+        self.halves = [h for h in halves if h is not None]
+        first = self.halves[0]
+        self.representation = first.representation
+        self.observation_shape = first.observation_shape
+        self.action_nvec = first.action_nvec
+        self.num_envs = sum(h.num_envs for h in self.halves)
+        self.num_rows = sum(h.num_rows for h in self.halves)
+        self._row0, self._env0 = [], []
+        r = e = 0
+        for h in self.halves:
+            self._row0.append(r)
+            self._env0.append(e)
+            r += h.num_rows
+            e += h.num_envs
+        self.seats = np.concatenate([h.seats for h in self.halves])
+        self.env_index = np.concatenate([h.env_index + e0 for h, e0 in zip(self.halves, self._env0)])
+
+    @property
+    def learning(self) -> np.ndarray:
+        return np.concatenate([h.learning for h in self.halves])
+
+    def _half(self, env_index: int) -> tuple[Any, int]:
+        for h, e0 in zip(reversed(self.halves), reversed(self._env0)):
+            if env_index >= e0:
+                return h, env_index - e0
+        raise IndexError(env_index)
+
+    def set_opponent(self, env_index: int, policy: Any) -> None:
+        h, i = self._half(env_index)
+        h.set_opponent(i, policy)
+
+    def reset(self, seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        outs = [h.reset(seed=None if seed is None else seed + 7_777 * k) for k, h in enumerate(self.halves)]
+        return np.concatenate([o[0] for o in outs]), np.concatenate([o[1] for o in outs])
+
+    def step(self, actions: np.ndarray):
+        parts = []
+        for h, r0 in zip(self.halves, self._row0):
+            parts.append(h.step(actions[r0 : r0 + h.num_rows]))
+        obs = np.concatenate([p[0] for p in parts])
+        masks = np.concatenate([p[1] for p in parts])
+        rewards = np.concatenate([p[2] for p in parts])
+        dones = np.concatenate([p[3] for p in parts])
+        infos: dict[str, Any] = {}
+        for key in parts[0][4]:
+            if key == "episodes":
+                eps = []
+                for p, r0, e0 in zip(parts, self._row0, self._env0):
+                    for ep in p[4]["episodes"]:
+                        eps.append(ep | {"row": ep["row"] + r0, "env": ep["env"] + e0})
+                infos["episodes"] = eps
+            else:
+                infos[key] = np.concatenate([np.asarray(p[4][key]) for p in parts])
+        return obs, masks, rewards, dones, infos
+
+    def close(self) -> None:
+        for h in self.halves:
+            h.close()
+
+
+def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVecEnv:
+    """The league's vector env: ``a2c.num_envs`` games on the league's maps, half of them from each seat."""
+    from beclone.env.vector import VecEnv
+    from beclone.learn.a2c import reward_weights
+
+    n = plan.a2c.num_envs
+    n1 = n // 2 if swap else 0
+    weights = reward_weights(a2c_config(plan, Path(""), seed))
+
+    def half(count: int, seat: int, k: int):
+        if count == 0:
+            return None
+        return VecEnv(
+            map=list(plan.league.maps),
+            num_envs=count,
+            representation=plan.a2c.representation,
+            repr_options=dict(plan.a2c.repr_options),
+            opponent="Idle",  # replaced per env by set_opponent before the first game
+            max_cycles=plan.league.max_cycles,
+            reward_weights=weights,
+            utt=plan.league.utt,
+            conflicts=plan.league.conflicts,
+            seed=seed + k,
+            learner_seat=seat,
+        )
+
+    return SeatSwappedVecEnv([half(n - n1, 0, 0), half(n1, 1, 1)])
+
+
+@dataclass
+class _Live:
+    """A trainer kept between chunks of one role, so that games carry on across chunk boundaries."""
+
+    trainer: Any
+    last_out: Path
+    current: list[str]  # the opponent of each env's game in progress
+
+
+def outcome_of(episode: dict[str, Any]) -> float:
+    w = episode["winner"]
+    return 0.5 if w == -1 else (1.0 if w == episode["seat"] else 0.0)
+
+
+class LocalBackend:
+    """Runs every stage in this process (evaluation games in ``evaluation.workers`` processes)."""
+
+    def __init__(self, verbose: bool = True):
+        self.verbose = verbose
+        self._live: dict[str, _Live] = {}
+
+    def check_plan(self, plan: Plan) -> None:
+        """Refuse unknown phase options, maps that do not load and bots that do not resolve."""
+        from beclone.engine.maps import load_map
+        from beclone.learn.evaluate import map_path
+        from beclone.policy import resolve
+
+        demo_config(plan, Path("unused"))
+        bc_config(plan, Path("unused"), Path("unused"))
+        a2c_config(plan, Path("unused"), 0)
+        sizes = set()
+        for i, m in enumerate(plan.league.maps):
+            try:
+                gm = load_map(map_path(m))
+            except BecloneError as e:
+                raise PlanError(f"{plan.source}: league.maps[{i}]: {e}") from None
+            sizes.add((gm.width, gm.height))
+        if len(sizes) > 1:
+            raise PlanError(f"{plan.source}: league.maps mixes board sizes {sorted(sizes)}; one network plays one size")
+        for where, specs in (("demos.experts", plan.demos.experts), ("pool.scripted", plan.pool.scripted)):
+            for i, spec in enumerate(specs):
+                try:
+                    resolve(spec)
+                except BecloneError as e:
+                    raise PlanError(f"{plan.source}: {where}[{i}]: {e}") from None
+        try:
+            resolve(plan.demos.opponent)
+        except BecloneError as e:
+            raise PlanError(f"{plan.source}: demos.opponent: {e}") from None
+
+    # ---------------------------------------------------------------- demonstrations and BC
+
+    def dataset_matches(self, plan: Plan, path: Path) -> bool:
+        from beclone.learn.demos import DatasetError, read_manifest
+
+        try:
+            manifest = read_manifest(path)
+        except DatasetError:
+            return False
+        want = _expected_manifest(plan)
+        return all(manifest.get(k) == v for k, v in want.items())
+
+    def collect_demos(self, plan: Plan, out: Path) -> None:
+        from beclone.learn.demos import record
+
+        record(demo_config(plan, out), progress=self.verbose)
+
+    def train_bc(self, plan: Plan, dataset: Path, out: Path) -> Path:
+        from beclone.learn.bc import run as run_bc
+
+        summary = run_bc(bc_config(plan, dataset, out))
+        return Path(summary["checkpoint"])
+
+    # ---------------------------------------------------------------- A2C
+
+    def train(self, plan: Plan, request: TrainRequest) -> TrainResult:
+        from beclone.learn.a2c import A2CTrainer
+        from beclone.learn.common import torch_threads
+        from beclone.policy import make_policy
+
+        live = self._live.get(request.role)
+        if live is None or live.last_out != Path(request.init):
+            if live is not None:
+                live.trainer.venv.close()
+            cfg = a2c_config(plan, request.init, request.seed)
+            torch_threads(cfg.threads)
+            trainer = A2CTrainer(cfg, venv=make_league_venv(plan, request.seed))
+            trainer.load(request.init)  # weights, and the optimizer and step count of an A2C chunk
+            live = _Live(trainer, Path(request.init), list(request.opponents))
+            self._live[request.role] = live
+        trainer = live.trainer
+        policies = {name: make_policy(spec) for name, spec in request.specs.items()}
+        for i, name in enumerate(request.opponents):
+            trainer.venv.set_opponent(i, policies[name])  # from each env's next game on
+        seen = len(trainer.episodes)
+        step0 = trainer.global_step
+        t0 = time.perf_counter()
+        losses = trainer.train(request.steps)
+        games = []
+        for ep in trainer.episodes[seen:]:
+            env = int(ep["env"])
+            games.append(
+                GameOutcome(live.current[env], outcome_of(ep), int(ep["seat"]), int(ep["length"]), float(ep["return"]))
+            )
+            live.current[env] = request.opponents[env]
+        del trainer.episodes[:seen]  # keep memory flat over a long league
+        trainer.save(request.out)
+        live.last_out = Path(request.out)
+        eps = trainer.episodes
+        stats = {f"losses/{k}": float(v) for k, v in losses.items()}
+        seconds = time.perf_counter() - t0
+        stats["seconds"] = seconds
+        stats["steps_per_second"] = (trainer.global_step - step0) / seconds if seconds > 0 else 0.0
+        if eps:
+            stats["episode_return"] = float(np.mean([e["return"] for e in eps]))
+            stats["returned"] = float(np.mean([e["returned"] for e in eps]))
+            stats["episode_length"] = float(np.mean([e["length"] for e in eps]))
+            for seat in (0, 1):
+                mine = [e["returned"] for e in eps if e["seat"] == seat]
+                if mine:
+                    stats[f"returned_seat{seat}"] = float(np.mean(mine))
+        return TrainResult(steps=trainer.global_step - step0, games=games, stats=stats)
+
+    # ---------------------------------------------------------------- evaluation and ratings
+
+    def evaluate(
+        self, plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]], games_dir: Path, seed: int
+    ) -> None:
+        from beclone.tournament.config import MapEntry, Participant, TournamentConfig, validate
+        from beclone.tournament.runner import run_tournament
+
+        name, spec = challenger
+        cfg = TournamentConfig(
+            name=f"{plan.league.name}:{name}",
+            participants=(Participant(name, spec), *(Participant(n, s) for n, s in opponents)),
+            maps=tuple(MapEntry(m, plan.eval_max_cycles) for m in plan.league.maps),
+            format="gauntlet",
+            gauntlet=name,
+            games=plan.evaluation.games,
+            seed=seed,
+            utt=plan.league.utt,
+            conflicts=plan.league.conflicts,
+            source=plan.source,
+        )
+        validate(cfg)
+        run_tournament(
+            cfg,
+            Path(games_dir) / name,
+            workers=plan.evaluation.workers,
+            progress=self.verbose,
+            report=False,
+            command=f"beclone league run {plan.source}",
+        )
+
+    def ratings(self, plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]:
+        return league_ratings(plan, games_dir)
+
+
+def league_records(games_dir: Path) -> list[dict[str, Any]]:
+    """Every evaluation game of a league, gauntlet by gauntlet."""
+    from beclone.tournament.results import read_results
+
+    out: list[dict[str, Any]] = []
+    for f in sorted(Path(games_dir).glob("*/results.jsonl")):
+        out.extend(read_results(f))
+    return out
+
+
+def league_ratings(plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]:
+    """Ratings with 95% intervals of every member that played, from the tournament code."""
+    from beclone.tournament.ratings import fit_ratings
+    from beclone.tournament.results import games_for_rating
+
+    records = league_records(games_dir)
+    games = list(games_for_rating(records))
+    if not games:
+        return {}
+    names = sorted({n for a, b, _ in games for n in (a, b)})
+    anchor = plan.pool.scripted[0] if plan.pool.scripted[0] in names else None
+    r = fit_ratings(games, names, anchor=anchor)
+    return {n: {"rating": r.rating[n], "ci95": r.ci95[n], "games": r.games[n]} for n in names}

@@ -1,0 +1,437 @@
+"""A2C: synchronous advantage actor-critic (Mnih et al. 2016, as Huang & Ontañón), the paper's loss.
+
+Read top to bottom: :class:`A2CConfig` (the paper's Table 2 as defaults), the
+reward presets, :class:`A2CTrainer` (rollout, returns, loss, update, checkpoints)
+and :func:`run` (a whole run in a run folder, resumable).
+
+Each update collects ``n_steps`` steps of ``num_envs`` games (one step is one game
+cycle), computes bootstrapped n-step returns
+``G_t = r_t + gamma r_{t+1} + ... + gamma^k V(s_{t+k})`` (an episode end, at game
+over or at the 2000-cycle limit, cuts the sum) and minimises, over the batch,
+
+    - (G_t - V(s_t)) * sum_i log pi(a_i | s_t)         policy gradient (equations 1 and 3)
+    + beta * 1/2 (G_t - V(s_t))^2                       value estimation
+    - eta * sum_i H(pi_i(. | s_t))                      entropy regularisation (equation 2)
+
+with Adam (lr 7e-4), gradients clipped to norm 0.5, gamma 0.99, beta 0.25, eta 0.1.
+
+=======================  ==========  ======================================================
+ option                   default     note
+=======================  ==========  ======================================================
+ ``steps``                2,000,000   env steps (game cycles) summed over all envs
+ ``num_envs``             8           parallel games (one :class:`~beclone.env.vector.VecEnv`)
+ ``n_steps``              5           rollout horizon per update (OpenAI baselines' A2C)
+ ``masking``              off         the paper trains without masks; on = masked logits
+ ``init``                 (none)      scratch = the paper's "HA"; a BC checkpoint = BeClone,
+                                      its weights transferred unchanged
+ ``opponent``             Idle        a bot spec, ``checkpoint:PATH`` (frozen), or ``self``
+                                      (the learner plays both seats)
+ ``reward``               paper       ``paper``: resource_gather (+1 per harvest and return
+                                      issued); ``completed``: harvest_completed +
+                                      return_completed; ``shaped``: completed plus the
+                                      paper's proposed shaping (empty-move penalty 1, harvest
+                                      bonus 1)
+=======================  ==========  ======================================================
+
+The league reuses :class:`A2CTrainer`: ``trainer.train(k)`` trains ``k`` more steps
+(opponents can be swapped per game with ``trainer.venv.set_opponent``) and
+``trainer.save(path)`` writes a checkpoint.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from beclone.learn.checkpoint import check_representation, load_model, read_checkpoint, save_checkpoint
+from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
+from beclone.learn.evaluate import map_path, summarise
+from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
+
+REWARD_PRESETS: dict[str, dict[str, float]] = {
+    "paper": {"resource_gather": 1.0},
+    "completed": {"harvest_completed": 1.0, "return_completed": 1.0},
+    "shaped": {
+        "harvest_completed": 1.0,
+        "return_completed": 1.0,
+        "shaping_empty_move": 1.0,
+        "shaping_harvest_bonus": 1.0,
+    },
+}
+
+
+@dataclass(frozen=True)
+class A2CConfig:
+    """A2C settings (``beclone a2c --help`` shows the same fields)."""
+
+    #: Map (paper short name 4x4/6x6/8x8 or a map file).
+    map: str = "4x4"
+    #: Run folder.
+    out: str = "runs/a2c"
+    #: Total env steps (game cycles summed over envs).
+    steps: int = 2_000_000
+    num_envs: int = 8
+    n_steps: int = 5
+    lr: float = 7e-4
+    gamma: float = 0.99
+    #: Value-loss weight (the paper's beta).
+    value_coef: float = 0.25
+    #: Entropy weight (the paper's eta).
+    entropy_coef: float = 0.1
+    max_grad_norm: float = 0.5
+    seed: int = 1
+    #: BC checkpoint to start from (BeClone); empty = from scratch (HA).
+    init: str = ""
+    #: Apply the env's masks to the logits when sampling and in the loss.
+    masking: bool = False
+    #: Opponent: a registered bot, ``checkpoint:PATH`` or ``self``.
+    opponent: str = "Idle"
+    #: Reward preset (paper, completed, shaped); ``reward_weights`` overrides single weights.
+    reward: str = "paper"
+    reward_weights: dict[str, float] = field(default_factory=dict)
+    max_cycles: int = 2000
+    representation: str = "global"
+    repr_options: dict[str, Any] = field(default_factory=dict)
+    encoder: str = "mlp"
+    hidden: tuple[int, ...] = (256, 256)
+    #: Evaluation episodes of the final policy (fixed seeds from eval_seed).
+    eval_episodes: int = 8
+    eval_seed: int = 100_000
+    #: Evaluate with the most likely action instead of sampling.
+    eval_greedy: bool = False
+    #: Steps between metric rows and between checkpoints.
+    log_every: int = 20_000
+    checkpoint_every: int = 100_000
+    #: Continue from ``out/checkpoints/last.pt`` when it exists.
+    resume: bool = True
+    threads: int = 1
+    progress: bool = False
+    tensorboard: bool = False
+
+    @property
+    def method(self) -> str:
+        return "beclone" if self.init else "ha"
+
+
+def reward_weights(cfg: A2CConfig) -> dict[str, float]:
+    from beclone.env.rewards import REWARD_NAMES
+
+    if cfg.reward not in REWARD_PRESETS:
+        raise ConfigError(f"a2c: field 'reward' is {cfg.reward!r}, expected one of {sorted(REWARD_PRESETS)}")
+    weights = {n: 0.0 for n in REWARD_NAMES} | REWARD_PRESETS[cfg.reward]
+    for k, v in cfg.reward_weights.items():
+        if k not in weights:
+            raise ConfigError(f"a2c: field 'reward_weights' names {k!r}; known components: {', '.join(REWARD_NAMES)}")
+        weights[k] = float(v)
+    return weights
+
+
+def make_venv(cfg: A2CConfig, num_envs: int | None = None, seed: int | None = None, opponent: Any = "config"):
+    from beclone.env.vector import VecEnv
+
+    if opponent == "config":
+        opponent = None if cfg.opponent == "self" else cfg.opponent
+    return VecEnv(
+        map=map_path(cfg.map),
+        num_envs=num_envs or cfg.num_envs,
+        representation=cfg.representation,
+        repr_options=dict(cfg.repr_options),
+        opponent=opponent,
+        max_cycles=cfg.max_cycles,
+        reward_weights=reward_weights(cfg),
+        seed=cfg.seed if seed is None else seed,
+    )
+
+
+class A2CTrainer:
+    """The learner: a network, its optimizer and a VecEnv, trained ``k`` steps at a time."""
+
+    def __init__(self, cfg: A2CConfig, model: ActorCritic | None = None, venv=None):
+        if cfg.n_steps < 1 or cfg.num_envs < 1 or cfg.steps < 0:
+            raise ConfigError("a2c: fields 'n_steps' and 'num_envs' must be positive and 'steps' not negative")
+        self.cfg = cfg
+        self.venv = venv if venv is not None else make_venv(cfg)
+        rep = self.venv.representation
+        self.rep_desc = rep.describe()
+        if model is None:
+            if cfg.init:
+                model, _ = load_model(cfg.init, self.rep_desc)
+            else:
+                torch.manual_seed(cfg.seed)
+                model = build_network(rep.observation_shape, rep.action_nvec, cfg.encoder, cfg.hidden)
+        self.model = model
+        self.nvec = tuple(int(n) for n in np.asarray(rep.action_nvec).ravel())
+        self.optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+        self.global_step = 0
+        self.updates = 0
+        self.episodes: list[dict] = []  # finished training episodes (learner rows)
+        self._gen = torch.Generator().manual_seed(cfg.seed)
+        self._obs = None
+        self._masks = None
+
+    # ----------------------------------------------------------- rollouts
+    def _reset(self) -> None:
+        obs, masks = self.venv.reset(seed=self.cfg.seed * 1_000_003 + self.global_step)
+        self._obs = torch.from_numpy(obs.copy())
+        self._masks = torch.from_numpy(masks.copy())
+
+    def _dist(self, logits: torch.Tensor, masks: torch.Tensor) -> MaskedCategorical:
+        return MaskedCategorical(logits, self.nvec, masks if self.cfg.masking else None)
+
+    def train(self, steps: int, on_update=None) -> dict[str, float]:
+        """Train for at least ``steps`` more env steps; returns the last update's losses."""
+        cfg = self.cfg
+        if self._obs is None:
+            self._reset()
+        venv = self.venv
+        rows = venv.num_rows
+        T = cfg.n_steps
+        b_obs = torch.zeros((T, rows, *venv.observation_shape))
+        b_masks = torch.zeros((T, rows, int(sum(self.nvec))), dtype=torch.bool)
+        b_actions = torch.zeros((T, rows, len(self.nvec)), dtype=torch.int64)
+        b_rewards = torch.zeros((T, rows))
+        b_dones = torch.zeros((T, rows))
+        b_learn = torch.zeros((T, rows), dtype=torch.bool)
+        target = self.global_step + steps
+        stats: dict[str, float] = {}
+        while self.global_step < target:
+            with torch.no_grad():
+                for t in range(T):
+                    b_obs[t] = self._obs
+                    b_masks[t] = self._masks
+                    logits = self.model.logits(self._obs)
+                    action = self._dist(logits, self._masks).sample(self._gen)
+                    b_actions[t] = action
+                    obs, masks, rewards, dones, infos = venv.step(action.numpy())
+                    b_rewards[t] = torch.from_numpy(rewards)
+                    b_dones[t] = torch.from_numpy(dones.astype(np.float32))
+                    b_learn[t] = torch.from_numpy(np.asarray(infos["learning"]))
+                    self._obs = torch.from_numpy(obs.copy())
+                    self._masks = torch.from_numpy(masks.copy())
+                    for ep in infos["episodes"]:
+                        if ep.get("learner", True):
+                            self.episodes.append(ep)
+                    self.global_step += venv.num_envs
+                next_value = self.model.value(self._obs)
+                returns = torch.zeros((T, rows))
+                running = next_value
+                for t in reversed(range(T)):
+                    running = b_rewards[t] + cfg.gamma * running * (1.0 - b_dones[t])
+                    returns[t] = running
+            stats = self._update(b_obs, b_masks, b_actions, returns, b_learn)
+            self.updates += 1
+            if on_update is not None:
+                on_update(self, stats)
+        return stats
+
+    def _update(self, b_obs, b_masks, b_actions, returns, b_learn) -> dict[str, float]:
+        cfg = self.cfg
+        keep = b_learn.reshape(-1)
+        obs = b_obs.reshape(-1, *b_obs.shape[2:])[keep]
+        masks = b_masks.reshape(-1, b_masks.shape[-1])[keep]
+        actions = b_actions.reshape(-1, b_actions.shape[-1])[keep]
+        ret = returns.reshape(-1)[keep]
+        if len(obs) == 0:
+            return {}
+        logits, values = self.model(obs)
+        dist = self._dist(logits, masks)
+        logp = dist.log_prob(actions)
+        entropy = dist.entropy().mean()
+        advantages = ret - values
+        pg_loss = -(advantages.detach() * logp).mean()
+        v_loss = 0.5 * advantages.pow(2).mean()
+        loss = pg_loss + cfg.value_coef * v_loss - cfg.entropy_coef * entropy
+        self.optimizer.zero_grad()
+        loss.backward()
+        grad_norm = nn.utils.clip_grad_norm_(self.model.parameters(), cfg.max_grad_norm)
+        self.optimizer.step()
+        return {
+            "pg_loss": pg_loss.item(),
+            "value_loss": v_loss.item(),
+            "entropy": entropy.item(),
+            "grad_norm": float(grad_norm),
+            "value_mean": values.mean().item(),
+        }
+
+    # -------------------------------------------------------- checkpoints
+    def save(self, path: str | Path, optimizer: bool = True, extra_meta: dict | None = None) -> Path:
+        meta = {
+            "method": self.cfg.method,
+            "map": self.cfg.map,
+            "seed": self.cfg.seed,
+            "masking": self.cfg.masking,
+            "global_step": self.global_step,
+            "updates": self.updates,
+            "episodes": len(self.episodes),
+        } | dict(extra_meta or {})
+        return save_checkpoint(
+            path, self.model, self.rep_desc, optimizer=self.optimizer if optimizer else None, meta=meta
+        )
+
+    def load(self, path: str | Path) -> None:
+        """Continue from a checkpoint written by :meth:`save` (weights, optimizer, step count)."""
+        payload = read_checkpoint(path)
+        check_representation(payload["representation"], self.rep_desc, f"checkpoint {path}")
+        model, _ = load_model(path)
+        self.model.load_state_dict(model.state_dict())
+        if "optimizer" in payload:
+            self.optimizer.load_state_dict(payload["optimizer"])
+        self.global_step = int(payload["meta"].get("global_step", 0))
+        self.updates = int(payload["meta"].get("updates", 0))
+        self._gen = torch.Generator().manual_seed(self.cfg.seed * 7_919 + self.global_step)
+        self._obs = None
+
+
+def _episode_metrics(episodes: list[dict]) -> list[dict]:
+    out = []
+    for e in episodes:
+        fh, fr = e.get("first_harvest_cycle", -1), e.get("first_return_cycle", -1)
+        out.append(
+            {
+                "first_harvest": fh if fh is not None and fh >= 0 else None,
+                "first_return": fr if fr is not None and fr >= 0 else None,
+                "r": e["reward_components"].get("resource_gather", 0.0),
+                "returned": e.get("returned", 0),
+                "return": e.get("return", 0.0),
+            }
+        )
+    return out
+
+
+def evaluate_model(
+    model: ActorCritic,
+    cfg: A2CConfig,
+    episodes: int | None = None,
+    seed: int | None = None,
+    greedy: bool | None = None,
+    masking: bool | None = None,
+) -> dict[str, Any]:
+    """The paper's metrics of a network over fixed-seed evaluation episodes (one full episode per game)."""
+    episodes = episodes or cfg.eval_episodes
+    seed = cfg.eval_seed if seed is None else seed
+    greedy = cfg.eval_greedy if greedy is None else greedy
+    masking = cfg.masking if masking is None else masking
+    opponent = None if cfg.opponent == "self" else cfg.opponent
+    venv = make_venv(replace(cfg, opponent=cfg.opponent), num_envs=episodes, seed=seed, opponent=opponent)
+    nvec = tuple(int(n) for n in np.asarray(venv.action_nvec).ravel())
+    gen = torch.Generator().manual_seed(seed)
+    obs, masks = venv.reset(seed=seed)
+    done_env: dict[int, dict] = {}
+    model.eval()
+    with torch.no_grad():
+        while len(done_env) < venv.num_envs:
+            logits = model.logits(torch.from_numpy(obs))
+            dist = MaskedCategorical(logits, nvec, torch.from_numpy(masks) if masking else None)
+            action = dist.mode() if greedy else dist.sample(gen)
+            obs, masks, _, _, infos = venv.step(action.numpy())
+            for ep in infos["episodes"]:
+                if ep.get("learner", True) and ep["env"] not in done_env:
+                    done_env[ep["env"]] = ep
+    model.train()
+    venv.close()
+    eps = [done_env[i] for i in sorted(done_env)]
+    summary = summarise(_episode_metrics(eps))
+    summary["greedy"] = greedy
+    summary["masking"] = masking
+    summary["seed"] = seed
+    return summary
+
+
+def _mean(values: list[float]) -> float | None:
+    return sum(values) / len(values) if values else None
+
+
+def run(cfg: A2CConfig) -> dict[str, Any]:
+    """A whole A2C run in ``cfg.out``: resumable, logged, checkpointed, evaluated at the end."""
+    torch_threads(cfg.threads)
+    folder = start_run(cfg.out, cfg, [cfg.seed])
+    last = folder / "checkpoints" / "last.pt"
+    final = folder / "final.pt"
+    result_path = folder / "result.json"
+    trainer = A2CTrainer(cfg)
+    resumed = False
+    if cfg.resume and last.is_file():
+        trainer.load(last)
+        resumed = True
+    log = MetricsLog(folder / "metrics.csv", resume=resumed)
+    if resumed:
+        log.truncate_after("step", trainer.global_step)
+    if cfg.tensorboard and not log.enable_tensorboard(folder / "tb"):
+        print("a2c: TensorBoard is not installed (pip install tensorboard); metrics go to metrics.csv only")
+    t_start = time.perf_counter()
+    step0 = trainer.global_step
+    state = {"next_log": (trainer.global_step // cfg.log_every + 1) * cfg.log_every, "seen": len(trainer.episodes)}
+    state["next_ckpt"] = (trainer.global_step // cfg.checkpoint_every + 1) * cfg.checkpoint_every
+    bar = None
+    if cfg.progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg.steps, initial=min(trainer.global_step, cfg.steps), unit="step", desc=f"a2c {cfg.method}")
+
+    def on_update(tr: A2CTrainer, stats: dict[str, float]) -> None:
+        if bar is not None:
+            bar.update(min(tr.global_step, cfg.steps) - bar.n)
+        if tr.global_step >= state["next_log"] or tr.global_step >= cfg.steps:
+            state["next_log"] = (tr.global_step // cfg.log_every + 1) * cfg.log_every
+            new = _episode_metrics(tr.episodes[state["seen"] :])
+            state["seen"] = len(tr.episodes)
+            elapsed = time.perf_counter() - t_start
+            row = {
+                "step": tr.global_step,
+                "updates": tr.updates,
+                "episodes": len(tr.episodes),
+                "r": _mean([e["r"] for e in new]),
+                "returned": _mean([e["returned"] for e in new]),
+                "episode_return": _mean([e["return"] for e in new]),
+                "t_first_harvest": _mean([e["first_harvest"] for e in new if e["first_harvest"] is not None]),
+                **{f"losses/{k}": v for k, v in stats.items()},
+                "sps": (tr.global_step - step0) / elapsed if elapsed > 0 else 0.0,
+                "elapsed_s": elapsed,
+            }
+            log.log(row)
+            if bar is not None and row["r"] is not None:
+                bar.set_postfix(r=f"{row['r']:.1f}", returned=f"{row['returned']:.1f}")
+        if tr.global_step >= state["next_ckpt"]:
+            state["next_ckpt"] = (tr.global_step // cfg.checkpoint_every + 1) * cfg.checkpoint_every
+            tr.save(last)
+
+    if trainer.global_step < cfg.steps:
+        trainer.train(cfg.steps - trainer.global_step, on_update)
+    if bar is not None:
+        bar.close()
+    log.close()
+    trainer.save(last)
+    trainer.save(final, optimizer=False)
+    elapsed = time.perf_counter() - t_start
+    t_eval = time.perf_counter()
+    metrics = evaluate_model(trainer.model, cfg)
+    result = {
+        "map": cfg.map,
+        "method": cfg.method,
+        "seed": cfg.seed,
+        "steps": trainer.global_step,
+        "masking": cfg.masking,
+        "reward": cfg.reward,
+        "eval": metrics,
+        "train_seconds": elapsed,
+        "eval_seconds": time.perf_counter() - t_eval,
+        "steps_per_second": (trainer.global_step - step0) / elapsed
+        if elapsed > 0 and trainer.global_step > step0
+        else None,
+        "resumed": resumed,
+        "checkpoint": str(final),
+    }
+    write_json(result_path, result)
+    trainer.venv.close()
+    return result
+
+
+def finite_or_none(v: float | None) -> float | None:
+    return v if v is not None and math.isfinite(v) else None

@@ -1,0 +1,470 @@
+"""Expert demonstrations: games of scripted experts recorded in the learner's representation.
+
+:func:`record` plays every expert against the opponent (player 0 vs player 1) on
+every map for ``games`` games each (game ``i`` uses seed ``seed + i``), until game
+over or ``max_cycles``, and keeps every command an expert gives to one of its idle
+units as one sample ``(observation, action, mask)``, all three in the
+representation the learner uses (``rep.observe``, ``rep.encode``, ``rep.flat_mask``).
+
+**Several commands in one cycle.** The global representation commands one unit per
+step. When an expert commands ``k`` units in the same cycle, the samples are made
+as if the learner had given those commands one after the other: sample ``j`` is
+taken on a copy of the state in which commands ``1..j-1`` are already issued (so
+those units show their new action and are no longer selectable in the mask). The
+real game then issues all ``k`` together, as the expert did.
+
+Commands that the representation cannot express (``encode`` returns ``None``: a
+produce or an attack without ``full_actions``) and commands the engine would refuse
+(illegal for the unit, or for a unit that is busy) are not samples; the manifest
+counts them. ``keep_types`` keeps only some action types; ``units="harvesters"``
+keeps only the units that harvested or returned at least once in their game (the
+paper keeps the harvesting worker's moves, harvests and returns). With
+``next_obs``, each sample also stores the observation at the cycle the command
+finished (the unit idle again, or dead, or the end of the game), the label-free
+pair the inverse-dynamics model learns from.
+
+A dataset is a folder::
+
+    manifest.json        see MANIFEST below
+    shard-00000.npz      obs (N, h, w, planes) uint8, actions (N, n_components) int16 (absent in
+                         a state-only dataset), masks (N, sum(nvec)) bool, [next_obs (N, h, w, planes)
+                         uint8], game (N,) int32, time (N,) int32, unit (N,) int32
+    ...
+
+Manifest fields: ``format`` ("beclone-demos"), ``format_version``, ``representation``
+(its ``describe()``), ``maps``, ``experts``, ``opponent``, ``games_per_expert``, ``seeds``
+(first and count), ``max_cycles``, ``keep_types``, ``units``, ``has_actions``,
+``has_next_obs``, ``samples``, ``samples_by_action_type``, ``skipped`` (counts by
+reason), ``shards`` (file, samples, sha256), ``expert_scores``.
+
+The folder is written under a temporary name next to the target and renamed at the
+end, so an interrupted run leaves nothing that looks like a dataset. Loading checks
+every shard's checksum and sample count, and the representation, against the manifest.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from beclone.engine.maps import load_map
+from beclone.engine.view import View
+from beclone.errors import BecloneError
+from beclone.learn.common import code_version, make_representation, read_json, write_json
+from beclone.learn.evaluate import map_path
+
+FORMAT = "beclone-demos"
+FORMAT_VERSION = 1
+UNIT_FILTERS = ("all", "harvesters")
+
+
+class DatasetError(BecloneError, ValueError):
+    """A dataset folder that is missing, damaged, or recorded for another representation."""
+
+
+@dataclass(frozen=True)
+class DemoConfig:
+    """How to record demonstrations (``beclone demos --help`` shows the same fields)."""
+
+    #: Folder of the dataset to write.
+    out: str = "runs/demos"
+    #: Maps (paper short names 4x4/6x6/8x8 or map files); all of one size.
+    maps: tuple[str, ...] = ("4x4",)
+    #: Expert policy specs, each plays ``games`` games per map as player 0.
+    experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
+    #: The opponent spec (player 1).
+    opponent: str = "Idle"
+    #: Games per expert per map.
+    games: int = 100
+    #: Cycle limit of a game.
+    max_cycles: int = 2000
+    #: Seed of game 0; game i uses seed + i.
+    seed: int = 0
+    #: Representation name and its options.
+    representation: str = "global"
+    repr_options: dict[str, Any] = field(default_factory=dict)
+    #: Action types to keep (names from the representation, e.g. move, harvest, return); empty keeps all.
+    keep_types: tuple[str, ...] = ()
+    #: ``all`` units, or only ``harvesters`` (units that harvested or returned in their game).
+    units: str = "all"
+    #: Also store the observation at which each command finished.
+    next_obs: bool = False
+    #: Leave the action labels out (a state-only dataset for the inverse-dynamics option).
+    state_only: bool = False
+    #: Samples per shard file.
+    shard_size: int = 20000
+    #: Replace an existing dataset folder.
+    force: bool = False
+    utt: int = 2
+    conflicts: str = "cancel-both"
+
+
+class _ShardWriter:
+    def __init__(self, folder: Path, size: int, has_actions: bool, has_next: bool):
+        self.folder, self.size = folder, size
+        self.has_actions, self.has_next = has_actions, has_next
+        self.buf: dict[str, list] = {k: [] for k in ("obs", "actions", "masks", "next_obs", "game", "time", "unit")}
+        self.shards: list[dict[str, Any]] = []
+        self.total = 0
+
+    def add(self, sample: dict[str, Any]) -> None:
+        for k, v in sample.items():
+            self.buf[k].append(v)
+        if len(self.buf["obs"]) >= self.size:
+            self.flush()
+
+    def flush(self) -> None:
+        n = len(self.buf["obs"])
+        if n == 0:
+            return
+        arrays = {
+            "obs": np.stack(self.buf["obs"]).astype(np.uint8),
+            "masks": np.stack(self.buf["masks"]).astype(bool),
+            "game": np.asarray(self.buf["game"], dtype=np.int32),
+            "time": np.asarray(self.buf["time"], dtype=np.int32),
+            "unit": np.asarray(self.buf["unit"], dtype=np.int32),
+        }
+        if self.has_actions:
+            arrays["actions"] = np.stack(self.buf["actions"]).astype(np.int16)
+        if self.has_next:
+            arrays["next_obs"] = np.stack(self.buf["next_obs"]).astype(np.uint8)
+        name = f"shard-{len(self.shards):05d}.npz"
+        path = self.folder / name
+        np.savez_compressed(path, **arrays)
+        self.shards.append({"file": name, "samples": n, "sha256": sha256(path)})
+        self.total += n
+        for v in self.buf.values():
+            v.clear()
+
+
+def sha256(path: str | os.PathLike) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_index: int, counts: dict, skipped: dict):
+    """Play one game; return its samples (before the harvester filter) and the expert's score."""
+    gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
+    views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
+    expert.reset(0, views[0])
+    opponent.reset(1, views[1])
+    samples: list[dict[str, Any]] = []
+    waiting: list[tuple[int, int]] = []  # (sample index, unit id) whose next_obs is still unknown
+    gatherers: set[int] = set()
+    keep = set(cfg.keep_types)
+    names = rep.action_type_names
+    while True:
+        a0 = expert.act(views[0]) or []
+        a1 = opponent.act(views[1]) or []
+        state = gs
+        commands: list[tuple[int, Any]] = []
+        accepted = []
+        for uid, action in a0:
+            u = gs.unit(uid)
+            if u is None or u.player != 0 or not gs.is_idle(u) or uid in accepted:
+                skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
+            elif not gs.is_legal(u, action):
+                skipped["illegal"] = skipped.get("illegal", 0) + 1
+            else:
+                accepted.append(uid)
+                commands.append((uid, action))
+        for j, (uid, action) in enumerate(commands):
+            if j > 0:
+                # the j-th command of this cycle is seen with the earlier ones already issued
+                if state is gs:
+                    state = gs.clone()
+                state.issue(0, [commands[j - 1]])
+            vec = rep.encode(state, 0, uid, action)
+            if vec is None:
+                skipped["not_expressible"] = skipped.get("not_expressible", 0) + 1
+                continue
+            tname = names[int(vec[2])]
+            if tname in ("harvest", "return"):
+                gatherers.add(uid)
+            if keep and tname not in keep:
+                skipped["type_filtered"] = skipped.get("type_filtered", 0) + 1
+                continue
+            mask = rep.flat_mask(state, 0)
+            if rep.name == "global" and int(vec[2]) == 0:
+                # a wait ignores its direction: label it with the first direction the mask allows
+                od = int(np.sum(np.asarray(rep.action_nvec).ravel()[:3]))
+                allowed_dirs = np.flatnonzero(mask[od : od + int(np.asarray(rep.action_nvec).ravel()[3])])
+                if len(allowed_dirs):
+                    vec = vec.copy()
+                    vec[3] = allowed_dirs[0]
+            if not _allowed(mask, vec, rep.action_nvec):
+                skipped["not_in_mask"] = skipped.get("not_in_mask", 0) + 1
+                continue
+            samples.append(
+                {
+                    "obs": rep.observe(state, 0).copy(),
+                    "actions": vec,
+                    "masks": mask.copy(),
+                    "game": game_index,
+                    "time": gs.time,
+                    "unit": uid,
+                    "_type": tname,
+                }
+            )
+            if cfg.next_obs:
+                waiting.append((len(samples) - 1, uid))
+        gs.issue(0, a0)
+        gs.issue(1, a1)
+        over = gs.cycle()
+        if waiting:
+            still = []
+            obs_now = None
+            for idx, uid in waiting:
+                u = gs.unit(uid)
+                if u is None or gs.is_idle(u):
+                    if obs_now is None:
+                        obs_now = rep.observe(gs, 0).copy()
+                    samples[idx]["next_obs"] = obs_now
+                else:
+                    still.append((idx, uid))
+            waiting = still
+        if over or gs.time >= cfg.max_cycles:
+            break
+    if waiting:
+        final = rep.observe(gs, 0).copy()
+        for idx, _ in waiting:
+            samples[idx]["next_obs"] = final
+    if cfg.units == "harvesters":
+        kept = [s for s in samples if s["unit"] in gatherers]
+        skipped["not_a_harvester"] = skipped.get("not_a_harvester", 0) + len(samples) - len(kept)
+        samples = kept
+    for s in samples:
+        counts[s["_type"]] = counts.get(s["_type"], 0) + 1
+    st = gs.stats[0]
+    score = {"returned": st.returned, "harvested": st.harvested, "winner": gs.winner(), "cycles": gs.time}
+    return samples, score
+
+
+def _allowed(mask: np.ndarray, vec: np.ndarray, nvec) -> bool:
+    off = 0
+    for i, n in enumerate(np.asarray(nvec).ravel()):
+        if not mask[off + int(vec[i])]:
+            return False
+        off += int(n)
+    return True
+
+
+def record(cfg: DemoConfig, progress: bool = False) -> Path:
+    """Record a dataset as ``cfg`` says and return its folder (see the module doc)."""
+    from beclone.policy import make_policy
+
+    if cfg.units not in UNIT_FILTERS:
+        raise DatasetError(f"demos: field 'units' is {cfg.units!r}, expected one of {UNIT_FILTERS}")
+    if cfg.games < 1 or not cfg.experts or not cfg.maps:
+        raise DatasetError("demos: fields 'games', 'experts' and 'maps' need at least one entry each")
+    out = Path(cfg.out)
+    if out.exists() and not cfg.force:
+        raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
+    gmaps = [load_map(map_path(m)) for m in cfg.maps]
+    sizes = {(g.width, g.height) for g in gmaps}
+    if len(sizes) != 1:
+        raise DatasetError(f"demos: field 'maps' mixes board sizes {sorted(sizes)}; one dataset needs one size")
+    (w, h) = sizes.pop()
+    rep = make_representation(cfg.representation, w, h, cfg.repr_options)
+    unknown = set(cfg.keep_types) - set(rep.action_type_names)
+    if unknown:
+        raise DatasetError(
+            f"demos: field 'keep_types' names {sorted(unknown)}; the {cfg.representation} representation has "
+            f"{list(rep.action_type_names)}"
+        )
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+    try:
+        writer = _ShardWriter(tmp, cfg.shard_size, not cfg.state_only, cfg.next_obs)
+        counts: dict[str, int] = {}
+        skipped: dict[str, int] = {}
+        scores: dict[str, dict[str, list]] = {}
+        jobs = [(mi, e) for mi in range(len(gmaps)) for e in cfg.experts]
+        bar = _bar(progress, len(jobs) * cfg.games)
+        game_index = 0
+        for mi, spec in jobs:
+            opponent = make_policy(cfg.opponent)
+            expert = make_policy(spec)
+            key = f"{cfg.maps[mi]}|{spec}"
+            for g in range(cfg.games):
+                samples, score = _record_game(
+                    cfg, rep, gmaps[mi], expert, opponent, cfg.seed + g, game_index, counts, skipped
+                )
+                game_index += 1
+                for s in samples:
+                    s.pop("_type")
+                    if cfg.state_only:
+                        s.pop("actions")
+                    writer.add(s)
+                rec = scores.setdefault(key, {"returned": [], "harvested": [], "wins": []})
+                rec["returned"].append(score["returned"])
+                rec["harvested"].append(score["harvested"])
+                rec["wins"].append(1 if score["winner"] == 0 else 0)
+                if bar is not None:
+                    bar.update(1)
+                    bar.set_postfix(samples=writer.total + len(writer.buf["obs"]))
+        writer.flush()
+        if bar is not None:
+            bar.close()
+        manifest = {
+            "format": FORMAT,
+            "format_version": FORMAT_VERSION,
+            "representation": rep.describe(),
+            "maps": [map_path(m) for m in cfg.maps],
+            "experts": list(cfg.experts),
+            "opponent": cfg.opponent,
+            "games_per_expert": cfg.games,
+            "seeds": {"first": cfg.seed, "count": cfg.games},
+            "max_cycles": cfg.max_cycles,
+            "keep_types": list(cfg.keep_types),
+            "units": cfg.units,
+            "has_actions": not cfg.state_only,
+            "has_next_obs": cfg.next_obs,
+            "samples": writer.total,
+            "samples_by_action_type": {n: counts.get(n, 0) for n in rep.action_type_names},
+            "skipped": dict(sorted(skipped.items())),
+            "shards": writer.shards,
+            "expert_scores": {
+                k: {
+                    "games": len(v["returned"]),
+                    "mean_returned": sum(v["returned"]) / len(v["returned"]),
+                    "mean_harvested": sum(v["harvested"]) / len(v["harvested"]),
+                    "win_rate": sum(v["wins"]) / len(v["wins"]),
+                }
+                for k, v in scores.items()
+            },
+            "code_version": code_version(),
+        }
+        write_json(tmp / "manifest.json", manifest)
+        if out.exists():
+            old = out.with_name(f".{out.name}.old-{os.getpid()}")
+            os.replace(out, old)
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
+
+
+def _bar(enabled: bool, total: int):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="game", desc="demos")
+
+
+@dataclass
+class Dataset:
+    """A loaded dataset: arrays concatenated over shards (obs as float32 one-hot)."""
+
+    manifest: dict[str, Any]
+    obs: np.ndarray
+    masks: np.ndarray
+    actions: np.ndarray | None
+    next_obs: np.ndarray | None
+    game: np.ndarray
+    time: np.ndarray
+    unit: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.obs)
+
+
+def read_manifest(folder: str | os.PathLike) -> dict[str, Any]:
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise DatasetError(f"dataset {folder}: no such folder")
+    try:
+        manifest = read_json(folder / "manifest.json", "dataset manifest")
+    except BecloneError as e:
+        raise DatasetError(str(e)) from None
+    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
+        raise DatasetError(f"dataset {folder}/manifest.json: field 'format' should be {FORMAT!r}")
+    if manifest.get("format_version") != FORMAT_VERSION:
+        raise DatasetError(
+            f"dataset {folder}/manifest.json: field 'format_version' is {manifest.get('format_version')!r}, "
+            f"expected {FORMAT_VERSION}"
+        )
+    for key in ("representation", "shards", "samples"):
+        if key not in manifest:
+            raise DatasetError(f"dataset {folder}/manifest.json: field {key!r} is missing")
+    return manifest
+
+
+def load_dataset(folder: str | os.PathLike, representation: dict[str, Any] | None = None) -> Dataset:
+    """Load and check a dataset; with ``representation``, refuse one recorded for another."""
+    folder = Path(folder)
+    manifest = read_manifest(folder)
+    if representation is not None:
+        found = manifest["representation"]
+        for key in ("name", "version", "observation_shape", "action_nvec"):
+            if found.get(key) != representation.get(key):
+                raise DatasetError(
+                    f"dataset {folder}: recorded for representation {key}={found.get(key)!r}, "
+                    f"but {representation.get(key)!r} is expected"
+                )
+    parts: dict[str, list[np.ndarray]] = {}
+    total = 0
+    for shard in manifest["shards"]:
+        path = folder / shard["file"]
+        if not path.is_file():
+            raise DatasetError(f"dataset {folder}: shard {shard['file']} listed in manifest.json is missing")
+        if sha256(path) != shard["sha256"]:
+            raise DatasetError(f"dataset {folder}: shard {shard['file']} does not match its sha256 in manifest.json")
+        try:
+            with np.load(path) as z:
+                arrays = {k: z[k] for k in z.files}
+        except Exception as e:
+            raise DatasetError(f"dataset {folder}: shard {shard['file']} cannot be read ({e})") from None
+        n = len(arrays.get("obs", ()))
+        if n != shard["samples"]:
+            raise DatasetError(
+                f"dataset {folder}: shard {shard['file']} holds {n} samples, manifest.json says {shard['samples']}"
+            )
+        total += n
+        for k, v in arrays.items():
+            parts.setdefault(k, []).append(v)
+    if total != manifest["samples"]:
+        raise DatasetError(
+            f"dataset {folder}: shards hold {total} samples, manifest.json field 'samples' says {manifest['samples']}"
+        )
+    shape = tuple(manifest["representation"]["observation_shape"])
+    n_comp = len(manifest["representation"]["action_nvec"])
+    mask_size = int(sum(manifest["representation"]["action_nvec"]))
+
+    def cat(k: str, dtype, empty_shape) -> np.ndarray | None:
+        if k not in parts:
+            return None
+        return np.concatenate(parts[k]).astype(dtype) if parts[k] else np.zeros(empty_shape, dtype)
+
+    obs = cat("obs", np.float32, (0, *shape))
+    if obs is None:
+        obs = np.zeros((0, *shape), np.float32)
+    masks = cat("masks", bool, (0, mask_size))
+    actions = cat("actions", np.int64, (0, n_comp))
+    if actions is None and manifest.get("has_actions", True) and not manifest["shards"]:
+        actions = np.zeros((0, n_comp), np.int64)
+    return Dataset(
+        manifest=manifest,
+        obs=obs,
+        masks=masks if masks is not None else np.ones((len(obs), mask_size), bool),
+        actions=actions,
+        next_obs=cat("next_obs", np.float32, (0, *shape)),
+        game=cat("game", np.int64, (0,)) if "game" in parts else np.zeros(len(obs), np.int64),
+        time=cat("time", np.int64, (0,)) if "time" in parts else np.zeros(len(obs), np.int64),
+        unit=cat("unit", np.int64, (0,)) if "unit" in parts else np.zeros(len(obs), np.int64),
+    )

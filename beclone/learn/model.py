@@ -1,0 +1,227 @@
+"""Actor-critic networks and the masked categorical distribution they sample from.
+
+The global agent (the paper's Figure 3, after Huang & Ontañón's global agent) is two
+separate networks over the same flattened one-hot observation:
+
+=================  ===============================================================
+ part               layers (``hidden = (256, 256)`` by default)
+=================  ===============================================================
+ input              observation ``(h, w, 5 * n_classes)`` flattened to ``h*w*35``
+ policy network     Linear(in, 256) ReLU, Linear(256, 256) ReLU,
+                    Linear(256, sum(action_nvec)) -> split into the four logit
+                    vectors ``[x (w), y (h), action type, parameter (4)]``
+ value network      Linear(in, 256) ReLU, Linear(256, 256) ReLU, Linear(256, 1)
+=================  ===============================================================
+
+The convolutional option (``encoder="conv"``) replaces the flattening by a shared
+encoder, channels first: Conv2d(C, 32, 3, pad 1) ReLU, Conv2d(32, 64, 3, pad 1)
+ReLU, flatten, Linear(64*h*w, hidden[-1]) ReLU, followed by one linear policy
+head and one linear value head.
+
+Both work for any representation whose actions are a ``MultiDiscrete`` vector
+(``action_nvec``): the policy output is always ``sum(action_nvec)`` logits, split
+in ``action_nvec`` order, so the GridNet layout (78 logits per cell) fits too.
+
+:class:`MaskedCategorical` is one categorical per action component. Masked entries
+get the logit ``-1e8`` and contribute nothing to the entropy; the joint
+log-probability and entropy are sums over components (the paper's equations 1
+and 2). Without a mask it is the plain factorised distribution the paper trains.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+MASKED_LOGIT = -1e8
+ENCODERS = ("mlp", "conv")
+
+
+@dataclass(frozen=True)
+class NetConfig:
+    """The network description stored in every checkpoint."""
+
+    #: ``mlp`` (the paper's Figure 3) or ``conv`` (a small convolutional encoder).
+    encoder: str = "mlp"
+    #: Widths of the hidden layers of each MLP (the conv encoder uses the last one).
+    hidden: tuple[int, ...] = (256, 256)
+    #: Observation shape ``(h, w, planes)``.
+    observation_shape: tuple[int, ...] = ()
+    #: Number of choices of every action component.
+    action_nvec: tuple[int, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["hidden"] = list(self.hidden)
+        d["observation_shape"] = list(self.observation_shape)
+        d["action_nvec"] = list(self.action_nvec)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> NetConfig:
+        return cls(
+            encoder=str(d["encoder"]),
+            hidden=tuple(int(v) for v in d["hidden"]),
+            observation_shape=tuple(int(v) for v in d["observation_shape"]),
+            action_nvec=tuple(int(v) for v in d["action_nvec"]),
+        )
+
+
+def _mlp(sizes: list[int], out: int, out_gain: float) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    for a, b in zip(sizes[:-1], sizes[1:]):
+        layers += [_init(nn.Linear(a, b), math.sqrt(2)), nn.ReLU()]
+    layers.append(_init(nn.Linear(sizes[-1], out), out_gain))
+    return nn.Sequential(*layers)
+
+
+def _init(layer: nn.Module, gain: float) -> nn.Module:
+    nn.init.orthogonal_(layer.weight, gain)
+    nn.init.zeros_(layer.bias)
+    return layer
+
+
+class ActorCritic(nn.Module):
+    """Policy logits and state value from a batch of observations ``(B, h, w, planes)``."""
+
+    def __init__(self, config: NetConfig):
+        super().__init__()
+        if config.encoder not in ENCODERS:
+            raise ValueError(f"network encoder must be one of {ENCODERS}, got {config.encoder!r}")
+        if len(config.observation_shape) != 3 or not config.action_nvec:
+            raise ValueError("network needs a (h, w, planes) observation shape and a non-empty action_nvec")
+        self.config = config
+        self.nvec = tuple(config.action_nvec)
+        n_in = int(np.prod(config.observation_shape))
+        n_out = int(sum(self.nvec))
+        if config.encoder == "mlp":
+            self.policy_net = _mlp([n_in, *config.hidden], n_out, 0.01)
+            self.value_net = _mlp([n_in, *config.hidden], 1, 1.0)
+        else:
+            h, w, c = config.observation_shape
+            width = config.hidden[-1] if config.hidden else 256
+            self.encoder = nn.Sequential(
+                _init(nn.Conv2d(c, 32, 3, padding=1), math.sqrt(2)),
+                nn.ReLU(),
+                _init(nn.Conv2d(32, 64, 3, padding=1), math.sqrt(2)),
+                nn.ReLU(),
+                nn.Flatten(),
+                _init(nn.Linear(64 * h * w, width), math.sqrt(2)),
+                nn.ReLU(),
+            )
+            self.policy_head = _init(nn.Linear(width, n_out), 0.01)
+            self.value_head = _init(nn.Linear(width, 1), 1.0)
+
+    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(logits (B, sum(nvec)), value (B,))``."""
+        if self.config.encoder == "mlp":
+            flat = obs.reshape(obs.shape[0], -1)
+            return self.policy_net(flat), self.value_net(flat).squeeze(-1)
+        z = self.encoder(obs.permute(0, 3, 1, 2))
+        return self.policy_head(z), self.value_head(z).squeeze(-1)
+
+    def logits(self, obs: torch.Tensor) -> torch.Tensor:
+        if self.config.encoder == "mlp":
+            return self.policy_net(obs.reshape(obs.shape[0], -1))
+        return self.policy_head(self.encoder(obs.permute(0, 3, 1, 2)))
+
+    def value(self, obs: torch.Tensor) -> torch.Tensor:
+        if self.config.encoder == "mlp":
+            return self.value_net(obs.reshape(obs.shape[0], -1)).squeeze(-1)
+        return self.value_head(self.encoder(obs.permute(0, 3, 1, 2))).squeeze(-1)
+
+
+class InverseDynamics(nn.Module):
+    """(observation, next observation) -> logits of the action that led from one to the other.
+
+    Layers: the two observations flattened and concatenated, Linear(2*in, hidden[0])
+    ReLU, ..., Linear(hidden[-1], sum(nvec)); the output splits like the policy's.
+    """
+
+    def __init__(self, config: NetConfig):
+        super().__init__()
+        self.config = config
+        self.nvec = tuple(config.action_nvec)
+        n_in = int(np.prod(config.observation_shape))
+        self.net = _mlp([2 * n_in, *config.hidden], int(sum(self.nvec)), 0.01)
+
+    def forward(self, obs: torch.Tensor, next_obs: torch.Tensor) -> torch.Tensor:
+        b = obs.shape[0]
+        return self.net(torch.cat([obs.reshape(b, -1), next_obs.reshape(b, -1)], dim=1))
+
+
+@dataclass
+class MaskedCategorical:
+    """Independent categoricals over the action components, optionally masked.
+
+    ``logits`` is ``(B, sum(nvec))``; ``mask`` (bool, same shape) marks allowed
+    entries. A component whose mask is all false is left unmasked so that it stays
+    a valid distribution.
+    """
+
+    logits: torch.Tensor
+    nvec: tuple[int, ...]
+    mask: torch.Tensor | None = None
+    _parts: list[torch.Tensor] = field(init=False, repr=False)
+    _masks: list[torch.Tensor] | None = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        parts = list(torch.split(self.logits, list(self.nvec), dim=1))
+        self._masks = None
+        if self.mask is not None:
+            masks = list(torch.split(self.mask.bool(), list(self.nvec), dim=1))
+            fixed = []
+            for i, m in enumerate(masks):
+                m = m | ~m.any(dim=1, keepdim=True)
+                parts[i] = torch.where(m, parts[i], torch.full_like(parts[i], MASKED_LOGIT))
+                fixed.append(m)
+            self._masks = fixed
+        self._parts = [p - torch.logsumexp(p, dim=1, keepdim=True) for p in parts]
+
+    def sample(self, generator: torch.Generator | None = None) -> torch.Tensor:
+        """``(B, n_components)`` int64 actions."""
+        cols = [torch.multinomial(p.exp(), 1, generator=generator) for p in self._parts]
+        return torch.cat(cols, dim=1)
+
+    def mode(self) -> torch.Tensor:
+        return torch.stack([p.argmax(dim=1) for p in self._parts], dim=1)
+
+    def component_log_probs(self, actions: torch.Tensor) -> torch.Tensor:
+        """``(B, n_components)``: log-probability of each component's choice."""
+        cols = [p.gather(1, actions[:, i : i + 1].long()).squeeze(1) for i, p in enumerate(self._parts)]
+        return torch.stack(cols, dim=1)
+
+    def log_prob(self, actions: torch.Tensor) -> torch.Tensor:
+        """Joint log-probability: the sum over components (the paper's equation 1)."""
+        return self.component_log_probs(actions).sum(dim=1)
+
+    def component_entropies(self) -> torch.Tensor:
+        cols = []
+        for i, logp in enumerate(self._parts):
+            plogp = logp.exp() * logp
+            if self._masks is not None:
+                plogp = torch.where(self._masks[i], plogp, torch.zeros_like(plogp))
+            cols.append(-plogp.sum(dim=1))
+        return torch.stack(cols, dim=1)
+
+    def entropy(self) -> torch.Tensor:
+        """The sum of the components' entropies (the paper's equation 2, sign made positive)."""
+        return self.component_entropies().sum(dim=1)
+
+
+def build_network(
+    observation_shape: tuple[int, ...], action_nvec, encoder: str = "mlp", hidden=(256, 256)
+) -> ActorCritic:
+    """An :class:`ActorCritic` for a representation's shapes."""
+    cfg = NetConfig(
+        encoder=encoder,
+        hidden=tuple(int(h) for h in hidden),
+        observation_shape=tuple(int(s) for s in observation_shape),
+        action_nvec=tuple(int(n) for n in np.asarray(action_nvec).ravel()),
+    )
+    return ActorCritic(cfg)

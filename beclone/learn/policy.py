@@ -1,0 +1,70 @@
+"""A trained checkpoint as a policy: ``checkpoint:PATH`` in any bot spec.
+
+Each cycle in which the player has an idle unit, the network reads the
+observation of its representation (rebuilt from the description stored in the
+checkpoint), samples an action vector (masked by default, or the most likely
+one with ``greedy=True``) and the representation decodes it into commands: one
+command per cycle with the global representation, one per cell with GridNet.
+
+    beclone play 4x4/baseTwoWorkersMaxResources4x4.xml --p0 checkpoint:runs/x/final.pt --p1 Idle
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from beclone.engine.actions import UnitAction
+from beclone.engine.view import View
+from beclone.learn.checkpoint import CheckpointError, load_model
+from beclone.learn.common import make_representation
+from beclone.learn.model import MaskedCategorical
+from beclone.policy import Policy, PolicyError
+
+
+class CheckpointPolicy(Policy):
+    """The network of a checkpoint acting through its representation."""
+
+    acts_only_when_idle = True
+
+    def __init__(self, path: str, greedy: bool = False, masking: bool = True, seed: int | None = None):
+        super().__init__(seed)
+        try:
+            self.model, payload = load_model(path)
+        except CheckpointError as e:
+            raise PolicyError(str(e)) from None
+        self.path = path
+        self.name = f"checkpoint:{path}"
+        self.rep_desc = payload["representation"]
+        self.greedy = bool(greedy)
+        self.masking = bool(masking)
+        self.model.eval()
+        self.nvec = tuple(int(n) for n in self.model.nvec)
+        self._rep = None
+        self._gen = torch.Generator()
+
+    def reset(self, player: int, view: View) -> None:
+        super().reset(player, view)
+        d = self.rep_desc
+        w, h = int(d.get("width", view.width)), int(d.get("height", view.height))
+        if (w, h) != (view.width, view.height):
+            raise PolicyError(
+                f"checkpoint {self.path}: trained on {w}x{h} boards, cannot play a {view.width}x{view.height} map"
+            )
+        options = dict(d.get("options", {}))
+        options["partial"] = bool(view.partial)
+        self._rep = make_representation(d["name"], w, h, options)
+        self._gen.manual_seed(self.rng.randrange(2**31))
+
+    def act(self, view: View) -> list[tuple[int, UnitAction]]:
+        gs = view._gs  # the representation reads the state; it sees only what the view allows (partial option)
+        me = self.player
+        if not any(u.player == me and view.is_idle(u) for u in view.units):
+            return []
+        rep = self._rep
+        obs = torch.from_numpy(np.ascontiguousarray(rep.observe(gs, me))[None])
+        mask = torch.from_numpy(rep.flat_mask(gs, me)[None]) if self.masking else None
+        with torch.no_grad():
+            dist = MaskedCategorical(self.model.logits(obs), self.nvec, mask)
+            action = dist.mode() if self.greedy else dist.sample(self._gen)
+        return list(rep.decode(gs, me, action[0].numpy()))

@@ -1,0 +1,115 @@
+"""A deterministic stand-in for the real league backend, with kill points."""
+
+from __future__ import annotations
+
+import json
+import random
+from pathlib import Path
+
+from beclone.league.run import SELF, GameOutcome, TrainRequest, TrainResult
+
+
+class Killed(BaseException):
+    """Stands for the process being killed (not an Exception, so nothing catches it by accident)."""
+
+
+def _strength(path: Path) -> float:
+    return json.loads(Path(path).read_text())["strength"]
+
+
+def _write(path: Path, strength: float) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"strength": strength}))
+
+
+BOT_STRENGTH = {"Idle": 0.0, "WorkerRush": 1.0}
+
+
+class FakeBackend:
+    def __init__(self, kill_at: tuple[str, int, str] | None = None):
+        # kill_at = (method, n-th call, "before" | "after" its work)
+        self.kill_at = kill_at
+        self.calls: dict[str, int] = {}
+
+    def _maybe_kill(self, method: str, when: str) -> None:
+        if self.kill_at and self.kill_at[0] == method and self.kill_at[2] == when:
+            if self.calls.get(method, 0) == self.kill_at[1]:
+                raise Killed(f"{method} #{self.kill_at[1]} {when}")
+
+    def _enter(self, method: str) -> None:
+        self.calls[method] = self.calls.get(method, 0) + 1
+        self._maybe_kill(method, "before")
+
+    def dataset_matches(self, plan, path):
+        m = Path(path) / "manifest.json"
+        return m.is_file() and json.loads(m.read_text()) == {
+            "experts": list(plan.demos.experts),
+            "games": plan.demos.games,
+        }
+
+    def collect_demos(self, plan, out):
+        self._enter("collect_demos")
+        out.mkdir(parents=True)
+        (out / "shard-0.bin").write_bytes(b"x" * 10)
+        self._maybe_kill("collect_demos", "after")  # killed before the manifest: an incomplete dataset
+        (out / "manifest.json").write_text(json.dumps({"experts": list(plan.demos.experts), "games": plan.demos.games}))
+
+    def train_bc(self, plan, dataset, out):
+        self._enter("train_bc")
+        assert (Path(dataset) / "manifest.json").is_file()
+        _write(out / "final.pt", 0.5)
+        self._maybe_kill("train_bc", "after")
+        return out / "final.pt"
+
+    def _opp_strength(self, spec: str) -> float:
+        if spec.startswith("checkpoint:"):
+            return _strength(Path(spec[len("checkpoint:") :]))
+        return BOT_STRENGTH[spec]
+
+    def train(self, plan, request: TrainRequest) -> TrainResult:
+        self._enter("train")
+        s = _strength(request.init)
+        rng = random.Random(request.seed)
+        games = []
+        for opp in request.opponents:
+            if opp == SELF:
+                games.append(GameOutcome(SELF, 0.5))
+                continue
+            p = min(1.0, max(0.0, 0.5 + s - self._opp_strength(request.specs[opp])))
+            games.append(GameOutcome(opp, 1.0 if rng.random() < p else 0.0))
+        _write(request.out, s + request.steps / 1000.0)
+        self._maybe_kill("train", "after")
+        return TrainResult(steps=request.steps, games=games, stats={"mean_return": s})
+
+    def evaluate(self, plan, challenger, opponents, games_dir, seed):
+        self._enter("evaluate")
+        games_dir.mkdir(parents=True, exist_ok=True)
+        store = games_dir / "results.jsonl"
+        done = set()
+        if store.exists():
+            done = {json.loads(line)["id"] for line in store.read_text().splitlines()}
+        name, spec = challenger
+        rng = random.Random(seed)
+        for i, (opp, ospec) in enumerate(opponents):
+            for g in range(plan.evaluation.games):
+                gid = f"{name}|{opp}|{g}"
+                score = 1.0 if rng.random() < 0.5 + self._opp_strength(spec) - self._opp_strength(ospec) else 0.0
+                if gid in done:
+                    continue
+                with store.open("a") as f:
+                    f.write(json.dumps({"id": gid, "a": name, "b": opp, "score": score}) + "\n")
+                if i == len(opponents) - 1 and g == 1:
+                    self._maybe_kill("evaluate", "after")  # mid-gauntlet
+
+    def ratings(self, plan, games_dir):
+        store = games_dir / "results.jsonl"
+        tally: dict[str, list[float]] = {}
+        if store.exists():
+            for line in store.read_text().splitlines():
+                r = json.loads(line)
+                tally.setdefault(r["a"], []).append(r["score"])
+                tally.setdefault(r["b"], []).append(1 - r["score"])
+        return {
+            k: {"rating": 400 * (sum(v) / len(v) - 0.5), "ci95": 100.0, "games": len(v)}
+            for k, v in sorted(tally.items())
+        }

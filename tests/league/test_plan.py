@@ -1,0 +1,87 @@
+import pytest
+
+from beclone.errors import BecloneError
+from beclone.league.plan import PlanError, load_plan, parse_plan
+
+MINIMAL = """
+[league]
+name = "t"
+maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]
+[demos]
+experts = ["WorkerRush"]
+[pool]
+scripted = ["Idle", "WorkerRush"]
+[snapshots]
+every_steps = 100
+"""
+
+
+def write(tmp_path, text):
+    p = tmp_path / "plan.toml"
+    p.write_text(text)
+    return p
+
+
+def test_minimal_plan_gets_documented_defaults(tmp_path):
+    plan = load_plan(write(tmp_path, MINIMAL))
+    assert plan.league.maps == ("4x4/baseTwoWorkersMaxResources4x4.xml",)
+    assert plan.league.payoff_decay == 0.99
+    assert plan.demos.opponent == "Idle"
+    assert (plan.mix.self_play, plan.mix.pfsp, plan.mix.scripted) == (0.35, 0.5, 0.15)
+    assert plan.mix.weighting == "hard" and plan.mix.hard_power == 2.0
+    assert plan.a2c.representation == "global"
+    assert plan.eval_max_cycles == plan.league.max_cycles == 2000
+    assert plan.exploiter.enabled is False
+    with pytest.raises(AttributeError):
+        plan.league.seed = 3  # frozen
+
+
+def test_identity_ignores_budget_only(tmp_path):
+    a = load_plan(write(tmp_path, MINIMAL))
+    b = load_plan(write(tmp_path, MINIMAL.replace('name = "t"', 'name = "t"\ngenerations = 9\ntime_limit_s = 60')))
+    c = load_plan(write(tmp_path, MINIMAL.replace("every_steps = 100", "every_steps = 200")))
+    assert a.identity() == b.identity() != c.identity()
+
+
+def test_round_trip_through_dict(tmp_path):
+    plan = load_plan(write(tmp_path, MINIMAL))
+    again = parse_plan(plan.to_dict(), "stored")
+    assert again.to_dict() == plan.to_dict()
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (("[pool]", "[pool]\nbogus = 1"), "pool] has unknown key 'bogus'"),
+        (("[snapshots]", "[wat]\n[snapshots]"), "unknown table [wat]"),
+        (('maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]', "maps = 3"), "league.maps: expected a list"),
+        (('name = "t"', 'name = "t"\nseed = "x"'), "league.seed: expected an integer"),
+        (("[pool]", "[mix]\nweighting = 'soft'\n[pool]"), "mix.weighting must be one of"),
+        (("[pool]", "[mix]\nself_play = 0\npfsp = 0\nscripted = 0\n[pool]"), "must not all be 0"),
+        (("[pool]", "[mix]\nscripted_weights = {LightRush = 1}\n[pool]"), "not in pool.scripted"),
+        (("every_steps = 100", "window = 5"), "no snapshot is ever taken"),
+        (("every_steps = 100", "every_steps = 100\nmin_steps = 50\nmax_steps = 10"), "below snapshots.min_steps"),
+        (("[pool]", "[evaluation]\ngames = 3\n[pool]"), "evaluation.games must be an even number"),
+        (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
+        (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),
+        (('experts = ["WorkerRush"]', "games = 3"), "[demos] needs 'experts'"),
+    ],
+)
+def test_bad_plans_name_file_and_field(tmp_path, edit, message):
+    old, new = edit
+    assert old in MINIMAL
+    path = write(tmp_path, MINIMAL.replace(old, new, 1))
+    with pytest.raises(PlanError) as e:
+        load_plan(path)
+    assert message in str(e.value)
+    assert str(path) in str(e.value)
+    assert isinstance(e.value, BecloneError)
+
+
+def test_missing_file_and_bad_toml(tmp_path):
+    with pytest.raises(PlanError, match="no such league plan"):
+        load_plan(tmp_path / "nope.toml")
+    with pytest.raises(PlanError, match="not valid TOML"):
+        load_plan(write(tmp_path, "[league\n"))
+    with pytest.raises(PlanError, match=r"missing table \[pool\]"):
+        load_plan(write(tmp_path, MINIMAL.replace('[pool]\nscripted = ["Idle", "WorkerRush"]', "")))

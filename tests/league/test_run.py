@@ -1,0 +1,204 @@
+import json
+import os
+import subprocess
+
+import pytest
+
+from beclone.league.plan import load_plan
+from beclone.league.run import SELF, League, LeagueConfig, run
+from beclone.league.state import LeagueStateError, load_state
+from tests.league.fake_backend import FakeBackend, Killed
+
+PLAN = """
+[league]
+name = "tiny"
+maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]
+generations = 2
+seed = 7
+[demos]
+experts = ["Harvester"]
+games = 2
+[a2c]
+num_envs = 4
+chunk_steps = 100
+[pool]
+scripted = ["Idle", "WorkerRush"]
+[snapshots]
+every_steps = 300
+[evaluation]
+games = 4
+[exploiter]
+enabled = true
+steps = 150
+"""
+
+
+@pytest.fixture
+def plan_file(tmp_path):
+    p = tmp_path / "league.toml"
+    p.write_text(PLAN)
+    return p
+
+
+def comparable(folder):
+    d = load_state(folder).to_dict()
+    d.pop("elapsed_s")
+    return d
+
+
+def results(folder):
+    return sorted((folder / "games" / "results.jsonl").read_text().splitlines())
+
+
+def test_a_league_runs_its_stages_in_order(plan_file, tmp_path):
+    folder = tmp_path / "L"
+    state = run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend())
+    assert state.stage == "done" and state.generation == 2
+    names = [m["name"] for m in state.members]
+    assert names == ["Idle", "WorkerRush", "bc", "main-g1", "exploiter-g1", "main-g2", "exploiter-g2"]
+    g2 = next(m for m in state.members if m["name"] == "main-g2")
+    assert g2["parent"] == "main-g1" and g2["step"] == 600 and g2["role"] == "main"
+    # every_steps = 300 with chunks of 100: three main chunks per generation; the exploiter 100 + 50 per generation
+    main_chunks = [h for h in state.history if h["role"] == "main"]
+    ex_chunks = [h for h in state.history if h["role"] == "exploiter"]
+    assert [h["steps"] for h in main_chunks] == [100, 200, 300, 400, 500, 600]
+    assert [h["steps"] for h in ex_chunks] == [100, 150, 250, 300]
+    assert all(sum(h["opponents"].values()) == 4 for h in state.history)
+    # the exploiter only ever meets main snapshots, and resets to the BC weights after its snapshot
+    assert all(set(h["opponents"]) <= {"main-g1", "main-g2"} for h in ex_chunks)
+    assert state.learners["exploiter"].checkpoint == "bc/final.pt"
+    # snapshot files exist and the pool names only complete files
+    for m in state.members:
+        if m["checkpoint"]:
+            assert (folder / m["checkpoint"]).is_file()
+    # ratings after bc, each main snapshot and each exploiter snapshot
+    assert [r["after"] for r in state.ratings] == ["bc", "main-g1", "exploiter-g1", "main-g2", "exploiter-g2"]
+    assert (folder / "plan.toml").read_text() == PLAN
+    assert json.loads((folder / "plan.json").read_text())["league"]["name"] == "tiny"
+    assert not (folder / ".lock").exists()
+    # at most two working checkpoints per learner are kept
+    assert len(list((folder / "learners" / "main").glob("chunk-*.pt"))) <= 2
+    # payoff: self-play games are never counted
+    assert all(SELF not in pair[:2] for pair in state.payoff["pairs"])
+
+
+KILLS = [
+    ("collect_demos", 1, "before"),
+    ("collect_demos", 1, "after"),
+    ("train_bc", 1, "before"),
+    ("train_bc", 1, "after"),
+    ("evaluate", 1, "after"),  # bc_eval, mid-gauntlet
+    ("train", 1, "before"),
+    ("train", 2, "after"),  # checkpoint written, state not yet
+    ("train", 3, "after"),  # the chunk that triggers the snapshot
+    ("evaluate", 2, "before"),  # main-g1's gauntlet
+    ("evaluate", 2, "after"),
+    ("train", 5, "after"),  # an exploiter chunk
+    ("evaluate", 3, "after"),  # exploiter-g1's gauntlet
+    ("train", 8, "before"),  # generation 2
+]
+
+
+@pytest.mark.parametrize("kill_at", KILLS, ids=["-".join(map(str, k)) for k in KILLS])
+def test_resume_after_a_kill_matches_an_uninterrupted_league(plan_file, tmp_path, kill_at):
+    ref = tmp_path / "ref"
+    run(LeagueConfig(str(plan_file), str(ref), verbose=False), FakeBackend())
+
+    folder = tmp_path / "killed"
+    with pytest.raises(Killed):
+        run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend(kill_at))
+    # a hard kill leaves its lock behind, naming a process that no longer exists
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    (folder / ".lock").write_text(str(dead.pid))
+    state = run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend())
+    assert state.stage == "done"
+    assert comparable(folder) == comparable(ref)
+    assert results(folder) == results(ref)
+
+
+def test_a_kill_while_writing_the_state_leaves_the_old_state(plan_file, tmp_path, monkeypatch):
+    folder = tmp_path / "L"
+    plan = load_plan(plan_file)
+    league = League(plan, folder, FakeBackend())
+    real_replace = os.replace
+    writes = {"n": 0}
+
+    def flaky_replace(src, dst):
+        if str(dst).endswith("league.json"):
+            writes["n"] += 1
+            if writes["n"] == 4:
+                raise Killed("during os.replace")
+        real_replace(src, dst)
+
+    monkeypatch.setattr(os, "replace", flaky_replace)
+    with pytest.raises(Killed):
+        league.run()
+    monkeypatch.setattr(os, "replace", real_replace)
+    before = load_state(folder)  # still a complete, readable state
+    assert before.stage in ("bc_eval", "train")
+    assert not list(folder.glob(".league.json.*"))  # no temporary file left behind
+    state = run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend())
+    ref = tmp_path / "ref"
+    run(LeagueConfig(str(plan_file), str(ref), verbose=False), FakeBackend())
+    assert state.stage == "done" and comparable(folder) == comparable(ref)
+
+
+def test_a_matching_dataset_is_reused(plan_file, tmp_path):
+    shared = tmp_path / "shared-demos"
+    backend = FakeBackend()
+    backend.collect_demos(load_plan(plan_file), shared)
+    plan2 = tmp_path / "reuse.toml"
+    plan2.write_text(PLAN.replace("games = 2", f'games = 2\ndataset = "{shared}"'))
+    backend = FakeBackend()
+    run(LeagueConfig(str(plan2), str(tmp_path / "L"), verbose=False), backend)
+    assert "collect_demos" not in backend.calls
+    assert load_state(tmp_path / "L").dataset == str(shared.resolve())
+    # a dataset of other settings is not reused
+    plan3 = tmp_path / "other.toml"
+    plan3.write_text(PLAN.replace("games = 2", f'games = 3\ndataset = "{shared}"'))
+    backend = FakeBackend()
+    run(LeagueConfig(str(plan3), str(tmp_path / "M"), verbose=False), backend)
+    assert backend.calls["collect_demos"] == 1
+
+
+def test_another_plan_in_the_same_folder_is_refused_but_a_longer_budget_extends(plan_file, tmp_path):
+    folder = tmp_path / "L"
+    run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend())
+    other = tmp_path / "other.toml"
+    other.write_text(PLAN.replace("every_steps = 300", "every_steps = 200"))
+    with pytest.raises(LeagueStateError, match="another plan"):
+        run(LeagueConfig(str(other), str(folder), verbose=False), FakeBackend())
+    longer = tmp_path / "longer.toml"
+    longer.write_text(PLAN.replace("generations = 2", "generations = 3"))
+    state = load_state(folder)
+    assert state.stage == "done"
+    # a done league with more generations allowed goes on from where it stopped
+    state.stage = "train"
+    state.generation = 3
+    state.save(folder)
+    state = run(LeagueConfig(str(longer), str(folder), verbose=False), FakeBackend())
+    assert state.stage == "done" and "main-g3" in [m["name"] for m in state.members]
+
+
+def test_a_live_lock_is_refused(plan_file, tmp_path):
+    folder = tmp_path / "L"
+    folder.mkdir()
+    sleeper = subprocess.Popen(["sleep", "30"])
+    try:
+        (folder / ".lock").write_text(str(sleeper.pid))
+        with pytest.raises(LeagueStateError, match="another league run"):
+            run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend())
+    finally:
+        sleeper.kill()
+        sleeper.wait()
+
+
+def test_time_budget_freezes_what_was_trained(plan_file, tmp_path):
+    p = tmp_path / "timed.toml"
+    p.write_text(PLAN.replace("generations = 2", "generations = 50\ntotal_steps = 450"))
+    state = run(LeagueConfig(str(p), str(tmp_path / "L"), verbose=False), FakeBackend())
+    names = [m["name"] for m in state.members]
+    # 300 steps -> main-g1; 150 more reach the budget -> main-g2 frozen early, then done
+    assert "main-g2" in names and "main-g3" not in names
+    assert state.learners["main"].steps == 500

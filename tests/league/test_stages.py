@@ -1,0 +1,147 @@
+"""The real backend end to end: demos, BC, A2C chunks, gauntlets and ratings, with tiny budgets."""
+
+import json
+
+import numpy as np
+import pytest
+
+from beclone.cli import main
+from beclone.league.plan import PlanError, load_plan
+from beclone.league.run import LeagueConfig, run
+from beclone.league.stages import LocalBackend, bc_config, demo_config, make_league_venv
+from beclone.league.state import load_state
+
+TINY = """
+[league]
+name = "tiny"
+maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]
+max_cycles = 120
+generations = 2
+seed = 3
+[demos]
+experts = ["beclone.learn.evaluate:CeilingHarvester"]
+games = 2
+options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }
+[bc]
+options = { epochs = 2, hidden = [16, 16] }
+[a2c]
+num_envs = 4
+chunk_steps = 240
+options = { masking = true, reward = "completed" }
+[pool]
+scripted = ["Idle", "WorkerRush"]
+[snapshots]
+every_steps = 480
+[evaluation]
+games = 2
+workers = 0
+[exploiter]
+enabled = true
+steps = 240
+"""
+
+
+@pytest.fixture
+def plan_file(tmp_path):
+    p = tmp_path / "tiny.toml"
+    p.write_text(TINY)
+    return p
+
+
+def test_cli_run_status_report(plan_file, tmp_path, capsys):
+    folder = tmp_path / "L"
+    assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 0
+    state = load_state(folder)
+    assert state.stage == "done"
+    names = [m["name"] for m in state.members]
+    assert names == ["Idle", "WorkerRush", "bc", "main-g1", "exploiter-g1", "main-g2", "exploiter-g2"]
+    assert state.learners["main"].steps == 960
+    # every gauntlet went through the tournament runner into its own results store
+    for name in ("bc", "main-g1", "main-g2", "exploiter-g1"):
+        lines = (folder / "games" / name / "results.jsonl").read_text().splitlines()
+        recs = [json.loads(x) for x in lines]
+        assert recs and all(name in (r["p0"], r["p1"]) for r in recs)
+        # seats swapped: the challenger plays both seats
+        assert {r["p0"] == name for r in recs} == {True, False}
+    last = state.ratings[-1]["ratings"]
+    assert last["Idle"]["rating"] == 0.0 and set(last) >= {"bc", "main-g1", "main-g2"}
+    # training games were drawn from the mix, from both seats
+    chunks = [h for h in state.history if h["role"] == "main"]
+    assert sum(h["games"] for h in chunks) > 0
+    capsys.readouterr()
+    assert main(["league", "status", str(folder)]) == 0
+    out = capsys.readouterr().out
+    assert "main-g2" in out and "opponent mix of main" in out and "self_play" in out
+    assert main(["league", "report", str(folder)]) == 0
+    report = folder / "report"
+    for f in ("report.md", "ratings.png", "payoff.png", "training.png", "summary.json"):
+        assert (report / f).is_file() and (report / f).stat().st_size > 0, f
+    md = (report / "report.md").read_text()
+    assert "| main-g2 | main | 2 | 960 |" in md and "## Against the scripted bots" in md
+
+
+def test_resume_after_a_kill_in_training(plan_file, tmp_path, monkeypatch):
+    folder = tmp_path / "L"
+    real = LocalBackend.train
+    calls = {"n": 0}
+
+    def dying(self, plan, request):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return real(self, plan, request)
+
+    monkeypatch.setattr(LocalBackend, "train", dying)
+    with pytest.raises(KeyboardInterrupt):
+        run(LeagueConfig(str(plan_file), str(folder), verbose=False))
+    state = load_state(folder)
+    assert state.stage == "train" and state.learners["main"].chunk == 1
+    monkeypatch.setattr(LocalBackend, "train", real)
+    # demos and BC are not redone; training goes on from the first chunk's checkpoint
+    monkeypatch.setattr(LocalBackend, "collect_demos", lambda *a: pytest.fail("demos recorded again"))
+    monkeypatch.setattr(LocalBackend, "train_bc", lambda *a: pytest.fail("BC trained again"))
+    state = run(LeagueConfig(str(plan_file), str(folder), verbose=False))
+    assert state.stage == "done" and state.learners["main"].steps == 960
+
+
+def test_seat_swapped_venv_numbers_rows_and_envs_across_halves(plan_file):
+    plan = load_plan(plan_file)
+    venv = make_league_venv(plan, seed=1)
+    assert venv.num_envs == 4 and venv.num_rows == 4
+    assert list(venv.seats) == [0, 0, 1, 1] and list(venv.env_index) == [0, 1, 2, 3]
+    venv.set_opponent(3, "WorkerRush")
+    obs, masks = venv.reset(seed=5)
+    assert obs.shape == (4, *venv.observation_shape) and masks.shape[0] == 4
+    rng = np.random.default_rng(0)
+    ended = []
+    for _ in range(130):
+        actions = np.stack([rng.integers(0, n, size=4) for n in venv.action_nvec], axis=1)
+        obs, masks, rewards, dones, infos = venv.step(actions)
+        assert infos["learning"].all()
+        ended += infos["episodes"]
+    assert sorted(e["env"] for e in ended[:4]) == [0, 1, 2, 3]
+    assert {e["seat"] for e in ended if e["env"] >= 2} == {1}
+
+
+def test_phase_options_are_checked(plan_file, tmp_path):
+    plan = load_plan(plan_file)
+    assert demo_config(plan, tmp_path / "d").units == "harvesters"
+    assert bc_config(plan, tmp_path / "d", tmp_path / "b").hidden == (16, 16)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(TINY.replace("epochs = 2,", "epochs = 2, epoch = 3,"))
+    with pytest.raises(PlanError, match=r"bc\.options\.epoch is not a setting of BCConfig"):
+        bc_config(load_plan(bad), tmp_path / "d", tmp_path / "b")
+    bad.write_text(TINY.replace("masking = true,", "masking = true, seed = 4,"))
+    with pytest.raises(PlanError, match=r"a2c\.options\.seed is set by the league"):
+        run(LeagueConfig(str(bad), str(tmp_path / "B"), verbose=False))
+
+
+def test_unknown_bots_and_maps_stop_before_any_work(plan_file, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(TINY.replace('scripted = ["Idle", "WorkerRush"]', 'scripted = ["Idle", "NoSuchBot"]'))
+    with pytest.raises(PlanError, match=r"pool\.scripted\[1\]: unknown policy 'NoSuchBot'"):
+        run(LeagueConfig(str(bad), str(tmp_path / "B"), verbose=False))
+    bad.write_text(TINY.replace('maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]', 'maps = ["4x4/nope.xml"]'))
+    with pytest.raises(PlanError, match=r"league\.maps\[0\]"):
+        run(LeagueConfig(str(bad), str(tmp_path / "C"), verbose=False))
+    assert not (tmp_path / "B" / "demos").exists() and not (tmp_path / "C" / "demos").exists()

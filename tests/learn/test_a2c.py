@@ -1,0 +1,77 @@
+import csv
+
+import pytest
+import torch
+
+from beclone.learn.a2c import A2CConfig, A2CTrainer, evaluate_model, reward_weights, run
+from beclone.learn.checkpoint import read_checkpoint
+from beclone.learn.common import ConfigError
+from beclone.learn.model import build_network
+
+TINY = dict(
+    num_envs=2, n_steps=5, hidden=(32, 32), eval_episodes=2, log_every=200, checkpoint_every=400, max_cycles=300
+)
+
+
+def test_run_writes_folder_and_resumes(tmp_path):
+    out = tmp_path / "run"
+    r = run(A2CConfig(out=str(out), steps=400, **TINY))
+    assert r["steps"] == 400 and r["method"] == "ha"
+    for name in ("config.json", "run.json", "metrics.csv", "final.pt", "result.json", "checkpoints/last.pt"):
+        assert (out / name).is_file(), name
+    rows = list(csv.DictReader(open(out / "metrics.csv")))
+    assert [int(r["step"]) for r in rows] == [200, 400] and "losses/entropy" in rows[0]
+    assert set(r["eval"]) >= {"t_first_harvest", "t_first_return", "r", "returned"}
+    # asking for more steps continues from the last checkpoint
+    r2 = run(A2CConfig(out=str(out), steps=800, **TINY))
+    assert r2["resumed"] and r2["steps"] == 800
+    assert read_checkpoint(out / "checkpoints" / "last.pt")["meta"]["global_step"] == 800
+    assert [int(r["step"]) for r in csv.DictReader(open(out / "metrics.csv"))] == [200, 400, 600, 800]
+
+
+def test_bc_weights_are_transferred_unchanged(tmp_path):
+    from beclone.learn.checkpoint import save_checkpoint
+    from beclone.env.global_repr import GlobalRepresentation
+
+    rep = GlobalRepresentation(4, 4)
+    torch.manual_seed(3)
+    net = build_network(rep.observation_shape, rep.action_nvec, "mlp", (32, 32))
+    path = save_checkpoint(tmp_path / "bc.pt", net, rep.describe())
+    tr = A2CTrainer(A2CConfig(init=str(path), **TINY))
+    assert tr.cfg.method == "beclone"
+    for (k, a), b in zip(net.state_dict().items(), tr.model.state_dict().values()):
+        assert torch.equal(a, b), k
+    wrong = GlobalRepresentation(6, 6)
+    save_checkpoint(
+        tmp_path / "bc6.pt", build_network(wrong.observation_shape, wrong.action_nvec, "mlp", (8,)), wrong.describe()
+    )
+    with pytest.raises(Exception, match="representation"):
+        A2CTrainer(A2CConfig(init=str(tmp_path / "bc6.pt"), **TINY))
+
+
+def test_update_moves_towards_rewarded_actions():
+    tr = A2CTrainer(A2CConfig(masking=True, seed=5, **TINY))
+    before = [p.detach().clone() for p in tr.model.parameters()]
+    stats = tr.train(20)
+    assert tr.global_step >= 20 and set(stats) >= {"pg_loss", "value_loss", "entropy", "grad_norm"}
+    assert any(not torch.equal(a, b) for a, b in zip(before, tr.model.parameters()))
+    assert stats["grad_norm"] >= 0
+
+
+def test_masked_a2c_learns_to_harvest_on_4x4():
+    cfg = A2CConfig(masking=True, seed=1, num_envs=8, hidden=(64, 64), eval_episodes=4, max_cycles=2000)
+    tr = A2CTrainer(cfg)
+    tr.train(12_000)
+    e = evaluate_model(tr.model, cfg)
+    assert e["returned"] > 40 and e["t_first_harvest"] is not None
+
+
+def test_self_play_and_reward_presets():
+    tr = A2CTrainer(A2CConfig(opponent="self", **TINY))
+    assert tr.venv.num_rows == 4
+    tr.train(10)
+    assert reward_weights(A2CConfig(reward="shaped"))["shaping_empty_move"] == 1.0
+    with pytest.raises(ConfigError, match="reward"):
+        reward_weights(A2CConfig(reward="gold"))
+    with pytest.raises(ConfigError, match="reward_weights"):
+        reward_weights(A2CConfig(reward_weights={"gold": 1.0}))

@@ -1,0 +1,89 @@
+import csv
+
+import pytest
+
+from beclone.learn.bc import BCConfig, run
+from beclone.learn.checkpoint import load_model, read_checkpoint
+from beclone.learn.demos import DatasetError, DemoConfig, record
+
+KEEP = ("move", "harvest", "return")
+
+
+@pytest.fixture(scope="module")
+def datasets(tmp_path_factory):
+    root = tmp_path_factory.mktemp("bc")
+    common = dict(
+        maps=("6x6",),
+        experts=("WorkerDefense", "beclone.learn.evaluate:CeilingHarvester"),
+        max_cycles=600,
+        keep_types=KEEP,
+        units="harvesters",
+        next_obs=True,
+    )
+    # exploration data for the inverse-dynamics model (Torabi et al.): a random bot plus two harvesters
+    explore = common | {"experts": ("RandomBiased", "WorkerDefense", "beclone.learn.evaluate:CeilingHarvester")}
+    train = record(DemoConfig(out=str(root / "train"), games=12, seed=0, **explore))
+    # another expert's games: states the inverse-dynamics model was not trained on
+    other = record(DemoConfig(out=str(root / "other"), games=3, seed=50, **(common | {"experts": ("WorkerRush",)})))
+    only_states = record(DemoConfig(out=str(root / "states"), games=1, seed=70, state_only=True, **common))
+    single = record(DemoConfig(out=str(root / "single"), games=3, seed=0, **(common | {"experts": ("WorkerDefense",)})))
+    return root, train, other, only_states, single
+
+
+def test_bc_learns_the_expert_and_logs_each_epoch(datasets):
+    root, _, _, _, train = datasets
+    s = run(
+        BCConfig(
+            data=str(train), out=str(root / "run"), epochs=60, hidden=(64, 64), lr=3e-3, patience=60, batch_size=16
+        )
+    )
+    assert s["best"]["val_acc"] > 0.9
+    rows = list(csv.DictReader(open(root / "run" / "metrics.csv")))
+    assert len(rows) == 60 and {"val_acc_x", "val_acc_y", "val_acc_action", "val_acc_parameter"} <= set(rows[0])
+    model, payload = load_model(root / "run" / "final.pt")
+    assert payload["representation"]["observation_shape"] == [6, 6, 35]
+    assert read_checkpoint(root / "run" / "checkpoints" / "last.pt")["meta"]["epoch"] == 60
+    # resuming with more epochs continues from the last checkpoint
+    s2 = run(
+        BCConfig(
+            data=str(train), out=str(root / "run"), epochs=62, hidden=(64, 64), lr=3e-3, patience=60, batch_size=16
+        )
+    )
+    rows = list(csv.DictReader(open(root / "run" / "metrics.csv")))
+    assert [int(r["epoch"]) for r in rows][-3:] == [60, 61, 62] and s2["best"]
+
+
+def test_inverse_dynamics_recovers_expert_actions(datasets):
+    root, train, other, only_states, _ = datasets
+    s = run(
+        BCConfig(
+            data=str(other),
+            out=str(root / "idm"),
+            epochs=2,
+            idm_epochs=80,
+            hidden=(128,),
+            lr=3e-3,
+            batch_size=32,
+            inverse_dynamics=True,
+            idm_data=str(train),
+            patience=15,
+        )
+    )
+    # labels inferred from (state, next state) on another expert's games, never seen in training
+    assert s["idm"]["recovered_actions"] >= 0.85
+    assert s["idm"]["recovered_by_component"]["action"] == 1.0
+    assert s["idm"]["best_epoch"]["val_acc"] > 0.9  # held-out games of the exploration data
+    s = run(
+        BCConfig(
+            data=str(only_states),
+            out=str(root / "idm2"),
+            epochs=2,
+            idm_epochs=5,
+            hidden=(32,),
+            inverse_dynamics=True,
+            idm_data=str(train),
+        )
+    )
+    assert "recovered_actions" not in s["idm"] and s["samples"] > 0
+    with pytest.raises(DatasetError, match="no action labels"):
+        run(BCConfig(data=str(only_states), out=str(root / "bad"), epochs=1))

@@ -1,0 +1,103 @@
+import json
+
+import numpy as np
+import pytest
+
+from beclone.engine.maps import load_map
+from beclone.env.global_repr import GlobalRepresentation
+from beclone.learn.demos import DatasetError, DemoConfig, load_dataset, read_manifest, record
+
+HARVESTER = "beclone.learn.evaluate:CeilingHarvester"
+
+
+def _record(tmp_path, **kw):
+    opts = {"experts": (HARVESTER, "WorkerDefense"), "games": 2, "max_cycles": 300} | kw
+    cfg = DemoConfig(out=str(tmp_path / "d"), **opts)
+    return record(cfg)
+
+
+def test_dataset_matches_manifest_and_masks(tmp_path):
+    out = _record(tmp_path, next_obs=True)
+    m = read_manifest(out)
+    ds = load_dataset(out, GlobalRepresentation(4, 4).describe())
+    assert len(ds) == m["samples"] == sum(m["samples_by_action_type"].values()) > 0
+    assert m["representation"]["name"] == "global" and m["maps"] == ["4x4/baseTwoWorkersMaxResources4x4.xml"]
+    assert set(m["expert_scores"]) == {f"4x4|{HARVESTER}", "4x4|WorkerDefense"}
+    assert ds.obs.shape[1:] == (4, 4, 35) and ds.next_obs.shape == ds.obs.shape
+    # every label is allowed by its own mask, component by component
+    offsets = np.concatenate([[0], np.cumsum([4, 4, 4, 4])[:-1]])
+    assert ds.masks[np.arange(len(ds))[:, None], ds.actions + offsets].all()
+    # the expert's first commands: both workers harvest at cycle 0, the second seen with the first issued
+    first = ds.actions[ds.time == 0]
+    assert {tuple(a) for a in first if a[2] == 2} == {(1, 0, 2, 3), (0, 1, 2, 0)}
+    assert any(not np.array_equal(ds.obs[i], ds.obs[0]) for i in np.flatnonzero(ds.time == 0))
+
+
+def test_labels_decode_to_the_expert_command(tmp_path):
+    out = _record(tmp_path, experts=(HARVESTER,), games=1)
+    ds = load_dataset(out)
+    gs = load_map("4x4/baseTwoWorkersMaxResources4x4.xml").new_game()
+    rep = GlobalRepresentation(4, 4)
+    decoded = {}
+    for i in range(3):  # the three commands of cycle 0: the base waits, both workers harvest
+        assert ds.time[i] == 0
+        ((uid, action),) = rep.decode(gs, 0, ds.actions[i])
+        assert uid == ds.unit[i]
+        decoded[gs.unit(uid).type.name, str(action).split("(")[0]] = (
+            decoded.get((gs.unit(uid).type.name, str(action).split("(")[0]), 0) + 1
+        )
+    assert decoded == {("Base", "wait"): 1, ("Worker", "harvest"): 2}
+
+
+def test_type_and_unit_filters(tmp_path):
+    out = _record(tmp_path, experts=("WorkerDefense",), keep_types=("move", "harvest", "return"), units="harvesters")
+    m = read_manifest(out)
+    assert m["samples_by_action_type"]["wait"] == 0 and m["samples_by_action_type"]["harvest"] > 0
+    assert m["skipped"]["type_filtered"] > 0
+    with pytest.raises(DatasetError, match="keep_types"):
+        _record(tmp_path, keep_types=("fly",), force=True)
+
+
+def test_damaged_or_foreign_datasets_are_refused(tmp_path):
+    out = _record(tmp_path, experts=(HARVESTER,), games=1)
+    with pytest.raises(DatasetError, match="already exists"):
+        _record(tmp_path, experts=(HARVESTER,), games=1)
+    with pytest.raises(DatasetError, match="representation"):
+        load_dataset(out, GlobalRepresentation(6, 6).describe())
+    manifest = json.loads((out / "manifest.json").read_text())
+    manifest["samples"] += 1
+    (out / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(DatasetError, match="samples"):
+        load_dataset(out)
+    shard = out / manifest["shards"][0]["file"]
+    shard.write_bytes(shard.read_bytes()[:-10] + b"0123456789")
+    with pytest.raises(DatasetError, match="sha256"):
+        load_dataset(out)
+    with pytest.raises(DatasetError, match="no such folder"):
+        load_dataset(tmp_path / "nothing")
+
+
+class _Crash:
+    def __init__(self):
+        self.calls = 0
+
+    def reset(self, player, view):
+        pass
+
+    def act(self, view):
+        self.calls += 1
+        if self.calls > 50:
+            raise RuntimeError("interrupted")
+        return []
+
+
+def test_interrupted_recording_leaves_nothing(tmp_path, monkeypatch):
+    import beclone.policy
+
+    real = beclone.policy.make_policy
+    monkeypatch.setattr(
+        beclone.policy, "make_policy", lambda spec, **kw: _Crash() if spec == "crash" else real(spec, **kw)
+    )
+    with pytest.raises(RuntimeError, match="interrupted"):
+        record(DemoConfig(out=str(tmp_path / "d"), experts=("crash",), games=2))
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,56 @@
+import numpy as np
+import pytest
+import torch
+
+from beclone.learn.model import MASKED_LOGIT, ActorCritic, InverseDynamics, MaskedCategorical, NetConfig, build_network
+
+NVEC = (4, 4, 4, 4)
+
+
+def test_mlp_and_conv_shapes():
+    for encoder in ("mlp", "conv"):
+        net = build_network((4, 4, 35), NVEC, encoder, (32, 32))
+        logits, value = net(torch.zeros(3, 4, 4, 35))
+        assert logits.shape == (3, 16) and value.shape == (3,)
+        assert torch.allclose(net.logits(torch.zeros(3, 4, 4, 35)), logits)
+
+
+def test_unknown_encoder_is_refused():
+    with pytest.raises(ValueError, match="encoder"):
+        ActorCritic(NetConfig("transformer", (8,), (4, 4, 35), NVEC))
+
+
+def test_unmasked_matches_torch_categoricals():
+    logits = torch.randn(5, 16)
+    d = MaskedCategorical(logits, NVEC)
+    acts = torch.tensor([[0, 1, 2, 3]] * 5)
+    parts = torch.split(logits, list(NVEC), dim=1)
+    ref_lp = sum(torch.distributions.Categorical(logits=p).log_prob(acts[:, i]) for i, p in enumerate(parts))
+    ref_h = sum(torch.distributions.Categorical(logits=p).entropy() for p in parts)
+    assert torch.allclose(d.log_prob(acts), ref_lp, atol=1e-5)
+    assert torch.allclose(d.entropy(), ref_h, atol=1e-5)
+
+
+def test_masked_entries_are_never_sampled_and_have_no_entropy():
+    logits = torch.zeros(200, 16)
+    mask = torch.zeros(200, 16, dtype=torch.bool)
+    mask[:, [1, 4 + 2, 8 + 0, 8 + 3, 12 + 3]] = True
+    d = MaskedCategorical(logits, NVEC, mask)
+    s = d.sample(torch.Generator().manual_seed(0))
+    assert (s[:, 0] == 1).all() and (s[:, 1] == 2).all() and (s[:, 3] == 3).all()
+    assert set(s[:, 2].tolist()) <= {0, 3}
+    ent = d.component_entropies()
+    assert torch.allclose(ent[:, 0], torch.zeros(200), atol=1e-6)
+    assert torch.allclose(ent[:, 2], torch.full((200,), float(np.log(2))), atol=1e-5)
+    assert d._parts[0][0, 0] < MASKED_LOGIT / 2
+
+
+def test_all_false_component_stays_a_distribution():
+    d = MaskedCategorical(torch.zeros(1, 16), NVEC, torch.zeros(1, 16, dtype=torch.bool))
+    assert torch.isfinite(d.entropy()).all()
+    assert d.sample().shape == (1, 4)
+
+
+def test_inverse_dynamics_shape():
+    idm = InverseDynamics(NetConfig("mlp", (16,), (4, 4, 35), NVEC))
+    assert idm(torch.zeros(2, 4, 4, 35), torch.zeros(2, 4, 4, 35)).shape == (2, 16)
