@@ -47,13 +47,12 @@ action's cost must fit the player's money.
 
 from __future__ import annotations
 
+from agents.pathfinding import Geometry, geometry, pathfinder
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.state import Unit
 from beclone.engine.units import UnitType
 from beclone.engine.view import View
 from beclone.policy import Policy, PolicyError
-
-from agents.pathfinding import Geometry, geometry, pathfinder
 
 WAIT10 = UnitAction(NONE, 10)
 _MOVES = tuple(UnitAction(MOVE, d) for d in range(4))

@@ -11,6 +11,8 @@ from beclone.policy import Policy
 
 
 class ExampleBot(Policy):
+    """Example: bases train workers, the first worker gathers, the rest attack the nearest enemy."""
+
     name = "ExampleBot"
 
     def act(self, view):
@@ -24,8 +26,8 @@ class ExampleBot(Policy):
             if not u.type.can_move:  # a building: train a worker whenever it can
                 choice = next((a for a in legal if a.type == PRODUCE and a.unit_type == "Worker"), None)
             elif u.id == workers[0]:  # the first worker: harvest or return when next to it, else walk there
-                homes = [b for b in mine if b.type.is_stockpile]
-                choice = first(legal, RETURN, HARVEST) or step(u, homes if u.resources else view.resource_units(), legal)
+                goals = [b for b in mine if b.type.is_stockpile] if u.resources else view.resource_units()
+                choice = first(legal, RETURN, HARVEST) or step(u, goals, legal)
             else:  # everyone else: hit what is in range, else walk to the nearest enemy
                 choice = first(legal, ATTACK) or step(u, view.enemy_units(), legal)
             actions.append((u.id, choice or wait(10)))

@@ -33,11 +33,10 @@ unit-list order (0 when there is none, so the unit always engages).
 
 from __future__ import annotations
 
+from agents.abstraction import AbstractionLayerAI, Frame, Harvest
 from beclone.engine.state import Unit
 from beclone.engine.units import UnitType
 from beclone.engine.view import View
-
-from agents.abstraction import AbstractionLayerAI, Frame, Harvest
 
 
 def _closest(u: Unit, candidates: list[Unit]) -> tuple[Unit | None, int]:

@@ -3,8 +3,10 @@
     python3 benchmarks/bots.py [--seconds S] [--profile] [--no-skip]
 
 For each pairing it plays whole games (cycle limit 3000, microRTS defaults)
-until ``--seconds`` have passed (at least one game) and prints game cycles per
-second and games per second. By default the match loop fast-forwards over
+until ``--seconds`` of CPU time have passed (at least one game) and prints game
+cycles and games per second of this process's CPU time (on a busy shared
+machine wall-clock rates mostly measure the other processes), plus the
+wall-clock rate. By default the match loop fast-forwards over
 cycles in which no unit of either player is idle (exact for these bots);
 ``--no-skip`` measures every cycle being simulated and every bot being asked.
 ``--profile`` adds the top functions by own time for each pairing (cProfile).
@@ -41,17 +43,17 @@ def _noop(gs) -> None:
     pass
 
 
-def measure(map_name: str, a: str, b: str, seconds: float, skip: bool) -> tuple[int, int, float]:
-    """(games, cycles, elapsed seconds) of repeated games between fresh bots."""
+def measure(map_name: str, a: str, b: str, seconds: float, skip: bool) -> tuple[int, int, float, float]:
+    """(games, cycles, CPU seconds, wall seconds) of repeated games between fresh bots."""
     games = cycles = 0
-    t0 = time.perf_counter()
+    c0, w0 = time.process_time(), time.perf_counter()
     while True:
         r = play_match(map_name, make_policy(a), make_policy(b), on_cycle=None if skip else _noop)
         games += 1
         cycles += r.cycles
-        elapsed = time.perf_counter() - t0
-        if elapsed >= seconds:
-            return games, cycles, elapsed
+        cpu = time.process_time() - c0
+        if cpu >= seconds:
+            return games, cycles, cpu, time.perf_counter() - w0
 
 
 def profile(map_name: str, a: str, b: str, top: int = 12) -> str:
@@ -74,12 +76,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-skip", action="store_true", help="simulate and ask the bots every cycle")
     args = ap.parse_args(argv)
     make_policy("WorkerRush")  # import the bots before timing
-    print(f"{'pairing':52} {'games':>6} {'cycles/s':>10} {'games/s':>8} {'Java':>8} {'ratio':>6}")
+    head = f"{'pairing':50} {'games':>5} {'cycles/s':>9} {'games/s':>7} {'wall c/s':>9} {'Java':>8} {'ratio':>5}"
+    print(head)
     for map_name, a, b, java in PAIRINGS:
-        games, cycles, elapsed = measure(map_name, a, b, args.seconds, not args.no_skip)
-        cps = cycles / elapsed
+        games, cycles, cpu, wall = measure(map_name, a, b, args.seconds, not args.no_skip)
+        cps = cycles / cpu
         label = f"{a} vs {b} on {map_name.split('/')[-1]}"
-        print(f"{label:52} {games:>6} {cps:>10,.0f} {games / elapsed:>8.1f} {java:>8,} {cps / java:>6.2f}")
+        print(
+            f"{label:50} {games:>5} {cps:>9,.0f} {games / cpu:>7.1f} {cycles / wall:>9,.0f} {java:>8,} {cps / java:>5.2f}"
+        )
         if args.profile:
             print(profile(map_name, a, b))
             print()

@@ -23,7 +23,10 @@ Usage::
 
     python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only selfplay-4 ...] [--profile]
 
-``--profile`` prints the top functions by own time for each configuration.
+``--profile`` prints the top functions by own time for each configuration;
+``--supersuit`` adds ``supersuit-4``: the same 4 self-play games on 16x16
+through SuperSuit's ``pettingzoo_env_to_vec_env_v1`` + ``concat_vec_envs_v1``
+over the PettingZoo env (masks as tuples of per-component arrays).
 """
 
 from __future__ import annotations
@@ -93,6 +96,39 @@ def run(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
     return out
 
 
+def run_supersuit(rep: str, steps: int, seed: int) -> dict:
+    """4 self-play games on 16x16 through SuperSuit (``supersuit_vec_env``), for comparison."""
+    from beclone.env.vector import supersuit_vec_env
+
+    venv = supersuit_vec_env(4, map=CONFIGS["selfplay-4"][0], representation=rep, max_cycles=2000)
+    nvec = venv.action_space.nvec
+    rng = np.random.default_rng(seed)
+    obs, _ = venv.reset(seed=seed)
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    env_time = 0.0
+    for _ in range(steps):
+        masks = np.concatenate(obs["action_mask"], axis=1).astype(bool)
+        a = sample_masked(rng, masks, nvec)
+        s = time.perf_counter()
+        obs, *_ = venv.step(a)
+        env_time += time.perf_counter() - s
+    wall = time.perf_counter() - t0
+    cpu = time.process_time() - c0
+    venv.close()
+    rows = venv.num_envs
+    return {
+        "config": "supersuit-4",
+        "repr": rep,
+        "rows": rows,
+        "rows/s": rows * steps / wall,
+        "rows/cpu-s": rows * steps / cpu,
+        "cycles/s": 4 * steps / wall,
+        "env %": 100.0 * env_time / wall,
+        "episodes": 0,
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--steps", type=int, default=2000)
@@ -100,6 +136,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="*", default=list(CONFIGS), choices=list(CONFIGS))
     ap.add_argument("--repr", nargs="*", default=["gridnet", "global"], choices=["gridnet", "global"])
     ap.add_argument("--profile", action="store_true")
+    ap.add_argument("--supersuit", action="store_true", help="also time 4 self-play games through SuperSuit")
     args = ap.parse_args(argv)
     print(
         f"{'config':<11} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} "
@@ -115,6 +152,14 @@ def main(argv: list[str] | None = None) -> int:
             )
             if "profile" in r:
                 print(r["profile"])
+    if args.supersuit:
+        for rep in args.repr:
+            r = run_supersuit(rep, max(1, args.steps // 4), args.seed)
+            print(
+                f"{r['config']:<11} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
+                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {'':>8} {GYM_MICRORTS['selfplay-4']:>12} "
+                f"{r['rows/s'] / GYM_MICRORTS['selfplay-4']:>6.2f}"
+            )
     return 0
 
 

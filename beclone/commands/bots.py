@@ -1,42 +1,33 @@
-"""List the registered bots: the name ``--p0``/``--p1`` accept and the class it names.
+"""List the registered bots: the names ``--p0``/``--p1`` accept, the class each names and its summary.
 
 Besides these names, a bot spec may be ``package.module:Class``,
-``path/to/file.py:Class`` or ``checkpoint:PATH``. ``--check`` also imports each
-class and makes sure it is a policy (has ``reset`` and ``act``).
+``path/to/file.py:Class`` or ``checkpoint:PATH``. ``--check`` also creates
+every bot once, which makes sure each class takes no required arguments and
+has ``reset`` and ``act``.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from beclone.policy import _REGISTRY, check_policy, make_policy, registered
+from beclone.policy import make_policy, registered, resolve
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--check", action="store_true", help="import and instantiate every registered bot")
-
-
-def _summary(cls: type) -> str:
-    doc = (cls.__doc__ or "").strip().splitlines()
-    return doc[0] if doc else ""
+    parser.add_argument("--check", action="store_true", help="also create every registered bot once")
 
 
 def run(args: argparse.Namespace) -> int:
-    names = registered()
     rows = []
-    for name in names:
-        target = _REGISTRY[name]
-        line = ""
+    for name in registered():
+        target = resolve(name)
         if args.check:
-            from beclone.policy import resolve
-
-            cls = resolve(name)
-            check_policy(make_policy(name), name)
-            line = _summary(cls)
-        rows.append((name, target, line))
+            make_policy(name)
+        doc = (getattr(target, "__doc__", None) or "").strip().splitlines()
+        rows.append((name, f"{target.__module__}:{target.__qualname__}", doc[0] if doc else ""))
     w0 = max(len(r[0]) for r in rows)
     w1 = max(len(r[1]) for r in rows)
-    for name, target, line in rows:
-        print(f"{name.ljust(w0)}  {target.ljust(w1)}  {line}".rstrip())
+    for name, target, summary in rows:
+        print(f"{name.ljust(w0)}  {target.ljust(w1)}  {summary}".rstrip())
     print("\nalso: package.module:Class, path/to/file.py:Class, checkpoint:PATH")
     return 0

@@ -1,7 +1,7 @@
 """The BeClone pipeline on one map with built-in defaults: demos, BC, A2C, evaluation and a report.
 
 ``beclone pipeline`` (4x4 map, WorkerRush and WorkerDefense demonstrations, BC,
-A2C from the BC weights and from scratch, 200k steps each) finishes in a few
+A2C from the BC weights and from scratch, 150k steps each) finishes in a few
 minutes on 2 cores and writes ``runs/pipeline/report.md``.
 """
 
@@ -17,6 +17,7 @@ HELP = {
     "experts": "demonstration experts",
     "demo_games": "demonstration games per expert",
     "bc_epochs": "BC epochs",
+    "restrict_demos": "experts play only the commands the learner can give",
     "steps": "A2C env steps per method",
     "masking": "masked A2C",
     "reward": "reward preset: paper, completed or shaped",

@@ -106,7 +106,19 @@ def format_result(r: MatchResult) -> str:
     rows = []
     for i, p in enumerate(r.players):
         by_type = ", ".join(f"{k} {v}" for k, v in sorted(p.produced_by_type.items())) or "-"
-        rows.append((str(i), p.name, str(p.harvested), str(p.returned), str(p.produced), str(p.lost), str(p.killed), str(p.invalid), by_type))
+        rows.append(
+            (
+                str(i),
+                p.name,
+                str(p.harvested),
+                str(p.returned),
+                str(p.produced),
+                str(p.lost),
+                str(p.killed),
+                str(p.invalid),
+                by_type,
+            )
+        )
     widths = [max(len(row[c]) for row in [cols, *rows]) for c in range(len(cols))]
     for row in [cols, *rows]:
         lines.append("  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip())

@@ -12,6 +12,7 @@ map is reported in one sentence with exit status 2.
 from __future__ import annotations
 
 import argparse
+import sys
 
 from beclone.engine.game import CONFLICT_POLICIES
 from beclone.engine.maps import load_map
@@ -39,8 +40,7 @@ def run(args: argparse.Namespace) -> int:
         from beclone.engine.render import replay_frames, save_gif
 
         if args.every < 1 or args.cell < 8 or args.fps <= 0:
-            parser_error = "--every must be >= 1, --cell >= 8 and --fps > 0"
-            print(f"beclone replay: error: {parser_error}")
+            print("beclone replay: error: --every must be >= 1, --cell >= 8 and --fps > 0", file=sys.stderr)
             return 2
         frames, result = replay_frames(args.trace, gs, every=args.every, cell=args.cell)
     else:

@@ -27,6 +27,7 @@ HELP = {
     "demo_games": "demonstration games per expert",
     "keep_types": "demonstrated action types kept",
     "bc_epochs": "BC epochs",
+    "restrict_demos": "experts play only the commands the learner can give",
     "num_envs": "parallel games per run",
     "n_steps": "rollout horizon",
     "reward": "reward preset: paper, completed or shaped",

@@ -1,15 +1,17 @@
 """The PettingZoo face of the engine: a two-player parallel env, its representations and a batched runner.
 
-==========================  ===============================================================
- name                        what
-==========================  ===============================================================
- ``parallel_env(...)``       the two-player PettingZoo ``ParallelEnv`` (see ``parallel.py``)
- ``env(...)``                the same game as an AEC env (``parallel_to_aec``)
- ``representation(...)``     a representation by name: "global" (the paper's, see
-                             ``global_repr.py``) or "gridnet" (gym-microrts's, ``gridnet.py``)
- ``VecEnv``                  N games batched for learning (``vector.py``)
- ``SingleAgentEnv``          one seat as a Gymnasium env, the other a bot (``single_agent.py``)
-==========================  ===============================================================
+================================  ===============================================================
+ name                              what
+================================  ===============================================================
+ ``parallel_env(...)``             the two-player PettingZoo ``ParallelEnv`` (see ``parallel.py``)
+ ``env(...)``                      the same game as an AEC env (``parallel_to_aec``)
+ ``representation(...)``           a representation by name: "global" (the paper's, see
+                                   ``global_repr.py``) or "gridnet" (gym-microrts's, ``gridnet.py``)
+ ``VecEnv``                        N games batched for learning (``vector.py``)
+ ``SingleAgentEnv``                one seat as a Gymnasium env, the other a bot (``single_agent.py``)
+ ``vector.supersuit_vec_env``      copies of the parallel env through SuperSuit (``vector.py``)
+ ``vector.SuperSuitStyleVecEnv``   ``VecEnv`` behind SuperSuit's vector interface (``vector.py``)
+================================  ===============================================================
 
 Importing this package registers ``beclone/MicroRTS-v0`` with PettingZoo's
 registry, so ``pettingzoo.make("parallel", "beclone/MicroRTS-v0", map=...)``

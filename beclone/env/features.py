@@ -66,7 +66,25 @@ def write_observations(rep, out: np.ndarray, rows: list[int], tables: list[list]
     n = sum(counts)
     if n == 0:
         return
-    tab = np.array([r for t in tables for r in t], dtype=np.int64).reshape(n, 6)
+    # rows of one game share its table (self-play): convert each table once
+    first: dict[int, int] = {}
+    unique: list = []
+    starts = []
+    total = 0
+    for t in tables:
+        k = id(t)
+        if k not in first:
+            first[k] = total
+            total += len(t)
+            unique.append(t)
+        starts.append(first[k])
+    base = np.array([r for t in unique for r in t], dtype=np.int64).reshape(-1, 6)
+    if len(unique) == len(tables):
+        tab = base
+    else:
+        start_of = np.repeat(np.array(starts, dtype=np.int64), counts)
+        offsets = np.arange(n, dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
+        tab = base[start_of + offsets]
     row_of = np.repeat(np.array(rows, dtype=np.int64), counts)
     seat_of = np.repeat(np.array(seats, dtype=np.int64), counts)
     cells = tab[:, 0]

@@ -57,6 +57,9 @@ duration and counts it; a cell without an own idle unit gives no command.
 Both are counted as invalid in the env's ``infos``. When the player has no
 idle unit, every component allows only 0 and the action is a no-op.
 
+With ``partial=True`` the non-own units a player cannot see are left out of
+its observation (their cells read as empty).
+
 With ``rotate=True`` player 1 sees the board turned 180 degrees (cell
 ``(x, y)`` at ``(w-1-x, h-1-y)``, directions up/down and left/right swapped)
 and its actions are mapped back, so one network can play both seats.

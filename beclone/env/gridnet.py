@@ -21,19 +21,19 @@ clipped to the group's last plane; an empty cell sets plane 0 of every group):
 Action, ``MultiDiscrete`` of ``height * width * 7`` entries, cell after cell in
 row-major order (cell ``x + y * width``), 7 entries per cell:
 
-===  ============  ====  =====================================================
- k    component     n     meaning
-===  ============  ====  =====================================================
- 0    type          6     none, move, harvest, return, produce, attack
- 1    move dir      4     up, right, down, left
- 2    harvest dir   4
- 3    return dir    4
- 4    produce dir   4
- 5    produce type  7     unit-type id: Resource 0, Base 1, Barracks 2, Worker 3,
-                          Light 4, Heavy 5, Ranged 6
- 6    attack        49    target in the 7x7 window centred on the unit:
-                          ``(dy + 3) * 7 + (dx + 3)``
-===  ============  ====  =====================================================
+===  =============  ====  ====================================================
+ k    component      n     meaning
+===  =============  ====  ====================================================
+ 0    type           6     none, move, harvest, return, produce, attack
+ 1    move dir       4     up, right, down, left
+ 2    harvest dir    4
+ 3    return dir     4
+ 4    produce dir    4
+ 5    produce type   7     unit-type id: Resource 0, Base 1, Barracks 2, Worker 3,
+                           Light 4, Heavy 5, Ranged 6
+ 6    attack         49    target in the 7x7 window centred on the unit:
+                           ``(dy + 3) * 7 + (dx + 3)``
+===  =============  ====  ====================================================
 
 Mask, ``(height * width * 78,)`` (reshape to gym-microrts's ``(h*w, 78)``):
 per cell the seven component masks joined (6 + 4 + 4 + 4 + 4 + 7 + 49) from
@@ -49,6 +49,10 @@ or cost clashes with the pending actions of both players or with a command
 accepted before it is dropped, as ``PlayerAction.fromVectorAction`` does
 (the money check, as there, applies once some money is reserved). The
 surviving commands then go through the engine's ``issue``.
+
+With ``partial=True`` the non-own units a player cannot see are left out
+(their cells read as empty); gym-microrts's ``partial_obs`` instead adds two
+visibility planes (29 in all), which this layout does not have.
 
 With ``rotate=True`` player 1 sees the board turned 180 degrees: cell ``c``
 shows at ``h*w - 1 - c``, directions up/down and left/right swap, the attack
@@ -105,6 +109,7 @@ class GridnetRepresentation:
         self.action_nvec = np.tile(np.array(CELL_NVEC, dtype=np.int64), hw)
         self.mask_size = hw * CELL_MASK
         self._splits = np.cumsum(self.action_nvec)[:-1]
+        self._noop = UnitAction(NONE, self.noop_duration)
         self._offsets = _PLANE_OFFSETS
         self._tops = _PLANE_TOPS
         self._template = empty_template(hw, N_PLANES, _PLANE_OFFSETS)
@@ -232,34 +237,42 @@ class GridnetRepresentation:
             own.sort(key=lambda u: u._x + u._y * w)
         own_cells = [u._x + u._y * w for u in own]
         rows = acts[[hw - 1 - c for c in own_cells] if flip else own_cells].tolist()
+        noop = self._noop
+        money_on = any(used_money)
         for u, a in zip(own, rows):
-            ua = self._cell_action(u, a, flip)
-            if ua is None:
-                dropped += 1
-                continue
-            t = ua.type
-            cell, cost, p = -1, 0, u._player
-            if t == MOVE or t == PRODUCE:
-                d = ua.parameter
-                cell = u._x + DX[d] + (u._y + DY[d]) * w
-                if t == PRODUCE:
-                    cost = utt[ua.unit_type].cost
-            if cell >= 0 and cell in used_cells:
-                dropped += 1
-                continue
-            clash = False
-            for i, m in enumerate(used_money):
-                if m:
-                    total = m + (cost if i == p else 0)
-                    if total > 0 and total > money[i]:
-                        clash = True
-                        break
-            if clash:
-                dropped += 1
-                continue
-            if cell >= 0:
+            cell, cost, p = None, 0, u._player
+            if a[0] == NONE:
+                ua = noop
+            else:
+                ua = self._cell_action(u, a, flip)
+                if ua is None:
+                    dropped += 1
+                    continue
+                t = ua.type
+                if t == MOVE or t == PRODUCE:
+                    d = ua.parameter
+                    cell = u._x + DX[d] + (u._y + DY[d]) * w
+                    if cell in used_cells:
+                        dropped += 1
+                        continue
+                    if t == PRODUCE:
+                        cost = utt[ua.unit_type].cost
+            if money_on:
+                clash = False
+                for i, m in enumerate(used_money):
+                    if m:
+                        total = m + (cost if i == p else 0)
+                        if total > 0 and total > money[i]:
+                            clash = True
+                            break
+                if clash:
+                    dropped += 1
+                    continue
+            if cell is not None:  # off-board targets too, as the reference's position set
                 used_cells.add(cell)
-            used_money[p] += cost
+            if cost:
+                used_money[p] += cost
+                money_on = True
             out.append((u._id, ua))
         return out, dropped
 

@@ -3,27 +3,29 @@
 ``beclone.env.parallel_env(**options)`` builds one; every option has the
 default of the paper's harvest benchmark setting where one exists:
 
-==================  ========================================  =================================================
- option              default                                   meaning
-==================  ========================================  =================================================
- map                 ``4x4/baseTwoWorkersMaxResources4x4.xml``  a map name or path
- representation      ``"global"``                              ``"global"`` (the paper's) or ``"gridnet"``
-                                                               (gym-microrts's layouts)
- repr_options        ``{}``                                    keyword options of the representation
-                                                               (``rotate``, ``egocentric``, ``full_actions``...)
- max_cycles          2000                                      truncation after this many cycles
- utt                 2                                         unit-type table version (1, 2, 3)
- conflicts           ``"cancel-both"``                         the engine's conflict policy
- partial             False                                     partial observability
- reward_weights      :data:`beclone.env.rewards.DEFAULT_WEIGHTS`  weights by component name
- opponent            None                                      a policy spec or object for one seat; only the
-                                                               other agent then acts (``"Idle"`` for the
-                                                               paper's harvest benchmark)
- opponent_seat       1                                         the seat the opponent plays
- render_mode         None                                      ``"ansi"`` (text), ``"rgb_array"`` (the engine's
-                                                               picture, 32 pixels a cell) or ``"human"`` (prints
-                                                               the coloured text board)
-==================  ========================================  =================================================
+==================  ==============================================  ==========================================
+ option              default                                         meaning
+==================  ==============================================  ==========================================
+ map                 ``4x4/baseTwoWorkersMaxResources4x4.xml``       a map name or path
+ representation      ``"global"``                                    ``"global"`` (the paper's) or
+                                                                     ``"gridnet"`` (gym-microrts's layouts)
+ repr_options        ``{}``                                          keyword options of the representation
+                                                                     (``rotate``, ``egocentric``,
+                                                                     ``full_actions``, ...)
+ max_cycles          2000                                            truncation after this many cycles
+ utt                 2                                               unit-type table version (1, 2, 3)
+ conflicts           ``"cancel-both"``                               the engine's conflict policy
+ partial             False                                           partial observability
+ reward_weights      :data:`beclone.env.rewards.DEFAULT_WEIGHTS`     weights by component name
+ opponent            None                                            a policy spec or object for one seat;
+                                                                     only the other agent then acts
+                                                                     (``"Idle"`` for the paper's harvest
+                                                                     benchmark)
+ opponent_seat       1                                               the seat the opponent plays
+ render_mode         None                                            ``"ansi"`` (text), ``"rgb_array"`` (the
+                                                                     engine's picture, 32 pixels a cell) or
+                                                                     ``"human"`` (prints the coloured board)
+==================  ==============================================  ==========================================
 
 Agents are ``player_0`` and ``player_1`` (only the learner's when an
 opponent is given). One ``step`` is one game cycle: every agent's action is

@@ -9,7 +9,7 @@ nothing relies on a row's parity.
 =================  ==================================  ============================================
  name               shape                               meaning
 =================  ==================================  ============================================
- obs                (num_rows, *observation_shape)      float32, the representation's observation
+ obs                ``(num_rows, *obs_shape)``          float32, the representation's observation
  masks              (num_rows, sum(action_nvec))        bool, the flat mask of every component
  actions            (num_rows, len(action_nvec))        int, one action vector per row
  rewards            (num_rows,)                         float32, weighted sum of the components
@@ -32,6 +32,11 @@ observation is the new game's first one, and ``episodes`` holds the ended
 game's record: ``row, env, seat, return, length, winner, harvested, returned,
 first_harvest_cycle, first_return_cycle (-1 when none), reward_components``
 (totals by name), plus ``truncated`` and ``invalid``.
+
+``obs``, ``masks``, ``rewards``, ``dones`` and the arrays in ``infos`` are
+the runner's own buffers, rewritten in place by the next step (the rows of a
+game in which nothing was issued and nothing finished are left as they are:
+they are still exact). Copy what you keep and do not write into them.
 
 Game seeds: ``reset(seed)`` gives game ``i`` the seed ``seed + i`` for its
 first episode and derives later episodes' seeds from ``(seed, i, episode)``,
@@ -470,3 +475,63 @@ def supersuit_vec_env(num_envs: int = 8, *, num_cpus: int = 0, base_class: str =
     venv.seats = np.array(seats * num_envs, dtype=np.int64)
     venv.env_index = np.repeat(np.arange(num_envs), len(agents))
     return venv
+
+
+class SuperSuitStyleVecEnv:
+    """:class:`VecEnv` behind the interface of SuperSuit's ``concat_vec_envs_v1`` (gymnasium base class).
+
+    For code written against SuperSuit's vector env (CleanRL's PettingZoo
+    scripts, for instance): ``reset(seed) -> (obs, infos)`` and
+    ``step(actions) -> (obs, rewards, terminations, truncations, infos)``,
+    ``obs`` a dict ``{"observation": (rows, ...), "action_mask": tuple of
+    (rows, n_i) int8 arrays}``, ``infos`` a list of per-row dicts. What it
+    adds to SuperSuit: one process at SuperSuit's speed or better, seeds that
+    never overlap, ``seats``/``env_index`` bookkeeping, per-row
+    ``reward_components`` and ``invalid``, and an ``episode`` record in the
+    info of a row whose game just ended. What it lacks: the ended game's last
+    observation (``terminal_observation``); the row's observation is already
+    the next game's first one.
+    """
+
+    def __init__(self, venv: VecEnv):
+        from gymnasium import spaces
+
+        self.venv = venv
+        self.num_envs = venv.num_rows
+        self.seats = venv.seats
+        self.env_index = venv.env_index
+        rep = venv.representation
+        self.observation_space = spaces.Dict(
+            {
+                "observation": spaces.Box(0.0, 1.0, rep.observation_shape, np.float32),
+                "action_mask": spaces.Tuple(tuple(spaces.Box(0, 1, (int(n),), np.int8) for n in rep.action_nvec)),
+            }
+        )
+        self.action_space = spaces.MultiDiscrete(rep.action_nvec)
+        self.single_observation_space = self.observation_space
+        self.single_action_space = self.action_space
+        self._splits = np.cumsum(rep.action_nvec)[:-1]
+
+    def _obs(self, obs: np.ndarray, masks: np.ndarray) -> dict:
+        return {
+            "observation": obs.copy(),
+            "action_mask": tuple(np.split(masks.astype(np.int8), self._splits, axis=1)),
+        }
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        obs, masks = self.venv.reset(seed=seed)
+        return self._obs(obs, masks), [{} for _ in range(self.num_envs)]
+
+    def step(self, actions):
+        obs, masks, rewards, dones, info = self.venv.step(np.asarray(actions).reshape(self.num_envs, -1))
+        trunc = info["truncated"]
+        infos = [
+            {"reward_components": info["reward_components"][r].copy(), "invalid": int(info["invalid"][r])}
+            for r in range(self.num_envs)
+        ]
+        for ep in info["episodes"]:
+            infos[ep["row"]]["episode"] = ep
+        return self._obs(obs, masks), rewards.copy(), dones & ~trunc, trunc.copy(), infos
+
+    def close(self) -> None:
+        self.venv.close()

@@ -18,7 +18,8 @@ file, the field and what was expected.
  ``[bc]``                  ``options`` (table passed to behaviour cloning)
  ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
                            ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
-                           ``options`` (table passed to the A2C trainer)
+                           ``seat_swap`` (true: half the envs put the learner in seat 1;
+                           false: always seat 0), ``options`` (table passed to the A2C trainer)
  ``[pool]``                ``scripted`` (required: fixed members), ``max_snapshots`` (0 = all)
  ``[mix]``                 ``self_play`` (0.35), ``pfsp`` (0.5), ``scripted`` (0.15), ``weighting``
                            ("hard" | "var" | "linear" | "linear_capped"), ``hard_power`` (2.0),
@@ -94,6 +95,7 @@ class A2CSettings:
     num_envs: int = 8
     chunk_steps: int = 4096
     reward_weights: dict[str, float] = field(default_factory=dict)
+    seat_swap: bool = True
     options: dict[str, Any] = field(default_factory=dict)
 
 

@@ -58,6 +58,7 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
         points = 0.0
         returned: list[float] = []
         returned_vs_scripted: list[float] = []
+        by_seat: list[list[float]] = [[], []]  # returned per game against scripted members, by seat
         vs: dict[str, list[int]] = {b: [0, 0, 0] for b in scripted if b != m.name}
         for r in records:
             for seat in (0, 1):
@@ -76,6 +77,7 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                     vs[other][0 if s == 1.0 else (1 if s == 0.5 else 2)] += 1
                     if len(players) == 2:
                         returned_vs_scripted.append(float(players[seat].get("returned", 0)))
+                        by_seat[seat].append(float(players[seat].get("returned", 0)))
         rt = ratings.get(m.name, {})
         rows.append(
             {
@@ -95,6 +97,7 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                 "returned_vs_scripted": sum(returned_vs_scripted) / len(returned_vs_scripted)
                 if returned_vs_scripted
                 else None,
+                "returned_vs_scripted_seat": [sum(x) / len(x) if x else None for x in by_seat],
                 "vs_scripted": {b: {"w": c[0], "d": c[1], "l": c[2]} for b, c in vs.items()},
             }
         )
@@ -238,7 +241,17 @@ def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
         ax = axes[1]
         pts = [r for r in line if r["returned_vs_scripted"] is not None]
         if pts:
-            ax.plot([r["generation"] for r in pts], [r["returned_vs_scripted"] for r in pts], marker="o")
+            ax.plot([r["generation"] for r in pts], [r["returned_vs_scripted"] for r in pts], marker="o", label="both")
+            for seat, mk in ((0, "^"), (1, "v")):
+                sp = [r for r in pts if r["returned_vs_scripted_seat"][seat] is not None]
+                ax.plot(
+                    [r["generation"] for r in sp],
+                    [r["returned_vs_scripted_seat"][seat] for r in sp],
+                    marker=mk,
+                    linestyle=":",
+                    label=f"seat {seat}",
+                )
+            ax.legend(fontsize=8)
         ax.set_xlabel("generation")
         ax.set_ylabel("resources returned per game")
         ax.set_title("harvest against the scripted members")
@@ -306,15 +319,19 @@ def write_report(folder: Path) -> list[Path]:
     for role, ls in state.learners.items():
         md.append(f"- learner `{role}`: {ls.steps} steps in {ls.chunk} chunks")
     md += ["", "## Members", ""]
-    md.append("| member | kind | gen | step | rating | 95% | games | W-D-L | score | returned/game |")
-    md.append("|---|---|---|---|---|---|---|---|---|---|")
+    md.append(
+        "| member | kind | gen | step | rating | 95% | games | W-D-L | score | returned/game "
+        "| vs scripted: seat 0 | seat 1 |"
+    )
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         md.append(
             f"| {r['name']} | {r['kind'] if r['kind'] != 'snapshot' else r['role']} "
             f"| {r['generation'] if r['kind'] == 'snapshot' else '-'} | {r['step'] if r['kind'] == 'snapshot' else '-'} "
             f"| {_fmt(r['rating'])} | ±{_fmt(r['ci95'])} | {r['games']} "
             f"| {r['wins']}-{r['draws']}-{r['games'] - r['wins'] - r['draws']} "
-            f"| {_fmt(None if r['score'] is None else 100 * r['score'])}% | {_fmt(r['returned'], '.1f')} |"
+            f"| {_fmt(None if r['score'] is None else 100 * r['score'])}% | {_fmt(r['returned'], '.1f')} "
+            f"| {_fmt(r['returned_vs_scripted_seat'][0], '.1f')} | {_fmt(r['returned_vs_scripted_seat'][1], '.1f')} |"
         )
     md += ["", "Ratings: Bradley-Terry on the Elo scale over all evaluation games, anchored at "]
     md[-1] += f"`{plan.pool.scripted[0]}` = 0."

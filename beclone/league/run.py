@@ -219,6 +219,11 @@ class League:
     # -------------------------------------------------------------- the loop
 
     def run(self) -> LeagueState:
+        st = self.state
+        if st.stage == "done" and "main" in st.learners and st.generation < self.plan.league.generations:
+            if not self.budget_spent():  # the plan now allows more: a finished league goes on
+                st.generation += 1
+                st.stage = "train"
         check = getattr(self.backend, "check_plan", None)
         if check is not None and self.state.stage != "done":
             check(self.plan)  # bad settings stop here, before any work

@@ -15,8 +15,8 @@ config of the phase it calls:
  train_bc           :func:`beclone.learn.bc.run` into ``DIR/bc`` (resumable by epoch), plus
                     ``[bc].options``
  train              the A2C trainer of ``beclone.learn.a2c`` for one chunk, each env's
-                    opponent set from the mix with ``VecEnv.set_opponent``; the learner
-                    plays seat 0 in even-numbered chunks and seat 1 in odd ones
+                    opponent set from the mix with ``VecEnv.set_opponent``; with
+                    ``a2c.seat_swap`` the learner plays seat 1 in half of the envs
  evaluate           :func:`beclone.tournament.runner.run_tournament`: a gauntlet of the
                     challenger against the opponents, ``evaluation.games`` per opponent
                     and map, seats swapped, into ``DIR/games/<challenger>/results.jsonl``
@@ -319,7 +319,7 @@ class LocalBackend:
                 live.trainer.venv.close()
             cfg = a2c_config(plan, request.init, request.seed)
             torch_threads(cfg.threads)
-            trainer = A2CTrainer(cfg, venv=make_league_venv(plan, request.seed))
+            trainer = A2CTrainer(cfg, venv=make_league_venv(plan, request.seed, swap=plan.a2c.seat_swap))
             trainer.load(request.init)  # weights, and the optimizer and step count of an A2C chunk
             live = _Live(trainer, Path(request.init), list(request.opponents))
             self._live[request.role] = live

@@ -16,7 +16,9 @@ real game then issues all ``k`` together, as the expert did.
 Commands that the representation cannot express (``encode`` returns ``None``: a
 produce or an attack without ``full_actions``) and commands the engine would refuse
 (illegal for the unit, or for a unit that is busy) are not samples; the manifest
-counts them. ``keep_types`` keeps only some action types; ``units="harvesters"``
+counts them. With ``restrict`` such commands, and those of a type not kept, are
+not played either (see :class:`DemoConfig`). ``keep_types`` keeps only some action
+types; ``units="harvesters"``
 keeps only the units that harvested or returned at least once in their game (the
 paper keeps the harvesting worker's moves, harvests and returns). With
 ``next_obs``, each sample also stores the observation at the cycle the command
@@ -94,6 +96,10 @@ class DemoConfig:
     keep_types: tuple[str, ...] = ()
     #: ``all`` units, or only ``harvesters`` (units that harvested or returned in their game).
     units: str = "all"
+    #: Play only the commands that are kept (expressible and of a kept type): the expert then
+    #: acts with the learner's own action set, so the recorded states are the ones the learner
+    #: meets (its base, for instance, is idle, not busy with waits the learner never gives).
+    restrict: bool = False
     #: Also store the observation at which each command finished.
     next_obs: bool = False
     #: Leave the action labels out (a state-only dataset for the inverse-dynamics option).
@@ -175,6 +181,8 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
                 skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
             elif not gs.is_legal(u, action):
                 skipped["illegal"] = skipped.get("illegal", 0) + 1
+            elif cfg.restrict and not _kept(rep, gs, uid, action, keep, names):
+                skipped["not_played"] = skipped.get("not_played", 0) + 1
             else:
                 accepted.append(uid)
                 commands.append((uid, action))
@@ -218,7 +226,7 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
             )
             if cfg.next_obs:
                 waiting.append((len(samples) - 1, uid))
-        gs.issue(0, a0)
+        gs.issue(0, commands if cfg.restrict else a0)
         gs.issue(1, a1)
         over = gs.cycle()
         if waiting:
@@ -248,6 +256,11 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
     st = gs.stats[0]
     score = {"returned": st.returned, "harvested": st.harvested, "winner": gs.winner(), "cycles": gs.time}
     return samples, score
+
+
+def _kept(rep, gs, uid: int, action, keep: set[str], names) -> bool:
+    vec = rep.encode(gs, 0, uid, action)
+    return vec is not None and (not keep or names[int(vec[2])] in keep)
 
 
 def _allowed(mask: np.ndarray, vec: np.ndarray, nvec) -> bool:
@@ -328,6 +341,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "max_cycles": cfg.max_cycles,
             "keep_types": list(cfg.keep_types),
             "units": cfg.units,
+            "restrict": cfg.restrict,
             "has_actions": not cfg.state_only,
             "has_next_obs": cfg.next_obs,
             "samples": writer.total,

@@ -38,9 +38,11 @@ class PipelineConfig:
     out: str = "runs/pipeline"
     experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
     demo_games: int = 100
+    #: Experts play only the commands the learner can give (see DemoConfig.restrict).
+    restrict_demos: bool = True
     bc_epochs: int = 30
     #: A2C env steps of each trained method.
-    steps: int = 200_000
+    steps: int = 150_000
     #: Masked A2C (the paper's is unmasked; masks reach the ceiling far sooner).
     masking: bool = True
     reward: str = "paper"
@@ -73,6 +75,7 @@ def run(cfg: PipelineConfig) -> dict[str, Any]:
                 games=cfg.demo_games,
                 keep_types=("move", "harvest", "return"),
                 units="harvesters",
+                restrict=cfg.restrict_demos,
                 force=True,
             ),
             progress=cfg.progress,

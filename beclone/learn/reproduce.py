@@ -55,6 +55,8 @@ class ReproduceConfig:
     experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
     demo_games: int = 100
     keep_types: tuple[str, ...] = ("move", "harvest", "return")
+    #: Experts play only the commands the learner can give (see DemoConfig.restrict).
+    restrict_demos: bool = True
     bc_epochs: int = 30
     #: A2C settings shared by every run (the rest are A2CConfig's defaults).
     num_envs: int = 8
@@ -91,6 +93,7 @@ def prepare_bc(cfg: ReproduceConfig, map_name: str, masking: bool) -> str:
                 games=cfg.demo_games,
                 keep_types=cfg.keep_types,
                 units="harvesters",
+                restrict=cfg.restrict_demos,
                 force=True,
             )
         )
@@ -187,7 +190,14 @@ def run(cfg: ReproduceConfig) -> dict[str, Any]:
                 bar.close()
     wall = time.perf_counter() - t0
     timing = {"wall_seconds": wall, "prepare_seconds": t_prep, "runs": len(jobs), "ran_now": len(todo)}
-    write_json(root / "timing.json", timing)
+    history = (
+        read_json(root / "timing.json", "timing").get("invocations", []) if (root / "timing.json").is_file() else []
+    )
+    history.append(timing)
+    write_json(
+        root / "timing.json",
+        timing | {"invocations": history, "total_wall_seconds": sum(h["wall_seconds"] for h in history)},
+    )
     reports = build_reports(cfg.out, cfg.maps)
     return {"out": str(root), **reports, **timing}
 
@@ -301,8 +311,8 @@ def build_reports(
     lines += [
         "",
         f"Runs: {len(results)}. Mean env steps/s per run, learning included: "
-        f"{(sum(sps) / len(sps)) if sps else 0:.0f}. Wall time of the last invocation: "
-        f"{timing.get('wall_seconds', 0) / 60:.1f} min.",
+        f"{(sum(sps) / len(sps)) if sps else 0:.0f}. Wall time over all invocations: "
+        f"{timing.get('total_wall_seconds', 0) / 60:.1f} min (last: {timing.get('wall_seconds', 0) / 60:.1f} min).",
     ]
     atomic_write_text(out / "table3.md", "\n".join(lines) + "\n")
     curves = _plot_curves(out, results, maps)

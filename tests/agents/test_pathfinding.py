@@ -73,7 +73,9 @@ def slow_bfs(w, h, blocked, start, tx, ty, sq_range):
 
 def test_worker_next_to_corner_resource_steps_left_not_up():
     # basesWorkers8x8: worker at (1,1), resource at (0,0); microRTS goes LEFT first
-    w, h, blocked = _grid(["#.......", "........", "........", "........", "........", "........", "........", "........"])
+    w, h, blocked = _grid(
+        ["#.......", "........", "........", "........", "........", "........", "........", "........"]
+    )
     assert astar(geometry(w, h), blocked, 1 + 1 * w, 0, 0, 1) == LEFT
 
 

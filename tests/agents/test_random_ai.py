@@ -70,7 +70,7 @@ def test_biased_weights_five_to_one():
     n = 6000
     counts = {}
     for _ in range(n):
-        (uid, a), = bot.act(view)
+        ((uid, a),) = bot.act(view)
         counts[a.type] = counts.get(a.type, 0) + 1
     total = BIASED_WEIGHT + 4 * REGULAR_WEIGHT
     assert counts[HARVEST] / n == pytest.approx(BIASED_WEIGHT / total, abs=0.03)
@@ -93,7 +93,7 @@ def test_uniform_random_draws_each_legal_action_about_equally():
     n = 5000
     seen = {}
     for _ in range(n):
-        (_, a), = bot.act(view)
+        ((_, a),) = bot.act(view)
         seen[a] = seen.get(a, 0) + 1
     assert set(seen) == set(view.legal_actions(gs.units[1]))
     for c in seen.values():
@@ -124,3 +124,15 @@ def test_random_biased_beats_random_mostly():
         for s in range(6)
     )
     assert wins >= 4
+
+
+@pytest.mark.parametrize("name", ["Random", "RandomBiased"])
+def test_skipping_idle_free_cycles_keeps_random_games_identical(name):
+    states = []
+    full = play_match(MAP8, make_policy(name), make_policy("WorkerRush"), seed=5, on_cycle=lambda gs: states.append(1))
+    fast = play_match(MAP8, make_policy(name), make_policy("WorkerRush"), seed=5)
+    assert (fast.winner, fast.cycles) == (full.winner, full.cycles)
+    assert [p.produced_by_type for p in fast.players] == [p.produced_by_type for p in full.players]
+    assert [(p.harvested, p.lost, p.killed) for p in fast.players] == [
+        (p.harvested, p.lost, p.killed) for p in full.players
+    ]

@@ -77,14 +77,27 @@ REFERENCE_GAMES = [
 ]
 
 
-@pytest.mark.parametrize("map_name,p0,p1,result,crc", REFERENCE_GAMES)
-def test_every_state_matches_reference_game(map_name, p0, p1, result, crc):
+# the same with both bots on breadth-first search (``pathfinding="bfs"``, microRTS's BFSPathFinding)
+REFERENCE_GAMES_BFS = [
+    ("8x8/basesWorkers8x8.xml", "WorkerRush", "WorkerRush", "-1@3000", 0x9670076A),
+    ("8x8/basesWorkers8x8Obstacle.xml", "LightRush", "WorkerDefense", "0@1165", 0x11E9471B),
+    ("16x16/basesWorkers16x16.xml", "RangedRush", "LightDefense", "1@1205", 0x75C35800),
+    ("10x10/basesWorkers10x10.xml", "LightRush", "HeavyRush", "0@440", 0x60C2EA94),
+]
+
+
+@pytest.mark.parametrize(
+    "map_name,p0,p1,result,crc,pathfinding",
+    [(*g, "astar") for g in REFERENCE_GAMES] + [(*g, "bfs") for g in REFERENCE_GAMES_BFS],
+)
+def test_every_state_matches_reference_game(map_name, p0, p1, result, crc, pathfinding):
     acc = [0]
 
     def on_cycle(gs):
         acc[0] = zlib.crc32(state_line(gs).encode(), acc[0])
 
-    r = play_match(map_name, make_policy(p0), make_policy(p1), on_cycle=on_cycle)
+    bots = make_policy(p0, pathfinding=pathfinding), make_policy(p1, pathfinding=pathfinding)
+    r = play_match(map_name, *bots, on_cycle=on_cycle)
     assert f"{r.winner}@{r.cycles}" == result
     assert acc[0] == crc
 
@@ -102,7 +115,9 @@ def test_every_state_matches_reference_game(map_name, p0, p1, result, crc):
 def test_skipping_idle_free_cycles_changes_nothing(map_name, p0, p1):
     """acts_only_when_idle lets the loop jump over cycles where nobody is idle; the game must be the same."""
     states_full: list[str] = []
-    r_full = play_match(map_name, make_policy(p0), make_policy(p1), on_cycle=lambda gs: states_full.append(state_line(gs)))
+    r_full = play_match(
+        map_name, make_policy(p0), make_policy(p1), on_cycle=lambda gs: states_full.append(state_line(gs))
+    )
     r_skip = play_match(map_name, make_policy(p0), make_policy(p1))
     assert (r_skip.winner, r_skip.cycles) == (r_full.winner, r_full.cycles)
     assert [p.produced_by_type for p in r_skip.players] == [p.produced_by_type for p in r_full.players]
@@ -147,3 +162,10 @@ def test_bfs_pathfinding_option_plays_a_game():
     assert r.winner == 0
     with pytest.raises(Exception, match="pathfinding"):
         make_policy("WorkerRush", pathfinding="teleport")
+
+
+def test_bots_play_under_partial_observability():
+    # the reference's scripts only react to what they see; with fog they still play legal games
+    for name in ("WorkerRush", "LightRush", "WorkerDefense"):
+        r = play_match("8x8/basesWorkers8x8.xml", make_policy(name), make_policy("RandomBiased"), partial=True, seed=1)
+        assert r.fault == "" and r.reason in ("elimination", "time_limit") and r.players[0].decisions > 0

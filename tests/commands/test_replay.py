@@ -76,3 +76,11 @@ def test_gif_export(tmp_path, capsys):
     assert rc == 0 and "wrote" in capsys.readouterr().out
     with Image.open(gif) as im:
         assert im.n_frames > 5 and im.size == (96, 96)
+
+
+def test_bad_gif_options_exit_2(tmp_path, capsys):
+    rc = main(
+        ["replay", str(GOLDEN / "WR_vs_Passive_8x8.jsonl.gz"), "--map", "8x8/basesWorkers8x8.xml"]
+        + ["--gif", str(tmp_path / "x.gif"), "--every", "0"]
+    )
+    assert rc == 2 and "--every" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()

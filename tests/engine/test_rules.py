@@ -448,3 +448,19 @@ def test_partial_view_hides_reservations_of_unseen_units():
     assert not gs.free(4, 1)
     assert View(gs, 0, partial=True).free(4, 1)
     assert not View(gs, 1, partial=True).free(4, 1)
+
+
+# ------------------------------------------------------ event-driven clock
+def test_idle_count_and_skipping_quiet_cycles():
+    gs = game("W0 . . B1")
+    assert (gs.idle_count(0), gs.idle_count(1)) == (1, 1)
+    gs.issue(0, [(0, move(RIGHT))])
+    gs.issue(1, [(1, wait(25))])
+    assert (gs.idle_count(0), gs.idle_count(1)) == (0, 0)
+    assert gs.skip_quiet_cycles(100) == 9 and gs.time == 9  # stops before the move lands at t=10
+    assert gs.skip_quiet_cycles(100) == 0
+    gs.cycle()
+    assert at(gs, 1, 0) == "W0" and gs.idle_count(0) == 1
+    assert gs.skip_quiet_cycles(20) == 10 and gs.time == 20  # bounded by ``until``
+    run_to(gs, 25)
+    assert gs.idle_count(1) == 1

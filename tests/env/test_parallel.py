@@ -24,6 +24,10 @@ def test_parallel_api(rep):
     parallel_api_test(_make(rep), num_cycles=300)
 
 
+def test_parallel_api_against_a_bot():
+    parallel_api_test(_make("gridnet", opponent="WorkerRush", map="8x8/basesWorkers8x8.xml"), num_cycles=300)
+
+
 @pytest.mark.parametrize("rep", REPS)
 def test_aec_api(rep):
     api_test(parallel_to_aec(_make(rep)), num_cycles=200)

@@ -171,12 +171,12 @@ def test_another_plan_in_the_same_folder_is_refused_but_a_longer_budget_extends(
         run(LeagueConfig(str(other), str(folder), verbose=False), FakeBackend())
     longer = tmp_path / "longer.toml"
     longer.write_text(PLAN.replace("generations = 2", "generations = 3"))
-    state = load_state(folder)
-    assert state.stage == "done"
+    assert load_state(folder).stage == "done"
+    # run again with the same plan: nothing to do
+    backend = FakeBackend()
+    run(LeagueConfig(str(plan_file), str(folder), verbose=False), backend)
+    assert backend.calls == {}
     # a done league with more generations allowed goes on from where it stopped
-    state.stage = "train"
-    state.generation = 3
-    state.save(folder)
     state = run(LeagueConfig(str(longer), str(folder), verbose=False), FakeBackend())
     assert state.stage == "done" and "main-g3" in [m["name"] for m in state.members]
 

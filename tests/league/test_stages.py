@@ -145,3 +145,38 @@ def test_unknown_bots_and_maps_stop_before_any_work(plan_file, tmp_path):
     with pytest.raises(PlanError, match=r"league\.maps\[0\]"):
         run(LeagueConfig(str(bad), str(tmp_path / "C"), verbose=False))
     assert not (tmp_path / "B" / "demos").exists() and not (tmp_path / "C" / "demos").exists()
+
+
+def test_a_gridnet_learner_trains_a_chunk_against_per_env_opponents(plan_file, tmp_path):
+    import dataclasses
+
+    from beclone.league.run import TrainRequest
+    from beclone.learn.checkpoint import save_checkpoint
+    from beclone.learn.model import build_network
+
+    plan = load_plan(plan_file)
+    plan = dataclasses.replace(plan, a2c=dataclasses.replace(plan.a2c, representation="gridnet", num_envs=2))
+    venv = make_league_venv(plan, seed=0)
+    rep = venv.representation
+    save_checkpoint(
+        tmp_path / "init.pt", build_network(rep.observation_shape, rep.action_nvec, "mlp", (16,)), rep.describe()
+    )
+    backend = LocalBackend(verbose=False)
+    request = TrainRequest(
+        "main",
+        tmp_path / "init.pt",
+        tmp_path / "out.pt",
+        ["WorkerRush", "Idle"],
+        {"WorkerRush": "WorkerRush", "Idle": "Idle"},
+        64,
+        1,
+    )
+    result = backend.train(plan, request)
+    assert (tmp_path / "out.pt").is_file() and result.steps >= 64
+    # the next chunk goes on with the same trainer and the same games
+    live = backend._live["main"].trainer
+    request2 = dataclasses.replace(
+        request, init=tmp_path / "out.pt", out=tmp_path / "out2.pt", opponents=["Idle", "Idle"]
+    )
+    backend.train(plan, request2)
+    assert backend._live["main"].trainer is live and live.global_step >= 128

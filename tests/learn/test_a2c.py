@@ -30,8 +30,8 @@ def test_run_writes_folder_and_resumes(tmp_path):
 
 
 def test_bc_weights_are_transferred_unchanged(tmp_path):
-    from beclone.learn.checkpoint import save_checkpoint
     from beclone.env.global_repr import GlobalRepresentation
+    from beclone.learn.checkpoint import save_checkpoint
 
     rep = GlobalRepresentation(4, 4)
     torch.manual_seed(3)

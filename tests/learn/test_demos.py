@@ -101,3 +101,13 @@ def test_interrupted_recording_leaves_nothing(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="interrupted"):
         record(DemoConfig(out=str(tmp_path / "d"), experts=("crash",), games=2))
     assert list(tmp_path.iterdir()) == []
+
+
+def test_restricted_experts_play_only_the_learners_commands(tmp_path):
+    out = _record(tmp_path, experts=(HARVESTER,), games=1, keep_types=("move", "harvest", "return"), restrict=True)
+    m = read_manifest(out)
+    assert m["restrict"] and m["skipped"]["not_played"] > 0 and "type_filtered" not in m["skipped"]
+    ds = load_dataset(out)
+    # the base at (1, 1) never got its waits, so it is idle, and selectable, in every recorded state
+    assert ds.masks[:, 1].all() and ds.masks[:, 4 + 1].all()
+    assert m["expert_scores"][f"4x4|{HARVESTER}"]["mean_returned"] > 0

@@ -1,3 +1,4 @@
+from beclone.engine.maps import load_map
 from beclone.learn.evaluate import (
     CeilingHarvester,
     ceiling,
@@ -6,7 +7,6 @@ from beclone.learn.evaluate import (
     single_worker_bound,
     summarise,
 )
-from beclone.engine.maps import load_map
 
 
 def test_paper_map_ceilings_are_exact():

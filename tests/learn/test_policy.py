@@ -25,7 +25,8 @@ def test_checkpoint_plays_a_match(ckpt):
         max_cycles=200,
         seed=3,
     )
-    assert again.players[0] == r.players[0] or again.players[0].harvested == r.players[0].harvested
+    a, b = again.players[0], r.players[0]  # the same game seed gives the same sampled actions
+    assert (a.harvested, a.returned, a.illegal, a.decisions) == (b.harvested, b.returned, b.illegal, b.decisions)
 
 
 def test_wrong_board_or_file_is_a_policy_error(ckpt, tmp_path):

@@ -1,0 +1,165 @@
+"""The game loop: results, faults recorded against the faulty player, and a read-only view."""
+
+import time
+
+import pytest
+
+from beclone.engine.actions import UnitAction, move, wait
+from beclone.engine.maps import load_map
+from beclone.engine.trace import replay
+from beclone.engine.view import View
+from beclone.match import play_match
+from beclone.policy import make_policy
+
+MAP8 = "8x8/basesWorkers8x8.xml"
+
+
+class Scripted:
+    """A duck-typed policy (no base class) whose act is given."""
+
+    def __init__(self, fn):
+        self.fn = fn
+
+    def reset(self, player, view):
+        self.player = player
+
+    def act(self, view):
+        return self.fn(view)
+
+
+def idle_waits(view):
+    return [(u.id, wait(10)) for u in view.my_units() if view.is_idle(u)]
+
+
+def test_result_fields_for_a_finished_game():
+    r = play_match(MAP8, make_policy("WorkerRush"), make_policy("Idle"))
+    assert (r.winner, r.cycles, r.reason, r.fault_player) == (0, 185, "elimination", -1)
+    assert r.map.endswith("basesWorkers8x8.xml") and r.seed == 0
+    p0, p1 = r.players
+    assert p0.name == "WorkerRush" and p1.name in ("Idle", "PassiveAI")
+    assert p0.produced == sum(p0.produced_by_type.values()) > 0 and p1.lost == 2 and p0.killed == 2
+    assert 0 < p0.decisions <= r.cycles
+    assert r.to_dict()["players"][0]["name"] == "WorkerRush"
+
+
+def test_time_limit_is_a_draw():
+    r = play_match(MAP8, make_policy("Idle"), make_policy("Idle"), max_cycles=200)
+    assert (r.winner, r.cycles, r.reason) == (-1, 200, "time_limit")
+    # both passive: the loop skips cycles where nobody is idle
+    assert r.players[0].decisions < 200
+
+
+def test_a_policy_that_raises_loses_with_a_crash():
+    def boom(view):
+        if view.time >= 30:
+            raise RuntimeError("kaput")
+        return idle_waits(view)
+
+    r = play_match(MAP8, make_policy("WorkerRush"), Scripted(boom))
+    assert (r.winner, r.reason, r.fault_player) == (0, "crash", 1)
+    assert "kaput" in r.fault and "t=30" in r.fault
+
+
+def test_a_policy_whose_reset_raises_loses():
+    class BadReset(Scripted):
+        def reset(self, player, view):
+            raise ValueError("no")
+
+    r = play_match(MAP8, BadReset(idle_waits), make_policy("Idle"))
+    assert (r.winner, r.reason, r.fault_player) == (1, "crash", 0)
+
+
+@pytest.mark.parametrize(
+    "garbage",
+    [42, "wait", [(1, 2, 3)], [("8", wait(1))], [(8, "move(left)")], [(True, wait(1))], {8: wait(1)}],
+)
+def test_garbage_returns_are_an_invalid_fault(garbage):
+    r = play_match(MAP8, Scripted(lambda v: garbage), make_policy("WorkerRush"))
+    assert (r.winner, r.reason, r.fault_player) == (1, "invalid", 0)
+    assert "expected" in r.fault
+
+
+def test_commanding_the_other_players_units():
+    foreign = Scripted(lambda v: [(9, move(0))])  # unit 9 is player 1's worker
+    r = play_match(MAP8, foreign, make_policy("Idle"))
+    assert (r.winner, r.reason, r.fault_player) == (1, "invalid", 0) and "belongs to player 1" in r.fault
+    # without strict checking the order is ignored and counted
+    r = play_match(
+        MAP8, Scripted(lambda v: [(9, move(0))] + idle_waits(v)), make_policy("Idle"), strict=False, max_cycles=50
+    )
+    assert r.reason == "time_limit" and r.players[0].invalid > 0 and r.players[1].lost == 0
+
+
+def test_illegal_actions_are_counted_not_faults():
+    r = play_match(
+        MAP8,
+        Scripted(lambda v: [(u.id, move(0)) for u in v.my_units() if v.is_idle(u)]),
+        make_policy("Idle"),
+        max_cycles=60,
+    )
+    assert r.reason == "time_limit" and r.players[0].illegal > 0
+
+
+def test_a_slow_policy_times_out():
+    def slow(view):
+        if view.time == 5:
+            time.sleep(0.06)
+        return idle_waits(view)
+
+    r = play_match(MAP8, Scripted(slow), make_policy("Idle"), time_budget=0.01)
+    assert (r.winner, r.reason, r.fault_player) == (1, "timeout", 0)
+    assert "budget 10 ms" in r.fault
+
+
+def test_a_policy_cannot_change_the_game_except_through_actions():
+    seen = {}
+
+    def meddle(view):
+        u = view.my_units()[0]
+        seen["units_type"] = type(view.units)
+        for attr in ("hp", "x", "resources", "player", "type"):
+            with pytest.raises(AttributeError):
+                setattr(u, attr, 99)
+        with pytest.raises(TypeError):
+            view.units[0] = None
+        u.hp = 100  # this raises inside act, and the game records a crash
+        return []
+
+    r = play_match(MAP8, Scripted(meddle), make_policy("Idle"))
+    assert (r.reason, r.fault_player) == ("crash", 0) and "AttributeError" in r.fault
+    assert seen["units_type"] is tuple
+
+
+def test_the_view_has_no_mutating_methods():
+    gs = load_map(MAP8).new_game()
+    view = View(gs, 0)
+    public = {n for n in dir(view) if not n.startswith("_")}
+    for name in ("issue", "cycle", "remove_unit", "clone", "res", "pending", "rng", "units_list"):
+        assert name not in public
+    assert isinstance(view.terrain, bytes) and isinstance(view.resources, tuple)
+    before = (gs.time, list(gs.res), [(u.id, u.x, u.y, u.hp) for u in gs.units])
+    for u in view.units:
+        view.legal_actions(u)
+        view.free(u.x, u.y)
+        view.action_of(u)
+    assert before == (gs.time, list(gs.res), [(u.id, u.x, u.y, u.hp) for u in gs.units])
+
+
+def test_trace_of_a_bot_game_replays(tmp_path):
+    out = tmp_path / "g.jsonl.gz"
+    r = play_match(MAP8, make_policy("LightRush"), make_policy("RandomBiased"), seed=2, trace=str(out))
+    res = replay(out, load_map(MAP8).new_game(seed=2))
+    assert res.identical, res.message
+    assert res.cycles == r.cycles
+
+
+def test_unit_actions_for_dead_units_are_ignored():
+    calls = []
+
+    def stale(view):
+        calls.append(view.time)
+        return [(12345, wait(1))] + idle_waits(view)
+
+    r = play_match(MAP8, Scripted(stale), make_policy("Idle"), max_cycles=30)
+    assert r.reason == "time_limit" and r.players[0].invalid > 0
+    assert isinstance(UnitAction(0, 1), tuple)
