@@ -95,14 +95,6 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
     return out
 
 
-def _has_idle(gs: GameState, player: int) -> bool:
-    pending = gs.pending
-    for u in gs.units:
-        if u.player == player and u.id not in pending:
-            return True
-    return False
-
-
 def play_match(
     game_map: GameMap | str,
     p0: PolicyLike,
@@ -146,11 +138,8 @@ def play_match(
         gameover = gs.gameover() and False  # microRTS runs at least one cycle
         while True:
             if skippable and writer is None and on_cycle is None:
-                if not _has_idle(gs, 0) and not _has_idle(gs, 1):
-                    nxt = gs.next_completion()
-                    target = min(nxt, max_cycles) if nxt is not None else max_cycles
-                    if target - 1 > gs.time:
-                        gs.time = target - 1
+                if gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
+                    gs.skip_quiet_cycles(max_cycles - 1)
             chosen = []
             for p in (0, 1):
                 t0 = _time.perf_counter()

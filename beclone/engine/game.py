@@ -355,8 +355,10 @@ class GameState:
         """microRTS's ``isUnitActionAllowed``: consistent with all reservations of both players.
 
         For a move the target must also be in the map, free terrain and empty.
-        The money check, as in the reference, applies only when the player has
-        some money reserved already.
+        The money check is the reference's: for every player with money reserved,
+        that reservation plus what this action would spend for that player must
+        not exceed the player's money (so any action is refused while some
+        player's pending productions already exceed its money).
         """
         t = action.type
         if t == MOVE:
@@ -370,10 +372,12 @@ class GameState:
         cell, cost = self.usage(unit, action)
         if cell >= 0 and cell in self._reserved:
             return False
-        if cost:
-            reserved = self.reserved_money(unit._player)
-            if reserved != 0 and cost + reserved > self.res[unit._player]:
-                return False
+        for p, producing in enumerate(self._producing):
+            if producing:
+                reserved = sum(a.cost for a in producing.values())
+                spend = cost if p == unit._player else 0
+                if reserved != 0 and spend + reserved > self.res[p]:
+                    return False
         return True
 
     # ------------------------------------------------------------------- issue

@@ -21,16 +21,20 @@ from beclone.engine.units import UnitTypeTable
 class View:
     """What player ``player`` may see of ``gs``."""
 
-    __slots__ = ("_gs", "player", "partial", "seed", "_cache_t", "_cache", "_vis")
+    __slots__ = ("_gs", "_player", "_partial", "_seed", "_cache_t", "_cache", "_vis")
 
     def __init__(self, gs: GameState, player: int, partial: bool = False, seed: int = 0):
         self._gs = gs
-        self.player = player
-        self.partial = partial
-        self.seed = seed
+        self._player = player
+        self._partial = partial
+        self._seed = seed
         self._cache_t = -1
         self._cache: tuple[Unit, ...] = ()
         self._vis: bytearray | None = None
+
+    player = property(lambda self: self._player, doc="the player this view belongs to")
+    partial = property(lambda self: self._partial, doc="True for microRTS's partially observable view")
+    seed = property(lambda self: self._seed, doc="per-game, per-player seed for random policies")
 
     # -------------------------------------------------------------- board
     @property
@@ -189,9 +193,10 @@ class View:
         cell, cost = gs.usage(unit, action)
         if cell >= 0 and cell in self.reserved_cells():
             return False
-        if cost:
-            reserved = gs.reserved_money(unit._player)
-            if reserved != 0 and cost + reserved > gs.res[unit._player]:
+        for p in range(len(gs.res)):
+            reserved = gs.reserved_money(p)
+            spend = cost if p == unit._player else 0
+            if reserved != 0 and spend + reserved > gs.res[p]:
                 return False
         return True
 

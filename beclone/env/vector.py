@@ -399,11 +399,7 @@ class VecEnv:
 
 
 def _has_idle(gs: GameState, player: int) -> bool:
-    pending = gs.pending
-    for u in gs.units:
-        if u._player == player and u._id not in pending:
-            return True
-    return False
+    return gs.idle_count(player) > 0
 
 
 def sample_masked(rng: np.random.Generator, masks: np.ndarray, nvec: np.ndarray) -> np.ndarray:

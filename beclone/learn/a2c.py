@@ -22,6 +22,7 @@ with Adam (lr 7e-4), gradients clipped to norm 0.5, gamma 0.99, beta 0.25, eta 0
  ``num_envs``             8           parallel games (one :class:`~beclone.env.vector.VecEnv`)
  ``n_steps``              5           rollout horizon per update (OpenAI baselines' A2C)
  ``masking``              off         the paper trains without masks; on = masked logits
+ ``unit_masks``           off         masks conditioned on the chosen unit (unitmask.py)
  ``init``                 (none)      scratch = the paper's "HA"; a BC checkpoint = BeClone,
                                       its weights transferred unchanged
  ``opponent``             Idle        a bot spec, ``checkpoint:PATH`` (frozen), or ``self``
@@ -52,6 +53,7 @@ from torch import nn
 
 from beclone.learn.checkpoint import check_representation, load_model, read_checkpoint, save_checkpoint
 from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
+from beclone.learn import unitmask
 from beclone.learn.evaluate import map_path, summarise
 from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
 
@@ -91,6 +93,9 @@ class A2CConfig:
     init: str = ""
     #: Apply the env's masks to the logits when sampling and in the loss.
     masking: bool = False
+    #: Unit-level masks (global representation): y given x, type given the unit, direction
+    #: given the type, so that every sampled action is a legal command (see unitmask.py).
+    unit_masks: bool = False
     #: Opponent: a registered bot, ``checkpoint:PATH`` or ``self``.
     opponent: str = "Idle"
     #: Reward preset (paper, completed, shaped); ``reward_weights`` overrides single weights.
@@ -173,6 +178,7 @@ class A2CTrainer:
         self.updates = 0
         self.episodes: list[dict] = []  # finished training episodes (learner rows)
         self._gen = torch.Generator().manual_seed(cfg.seed)
+        self._np_rng = np.random.default_rng(cfg.seed)
         self._obs = None
         self._masks = None
 
@@ -183,7 +189,19 @@ class A2CTrainer:
         self._masks = torch.from_numpy(masks.copy())
 
     def _dist(self, logits: torch.Tensor, masks: torch.Tensor) -> MaskedCategorical:
-        return MaskedCategorical(logits, self.nvec, masks if self.cfg.masking else None)
+        return MaskedCategorical(logits, self.nvec, masks if (self.cfg.masking or self.cfg.unit_masks) else None)
+
+    def _act(self, logits: torch.Tensor) -> torch.Tensor:
+        """Sample the rows' actions (unit masks replace the env's in ``self._masks``)."""
+        if not self.cfg.unit_masks:
+            return self._dist(logits, self._masks).sample(self._gen)
+        venv = self.venv
+        states = venv.game_states()
+        acts, masks = unitmask.sample(
+            venv.representation, [states[e] for e in venv.env_index], venv.seats, logits.numpy(), self._np_rng
+        )
+        self._masks = torch.from_numpy(masks)
+        return torch.from_numpy(acts)
 
     def train(self, steps: int, on_update=None) -> dict[str, float]:
         """Train for at least ``steps`` more env steps; returns the last update's losses."""
@@ -205,9 +223,9 @@ class A2CTrainer:
             with torch.no_grad():
                 for t in range(T):
                     b_obs[t] = self._obs
-                    b_masks[t] = self._masks
                     logits = self.model.logits(self._obs)
-                    action = self._dist(logits, self._masks).sample(self._gen)
+                    action = self._act(logits)
+                    b_masks[t] = self._masks
                     b_actions[t] = action
                     obs, masks, rewards, dones, infos = venv.step(action.numpy())
                     b_rewards[t] = torch.from_numpy(rewards)
@@ -267,6 +285,7 @@ class A2CTrainer:
             "map": self.cfg.map,
             "seed": self.cfg.seed,
             "masking": self.cfg.masking,
+            "unit_masks": self.cfg.unit_masks,
             "global_step": self.global_step,
             "updates": self.updates,
             "episodes": len(self.episodes),
@@ -286,6 +305,7 @@ class A2CTrainer:
         self.global_step = int(payload["meta"].get("global_step", 0))
         self.updates = int(payload["meta"].get("updates", 0))
         self._gen = torch.Generator().manual_seed(self.cfg.seed * 7_919 + self.global_step)
+        self._np_rng = np.random.default_rng([self.cfg.seed, self.global_step])
         self._obs = None
 
 
@@ -312,12 +332,15 @@ def evaluate_model(
     seed: int | None = None,
     greedy: bool | None = None,
     masking: bool | None = None,
+    unit_masks: bool | None = None,
 ) -> dict[str, Any]:
     """The paper's metrics of a network over fixed-seed evaluation episodes (one full episode per game)."""
     episodes = episodes or cfg.eval_episodes
     seed = cfg.eval_seed if seed is None else seed
     greedy = cfg.eval_greedy if greedy is None else greedy
     masking = cfg.masking if masking is None else masking
+    unit_masks = cfg.unit_masks if unit_masks is None else unit_masks
+    np_rng = np.random.default_rng(seed)
     opponent = None if cfg.opponent == "self" else cfg.opponent
     venv = make_venv(replace(cfg, opponent=cfg.opponent), num_envs=episodes, seed=seed, opponent=opponent)
     nvec = tuple(int(n) for n in np.asarray(venv.action_nvec).ravel())
@@ -328,9 +351,15 @@ def evaluate_model(
     with torch.no_grad():
         while len(done_env) < venv.num_envs:
             logits = model.logits(torch.from_numpy(obs))
-            dist = MaskedCategorical(logits, nvec, torch.from_numpy(masks) if masking else None)
-            action = dist.mode() if greedy else dist.sample(gen)
-            obs, masks, _, _, infos = venv.step(action.numpy())
+            if unit_masks:
+                states = venv.game_states()
+                acts, _ = unitmask.sample(
+                    venv.representation, [states[e] for e in venv.env_index], venv.seats, logits.numpy(), np_rng, greedy
+                )
+            else:
+                dist = MaskedCategorical(logits, nvec, torch.from_numpy(masks) if masking else None)
+                acts = (dist.mode() if greedy else dist.sample(gen)).numpy()
+            obs, masks, _, _, infos = venv.step(acts)
             for ep in infos["episodes"]:
                 if ep.get("learner", True) and ep["env"] not in done_env:
                     done_env[ep["env"]] = ep
@@ -340,6 +369,7 @@ def evaluate_model(
     summary = summarise(_episode_metrics(eps))
     summary["greedy"] = greedy
     summary["masking"] = masking
+    summary["unit_masks"] = unit_masks
     summary["seed"] = seed
     return summary
 
@@ -418,6 +448,7 @@ def run(cfg: A2CConfig) -> dict[str, Any]:
         "seed": cfg.seed,
         "steps": trainer.global_step,
         "masking": cfg.masking,
+        "unit_masks": cfg.unit_masks,
         "reward": cfg.reward,
         "eval": metrics,
         "train_seconds": elapsed,

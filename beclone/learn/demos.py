@@ -289,6 +289,11 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         raise DatasetError(f"demos: field 'maps' mixes board sizes {sorted(sizes)}; one dataset needs one size")
     (w, h) = sizes.pop()
     rep = make_representation(cfg.representation, w, h, cfg.repr_options)
+    if not hasattr(rep, "action_type_names") or len(rep.action_nvec) != 4:
+        raise DatasetError(
+            f"demos: field 'representation' is {cfg.representation!r}; demonstrations are recorded in the global "
+            "representation (one command per sample)"
+        )
     unknown = set(cfg.keep_types) - set(rep.action_type_names)
     if unknown:
         raise DatasetError(
