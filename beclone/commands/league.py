@@ -4,10 +4,10 @@
     beclone league status DIR               members, ratings with intervals, games, the opponent mix
     beclone league report DIR               DIR/report/: report.md, ratings.png, payoff.png, training.png
 
-League plans are TOML files; ``tournaments/league-8x8.toml`` and
-``tournaments/league-harvest-4x4.toml`` ship with BeClone (the ``tournaments/``
-folder holds every plan of games: tournaments and leagues). A killed league
-resumes where it stopped when the same command is run again.
+League plans are TOML files; tournaments/league-8x8.toml and
+tournaments/league-harvest-4x4.toml ship with BeClone (the tournaments/ folder
+holds every plan of games: tournaments and leagues). A killed league resumes
+where it stopped when the same command is run again.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter  # keep the usage lines above as written
     sub = parser.add_subparsers(dest="league_command", metavar="ACTION", required=True)
     p = sub.add_parser("run", help="run or resume a league", description="Run or resume the league of a plan.")
     p.add_argument("plan", help="league plan (TOML), e.g. tournaments/league-harvest-4x4.toml")

@@ -16,6 +16,7 @@ import torch
 
 from beclone.engine.actions import UnitAction
 from beclone.engine.view import View
+from beclone.learn import unitmask
 from beclone.learn.checkpoint import CheckpointError, load_model
 from beclone.learn.common import make_representation
 from beclone.learn.model import MaskedCategorical
@@ -27,7 +28,9 @@ class CheckpointPolicy(Policy):
 
     acts_only_when_idle = True
 
-    def __init__(self, path: str, greedy: bool = False, masking: bool = True, seed: int | None = None):
+    def __init__(
+        self, path: str, greedy: bool = False, masking: bool = True, unit_masks: bool | None = None, seed: int | None = None
+    ):
         super().__init__(seed)
         try:
             self.model, payload = load_model(path)
@@ -38,6 +41,8 @@ class CheckpointPolicy(Policy):
         self.rep_desc = payload["representation"]
         self.greedy = bool(greedy)
         self.masking = bool(masking)
+        # unit-level masks when the network was trained with them (or when asked for)
+        self.unit_masks = bool(payload["meta"].get("unit_masks", False) if unit_masks is None else unit_masks)
         self.model.eval()
         self.nvec = tuple(int(n) for n in self.model.nvec)
         self._rep = None
@@ -54,7 +59,9 @@ class CheckpointPolicy(Policy):
         options = dict(d.get("options", {}))
         options["partial"] = bool(view.partial)
         self._rep = make_representation(d["name"], w, h, options)
-        self._gen.manual_seed(self.rng.randrange(2**31))
+        seed = self.rng.randrange(2**31)
+        self._gen.manual_seed(seed)
+        self._np_rng = np.random.default_rng(seed)
 
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
         gs = view._gs  # the representation reads the state; it sees only what the view allows (partial option)
@@ -63,6 +70,11 @@ class CheckpointPolicy(Policy):
             return []
         rep = self._rep
         obs = torch.from_numpy(np.ascontiguousarray(rep.observe(gs, me))[None])
+        if self.unit_masks and rep.name == "global":
+            with torch.no_grad():
+                logits = self.model.logits(obs).numpy()
+            acts, _ = unitmask.sample(rep, [gs], [me], logits, self._np_rng, self.greedy)
+            return list(rep.decode(gs, me, acts[0]))
         mask = torch.from_numpy(rep.flat_mask(gs, me)[None]) if self.masking else None
         with torch.no_grad():
             dist = MaskedCategorical(self.model.logits(obs), self.nvec, mask)
