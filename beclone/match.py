@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import time as _time
 import traceback
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from beclone.engine.actions import UnitAction
 from beclone.engine.game import GameState
@@ -79,7 +80,9 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
     if raw is None:
         return []
     if not isinstance(raw, (list, tuple)):
-        raise _Fault(player, "invalid", f"act() returned {type(raw).__name__}, expected a list of (unit_id, UnitAction)")
+        raise _Fault(
+            player, "invalid", f"act() returned {type(raw).__name__}, expected a list of (unit_id, UnitAction)"
+        )
     out = []
     for item in raw:
         if not (isinstance(item, (list, tuple)) and len(item) == 2):
@@ -154,7 +157,11 @@ def play_match(
                 if dt > dec_max[p]:
                     dec_max[p] = dt
                 if time_budget is not None and dt > time_budget + TIMEOUT_TOLERANCE_S:
-                    raise _Fault(p, "timeout", f"act() took {dt * 1000:.0f} ms at t={gs.time} (budget {time_budget * 1000:.0f} ms)")
+                    raise _Fault(
+                        p,
+                        "timeout",
+                        f"act() took {dt * 1000:.0f} ms at t={gs.time} (budget {time_budget * 1000:.0f} ms)",
+                    )
                 chosen.append(_validate(raw, p, gs, strict))
             if writer:
                 writer.actions(gs.time, 0, chosen[0])

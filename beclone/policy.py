@@ -35,9 +35,9 @@ import sys
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
-from beclone.errors import BecloneError
 from beclone.engine.actions import UnitAction
 from beclone.engine.view import View
+from beclone.errors import BecloneError
 
 
 @runtime_checkable

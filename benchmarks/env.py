@@ -21,9 +21,12 @@ the time spent in ``VecEnv.step`` (the rest is the sampling of actions).
 
 Usage::
 
-    python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only selfplay-4 ...] [--profile]
+    python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only selfplay-4 ...] [--repeat 1] [--profile]
 
-``--profile`` prints the top functions by own time for each configuration;
+``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
+shared machine; ``--repeat N`` runs each configuration N times and keeps the
+run with the best CPU-time figure. ``--profile`` prints the top functions by
+own time for each configuration;
 ``--supersuit`` adds ``supersuit-4``: the same 4 self-play games on 16x16
 through SuperSuit's ``pettingzoo_env_to_vec_env_v1`` + ``concat_vec_envs_v1``
 over the PettingZoo env (masks as tuples of per-component arrays).
@@ -91,7 +94,7 @@ def run(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
     }
     if prof:
         buf = io.StringIO()
-        pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(12)
+        pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(25)
         out["profile"] = buf.getvalue()
     return out
 
@@ -135,6 +138,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--only", nargs="*", default=list(CONFIGS), choices=list(CONFIGS))
     ap.add_argument("--repr", nargs="*", default=["gridnet", "global"], choices=["gridnet", "global"])
+    ap.add_argument("--repeat", type=int, default=1, help="runs per configuration; the best CPU-time run is shown")
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--supersuit", action="store_true", help="also time 4 self-play games through SuperSuit")
     args = ap.parse_args(argv)
@@ -144,7 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     for name in args.only:
         for rep in args.repr:
-            r = run(name, rep, args.steps, args.seed, args.profile)
+            runs = [run(name, rep, args.steps, args.seed, args.profile) for _ in range(max(1, args.repeat))]
+            r = max(runs, key=lambda x: x["rows/cpu-s"])
             ref = GYM_MICRORTS[name]
             print(
                 f"{r['config']:<11} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "

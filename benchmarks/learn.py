@@ -12,11 +12,16 @@ Single-threaded torch, as the reproduction's workers run.
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import torch
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 def env_only(map_name: str, steps: int, num_envs: int = 8) -> float:

@@ -25,6 +25,7 @@ HELP = {
     "value_coef": "value-loss weight (beta)",
     "entropy_coef": "entropy weight (eta)",
     "max_grad_norm": "gradient-norm clip",
+    "value_warmup": "first steps train only the value network",
     "seed": "seed",
     "init": "BC checkpoint to start from (empty: from scratch)",
     "masking": "mask the logits",

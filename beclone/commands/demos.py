@@ -25,6 +25,8 @@ HELP = {
     "repr_options": "representation options, e.g. full_actions=true",
     "keep_types": "action types to keep (empty keeps all)",
     "units": "all units, or only harvesters",
+    "restrict": "play only the kept commands (the learner's own action set)",
+    "skip_prob": "withhold each expert command with this probability (noise injection)",
     "next_obs": "also store the observation at which each command finished",
     "state_only": "leave out the action labels (for --inverse-dynamics)",
     "shard_size": "samples per shard",

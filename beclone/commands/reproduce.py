@@ -27,6 +27,8 @@ HELP = {
     "demo_games": "demonstration games per expert",
     "keep_types": "demonstrated action types kept",
     "bc_epochs": "BC epochs",
+    "skip_prob": "withhold each expert command with this probability while recording",
+    "unit_masks": "unit-level masks in A2C and evaluation",
     "restrict_demos": "experts play only the commands the learner can give",
     "num_envs": "parallel games per run",
     "n_steps": "rollout horizon",

@@ -18,10 +18,15 @@ with different group offsets and clipping:
 seats); :func:`write_observations` turns the tables of any number of rows into
 planes with a handful of numpy operations over flat buffers: copy the empty
 board (value 0 of every group in every cell), clear the cells that hold a
-unit, set one plane per group there.
+unit, set one plane per group there. :func:`update_observations` gives the
+same planes from the table a row showed before: only the cells whose entry
+changed are written, each as one row of a table of every possible cell
+(the codes of the five groups, clipped, in mixed radix).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -103,6 +108,122 @@ def write_observations(rep, out: np.ndarray, rows: list[int], tables: list[list]
     cell_idx = row_of * hw + cells
     out.reshape(n_total * hw, n_planes)[cell_idx] = 0
     out.reshape(-1)[(cell_idx * n_planes)[:, None] + codes] = 1
+
+
+def update_observations(
+    rep, out: np.ndarray, rows: list[int], tables: list[list], seats: list[int], shown: list
+) -> None:
+    """Bring the observations of ``rows`` of ``out`` up to date with their unit tables, cell by cell.
+
+    ``shown[row]`` is the unit table the row's observation currently shows
+    (``None``: unknown, the row is rewritten whole); it is replaced by the new
+    table. Only the cells of entries that left or arrived are written: a cell
+    an entry left is reset to the empty cell, a cell an entry arrived at gets
+    that entry's five planes. Any matching of equal old and new entries gives
+    the same result: tables of equal length (no unit appeared or vanished, the
+    common case) are matched position by position, others as sets. The result
+    is that of :func:`write_observations`; the work is proportional to what
+    changed.
+    """
+    n_total = out.shape[0]
+    n_planes = out.shape[-1]
+    per_row = rep._template.size
+    hw = per_row // n_planes
+    cells2d = out.reshape(n_total * hw, n_planes)
+    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns = _cell_codes(rep)
+    ego = rep.egocentric
+    whole: list[int] = []
+    writes: dict[int, int] = {}  # cell of out -> its new content (a pattern id, or the planes' flat index)
+    ones: list[int] = []
+    diffs: dict[tuple[int, int], tuple] = {}  # the rows of one game share both tables
+    left: Iterable = ()
+    for row, table, seat in zip(rows, tables, seats):
+        old = shown[row]
+        shown[row] = table
+        if old is None:
+            whole.append(row)
+            arrived = table
+        else:
+            key = (id(old), id(table))
+            got = diffs.get(key)
+            if got is None or got[0] is not old or got[1] is not table:
+                if len(old) == len(table):
+                    changed = [i for i, (a, b) in enumerate(zip(old, table)) if a != b]
+                    got = (old, table, [table[i] for i in changed], [old[i] for i in changed])
+                else:
+                    a, b = set(old), set(table)
+                    got = (old, table, b - a, a - b)
+                diffs[key] = got
+            arrived, left = got[2], got[3]
+            if not arrived and not left:
+                continue
+        last = hw - 1 if rep._flipped(seat) else -1
+        rb = row * hw
+        if old is not None:
+            for t in left:
+                writes[rb + (last - t[0] if last >= 0 else t[0])] = 0  # the empty cell: every code 0
+        for cell, hp, res, owner, tid, act in arrived:
+            if owner < 0:
+                own = 0
+            elif ego:
+                own = 1 if owner == seat else 2
+            else:
+                own = owner + 1
+            if own > t2:
+                own = t2
+            hp = hp if 0 <= hp <= t0 else (0 if hp < 0 else t0)
+            res = res if 0 <= res <= t1 else (0 if res < 0 else t1)
+            ty = tid + 1 if 0 <= tid + 1 <= t3 else (0 if tid < -1 else t3)
+            act = act if 0 <= act <= t4 else (0 if act < 0 else t4)
+            c = rb + (last - cell if last >= 0 else cell)
+            if patterns is not None:
+                writes[c] = hp * s0 + res * s1 + own * s2 + ty * s3 + act
+            else:
+                writes[c] = -1
+                b = c * n_planes
+                ones += (b + o0 + hp, b + o1 + res, b + o2 + own, b + o3 + ty, b + o4 + act)
+    if whole:
+        out.reshape(n_total, per_row)[whole] = rep._template
+    if writes:
+        if patterns is not None:
+            cells2d[list(writes)] = patterns[list(writes.values())]
+        else:
+            cells2d[list(writes)] = rep._template[:n_planes]
+            if ones:
+                cells2d[[c for c, v in writes.items() if v < 0]] = 0
+                out.reshape(-1)[ones] = 1
+
+
+_MAX_PATTERNS = 1 << 15
+
+
+def _cell_codes(rep) -> tuple:
+    """``(offsets, tops, strides, patterns)`` of a representation's five groups, built once per representation.
+
+    ``patterns[k]`` is the planes of one cell whose codes ``(c0..c4)`` give
+    ``k = c0*s0 + c1*s1 + c2*s2 + c3*s3 + c4`` (``strides = (s0, s1, s2, s3)``);
+    ``None`` when there would be more than :data:`_MAX_PATTERNS` of them.
+    """
+    got = rep.__dict__.get("_cell_code_cache")
+    if got is not None:
+        return got
+    offsets = tuple(int(v) for v in rep._offsets)
+    tops = tuple(int(v) for v in rep._tops)
+    sizes = [t + 1 for t in tops]
+    s3 = sizes[4]
+    s2 = sizes[3] * s3
+    s1 = sizes[2] * s2
+    s0 = sizes[1] * s1
+    n = sizes[0] * s0
+    patterns = None
+    if n <= _MAX_PATTERNS:
+        n_planes = int(rep.observation_shape[-1])
+        codes = np.indices(sizes).reshape(5, -1).T
+        patterns = np.zeros((n, n_planes), dtype=np.float32)
+        patterns[np.arange(n)[:, None], codes + np.array(offsets)] = 1
+    got = (offsets, tops, (s0, s1, s2, s3), patterns)
+    rep._cell_code_cache = got
+    return got
 
 
 def write_observation(rep, gs: GameState, player: int, out: np.ndarray | None) -> np.ndarray:

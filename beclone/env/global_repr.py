@@ -117,6 +117,10 @@ class GlobalRepresentation:
             for t, n in types
         )
         self._type_index = {k: i for i, k in enumerate(types)}
+        self._wait = UnitAction(NONE, self.wait_duration)
+        # action-type index of producing each type (full actions only), and of an attack
+        self._produce_index = {n: i for i, (t, n) in enumerate(types) if t == PRODUCE}
+        self._attack_index = len(types) - 1 if self.full_actions else -1
         self.observation_shape = (self.height, self.width, N_FEATURES * self.n_classes)
         self.action_nvec = np.array([self.width, self.height, len(types), 4], dtype=np.int64)
         self.mask_size = int(self.action_nvec.sum())
@@ -194,20 +198,27 @@ class GlobalRepresentation:
     def decode_counted(self, gs: GameState, player: int, action) -> tuple[list[tuple[int, UnitAction]], int]:
         """The command an action vector stands for, and 1 when it names no own idle unit."""
         try:
-            x, y, i, d = (int(v) for v in np.asarray(action).reshape(-1)[:4])
+            values = np.asarray(action).reshape(-1)[:4].tolist()
+        except (TypeError, ValueError):
+            return [], 1
+        return self.decode_values(gs, player, values)
+
+    def decode_values(self, gs: GameState, player: int, values: list) -> tuple[list[tuple[int, UnitAction]], int]:
+        """:meth:`decode_counted` of an action already turned into a list (``[x, y, type, direction]``)."""
+        try:
+            x, y, i, d = (int(v) for v in values)
         except (TypeError, ValueError):
             return [], 1
         if self._flipped(player):
             x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
         u = gs.unit_at(x, y)
         if u is None or u._player != player or u._id in gs.pending:
-            has_idle = any(v._player == player and v._id not in gs.pending for v in gs.units)
-            return [], 1 if has_idle else 0
+            return [], 1 if gs.idle_count(player) > 0 else 0
         if not (0 <= i < len(self.action_types)):
             return [], 1
         t, name = self.action_types[i]
         if t == NONE:
-            return [(u._id, UnitAction(NONE, self.wait_duration))], 0
+            return [(u._id, self._wait)], 0
         if not (0 <= d < 4):
             return [], 1
         if t == PRODUCE:
@@ -231,7 +242,16 @@ class GlobalRepresentation:
         return out
 
     def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
-        """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``."""
+        """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``.
+
+        Read straight from the board, as the engine's ``legal_actions`` lists
+        the commands of each own idle unit: wait always; an attack (full
+        actions) for each adjacent enemy; a harvest from each adjacent pile
+        (carrying nothing) or a return to each adjacent own stockpile
+        (carrying); a produce (full actions) of each affordable type and a
+        move, into each open neighbouring cell. A ranged unit's attacks beyond
+        the adjacent cells have no direction, so they add nothing here.
+        """
         if out is None:
             out = []
         add = out.append
@@ -240,31 +260,62 @@ class GlobalRepresentation:
         ot = base + w + h
         od = ot + len(self.action_types)
         pending = gs.pending
-        any_unit = any_dir = False
+        grid = gs._grid
+        terrain = gs.terrain
+        nbrs_of = gs._nbrs
+        money = gs.res[player]
+        attack_index = self._attack_index
+        produce_index = self._produce_index
         xs, ys, types, dirs = set(), set(), set(), set()
         for u in gs.units:
             if u._player != player or u._id in pending:
                 continue
-            any_unit = True
+            ux, uy = u._x, u._y
             if flip:
-                xs.add(w - 1 - u._x)
-                ys.add(h - 1 - u._y)
+                xs.add(w - 1 - ux)
+                ys.add(h - 1 - uy)
             else:
-                xs.add(u._x)
-                ys.add(u._y)
-            for a in gs.legal_actions(u, self.wait_duration):
-                parts = self._encode_parts(gs, u, a)
-                if parts is None:
-                    continue
-                i, d = parts
-                types.add(i)
-                if i:
-                    any_dir = True
-                    dirs.add((d + 2) % 4 if flip else d)
-        if not any_unit:
+                xs.add(ux)
+                ys.add(uy)
+            types.add(0)
+            ut = u._type
+            nbrs = nbrs_of[ux + uy * w]
+            if attack_index >= 0 and ut.can_attack and ut.attack_range != 0:
+                for d, c2 in nbrs:
+                    o = grid[c2]
+                    if o is not None and o._player >= 0 and o._player != player:
+                        types.add(attack_index)
+                        dirs.add(d)
+            if ut.can_harvest:
+                if u._res == 0:
+                    for d, c2 in nbrs:
+                        o = grid[c2]
+                        if o is not None and o._type.is_resource:
+                            types.add(HARVEST)
+                            dirs.add(d)
+                else:
+                    for d, c2 in nbrs:
+                        o = grid[c2]
+                        if o is not None and o._type.is_stockpile and o._player == player:
+                            types.add(RETURN)
+                            dirs.add(d)
+            open_dirs = [d for d, c2 in nbrs if terrain[c2] == 0 and grid[c2] is None]
+            if open_dirs:
+                if produce_index and ut.produces:
+                    for name in ut.produces:
+                        i = produce_index.get(name)
+                        if i is not None and money >= gs.utt[name].cost:
+                            types.add(i)
+                            dirs.update(open_dirs)
+                if ut.can_move:
+                    types.add(MOVE)
+                    dirs.update(open_dirs)
+        if not types:
             xs, ys, types = {0}, {0}, {0}
-        if not any_dir:
+        if not dirs:
             dirs = {0}
+        elif flip:
+            dirs = {(d + 2) % 4 for d in dirs}
         for x in xs:
             add(base + x)
         for y in ys:

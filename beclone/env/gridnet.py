@@ -61,6 +61,8 @@ window is mirrored; its actions are mapped back.
 
 from __future__ import annotations
 
+from operator import itemgetter
+
 import numpy as np
 
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
@@ -76,8 +78,52 @@ _CENTER = ATTACK_WINDOW // 2
 # offsets of the components inside a cell's 78 mask entries
 _M_TYPE, _M_MOVE, _M_HARVEST, _M_RETURN, _M_PRODUCE, _M_PTYPE, _M_ATTACK = (0, 6, 10, 14, 18, 22, 29)
 _DIR_OFFSET = {MOVE: _M_MOVE, HARVEST: _M_HARVEST, RETURN: _M_RETURN, PRODUCE: _M_PRODUCE}
+_SAME_DIR = (0, 1, 2, 3)
+_FLIP_DIR = (2, 3, 0, 1)
+# mask entry of the attack on the neighbour in direction d, as seen unturned / turned
+_MELEE_ATTACK = {
+    flip: tuple(
+        _M_ATTACK + (_CENTER + (-DY[d] if flip else DY[d])) * ATTACK_WINDOW + _CENTER + (-DX[d] if flip else DX[d])
+        for d in range(4)
+    )
+    for flip in (False, True)
+}
+# the commands a cell can stand for, built once (direction already in the board's orientation)
+_DIR_ACTIONS = {t: tuple(UnitAction(t, d) for d in range(4)) for t in (MOVE, HARVEST, RETURN)}
+_PRODUCE_ACTIONS = tuple(tuple(UnitAction(PRODUCE, d, -1, -1, name) for name in TYPE_NAMES) for d in range(4))
 _PLANE_OFFSETS = np.array([0, 5, 10, 13, 21], dtype=np.int64)
 _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
+
+
+_PRODUCIBLE: dict = {}
+_GETTERS: dict = {}
+
+
+def _no_neighbours(grid) -> tuple:
+    return ()
+
+
+def _neighbour_getters(nbrs: tuple) -> tuple:
+    """Per cell, a function of the occupancy list giving what stands on the cell's neighbours (cached per table)."""
+    got = _GETTERS.get(id(nbrs))
+    if got is None or got[0] is not nbrs:
+        if len(_GETTERS) > 64:
+            _GETTERS.clear()
+        getters = tuple(itemgetter(*[c2 for _, c2 in cell]) if cell else _no_neighbours for cell in nbrs)
+        got = _GETTERS[id(nbrs)] = (nbrs, getters)
+    return got[1]
+
+
+def _producible(utt, ut) -> tuple[tuple[int, int], ...]:
+    """``(cost, type id)`` of each type ``ut`` produces, in ``produces`` order (cached per table and type)."""
+    key = (id(utt), ut.id)
+    got = _PRODUCIBLE.get(key)
+    if got is None or got[0] is not utt:
+        if len(_PRODUCIBLE) > 256:
+            _PRODUCIBLE.clear()
+        got = (utt, tuple((utt[name].cost, utt[name].id) for name in ut.produces))
+        _PRODUCIBLE[key] = got
+    return got[1]
 
 
 class GridnetRepresentation:
@@ -113,6 +159,8 @@ class GridnetRepresentation:
         self._offsets = _PLANE_OFFSETS
         self._tops = _PLANE_TOPS
         self._template = empty_template(hw, N_PLANES, _PLANE_OFFSETS)
+        self._pattern_ids: dict[tuple[int, ...], int] = {}
+        self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
 
     def describe(self) -> dict:
         return {
@@ -152,35 +200,171 @@ class GridnetRepresentation:
             out[idx] = True
         return out
 
-    def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
-        """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``."""
+    def idle_units(self, gs: GameState, player: int) -> list:
+        """The player's idle units, ordered by the cell their actions are read from (the observer's cell order)."""
+        pending = gs.pending
+        return self.order_idle(gs, player, [u for u in gs.units if u._player == player and u._id not in pending])
+
+    def order_idle(self, gs: GameState, player: int, units: list) -> list:
+        """``units`` (the player's idle units in unit-list order) sorted in place as :meth:`idle_units` orders them."""
+        w = gs.width
+        if self._flipped(player):
+            last = self.n_cells - 1
+            units.sort(key=lambda u: last - (u._x + u._y * w))
+        else:
+            units.sort(key=lambda u: u._x + u._y * w)
+        return units
+
+    def unit_cells(self, gs: GameState, player: int, units: list) -> list[int]:
+        """The cells (in the observer's cell order) the actions of ``units`` are read from."""
+        w = gs.width
+        if self._flipped(player):
+            last = self.n_cells - 1
+            return [last - (u._x + u._y * w) for u in units]
+        return [u._x + u._y * w for u in units]
+
+    def _unit_entries(self, gs: GameState, u, player: int, flip: bool) -> list[int]:
+        """The set entries (0..77) of an own idle unit's cell, read straight from the board.
+
+        They are what the engine's ``legal_actions`` lists: attacks on
+        adjacent enemies (on every enemy within range for a ranged unit),
+        harvests from adjacent piles (carrying nothing), returns to adjacent
+        own stockpiles (carrying), the productions the player can afford and
+        the moves into open neighbouring cells, and the wait that is always
+        there.
+        """
+        grid = gs._grid
+        dirs = _FLIP_DIR if flip else _SAME_DIR
+        ut = u._type
+        ux, uy = u._x, u._y
+        c = ux + uy * gs.width
+        nbrs = gs._nbrs[c]
+        out = [NONE]
+        add = out.append
+        if ut.can_attack:
+            if ut.attack_range == 1:
+                melee = _MELEE_ATTACK[flip]
+                for d, c2 in nbrs:
+                    o = grid[c2]
+                    if o is not None and o._player >= 0 and o._player != player:
+                        add(ATTACK)
+                        add(melee[d])
+            else:
+                r2 = ut.attack_range * ut.attack_range
+                for o in gs.units:
+                    if o._player < 0 or o._player == player:
+                        continue
+                    dx, dy = o._x - ux, o._y - uy
+                    if dx * dx + dy * dy <= r2:
+                        if flip:
+                            dx, dy = -dx, -dy
+                        add(ATTACK)
+                        add(_M_ATTACK + (_CENTER + dy) * ATTACK_WINDOW + _CENTER + dx)
+        if ut.can_harvest:
+            if u._res == 0:
+                for d, c2 in nbrs:
+                    o = grid[c2]
+                    if o is not None and o._type.is_resource:
+                        add(HARVEST)
+                        add(_M_HARVEST + dirs[d])
+            else:
+                for d, c2 in nbrs:
+                    o = grid[c2]
+                    if o is not None and o._type.is_stockpile and o._player == player:
+                        add(RETURN)
+                        add(_M_RETURN + dirs[d])
+        terrain = gs.terrain
+        open_dirs = [dirs[d] for d, c2 in nbrs if terrain[c2] == 0 and grid[c2] is None]
+        if open_dirs:
+            if ut.produces:
+                money = gs.res[player]
+                for cost, tid in _producible(gs.utt, ut):
+                    if money >= cost:
+                        add(PRODUCE)
+                        add(_M_PTYPE + tid)
+                        for d in open_dirs:
+                            add(_M_PRODUCE + d)
+            if ut.can_move:
+                add(MOVE)
+                for d in open_dirs:
+                    add(_M_MOVE + d)
+        return out
+
+    def mask_indices(
+        self, gs: GameState, player: int, base: int = 0, out: list | None = None, units: list | None = None
+    ) -> list[int]:
+        """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``.
+
+        ``units``: the player's idle units when already known (:meth:`idle_units`).
+        """
         w, hw = self.width, self.n_cells
         flip = self._flipped(player)
-        pending = gs.pending
         idx: list[int] = [] if out is None else out
-        add = idx.append
-        for u in gs.units:
-            if u._player != player or u._id in pending:
-                continue
-            ux, uy = u._x, u._y
-            c = ux + uy * w
+        if units is None:
+            units = self.idle_units(gs, player)
+        for u in units:
+            c = u._x + u._y * w
             cb = base + (hw - 1 - c if flip else c) * CELL_MASK
-            for a in gs.legal_actions(u, self.noop_duration):
-                t = a.type
-                add(cb + t)
-                if t == NONE:
-                    continue
-                if t == ATTACK:
-                    dx, dy = a.x - ux, a.y - uy
-                    if flip:
-                        dx, dy = -dx, -dy
-                    add(cb + _M_ATTACK + (_CENTER + dy) * ATTACK_WINDOW + _CENTER + dx)
-                    continue
-                d = a.parameter
-                add(cb + _DIR_OFFSET[t] + ((d + 2) & 3 if flip else d))
-                if t == PRODUCE:
-                    add(cb + _M_PTYPE + gs.utt[a.unit_type].id)
+            idx += [cb + e for e in self._unit_entries(gs, u, player, flip)]
         return idx
+
+    def mask_patterns(self, gs: GameState, player: int, units: list, cache: dict | None = None) -> list[int]:
+        """Per idle unit, the row of :attr:`mask_pattern_table` that is its cell's 78 mask entries.
+
+        ``cache`` (one dict per game and player, emptied with the game and
+        whenever :meth:`forget_mask_patterns` forgets) remembers each unit's
+        pattern with what it was read from: the unit's cell and carried
+        resources, the objects on its neighbouring cells (a unit's owner and
+        type never change) and, for a producer, the player's money. A ranged
+        attacker's entries depend on every enemy, so it is always read afresh.
+        """
+        flip = self._flipped(player)
+        ids = self._pattern_ids
+        got = []
+        grid = gs._grid
+        w = gs.width
+        money = gs.res[player]
+        around = _neighbour_getters(gs._nbrs) if cache is not None else None
+        for u in units:
+            key = None
+            if around is not None:
+                ut = u._type
+                if not (ut.can_attack and ut.attack_range != 1):
+                    c = u._x + u._y * w
+                    key = (c, u._res, money if ut.produces else -1, around[c](grid))
+                    hit = cache.get(u)
+                    if hit is not None and hit[0] == key:
+                        got.append(hit[1])
+                        continue
+            entries = tuple(self._unit_entries(gs, u, player, flip))
+            i = ids.get(entries)
+            if i is None:
+                i = ids[entries] = len(ids)
+                if i >= len(self._patterns):
+                    grown = np.zeros((2 * len(self._patterns), CELL_MASK), dtype=bool)
+                    grown[:i] = self._patterns[:i]
+                    self._patterns = grown
+                self._patterns[i, list(entries)] = True
+            if key is not None:
+                cache[u] = (key, i)
+            got.append(i)
+        return got
+
+    def forget_mask_patterns(self, limit: int = 1 << 16) -> bool:
+        """Start :meth:`mask_patterns` afresh once more than ``limit`` patterns were met (bounds the table).
+
+        Returns whether it did (every cache given to :meth:`mask_patterns` must then be emptied).
+        """
+        if len(self._pattern_ids) <= limit:
+            return False
+        self._pattern_ids = {}
+        self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
+        return True
+
+    @property
+    def mask_pattern_table(self) -> np.ndarray:
+        """``(n, 78)`` bool: the cell masks met so far, indexed by :meth:`mask_patterns` (grows; re-read it)."""
+        return self._patterns
 
     def masks(self, gs: GameState, player: int) -> tuple[np.ndarray, ...]:
         """One int8 array per action component (``h*w*7`` of them, cell by cell)."""
@@ -190,7 +374,7 @@ class GridnetRepresentation:
     def _cell_action(self, u, a: list[int], flip: bool) -> UnitAction | None:
         t = int(a[0])
         if t == NONE:
-            return UnitAction(NONE, self.noop_duration)
+            return self._noop
         if MOVE <= t <= PRODUCE:
             d = int(a[t])
             if not 0 <= d < 4:
@@ -201,8 +385,8 @@ class GridnetRepresentation:
                 k = int(a[5])
                 if not 0 <= k < len(TYPE_NAMES):
                     return None
-                return UnitAction(PRODUCE, d, -1, -1, TYPE_NAMES[k])
-            return UnitAction(t, d)
+                return _PRODUCE_ACTIONS[d][k]
+            return _DIR_ACTIONS[t][d]
         if t == ATTACK:
             k = int(a[6])
             if not 0 <= k < ATTACK_WINDOW * ATTACK_WINDOW:
@@ -219,32 +403,39 @@ class GridnetRepresentation:
             acts = np.asarray(action, dtype=np.int64).reshape(self.n_cells, 7)
         except (TypeError, ValueError):
             return [], 1
-        w, hw = self.width, self.n_cells
-        flip = self._flipped(player)
-        pending = gs.pending
-        own = [u for u in gs.units if u._player == player and u._id not in pending]
+        own = self.idle_units(gs, player)
         if not own:
             return [], 0
+        return self.decode_units(gs, player, own, acts[self.unit_cells(gs, player, own)].tolist())
+
+    def decode_units(
+        self, gs: GameState, player: int, own: list, rows: list[list[int]], skip_waits: bool = False
+    ) -> tuple[list[tuple[int, UnitAction]], int]:
+        """:meth:`decode_counted` given the idle units (:meth:`idle_units`, not empty) and their cells' 7 entries.
+
+        ``skip_waits``: leave out the "none" commands (still counted as :meth:`decode_counted` counts them).
+        A wait of at most one cycle reserves nothing and ends in the cycle it was issued for, so with
+        ``noop_duration <= 1`` a runner that only reads the state after the cycle may skip issuing it.
+        """
+        w = gs.width
+        flip = self._flipped(player)
         utt = gs.utt
-        used_cells = set(gs.reserved_cells())
-        used_money = [gs.reserved_money(p) for p in range(len(gs.res))]
+        reserved = gs.reserved_cells()  # nothing changes the game while decoding
+        taken: set[int] = set()
+        used_money = [sum(a.cost for a in d.values()) if d else 0 for d in gs._producing]
         money = gs.res
         out: list[tuple[int, UnitAction]] = []
         dropped = 0
-        if flip:
-            own.sort(key=lambda u: -(u._x + u._y * w))
-        else:
-            own.sort(key=lambda u: u._x + u._y * w)
-        own_cells = [u._x + u._y * w for u in own]
-        rows = acts[[hw - 1 - c for c in own_cells] if flip else own_cells].tolist()
         noop = self._noop
         money_on = any(used_money)
+        cell_action = self._cell_action
         for u, a in zip(own, rows):
             cell, cost, p = None, 0, u._player
-            if a[0] == NONE:
+            t = a[0]
+            if t == NONE:
                 ua = noop
             else:
-                ua = self._cell_action(u, a, flip)
+                ua = cell_action(u, a, flip)
                 if ua is None:
                     dropped += 1
                     continue
@@ -252,7 +443,7 @@ class GridnetRepresentation:
                 if t == MOVE or t == PRODUCE:
                     d = ua.parameter
                     cell = u._x + DX[d] + (u._y + DY[d]) * w
-                    if cell in used_cells:
+                    if cell in reserved or cell in taken:
                         dropped += 1
                         continue
                     if t == PRODUCE:
@@ -269,10 +460,12 @@ class GridnetRepresentation:
                     dropped += 1
                     continue
             if cell is not None:  # off-board targets too, as the reference's position set
-                used_cells.add(cell)
+                taken.add(cell)
             if cost:
                 used_money[p] += cost
                 money_on = True
+            if ua is noop and skip_waits:
+                continue
             out.append((u._id, ua))
         return out, dropped
 

@@ -202,6 +202,7 @@ def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     line = [r for r in rows if r["kind"] == "bc" or (r["kind"] == "snapshot" and r["role"] == "main")]
     line.sort(key=lambda r: r["generation"])
@@ -234,6 +235,7 @@ def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
             if r["kind"] == "scripted" and r["rating"] is not None:
                 ax.axhline(r["rating"], linestyle="--", linewidth=0.8, color="grey")
                 ax.annotate(r["name"], (0, r["rating"]), fontsize=7, color="grey", va="bottom")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlabel("generation")
         ax.set_ylabel("rating (Elo scale, 95% interval)")
         ax.set_title("ratings by generation")
@@ -252,6 +254,7 @@ def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
                     label=f"seat {seat}",
                 )
             ax.legend(fontsize=8)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlabel("generation")
         ax.set_ylabel("resources returned per game")
         ax.set_title("harvest against the scripted members")

@@ -155,12 +155,15 @@ class League:
         self.log = log or (lambda s: None)
         if state_path(self.dir).is_file():
             self.state = load_state(self.dir)
-            if self.state.identity != plan.identity():
+            # compare the plans as this code reads them, so that a setting added since (with its default) matches
+            stored = plan_from_dict(self.state.plan, str(state_path(self.dir)))
+            if stored.identity() != plan.identity():
                 raise LeagueStateError(
-                    f"{self.dir}: holds a league of another plan (plan identity {self.state.identity}, "
+                    f"{self.dir}: holds a league of another plan (plan identity {stored.identity()}, "
                     f"{plan.source} has {plan.identity()}); only league.generations, time_limit_s and "
                     "total_steps may change between runs: use another --dir"
                 )
+            self.state.identity = plan.identity()
             self.state.plan = plan.to_dict()  # a longer budget may extend a league
         else:
             self.state = LeagueState(plan=plan.to_dict(), identity=plan.identity())

@@ -25,6 +25,13 @@ config of the phase it calls:
                     game, anchored at the first scripted member (rating 0)
 =================  =====================================================================
 
+Between chunks of one role the trainer (network, optimizer, vector env) stays
+alive, so games in progress carry over a chunk boundary and a new opponent
+takes an env over at that env's next game; the games that finish are credited
+to the opponent they were played against. A resumed league rebuilds the
+trainer from the last chunk's checkpoint (weights, optimizer, step count) and
+starts fresh games: the games in progress at the kill are the work it loses.
+
 Keys of the ``options`` tables that the league sets itself (the maps, the
 representation, the folders, the seeds) are refused with an error naming the key.
 """
@@ -198,6 +205,10 @@ class SeatSwappedVecEnv:
             else:
                 infos[key] = np.concatenate([np.asarray(p[4][key]) for p in parts])
         return obs, masks, rewards, dones, infos
+
+    def game_states(self) -> list[Any]:
+        """The current game of every env, in env order across both halves (read-only use)."""
+        return [gs for h in self.halves for gs in h.game_states()]
 
     def close(self) -> None:
         for h in self.halves:

@@ -23,6 +23,7 @@ with Adam (lr 7e-4), gradients clipped to norm 0.5, gamma 0.99, beta 0.25, eta 0
  ``n_steps``              5           rollout horizon per update (OpenAI baselines' A2C)
  ``masking``              off         the paper trains without masks; on = masked logits
  ``unit_masks``           off         masks conditioned on the chosen unit (unitmask.py)
+ ``value_warmup``         0           first steps train only the critic (keeps BC weights)
  ``init``                 (none)      scratch = the paper's "HA"; a BC checkpoint = BeClone,
                                       its weights transferred unchanged
  ``opponent``             Idle        a bot spec, ``checkpoint:PATH`` (frozen), or ``self``
@@ -51,9 +52,9 @@ import numpy as np
 import torch
 from torch import nn
 
+from beclone.learn import unitmask
 from beclone.learn.checkpoint import check_representation, load_model, read_checkpoint, save_checkpoint
 from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
-from beclone.learn import unitmask
 from beclone.learn.evaluate import map_path, summarise
 from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
 
@@ -88,6 +89,9 @@ class A2CConfig:
     #: Entropy weight (the paper's eta).
     entropy_coef: float = 0.1
     max_grad_norm: float = 0.5
+    #: Steps at the start during which only the value network learns (the policy, e.g. the
+    #: BC weights, is left as it is until the critic's advantages mean something).
+    value_warmup: int = 0
     seed: int = 1
     #: BC checkpoint to start from (BeClone); empty = from scratch (HA).
     init: str = ""
@@ -265,7 +269,10 @@ class A2CTrainer:
         advantages = ret - values
         pg_loss = -(advantages.detach() * logp).mean()
         v_loss = 0.5 * advantages.pow(2).mean()
-        loss = pg_loss + cfg.value_coef * v_loss - cfg.entropy_coef * entropy
+        if self.global_step <= cfg.value_warmup:
+            loss = cfg.value_coef * v_loss
+        else:
+            loss = pg_loss + cfg.value_coef * v_loss - cfg.entropy_coef * entropy
         self.optimizer.zero_grad()
         loss.backward()
         grad_norm = nn.utils.clip_grad_norm_(self.model.parameters(), cfg.max_grad_norm)

@@ -110,7 +110,10 @@ def start_run(out: str | os.PathLike, config: Any, seeds: list[int] | tuple[int,
     write_json(
         folder / "run.json",
         {
-            "command": [Path(sys.argv[0]).name, *sys.argv[1:]],
+            "command": [
+                "beclone" if Path(sys.argv[0]).name == "__main__.py" else Path(sys.argv[0]).name,
+                *sys.argv[1:],
+            ],
             "code_version": code_version(),
             "seeds": list(seeds),
             "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),

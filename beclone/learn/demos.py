@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import random
 import shutil
 import tempfile
 from dataclasses import dataclass, field
@@ -100,6 +101,11 @@ class DemoConfig:
     #: acts with the learner's own action set, so the recorded states are the ones the learner
     #: meets (its base, for instance, is idle, not busy with waits the learner never gives).
     restrict: bool = False
+    #: Withhold each expert command with this probability (seeded per game): the unit stays idle
+    #: and the expert commands it again later, so the data covers the out-of-step situations a
+    #: one-command-per-cycle learner runs into (noise injection in the demonstrator, as DART).
+    #: Requires an expert that decides from the current state each cycle. Implies ``restrict``.
+    skip_prob: float = 0.0
     #: Also store the observation at which each command finished.
     next_obs: bool = False
     #: Leave the action labels out (a state-only dataset for the inverse-dynamics option).
@@ -161,6 +167,7 @@ def sha256(path: str | os.PathLike) -> str:
 def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_index: int, counts: dict, skipped: dict):
     """Play one game; return its samples (before the harvester filter) and the expert's score."""
     gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
+    skip_rng = random.Random(seed * 7_919 + 13)
     views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
     expert.reset(0, views[0])
     opponent.reset(1, views[1])
@@ -181,6 +188,8 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
                 skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
             elif not gs.is_legal(u, action):
                 skipped["illegal"] = skipped.get("illegal", 0) + 1
+            elif cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob:
+                skipped["withheld"] = skipped.get("withheld", 0) + 1
             elif cfg.restrict and not _kept(rep, gs, uid, action, keep, names):
                 skipped["not_played"] = skipped.get("not_played", 0) + 1
             else:
@@ -226,7 +235,7 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
             )
             if cfg.next_obs:
                 waiting.append((len(samples) - 1, uid))
-        gs.issue(0, commands if cfg.restrict else a0)
+        gs.issue(0, commands if (cfg.restrict or cfg.skip_prob > 0) else a0)
         gs.issue(1, a1)
         over = gs.cycle()
         if waiting:
@@ -347,6 +356,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "keep_types": list(cfg.keep_types),
             "units": cfg.units,
             "restrict": cfg.restrict,
+            "skip_prob": cfg.skip_prob,
             "has_actions": not cfg.state_only,
             "has_next_obs": cfg.next_obs,
             "samples": writer.total,

@@ -29,7 +29,12 @@ class CheckpointPolicy(Policy):
     acts_only_when_idle = True
 
     def __init__(
-        self, path: str, greedy: bool = False, masking: bool = True, unit_masks: bool | None = None, seed: int | None = None
+        self,
+        path: str,
+        greedy: bool = False,
+        masking: bool = True,
+        unit_masks: bool | None = None,
+        seed: int | None = None,
     ):
         super().__init__(seed)
         try:

@@ -57,6 +57,10 @@ class ReproduceConfig:
     keep_types: tuple[str, ...] = ("move", "harvest", "return")
     #: Experts play only the commands the learner can give (see DemoConfig.restrict).
     restrict_demos: bool = True
+    #: Withhold each expert command with this probability while recording (DemoConfig.skip_prob).
+    skip_prob: float = 0.0
+    #: Unit-level masks in A2C and evaluation (see unitmask.py); labelled ``+unit``.
+    unit_masks: bool = False
     bc_epochs: int = 30
     #: A2C settings shared by every run (the rest are A2CConfig's defaults).
     num_envs: int = 8
@@ -70,12 +74,12 @@ class ReproduceConfig:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def _method_label(method: str, masking: bool) -> str:
-    return f"{method}+mask" if masking else method
+def _method_label(method: str, masking: bool, unit_masks: bool = False) -> str:
+    return method + ("+mask" if masking else "") + ("+unit" if unit_masks else "")
 
 
-def run_name(map_name: str, method: str, masking: bool, seed: int) -> str:
-    return f"{map_name.replace('/', '_')}-{_method_label(method, masking)}-s{seed}"
+def run_name(map_name: str, method: str, masking: bool, seed: int, unit_masks: bool = False) -> str:
+    return f"{map_name.replace('/', '_')}-{_method_label(method, masking, unit_masks)}-s{seed}"
 
 
 def prepare_bc(cfg: ReproduceConfig, map_name: str, masking: bool) -> str:
@@ -94,6 +98,7 @@ def prepare_bc(cfg: ReproduceConfig, map_name: str, masking: bool) -> str:
                 keep_types=cfg.keep_types,
                 units="harvesters",
                 restrict=cfg.restrict_demos,
+                skip_prob=cfg.skip_prob,
                 force=True,
             )
         )
@@ -111,13 +116,14 @@ def _a2c_config(cfg: ReproduceConfig, map_name: str, method: str, masking: bool,
 
     base = A2CConfig(
         map=map_name,
-        out=str(Path(cfg.out) / "runs" / run_name(map_name, method, masking, seed)),
+        out=str(Path(cfg.out) / "runs" / run_name(map_name, method, masking, seed, cfg.unit_masks)),
         steps=cfg.steps,
         num_envs=cfg.num_envs,
         n_steps=cfg.n_steps,
         seed=seed,
         init=init if method == "beclone" else "",
         masking=masking,
+        unit_masks=cfg.unit_masks,
         reward=cfg.reward,
         hidden=cfg.hidden,
         eval_episodes=cfg.eval_episodes,
@@ -151,7 +157,7 @@ def _jobs(cfg: ReproduceConfig) -> list[dict[str, Any]]:
                     c = _a2c_config(cfg, m, method, masking, seed, init)
                     d = asdict(c)
                     d["hidden"] = tuple(d["hidden"])
-                    jobs.append({"config": d, "label": _method_label(method, masking)})
+                    jobs.append({"config": d, "label": _method_label(method, masking, cfg.unit_masks)})
     return jobs
 
 
@@ -223,7 +229,7 @@ def _results(out: Path) -> list[dict[str, Any]]:
 
 
 def _label(r: dict[str, Any]) -> str:
-    return r.get("label") or _method_label(r["method"], bool(r.get("masking")))
+    return r.get("label") or _method_label(r["method"], bool(r.get("masking")), bool(r.get("unit_masks")))
 
 
 def _mean_std(values: list[float | None]) -> tuple[float | None, float | None, int]:

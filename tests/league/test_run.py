@@ -202,3 +202,16 @@ def test_time_budget_freezes_what_was_trained(plan_file, tmp_path):
     # 300 steps -> main-g1; 150 more reach the budget -> main-g2 frozen early, then done
     assert "main-g2" in names and "main-g3" not in names
     assert state.learners["main"].steps == 500
+
+
+def test_a_setting_added_with_a_default_does_not_orphan_a_league(plan_file, tmp_path):
+    folder = tmp_path / "L"
+    run(LeagueConfig(str(plan_file), str(folder), verbose=False), FakeBackend())
+    state = load_state(folder)
+    del state.plan["a2c"]["seat_swap"]  # as written before that setting existed
+    state.identity = "from-older-code"
+    state.save(folder)
+    longer = tmp_path / "longer.toml"
+    longer.write_text(PLAN.replace("generations = 2", "generations = 3"))
+    state = run(LeagueConfig(str(longer), str(folder), verbose=False), FakeBackend())
+    assert state.stage == "done" and "main-g3" in [m["name"] for m in state.members]

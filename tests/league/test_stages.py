@@ -120,6 +120,8 @@ def test_seat_swapped_venv_numbers_rows_and_envs_across_halves(plan_file):
         assert infos["learning"].all()
         ended += infos["episodes"]
     assert sorted(e["env"] for e in ended[:4]) == [0, 1, 2, 3]
+    states = venv.game_states()
+    assert len(states) == 4 and all(gs.time > 0 for gs in states)
     assert {e["seat"] for e in ended if e["env"] >= 2} == {1}
 
 

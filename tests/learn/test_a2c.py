@@ -75,3 +75,12 @@ def test_self_play_and_reward_presets():
         reward_weights(A2CConfig(reward="gold"))
     with pytest.raises(ConfigError, match="reward_weights"):
         reward_weights(A2CConfig(reward_weights={"gold": 1.0}))
+
+
+def test_value_warmup_keeps_the_policy():
+    tr = A2CTrainer(A2CConfig(value_warmup=1000, **TINY))
+    pol = [p.detach().clone() for p in tr.model.policy_net.parameters()]
+    val = [p.detach().clone() for p in tr.model.value_net.parameters()]
+    tr.train(40)
+    assert all(torch.equal(a, b) for a, b in zip(pol, tr.model.policy_net.parameters()))
+    assert any(not torch.equal(a, b) for a, b in zip(val, tr.model.value_net.parameters()))
