@@ -50,7 +50,7 @@ HELP = {
 
 
 def _cls():
-    from beclone.learn.a2c import A2CConfig
+    from beclone.learn.configs import A2CConfig
 
     return A2CConfig
 

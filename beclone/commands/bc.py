@@ -38,7 +38,7 @@ HELP = {
 
 
 def _cls():
-    from beclone.learn.bc import BCConfig
+    from beclone.learn.configs import BCConfig
 
     return BCConfig
 

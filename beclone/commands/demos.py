@@ -52,7 +52,9 @@ def run(args: argparse.Namespace) -> int:
     cfg = config_from_args(_config_class(), args)
     out = record(cfg, progress=True)
     m = read_manifest(out)
-    print(f"wrote {out}: {m['samples']} samples {m['samples_by_action_type']}; skipped {m['skipped']}")
+    print(
+        f"wrote {out} ({m['representation']['name']} representation): {m['samples']} samples {m['samples_by_action_type']}; skipped {m['skipped']}"
+    )
     for key, s in m["expert_scores"].items():
         print(f"  {key}: mean returned {s['mean_returned']:.1f}, win rate {s['win_rate']:.2f} over {s['games']} games")
     return 0

@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +55,7 @@ from torch import nn
 from beclone.learn import unitmask
 from beclone.learn.checkpoint import check_representation, load_model, read_checkpoint, save_checkpoint
 from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
+from beclone.learn.configs import A2CConfig
 from beclone.learn.evaluate import map_path, summarise
 from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
 
@@ -68,65 +69,6 @@ REWARD_PRESETS: dict[str, dict[str, float]] = {
         "shaping_harvest_bonus": 1.0,
     },
 }
-
-
-@dataclass(frozen=True)
-class A2CConfig:
-    """A2C settings (``beclone a2c --help`` shows the same fields)."""
-
-    #: Map (paper short name 4x4/6x6/8x8 or a map file).
-    map: str = "4x4"
-    #: Run folder.
-    out: str = "runs/a2c"
-    #: Total env steps (game cycles summed over envs).
-    steps: int = 2_000_000
-    num_envs: int = 8
-    n_steps: int = 5
-    lr: float = 7e-4
-    gamma: float = 0.99
-    #: Value-loss weight (the paper's beta).
-    value_coef: float = 0.25
-    #: Entropy weight (the paper's eta).
-    entropy_coef: float = 0.1
-    max_grad_norm: float = 0.5
-    #: Steps at the start during which only the value network learns (the policy, e.g. the
-    #: BC weights, is left as it is until the critic's advantages mean something).
-    value_warmup: int = 0
-    seed: int = 1
-    #: BC checkpoint to start from (BeClone); empty = from scratch (HA).
-    init: str = ""
-    #: Apply the env's masks to the logits when sampling and in the loss.
-    masking: bool = False
-    #: Unit-level masks (global representation): y given x, type given the unit, direction
-    #: given the type, so that every sampled action is a legal command (see unitmask.py).
-    unit_masks: bool = False
-    #: Opponent: a registered bot, ``checkpoint:PATH`` or ``self``.
-    opponent: str = "Idle"
-    #: Reward preset (paper, completed, shaped); ``reward_weights`` overrides single weights.
-    reward: str = "paper"
-    reward_weights: dict[str, float] = field(default_factory=dict)
-    max_cycles: int = 2000
-    representation: str = "global"
-    repr_options: dict[str, Any] = field(default_factory=dict)
-    encoder: str = "mlp"
-    hidden: tuple[int, ...] = (256, 256)
-    #: Evaluation episodes of the final policy (fixed seeds from eval_seed).
-    eval_episodes: int = 8
-    eval_seed: int = 100_000
-    #: Evaluate with the most likely action instead of sampling.
-    eval_greedy: bool = False
-    #: Steps between metric rows and between checkpoints.
-    log_every: int = 20_000
-    checkpoint_every: int = 100_000
-    #: Continue from ``out/checkpoints/last.pt`` when it exists.
-    resume: bool = True
-    threads: int = 1
-    progress: bool = False
-    tensorboard: bool = False
-
-    @property
-    def method(self) -> str:
-        return "beclone" if self.init else "ha"
 
 
 def reward_weights(cfg: A2CConfig) -> dict[str, float]:

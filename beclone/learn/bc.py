@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -36,42 +35,16 @@ import torch
 
 from beclone.learn.checkpoint import load_model, read_checkpoint, save_checkpoint
 from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
-from beclone.learn.demos import Dataset, DatasetError, load_dataset
+from beclone.learn.configs import BCConfig
+from beclone.learn.demos import (
+    GRIDNET_COMPONENTS,
+    Dataset,
+    DatasetError,
+    gridnet_loss_weights,
+    load_dataset,
+    representation_nvec,
+)
 from beclone.learn.model import ActorCritic, InverseDynamics, MaskedCategorical, NetConfig, build_network
-
-
-@dataclass(frozen=True)
-class BCConfig:
-    """Behaviour cloning settings (``beclone bc --help`` shows the same fields)."""
-
-    #: Dataset folder (from ``beclone demos``).
-    data: str = "runs/demos"
-    #: Run folder to write.
-    out: str = "runs/bc"
-    epochs: int = 30
-    batch_size: int = 256
-    lr: float = 1e-3
-    #: Fraction of the games held out for validation.
-    val_fraction: float = 0.1
-    #: Stop after this many epochs without a better validation loss.
-    patience: int = 5
-    seed: int = 0
-    #: Network: ``mlp`` (the paper's) or ``conv``; hidden widths.
-    encoder: str = "mlp"
-    hidden: tuple[int, ...] = (256, 256)
-    #: Apply the recorded masks to the logits in the loss.
-    mask_logits: bool = True
-    #: Start from this checkpoint's weights instead of a fresh network.
-    init: str = ""
-    #: Infer the labels with an inverse-dynamics model instead of using the recorded ones.
-    inverse_dynamics: bool = False
-    #: Labelled dataset (with next observations) that trains the inverse-dynamics model.
-    idm_data: str = ""
-    idm_epochs: int = 30
-    #: Continue from ``out/checkpoints/last.pt`` when it exists.
-    resume: bool = True
-    threads: int = 1
-    progress: bool = False
 
 
 def _split(ds: Dataset, frac: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -90,26 +63,51 @@ def _split(ds: Dataset, frac: float, seed: int) -> tuple[np.ndarray, np.ndarray]
     return np.flatnonzero(~val), np.flatnonzero(val)
 
 
-def _evaluate(forward, nvec, tensors, idx: np.ndarray, mask_logits: bool, batch: int) -> dict[str, float]:
-    """Mean loss and accuracies of ``forward`` on the rows ``idx``."""
+def _sample_loss(dist: MaskedCategorical, acts: torch.Tensor, weights: torch.Tensor | None) -> torch.Tensor:
+    """Per-sample loss: minus the summed log-probabilities of the (weighted) components."""
+    lp = dist.component_log_probs(acts)
+    return -(lp * weights).sum(dim=1) if weights is not None else -lp.sum(dim=1)
+
+
+def _evaluate(
+    forward, nvec, tensors, idx: np.ndarray, mask_logits: bool, batch: int, groups: list[np.ndarray] | None = None
+) -> dict[str, float | None]:
+    """Mean loss and accuracies of ``forward`` on the rows ``idx``.
+
+    ``acc_<i>`` is the accuracy of the components in ``groups[i]`` (default: one
+    group per component) over the entries that carry a label (weight > 0), None
+    where no entry does; ``acc`` counts a sample right when all its labelled
+    components are.
+    """
     if len(idx) == 0:
         return {}
     n_comp = len(nvec)
-    loss_sum, correct, exact = 0.0, np.zeros(n_comp), 0
+    groups = groups if groups is not None else [np.array([i]) for i in range(n_comp)]
+    loss_sum, correct, counted, exact = 0.0, np.zeros(n_comp), np.zeros(n_comp), 0
+    weighted = "weights" in tensors
     with torch.no_grad():
         for s in range(0, len(idx), batch):
             b = torch.as_tensor(idx[s : s + batch])
             logits = forward(tensors, b)
             dist = MaskedCategorical(logits, nvec, tensors["masks"][b] if mask_logits else None)
             acts = tensors["actions"][b]
-            loss_sum += float(-dist.component_log_probs(acts).sum(dim=1).sum())
+            w = tensors["weights"][b] if weighted else None
+            loss_sum += float(_sample_loss(dist, acts, w).sum())
             hit = dist.mode() == acts
-            correct += hit.sum(dim=0).numpy()
-            exact += int(hit.all(dim=1).sum())
+            if w is None:
+                correct += hit.sum(dim=0).numpy()
+                counted += len(b)
+                exact += int(hit.all(dim=1).sum())
+            else:
+                live = w > 0
+                correct += (hit & live).sum(dim=0).numpy()
+                counted += live.sum(dim=0).numpy()
+                exact += int((hit | ~live).all(dim=1).sum())
     n = len(idx)
-    out = {"loss": loss_sum / n, "acc": exact / n}
-    for i in range(n_comp):
-        out[f"acc_{i}"] = float(correct[i] / n)
+    out: dict[str, float | None] = {"loss": loss_sum / n, "acc": exact / n}
+    for i, g in enumerate(groups):
+        c = float(counted[g].sum())
+        out[f"acc_{i}"] = float(correct[g].sum() / c) if c > 0 else None
     return out
 
 
@@ -128,6 +126,7 @@ def _fit(
     start_epoch: int = 0,
     optimizer: torch.optim.Optimizer | None = None,
     best: tuple[float, dict] | None = None,
+    groups: list[np.ndarray] | None = None,
 ) -> dict[str, Any]:
     """Mini-batch Adam with early stopping on the validation loss; returns the best epoch's figures."""
     nvec = module.nvec
@@ -151,15 +150,16 @@ def _fit(
             b = perm[s : s + cfg.batch_size]
             logits = forward(tensors, b)
             dist = MaskedCategorical(logits, nvec, tensors["masks"][b] if cfg.mask_logits else None)
-            loss = -dist.component_log_probs(tensors["actions"][b]).sum(dim=1).mean()
+            w = tensors["weights"][b] if "weights" in tensors else None
+            loss = _sample_loss(dist, tensors["actions"][b], w).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()
             total += loss.item() * len(b)
             seen += len(b)
         module.eval()
-        tr = _evaluate(forward, nvec, tensors, train_idx, cfg.mask_logits, 4096)
-        va = _evaluate(forward, nvec, tensors, val_idx, cfg.mask_logits, 4096) or tr
+        tr = _evaluate(forward, nvec, tensors, train_idx, cfg.mask_logits, 4096, groups)
+        va = _evaluate(forward, nvec, tensors, val_idx, cfg.mask_logits, 4096, groups) or tr
         row = {"phase": phase, "epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": va["loss"]}
         row["val_acc"] = va["acc"]
         for i, name in enumerate(names):
@@ -248,13 +248,20 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     if len(ds) == 0:
         raise DatasetError(f"dataset {cfg.data}: holds no samples; record more games or keep more action types")
     rep = ds.manifest["representation"]
-    names = (
-        ["x", "y", "action", "parameter"]
-        if rep.get("name") == "global"
-        else [str(i) for i in range(len(rep["action_nvec"]))]
-    )
-    if len(names) > 8:
-        names = [str(i) for i in range(len(rep["action_nvec"]))]
+    nvec = representation_nvec(rep)
+    groups = None
+    if rep.get("name") == "global":
+        names = ["x", "y", "action", "parameter"]
+    elif rep.get("name") == "gridnet":
+        # one accuracy per kind of cell component, over the cells that carry a label
+        names = list(GRIDNET_COMPONENTS)
+        groups = [np.arange(k, len(nvec), len(names)) for k in range(len(names))]
+    else:
+        names = [str(i) for i in range(len(nvec))]
+    if len(names) > 8 and groups is None:
+        names = [str(i) for i in range(len(nvec))]
+    if rep.get("name") == "gridnet" and cfg.inverse_dynamics:
+        raise ConfigError("bc: field 'inverse_dynamics' is not supported for gridnet datasets")
     folder = start_run(cfg.out, cfg, [cfg.seed])
     last = folder / "checkpoints" / "last.pt"
     resume_state = read_checkpoint(last) if (cfg.resume and last.is_file()) else None
@@ -275,8 +282,10 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     if cfg.init:
         model, _ = load_model(cfg.init, rep)
     else:
-        model = build_network(rep["observation_shape"], rep["action_nvec"], cfg.encoder, cfg.hidden)
+        model = build_network(rep["observation_shape"], nvec, cfg.encoder, cfg.hidden)
     tensors = _tensors(ds, labels)
+    if rep.get("name") == "gridnet":
+        tensors["weights"] = torch.as_tensor(gridnet_loss_weights(labels, ds.masks, int(rep["n_cells"])))
     train_idx, val_idx = _split(ds, cfg.val_fraction, cfg.seed)
     optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     start_epoch, best = 0, None
@@ -311,6 +320,7 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         start_epoch,
         optimizer,
         best,
+        groups,
     )
     log.close()
     final = save_checkpoint(

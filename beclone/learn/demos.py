@@ -25,6 +25,20 @@ paper keeps the harvesting worker's moves, harvests and returns). With
 finished (the unit idle again, or dead, or the end of the game), the label-free
 pair the inverse-dynamics model learns from.
 
+**GridNet** (``representation="gridnet"``, gym-microrts's per-cell layout, see
+:mod:`beclone.env.gridnet`): a sample is one cycle in which the expert commanded
+at least one of its idle units: the observation at the start of the cycle, the
+full action vector (``h*w*7`` entries; a commanded unit's cell holds its command,
+every other cell the type "none") and the flat mask. Units the expert leaves idle
+that cycle are thereby labelled "none" (in GridNet a unit given "none" waits a
+cycle and is asked again, as the expert's idle unit is). The BC loss counts only
+the cells holding an own idle unit and, there, only the components the cell's
+type reads (:func:`gridnet_loss_weights`). With ``skip_prob`` a withheld command
+keeps its label (the expert's intent) but is not played. ``keep_types``,
+``units="harvesters"`` and ``next_obs`` are refused for GridNet.
+``samples_by_action_type`` counts, for GridNet, the labelled cells by type (the
+idle units left uncommanded under "none"); ``unit`` is -1.
+
 A dataset is a folder::
 
     manifest.json        see MANIFEST below
@@ -59,6 +73,7 @@ import numpy as np
 
 from beclone.engine.maps import load_map
 from beclone.engine.view import View
+from beclone.env.gridnet import CELL_MASK, CELL_NVEC
 from beclone.errors import BecloneError
 from beclone.learn.common import code_version, make_representation, read_json, write_json
 from beclone.learn.evaluate import map_path
@@ -267,6 +282,136 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
     return samples, score
 
 
+GRIDNET_TYPE_NAMES = ("none", "move", "harvest", "return", "produce", "attack")
+#: GridNet cell components, in a cell's order (see beclone/env/gridnet.py).
+GRIDNET_COMPONENTS = ("type", "move", "harvest", "return", "produce", "produce_type", "attack")
+
+
+def action_type_names(rep) -> tuple[str, ...]:
+    """The action type names of a representation (GridNet's cell types when it has none of its own)."""
+    names = getattr(rep, "action_type_names", None)
+    return tuple(names) if names is not None else GRIDNET_TYPE_NAMES
+
+
+def representation_nvec(desc: dict[str, Any]) -> list[int]:
+    """The action vector's ``nvec`` from a representation's ``describe()`` (GridNet: its cell layout per cell)."""
+    if "action_nvec" in desc:
+        return [int(n) for n in desc["action_nvec"]]
+    if "cell_nvec" in desc and "n_cells" in desc:
+        return [int(n) for n in desc["cell_nvec"]] * int(desc["n_cells"])
+    raise DatasetError(f"representation {desc.get('name')!r}: description has neither 'action_nvec' nor 'cell_nvec'")
+
+
+def gridnet_loss_weights(actions: np.ndarray, masks: np.ndarray, n_cells: int) -> np.ndarray:
+    """``(N, n_cells * 7)`` float32: which components of GridNet samples the BC loss counts.
+
+    A cell counts only where it holds an own idle unit (some entry of its mask is
+    set); there the type always counts, plus the components the type reads: the
+    direction of a move, harvest, return or produce, the unit type of a produce, the
+    target of an attack. Everything else (empty cells, busy units, the unused
+    components of a commanded cell) carries no label and weighs 0.
+    """
+    n = len(actions)
+    acts = actions.reshape(n, n_cells, 7)
+    live = masks.reshape(n, n_cells, CELL_MASK).any(axis=2)
+    t = acts[:, :, 0]
+    w = np.zeros((n, n_cells, 7), np.float32)
+    w[:, :, 0] = live
+    for k in (1, 2, 3, 4):
+        w[:, :, k] = live & (t == k)
+    w[:, :, 5] = live & (t == 4)
+    w[:, :, 6] = live & (t == 5)
+    return w.reshape(n, n_cells * 7)
+
+
+def _record_game_gridnet(
+    cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_index: int, counts: dict, skipped: dict
+):
+    """One game in GridNet: one sample per cycle in which the expert commanded a unit (see the module doc)."""
+    gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
+    skip_rng = random.Random(seed * 7_919 + 13)
+    views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
+    expert.reset(0, views[0])
+    opponent.reset(1, views[1])
+    samples: list[dict[str, Any]] = []
+    n_cells = rep.n_cells
+    while True:
+        a0 = expert.act(views[0]) or []
+        a1 = opponent.act(views[1]) or []
+        mask = None
+        vec = np.zeros(n_cells * 7, dtype=np.int64)
+        labelled: list[int] = []
+        played: list[tuple[int, Any]] = []
+        seen: set[int] = set()
+        for uid, action in a0:
+            u = gs.unit(uid)
+            if u is None or u.player != 0 or not gs.is_idle(u) or uid in seen:
+                skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
+                continue
+            if not gs.is_legal(u, action):
+                skipped["illegal"] = skipped.get("illegal", 0) + 1
+                continue
+            seen.add(uid)
+            one = rep.encode(gs, 0, uid, action)
+            withheld = cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob
+            if one is None:
+                skipped["not_expressible"] = skipped.get("not_expressible", 0) + 1
+                if not cfg.restrict and not withheld:
+                    played.append((uid, action))
+                continue
+            cell = rep.unit_cells(gs, 0, [u])[0]
+            if mask is None:
+                mask = rep.flat_mask(gs, 0)
+            part = one[cell * 7 : cell * 7 + 7]
+            if not _cell_allowed(mask[cell * CELL_MASK : (cell + 1) * CELL_MASK], part):
+                skipped["not_in_mask"] = skipped.get("not_in_mask", 0) + 1
+                if not cfg.restrict and not withheld:
+                    played.append((uid, action))
+                continue
+            vec[cell * 7 : cell * 7 + 7] = part
+            labelled.append(int(part[0]))
+            if withheld:
+                # labelled with what the expert meant, but not played: the unit stays idle
+                skipped["withheld"] = skipped.get("withheld", 0) + 1
+            else:
+                played.append((uid, action))
+        if labelled:
+            live = mask.reshape(n_cells, CELL_MASK).any(axis=1)
+            for t in labelled:
+                counts[GRIDNET_TYPE_NAMES[t]] = counts.get(GRIDNET_TYPE_NAMES[t], 0) + 1
+            idle_unlabelled = int(live.sum()) - len(labelled)
+            if idle_unlabelled > 0:
+                counts["none"] = counts.get("none", 0) + idle_unlabelled
+            samples.append(
+                {
+                    "obs": rep.observe(gs, 0).copy(),
+                    "actions": vec,
+                    "masks": mask,
+                    "game": game_index,
+                    "time": gs.time,
+                    "unit": -1,
+                }
+            )
+        gs.issue(0, played if (cfg.restrict or cfg.skip_prob > 0) else a0)
+        gs.issue(1, a1)
+        over = gs.cycle()
+        if over or gs.time >= cfg.max_cycles:
+            break
+    st = gs.stats[0]
+    score = {"returned": st.returned, "harvested": st.harvested, "winner": gs.winner(), "cycles": gs.time}
+    return samples, score
+
+
+# the components a GridNet cell's type reads, by type: none, move, harvest, return, produce, attack
+_CELL_READS = ((0,), (0, 1), (0, 2), (0, 3), (0, 4, 5), (0, 6))
+_CELL_OFFSETS = tuple(int(v) for v in np.cumsum((0, *CELL_NVEC[:-1])))
+
+
+def _cell_allowed(cell_mask: np.ndarray, part: np.ndarray) -> bool:
+    """Whether a GridNet cell's mask allows its command (only the components its type reads)."""
+    return all(cell_mask[_CELL_OFFSETS[k] + int(part[k])] for k in _CELL_READS[int(part[0])])
+
+
 def _kept(rep, gs, uid: int, action, keep: set[str], names) -> bool:
     vec = rep.encode(gs, 0, uid, action)
     return vec is not None and (not keep or names[int(vec[2])] in keep)
@@ -298,17 +443,28 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         raise DatasetError(f"demos: field 'maps' mixes board sizes {sorted(sizes)}; one dataset needs one size")
     (w, h) = sizes.pop()
     rep = make_representation(cfg.representation, w, h, cfg.repr_options)
-    if not hasattr(rep, "action_type_names") or len(rep.action_nvec) != 4:
-        raise DatasetError(
-            f"demos: field 'representation' is {cfg.representation!r}; demonstrations are recorded in the global "
-            "representation (one command per sample)"
-        )
-    unknown = set(cfg.keep_types) - set(rep.action_type_names)
+    gridnet = rep.name == "gridnet"
+    if gridnet:
+        for name, bad in (
+            ("keep_types", bool(cfg.keep_types)),
+            ("units", cfg.units != "all"),
+            ("next_obs", cfg.next_obs),
+        ):
+            if bad:
+                raise DatasetError(
+                    f"demos: field {name!r} is not supported with the gridnet representation (a sample is a whole "
+                    "cycle of commands); leave it at its default"
+                )
+    elif not hasattr(rep, "action_type_names") or len(rep.action_nvec) != 4:
+        raise DatasetError(f"demos: field 'representation' is {cfg.representation!r}; expected 'global' or 'gridnet'")
+    names = action_type_names(rep)
+    unknown = set(cfg.keep_types) - set(names)
     if unknown:
         raise DatasetError(
             f"demos: field 'keep_types' names {sorted(unknown)}; the {cfg.representation} representation has "
-            f"{list(rep.action_type_names)}"
+            f"{list(names)}"
         )
+    record_game = _record_game_gridnet if gridnet else _record_game
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
     try:
@@ -324,12 +480,12 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             expert = make_policy(spec)
             key = f"{cfg.maps[mi]}|{spec}"
             for g in range(cfg.games):
-                samples, score = _record_game(
+                samples, score = record_game(
                     cfg, rep, gmaps[mi], expert, opponent, cfg.seed + g, game_index, counts, skipped
                 )
                 game_index += 1
                 for s in samples:
-                    s.pop("_type")
+                    s.pop("_type", None)
                     if cfg.state_only:
                         s.pop("actions")
                     writer.add(s)
@@ -360,7 +516,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "has_actions": not cfg.state_only,
             "has_next_obs": cfg.next_obs,
             "samples": writer.total,
-            "samples_by_action_type": {n: counts.get(n, 0) for n in rep.action_type_names},
+            "samples_by_action_type": {n: counts.get(n, 0) for n in names},
             "skipped": dict(sorted(skipped.items())),
             "shards": writer.shards,
             "expert_scores": {
@@ -472,8 +628,9 @@ def load_dataset(folder: str | os.PathLike, representation: dict[str, Any] | Non
             f"dataset {folder}: shards hold {total} samples, manifest.json field 'samples' says {manifest['samples']}"
         )
     shape = tuple(manifest["representation"]["observation_shape"])
-    n_comp = len(manifest["representation"]["action_nvec"])
-    mask_size = int(sum(manifest["representation"]["action_nvec"]))
+    nvec = representation_nvec(manifest["representation"])
+    n_comp = len(nvec)
+    mask_size = int(sum(nvec))
 
     def cat(k: str, dtype, empty_shape) -> np.ndarray | None:
         if k not in parts:

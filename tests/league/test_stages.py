@@ -182,3 +182,46 @@ def test_a_gridnet_learner_trains_a_chunk_against_per_env_opponents(plan_file, t
     )
     backend.train(plan, request2)
     assert backend._live["main"].trainer is live and live.global_step >= 128
+
+
+GRIDNET = """
+[league]
+name = "grid"
+maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]
+max_cycles = 100
+generations = 1
+seed = 5
+[demos]
+experts = ["WorkerRush"]
+games = 2
+[bc]
+options = { epochs = 2, encoder = "conv", hidden = [16] }
+[a2c]
+representation = "gridnet"
+num_envs = 2
+chunk_steps = 64
+options = { masking = true }
+[pool]
+scripted = ["Idle"]
+[snapshots]
+every_steps = 64
+[evaluation]
+games = 2
+workers = 0
+[exploiter]
+enabled = false
+"""
+
+
+def test_a_gridnet_learner_goes_through_demos_bc_and_a2c(tmp_path):
+    plan_file = tmp_path / "grid.toml"
+    plan_file.write_text(GRIDNET)
+    folder = tmp_path / "G"
+    assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 0
+    state = load_state(folder)
+    assert state.stage == "done"
+    assert [m["name"] for m in state.members] == ["Idle", "bc", "main-g1"]
+    manifest = json.loads(next(folder.rglob("manifest.json")).read_text())
+    assert manifest["representation"]["name"] == "gridnet" and manifest["samples"] > 0
+    assert manifest["samples_by_action_type"]["move"] > 0
+    assert state.learners["main"].steps >= 64

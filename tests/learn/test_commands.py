@@ -134,3 +134,34 @@ def test_reproduce_and_pipeline_commands(tmp_path, capsys):
         == 0
     )
     assert "BeClone pipeline on 4x4" in capsys.readouterr().out
+
+
+def test_gridnet_demos_bc_and_a2c_from_bc(tmp_path, capsys):
+    d, b, a = tmp_path / "demos", tmp_path / "bc", tmp_path / "a2c"
+    grid = ["--representation", "gridnet"]
+    assert (
+        main(["demos", "--out", str(d), "--games", "2", "--experts", "WorkerRush", "--max-cycles", "150", *grid]) == 0
+    )
+    assert "gridnet" in capsys.readouterr().out
+    assert main(["bc", "--data", str(d), "--out", str(b), "--epochs", "2", "--hidden", "16", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    for name in ("type", "move", "harvest", "return", "produce", "produce_type", "attack"):
+        assert f'"val_acc_{name}"' in out
+    args = ["a2c", "--out", str(a), "--init", str(b / "final.pt"), "--steps", "64", "--num-envs", "2", *grid]
+    assert main([*args, "--masking", "--eval-episodes", "1", "--max-cycles", "100", "--no-progress"]) == 0
+    assert "beclone on 4x4" in capsys.readouterr().out
+    # a global-representation run refuses the gridnet BC checkpoint
+    bad = ["a2c", "--out", str(tmp_path / "x"), "--init", str(b / "final.pt"), "--steps", "10", "--no-progress"]
+    assert main(bad) == 2
+
+
+def test_the_command_line_parser_does_not_import_torch():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = "import sys, beclone.cli as c; c.build_parser(); print('torch' in sys.modules)"
+    root = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "False"

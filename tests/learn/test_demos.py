@@ -111,3 +111,36 @@ def test_restricted_experts_play_only_the_learners_commands(tmp_path):
     # the base at (1, 1) never got its waits, so it is idle, and selectable, in every recorded state
     assert ds.masks[:, 1].all() and ds.masks[:, 4 + 1].all()
     assert m["expert_scores"][f"4x4|{HARVESTER}"]["mean_returned"] > 0
+
+
+def test_gridnet_samples_are_whole_cycles_of_commands(tmp_path):
+    from beclone.env.gridnet import CELL_MASK, GridnetRepresentation
+    from beclone.learn.demos import gridnet_loss_weights
+
+    out = _record(tmp_path, experts=(HARVESTER,), games=2, representation="gridnet")
+    m = read_manifest(out)
+    rep = GridnetRepresentation(4, 4)
+    ds = load_dataset(out, rep.describe())
+    assert m["representation"]["name"] == "gridnet" and m["representation"]["version"] == rep.version
+    assert ds.obs.shape[1:] == (4, 4, 27) and ds.actions.shape[1] == 16 * 7 and ds.masks.shape[1] == 16 * CELL_MASK
+    assert len(ds) == m["samples"] > 0 and m["samples_by_action_type"]["harvest"] > 0
+    assert set(m["samples_by_action_type"]) == {"none", "move", "harvest", "return", "produce", "attack"}
+    # one sample per cycle at most, each a cycle in which the expert commanded a unit
+    assert len(np.unique(np.stack([ds.game, ds.time]), axis=1)[0]) == len(ds)
+    # cycle 0: the whole command of both workers (harvest) and the base (a wait: "none") in one vector
+    gs = load_map("4x4/baseTwoWorkersMaxResources4x4.xml").new_game()
+    commands = {gs.unit(uid).type.name + ":" + str(a).split("(")[0] for uid, a in rep.decode(gs, 0, ds.actions[0])}
+    assert ds.time[0] == 0 and commands == {"Worker:harvest", "Base:wait"}
+    # the loss counts the type of every cell with an own idle unit, and only the components its type reads
+    w = gridnet_loss_weights(ds.actions, ds.masks, 16).reshape(len(ds), 16, 7)
+    live = ds.masks.reshape(len(ds), 16, CELL_MASK).any(axis=2)
+    assert np.array_equal(w[:, :, 0] > 0, live) and w[:, :, 2].sum() == (live & (ds.actions[:, ::7] == 2)).sum()
+    assert w[:, :, 6].sum() == 0 and w.sum(axis=2).max() <= 3
+    # every counted label is allowed by the sample's mask
+    offsets = np.array([0, 6, 10, 14, 18, 22, 29])
+    idx = ds.actions.reshape(len(ds), 16, 7) + offsets
+    cells = ds.masks.reshape(len(ds), 16, CELL_MASK)
+    allowed = np.take_along_axis(cells, idx, axis=2)
+    assert allowed[w > 0].all()
+    with pytest.raises(DatasetError, match="keep_types"):
+        _record(tmp_path, representation="gridnet", keep_types=("move",), force=True)
