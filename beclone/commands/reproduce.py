@@ -5,13 +5,22 @@ plus ``--masking off,on`` variants) in parallel processes or on Ray, keeps
 finished runs and resumes interrupted ones, and writes table3.md, table3.csv and
 curve-<map>.png in ``--out``. ``--report-only`` rebuilds the reports from the
 run folders.
+
+``--recipe paper`` (the default) is exactly the paper's setup; ``--recipe plus``
+is the improved recipe: the CeilingHarvester expert, noise-injected demos
+(``--skip-prob 0.3``), 20 demo games, masking on with unit-level masks, A2C
+``--lr 1e-5``, ``--entropy 0.01`` and ``--value-warmup 8000`` critic-only steps.
+Options given explicitly win over the recipe. The A2C settings forwarded to every
+run: ``--num-envs``, ``--n-steps``, ``--lr``, ``--entropy`` (``--entropy-coef``),
+``--value-coef``, ``--gamma``, ``--max-grad-norm``, ``--value-warmup``,
+``--reward``, ``--hidden``.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from beclone.learn.common import add_config_arguments, config_from_args
+from beclone.learn.common import add_config_arguments
 
 HELP = {
     "maps": "maps",
@@ -32,6 +41,12 @@ HELP = {
     "restrict_demos": "experts play only the commands the learner can give",
     "num_envs": "parallel games per run",
     "n_steps": "rollout horizon",
+    "lr": "A2C Adam learning rate",
+    "entropy_coef": "A2C entropy weight (also --entropy)",
+    "value_coef": "A2C value-loss weight",
+    "gamma": "discount",
+    "max_grad_norm": "gradient norm clip",
+    "value_warmup": "first steps of each run that train only the critic",
     "reward": "reward preset: paper, completed or shaped",
     "hidden": "hidden layer widths",
     "eval_episodes": "evaluation episodes per run",
@@ -48,7 +63,17 @@ def _cls():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from beclone.learn.reproduce import RECIPES
+
+    parser.add_argument(
+        "--recipe",
+        choices=sorted(RECIPES),
+        default="paper",
+        help="paper: the paper's setup (default); plus: CeilingHarvester expert, --skip-prob 0.3, --demo-games 20, "
+        "--masking on, --unit-masks, --lr 1e-5, --entropy 0.01, --value-warmup 8000 (explicit options win)",
+    )
     add_config_arguments(parser, _cls(), HELP, skip=("extra",))
+    parser.add_argument("--entropy", dest="entropy_coef", type=float, default=None, help="same as --entropy-coef")
     parser.add_argument("--report-only", action="store_true", help="only rebuild the reports from OUT/runs")
 
 
@@ -57,7 +82,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.progress is None:
         args.progress = True
-    cfg = config_from_args(_cls(), args)
+    fields = _cls().__dataclass_fields__
+    explicit = {k: v for k, v in vars(args).items() if k in fields and v is not None}
+    cfg = reproduce.recipe_config(args.recipe, **explicit)
     if args.report_only:
         out = reproduce.build_reports(cfg.out, cfg.maps)
     else:

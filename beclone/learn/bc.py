@@ -9,6 +9,18 @@ epoch: training loss, validation loss, per-component and whole-action accuracy.
 Training stops early when the validation loss has not improved for ``patience``
 epochs; the best weights are kept. The value network is left as initialised.
 
+**GridNet datasets** (:mod:`beclone.learn.demos`, one sample per cycle, a
+command per cell) train the same :class:`~beclone.learn.model.ActorCritic` the
+A2C trainer builds for a GridNet learner (``encoder``/``hidden`` as given), so
+``a2c --init`` takes the checkpoint unchanged. The loss counts only the cells
+holding an own idle unit, and there only the components the cell's type reads
+(:func:`~beclone.learn.demos.gridnet_loss_weights`); the accuracies are reported
+per kind of cell component (``val_acc_type``, ``val_acc_move``, ``val_acc_harvest``,
+``val_acc_return``, ``val_acc_produce``, ``val_acc_produce_type``,
+``val_acc_attack``, each over the labelled cells, empty where a kind never
+occurs), and ``val_acc`` counts a sample right when every labelled component is.
+Inverse dynamics is for the global representation only.
+
 **Inverse dynamics** (behavioural cloning from observation, Torabi et al. 2018):
 with ``inverse_dynamics``, an :class:`~beclone.learn.model.InverseDynamics` model
 is first trained on ``idm_data`` (a labelled dataset recorded with next

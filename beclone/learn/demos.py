@@ -34,7 +34,8 @@ that cycle are thereby labelled "none" (in GridNet a unit given "none" waits a
 cycle and is asked again, as the expert's idle unit is). The BC loss counts only
 the cells holding an own idle unit and, there, only the components the cell's
 type reads (:func:`gridnet_loss_weights`). With ``skip_prob`` a withheld command
-keeps its label (the expert's intent) but is not played. ``keep_types``,
+keeps its label (the expert's intent) but is not played; with ``restrict`` the
+commands that get no label (not expressible, or outside the mask) are not played. ``keep_types``,
 ``units="harvesters"`` and ``next_obs`` are refused for GridNet.
 ``samples_by_action_type`` counts, for GridNet, the labelled cells by type (the
 idle units left uncommanded under "none"); ``unit`` is -1.

@@ -65,6 +65,15 @@ class ReproduceConfig:
     #: A2C settings shared by every run (the rest are A2CConfig's defaults).
     num_envs: int = 8
     n_steps: int = 5
+    lr: float = 7e-4
+    #: The entropy weight (the paper's eta).
+    entropy_coef: float = 0.1
+    #: The value-loss weight (the paper's beta).
+    value_coef: float = 0.25
+    gamma: float = 0.99
+    max_grad_norm: float = 0.5
+    #: First steps of a run train only the critic (the BC policy is left as it is).
+    value_warmup: int = 0
     reward: str = "paper"
     hidden: tuple[int, ...] = (256, 256)
     eval_episodes: int = 8
@@ -72,6 +81,30 @@ class ReproduceConfig:
     checkpoint_every: int = 100_000
     progress: bool = False
     extra: dict[str, Any] = field(default_factory=dict)
+
+
+CEILING_HARVESTER = "beclone.learn.evaluate:CeilingHarvester"
+#: Named settings of the grid (the module docstring's table); ``paper`` is the defaults.
+RECIPES: dict[str, dict[str, Any]] = {
+    "paper": {},
+    "plus": {
+        "experts": (CEILING_HARVESTER,),
+        "skip_prob": 0.3,
+        "demo_games": 20,
+        "masking": (True,),
+        "unit_masks": True,
+        "lr": 1e-5,
+        "entropy_coef": 0.01,
+        "value_warmup": 8000,
+    },
+}
+
+
+def recipe_config(recipe: str = "paper", **overrides: Any) -> ReproduceConfig:
+    """A :class:`ReproduceConfig` with a recipe's settings; ``overrides`` win over the recipe."""
+    if recipe not in RECIPES:
+        raise ConfigError(f"reproduce: field 'recipe' is {recipe!r}, expected one of {sorted(RECIPES)}")
+    return ReproduceConfig(**(RECIPES[recipe] | overrides))
 
 
 def _method_label(method: str, masking: bool, unit_masks: bool = False) -> str:
@@ -120,6 +153,12 @@ def _a2c_config(cfg: ReproduceConfig, map_name: str, method: str, masking: bool,
         steps=cfg.steps,
         num_envs=cfg.num_envs,
         n_steps=cfg.n_steps,
+        lr=cfg.lr,
+        entropy_coef=cfg.entropy_coef,
+        value_coef=cfg.value_coef,
+        gamma=cfg.gamma,
+        max_grad_norm=cfg.max_grad_norm,
+        value_warmup=cfg.value_warmup,
         seed=seed,
         init=init if method == "beclone" else "",
         masking=masking,

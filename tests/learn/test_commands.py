@@ -1,5 +1,7 @@
 """Every learning command end to end through the CLI, with budgets of seconds."""
 
+import pytest
+
 from beclone.cli import main
 
 
@@ -165,3 +167,30 @@ def test_the_command_line_parser_does_not_import_torch():
     done = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "False"
+
+
+def test_reproduce_plus_recipe_sets_the_improved_settings(tmp_path, capsys):
+    import json
+
+    from beclone.learn.reproduce import ReproduceConfig, recipe_config
+
+    assert recipe_config("paper") == ReproduceConfig()
+    r = tmp_path / "plus"
+    tiny = ["--maps", "4x4", "--seeds", "1", "--steps", "64", "--methods", "beclone", "--out", str(r), "--workers", "1"]
+    tiny += ["--num-envs", "2", "--hidden", "16", "--eval-episodes", "1", "--demo-games", "1", "--bc-epochs", "1"]
+    assert main(["reproduce", "--recipe", "plus", *tiny, "--value-warmup", "32", "--no-progress"]) == 0
+    run = r / "runs" / "4x4-beclone+mask+unit-s1"
+    cfg = json.loads((run / "config.json").read_text())
+    assert cfg["lr"] == 1e-5 and cfg["entropy_coef"] == 0.01 and cfg["value_warmup"] == 32
+    assert cfg["masking"] is True and cfg["unit_masks"] is True and cfg["init"].endswith("4x4-mask/final.pt")
+    manifest = json.loads((r / "demos" / "4x4" / "manifest.json").read_text())
+    assert manifest["experts"] == ["beclone.learn.evaluate:CeilingHarvester"] and manifest["skip_prob"] == 0.3
+    # explicit options win over the recipe; --entropy is --entropy-coef
+    r2 = tmp_path / "paper"
+    tiny[tiny.index(str(r))] = str(r2)
+    tiny[tiny.index("beclone")] = "ha"
+    assert main(["reproduce", *tiny, "--lr", "3e-4", "--entropy", "0.05", "--no-progress"]) == 0
+    cfg = json.loads((r2 / "runs" / "4x4-ha-s1" / "config.json").read_text())
+    assert cfg["lr"] == 3e-4 and cfg["entropy_coef"] == 0.05 and cfg["value_warmup"] == 0 and cfg["masking"] is False
+    with pytest.raises(SystemExit):
+        main(["reproduce", "--recipe", "fancy", "--out", str(tmp_path / "x")])
