@@ -383,6 +383,8 @@ class GameState:
     # ------------------------------------------------------------------- issue
     def issue(self, player: int, actions) -> IssueReport:
         """Issue one player's actions, a sequence of ``(unit_id, UnitAction)`` pairs."""
+        if not (isinstance(player, Integral) and 0 <= player < len(self.res)):
+            raise ValueError(f"player must be 0..{len(self.res) - 1}, not {player!r}")
         rep = IssueReport()
         stats = self.stats[player]
         events = self.events

@@ -464,3 +464,14 @@ def test_idle_count_and_skipping_quiet_cycles():
     assert gs.skip_quiet_cycles(20) == 10 and gs.time == 20  # bounded by ``until``
     run_to(gs, 25)
     assert gs.idle_count(1) == 1
+
+
+def test_issue_for_a_player_that_does_not_exist_is_a_programming_error():
+    import pytest
+
+    from beclone.engine.maps import load_map
+
+    gs = load_map("8x8/basesWorkers8x8.xml").new_game()
+    for bad in (-1, 2):
+        with pytest.raises(ValueError, match="player must be 0..1"):
+            gs.issue(bad, [])
