@@ -35,6 +35,7 @@ from pathlib import Path
 from beclone.engine.state import Unit
 from beclone.engine.units import TYPE_NAMES, UnitTypeTable, unit_type_table
 from beclone.errors import BecloneError
+from beclone.fsutil import write_atomic
 
 
 class MapError(BecloneError, ValueError):
@@ -117,10 +118,7 @@ def map_from_state(gs, name: str = "") -> GameMap:
 
 def save_map(m: GameMap, path: str | os.PathLike, compress_terrain: bool = False) -> None:
     """Write a map atomically."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(m.to_xml(compress_terrain))
-    os.replace(tmp, path)
+    write_atomic(path, m.to_xml(compress_terrain))
 
 
 def _compress(terrain: bytes) -> str:

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from beclone.errors import BecloneError
+from beclone.fsutil import write_atomic
 
 FORMAT = 1
 STATE_FILE = "league.json"
@@ -44,24 +45,6 @@ STAGES = ("demos", "bc", "bc_eval", "train", "snapshot", "evaluate", "exploiter"
 
 class LeagueStateError(BecloneError, ValueError):
     """A league folder whose state cannot be read, or that belongs to another plan."""
-
-
-def write_atomic(path: Path, data: bytes | str) -> None:
-    """Write a file completely beside ``path``, then move it into place."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(raw)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def write_json_atomic(path: Path, obj: Any) -> None:
