@@ -2,6 +2,12 @@
 
 A model trained on gym-microrts's ``MicroRTSGridModeVecEnv`` reads these
 observations and masks unchanged, and its actions mean the same here.
+``tests/env/test_gridnet_java.py`` checks observations, masks and the
+idle-unit channel element for element against values computed by the Java side
+of gym-microrts. One difference is deliberate: in the engine gym-microrts 0.6.0
+pins, player 1's observation marks resource piles as owned by "self" (player
+0's reads "none"); gym-microrts 0.6.1 fixed this (microRTS pull request 103)
+and we follow the fix, so piles read "none" from both seats.
 
 Observation, ``(height, width, 27)`` float32, one-hot per group (a value is
 clipped to the group's last plane; an empty cell sets plane 0 of every group):
