@@ -100,6 +100,8 @@ def write_observations(rep, out: np.ndarray, rows: list[int], tables: list[list]
     owner = tab[:, 3]
     if rep.egocentric:
         own = np.where(owner < 0, 0, np.where(owner == seat_of, 1, 2))
+        if rep.pile_self_seat >= 0:
+            own = np.where((owner < 0) & (seat_of == rep.pile_self_seat), 1, own)
     else:
         own = np.where(owner < 0, 0, owner + 1)
     codes = np.stack([tab[:, 1], tab[:, 2], own, tab[:, 4] + 1, tab[:, 5]], axis=1)
@@ -132,6 +134,7 @@ def update_observations(
     cells2d = out.reshape(n_total * hw, n_planes)
     (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns = _cell_codes(rep)
     ego = rep.egocentric
+    pile_seat = rep.pile_self_seat
     whole: list[int] = []
     writes: dict[int, int] = {}  # cell of out -> its new content (a pattern id, or the planes' flat index)
     ones: list[int] = []
@@ -164,7 +167,7 @@ def update_observations(
                 writes[rb + (last - t[0] if last >= 0 else t[0])] = 0  # the empty cell: every code 0
         for cell, hp, res, owner, tid, act in arrived:
             if owner < 0:
-                own = 0
+                own = 1 if seat == pile_seat else 0
             elif ego:
                 own = 1 if owner == seat else 2
             else:

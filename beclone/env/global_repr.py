@@ -106,6 +106,7 @@ class GlobalRepresentation:
         self.rotate = bool(rotate)
         self.wait_duration = int(wait_duration)
         self.partial = bool(partial)
+        self.pile_self_seat = -1  # resource piles read "none" from both seats
         # (engine action type, produced type name or None) per action-type index
         types: list[tuple[int, str | None]] = [(NONE, None), (MOVE, None), (HARVEST, None), (RETURN, None)]
         if self.full_actions:

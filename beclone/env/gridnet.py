@@ -7,7 +7,8 @@ idle-unit channel element for element against values computed by the Java side
 of gym-microrts. One difference is deliberate: in the engine gym-microrts 0.6.0
 pins, player 1's observation marks resource piles as owned by "self" (player
 0's reads "none"); gym-microrts 0.6.1 fixed this (microRTS pull request 103)
-and we follow the fix, so piles read "none" from both seats.
+and we follow the fix, so piles read "none" from both seats; ``v060_piles=True``
+reproduces 0.6.0's encoding for models trained with it.
 
 Observation, ``(height, width, 27)`` float32, one-hot per group (a value is
 clipped to the group's last plane; an empty cell sets plane 0 of every group):
@@ -147,6 +148,7 @@ class GridnetRepresentation:
         rotate: bool = False,
         noop_duration: int = 1,
         partial: bool = False,
+        v060_piles: bool = False,
     ):
         if width < 1 or height < 1:
             raise ValueError(f"gridnet representation: width and height must be positive, not {width}x{height}")
@@ -155,6 +157,9 @@ class GridnetRepresentation:
         self.rotate = bool(rotate)
         self.noop_duration = int(noop_duration)
         self.partial = bool(partial)
+        self.v060_piles = bool(v060_piles)
+        # the seat whose egocentric view shows resource piles as "self" (gym-microrts 0.6.0), or -1
+        self.pile_self_seat = 1 if self.v060_piles and self.egocentric else -1
         hw = self.width * self.height
         self.n_cells = hw
         self.observation_shape = (self.height, self.width, N_PLANES)
@@ -183,6 +188,7 @@ class GridnetRepresentation:
                 "rotate": self.rotate,
                 "noop_duration": self.noop_duration,
                 "partial": self.partial,
+                "v060_piles": self.v060_piles,
             },
         }
 

@@ -100,6 +100,7 @@ def test_global_masks_read_from_the_board_equal_the_legal_actions(map_name, opti
         (MIXED8, "gridnet", {}),
         (MIXED8, "gridnet", {"rotate": True}),
         (MAP8, "gridnet", {"rotate": True}),
+        (MAP8, "gridnet", {"v060_piles": True}),
         (MIXED8, "global", {"full_actions": True, "n_classes": 10}),
         (MAP8, "global", {"full_actions": True}),
     ],

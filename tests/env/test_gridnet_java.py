@@ -1,7 +1,8 @@
 """GridNet observations and masks equal, element for element, those computed by gym-microrts's Java side.
 
 The fixtures (``tests/data/gridnet/``, see its README) were produced by the Java code of gym-microrts
-(Farama-Foundation/MicroRTS, the engine gym-microrts 0.6.1 pins) while replaying golden traces; here
+(Farama-Foundation/MicroRTS: the engine gym-microrts 0.6.1 pins, and the code 0.6.0 pins, whose
+player-1 view marks resource piles as "self": ``v060_piles=True``) while replaying golden traces; here
 the same traces are replayed in our engine and compared at the recorded cycles. The raw planes are
 one-hot encoded as gym-microrts's Python side does (clip to 5, 5, 3, 8, 6 values).
 """
@@ -31,13 +32,15 @@ def one_hot(raw: np.ndarray) -> np.ndarray:
     return out.reshape(h, w, -1)
 
 
+@pytest.mark.parametrize("version", ["0.6.1", "0.6.0"])
 @pytest.mark.parametrize("game", sorted(GAMES))
-def test_observations_and_masks_equal_the_java_ones(game):
-    data = np.load(DATA / "gridnet" / f"{game}.npz")
+def test_observations_and_masks_equal_the_java_ones(game, version):
+    suffix = ".v060" if version == "0.6.0" else ""
+    data = np.load(DATA / "gridnet" / f"{game}{suffix}.npz")
     times = [int(t) for t in data["times"]]
     masks = np.unpackbits(data["masks"], axis=-1)[..., :79].astype(np.int64)
     gs = load_map(GAMES[game]).new_game()
-    rep = GridnetRepresentation(gs.width, gs.height)
+    rep = GridnetRepresentation(gs.width, gs.height, v060_piles=version == "0.6.0")
     n = gs.width * gs.height
     checked = []
 
