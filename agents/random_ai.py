@@ -70,59 +70,53 @@ class _Reservations:
         self.money_used[u._player] += cost
 
 
-class RandomAI(Policy):
+class _RandomPlayer(Policy):
+    """Each idle own unit, in unit-list order, gets one legal action drawn by :meth:`choose`."""
+
+    acts_only_when_idle = True
+
+    def act(self, view: View) -> list[tuple[int, UnitAction]]:
+        me = view.player
+        idle = [u for u in view.units if u._player == me and view.is_idle(u)]
+        if not idle:
+            return []
+        res = _Reservations(view)
+        return [(u._id, self.choose(u, view.legal_actions(u), res)) for u in idle]
+
+    def choose(self, u: Unit, choices: list[UnitAction], res: _Reservations) -> UnitAction:
+        raise NotImplementedError
+
+
+class RandomAI(_RandomPlayer):
     """Uniformly random legal actions, kept consistent with all reservations."""
 
     name = "Random"
-    acts_only_when_idle = True
 
-    def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        me = view.player
-        idle = [u for u in view.units if u._player == me and view.is_idle(u)]
-        if not idle:
-            return []
-        res = _Reservations(view)
+    def choose(self, u: Unit, choices: list[UnitAction], res: _Reservations) -> UnitAction:
         rng = self.rng
-        out = []
-        for u in idle:
-            choices = view.legal_actions(u)
-            while True:
-                a = choices.pop(rng.randrange(len(choices)))
-                if res.fits(u, a):
-                    res.take(u, a)
-                    out.append((u._id, a))
-                    break
-        return out
+        while True:  # without replacement until one fits; wait always fits
+            a = choices.pop(rng.randrange(len(choices)))
+            if res.fits(u, a):
+                res.take(u, a)
+                return a
 
 
-class RandomBiasedAI(Policy):
+class RandomBiasedAI(_RandomPlayer):
     """Random legal actions weighted toward attacking, harvesting and returning."""
 
     name = "RandomBiased"
-    acts_only_when_idle = True
 
-    def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        me = view.player
-        idle = [u for u in view.units if u._player == me and view.is_idle(u)]
-        if not idle:
-            return []
-        res = _Reservations(view)
-        rng = self.rng
-        out = []
-        for u in idle:
-            choices = view.legal_actions(u)
-            weights = [BIASED_WEIGHT if a.type in _BIASED_TYPES else REGULAR_WEIGHT for a in choices]
-            x = rng.random() * sum(weights)
-            acc = 0.0
-            pick = choices[-1]
-            for a, wt in zip(choices, weights):
-                acc += wt
-                if acc >= x:
-                    pick = a
-                    break
-            if res.fits(u, pick):
-                res.take(u, pick)
-                out.append((u._id, pick))
-            else:
-                out.append((u._id, next(a for a in choices if a.type == NONE)))
-        return out
+    def choose(self, u: Unit, choices: list[UnitAction], res: _Reservations) -> UnitAction:
+        weights = [BIASED_WEIGHT if a.type in _BIASED_TYPES else REGULAR_WEIGHT for a in choices]
+        x = self.rng.random() * sum(weights)
+        acc = 0.0
+        pick = choices[-1]
+        for a, wt in zip(choices, weights):
+            acc += wt
+            if acc >= x:
+                pick = a
+                break
+        if res.fits(u, pick):
+            res.take(u, pick)
+            return pick
+        return next(a for a in choices if a.type == NONE)
