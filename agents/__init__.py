@@ -18,6 +18,7 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  PassiveAI
  Random                   ``agents.random_ai:RandomAI``               seeded, same rules
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
+ WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
 =======================  ==========================================  ======================
 
@@ -44,6 +45,7 @@ _BUILTIN = {
     "RandomAI": "agents.random_ai:RandomAI",
     "RandomBiased": "agents.random_ai:RandomBiasedAI",
     "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
+    "WorkerSwarm": "agents.swarm:WorkerSwarm",
     "ExampleBot": "agents.example_bot:ExampleBot",
 }
 

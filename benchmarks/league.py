@@ -4,7 +4,7 @@
 
 Plays ``--games`` games (seats swapped: half from each seat) of the member
 (default: the newest main snapshot) against every scripted member of the pool,
-on the league's maps and rules, into ``DIR/benchmark/<member>/results.jsonl``
+on the league's maps and rules, into ``DIR/benchmark/<greedy|sampled>/<member>/results.jsonl``
 (a rerun plays only what is missing), then prints per bot the wins, draws,
 losses, the win rate and the score (wins + half the draws), and the time taken.
 """
@@ -29,19 +29,36 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("dir", help="league folder")
-    ap.add_argument("--member", default="", help="member to test (default: the newest main snapshot)")
+    ap.add_argument(
+        "--member",
+        default="",
+        help="member to test (default: the newest main snapshot; 'champion': the one `league status` names)",
+    )
     ap.add_argument("--games", type=int, default=100, help="games per bot, even (seats swapped)")
     ap.add_argument("--workers", type=int, default=2, help="game processes (0: this process)")
+    ap.add_argument(
+        "--greedy",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="the member plays its most likely action (default: the plan's evaluation.greedy)",
+    )
     args = ap.parse_args(argv)
     folder = Path(args.dir)
     state = load_state(folder)
     plan = stored_plan(folder)
     pool = Pool.from_list(state.members)
-    member = args.member or (pool.latest("main").name if pool.latest("main") else "bc")
+    if args.member == "champion":
+        from beclone.league.report import champion, member_rows
+
+        best = champion(member_rows(folder)[0])
+        member = best["name"] if best else "bc"
+    else:
+        member = args.member or (pool.latest("main").name if pool.latest("main") else "bc")
     bots = [m for m in pool.scripted()]
-    plan = replace(plan, evaluation=replace(plan.evaluation, games=args.games, workers=args.workers))
+    greedy = plan.evaluation.greedy if args.greedy is None else args.greedy
+    plan = replace(plan, evaluation=replace(plan.evaluation, games=args.games, workers=args.workers, greedy=greedy))
     t0 = time.perf_counter()
-    out = folder / "benchmark"
+    out = folder / "benchmark" / ("greedy" if greedy else "sampled")
     LocalBackend(verbose=False).evaluate(
         plan,
         (member, pool[member].policy_spec(folder)),
@@ -52,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t0
     records = read_results(out / member / "results.jsonl")
     print(
-        f"{member} (step {pool[member].step}) on {', '.join(plan.league.maps)}, {args.games} games per bot, seats swapped"
+        f"{member} (step {pool[member].step}, {'greedy' if greedy else 'sampled'} actions) on "
+        f"{', '.join(plan.league.maps)}, {args.games} games per bot, seats swapped"
     )
     print(f"{'bot':<16}{'W':>5}{'D':>5}{'L':>5}{'win %':>8}{'score %':>9}")
     for b in bots:

@@ -17,6 +17,7 @@ from beclone.learn.common import add_config_arguments, config_from_args
 
 HELP = {
     "data": "dataset folder (from beclone demos)",
+    "extra_data": "more dataset folders trained on together with --data (DAgger: recorded with demos --driver)",
     "out": "run folder",
     "epochs": "most epochs",
     "batch_size": "mini-batch size",

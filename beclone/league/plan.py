@@ -12,7 +12,7 @@ file, the field and what was expected.
                            ``conflicts`` ("cancel-both"), ``max_cycles`` (2000), ``generations`` (3),
                            ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
                            ``payoff_decay`` (0.99)
- ``[demos]``               ``experts`` (required), ``opponent`` ("Idle"), ``games`` (20 per expert and map),
+ ``[demos]``               ``experts`` (required), ``opponents`` (["Idle"]), ``games`` (20 per expert, opponent and map),
                            ``options`` (table passed to the demo recorder), ``dataset`` ("" = record
                            into the league folder; a path = reuse that dataset when it matches)
  ``[bc]``                  ``options`` (table passed to behaviour cloning)
@@ -29,7 +29,8 @@ file, the field and what was expected.
  ``[evaluation]``          ``games`` (20 per opponent, even: seats swapped), ``max_cycles``
                            (0 = the league's), ``opponents`` ([] = the whole pool), ``bc`` (true:
                            rate the BC start as a member), ``workers`` (1 game
-                           process; 0 = in this process)
+                           process; 0 = in this process), ``greedy`` (false: learned
+                           members sample their actions; true: they play the most likely one)
  ``[exploiter]``           ``enabled`` (false), ``steps`` (per generation), ``vs_main`` (0.5),
                            ``weighting`` ("var")
 ========================  ==========================================================================
@@ -77,7 +78,7 @@ class LeagueSettings:
 @dataclass(frozen=True)
 class DemoSettings:
     experts: tuple[str, ...]
-    opponent: str = "Idle"
+    opponents: tuple[str, ...] = ("Idle",)
     games: int = 20
     options: dict[str, Any] = field(default_factory=dict)
     dataset: str = ""
@@ -132,6 +133,7 @@ class EvaluationSettings:
     opponents: tuple[str, ...] = ()
     bc: bool = True
     workers: int = 1
+    greedy: bool = False
 
 
 @dataclass(frozen=True)
@@ -260,8 +262,8 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: league.payoff_decay must be in (0, 1], got {lg.payoff_decay}")
     if not plan.demos.experts:
         raise PlanError(f"{s}: demos.experts must name at least one bot")
-    if not plan.demos.opponent.strip():
-        raise PlanError(f"{s}: demos.opponent must name a bot")
+    if not plan.demos.opponents or not all(o.strip() for o in plan.demos.opponents):
+        raise PlanError(f"{s}: demos.opponents must name at least one bot")
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
     a = plan.a2c

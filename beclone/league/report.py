@@ -104,6 +104,41 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
     return rows, records
 
 
+def worst_scripted_score(row: dict[str, Any]) -> float | None:
+    """A member's lowest score (wins + half the draws) against any scripted bot it met, or None."""
+    scores = [(c["w"] + 0.5 * c["d"]) / n for c in row["vs_scripted"].values() if (n := sum(c.values()))]
+    return min(scores) if scores else None
+
+
+def champion(rows: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The strongest learned member against the scripted pool: best worst-case score, then rating.
+
+    Among the BC start and the main agent's snapshots, the one whose lowest score
+    against a scripted bot is highest (ties: the higher rating, then the later one).
+    """
+    best, key = None, None
+    for i, r in enumerate(rows):
+        if r["kind"] == "scripted" or (r["kind"] == "snapshot" and r["role"] != "main"):
+            continue
+        worst = worst_scripted_score(r)
+        if worst is None:
+            continue
+        k = (worst, r["rating"] if r["rating"] is not None else -math.inf, i)
+        if key is None or k > key:
+            best, key = r, k
+    return best
+
+
+def _champion_line(rows: list[dict[str, Any]]) -> str:
+    c = champion(rows)
+    if c is None:
+        return "champion: none yet (no learned member has played the scripted bots)"
+    return (
+        f"champion: {c['name']} (lowest score against a scripted bot {100 * worst_scripted_score(c):.0f}%, "
+        f"rating {_fmt(c['rating'])})"
+    )
+
+
 def current_mixes(folder: Path) -> dict[str, dict[str, Any]]:
     """The opponent mix each learner would draw from now (from the pool and the decayed payoff)."""
     state = load_state(folder)
@@ -181,6 +216,7 @@ def status_text(folder: Path) -> str:
         )
     lines += _table(header, table)
     lines.append("(rating: Elo scale, anchored at the first scripted member; train: decayed counts of the main agent)")
+    lines.append(_champion_line(rows))
     for role, mix in current_mixes(folder).items():
         lines.append("")
         lines.append(f"opponent mix of {role}:")
@@ -351,7 +387,7 @@ def write_report(folder: Path) -> list[Path]:
                 n = sum(c.values()) if c else 0
                 cells.append(f"{100 * (c['w'] + 0.5 * c['d']) / n:.0f}% ({c['w']}-{c['d']}-{c['l']})" if n else "-")
             md.append(f"| {r['name']} | " + " | ".join(cells) + " |")
-        md += ["", "Score (wins + half the draws) and W-D-L."]
+        md += ["", "Score (wins + half the draws) and W-D-L. The " + _champion_line(rows) + "."]
     md += ["", "## Ratings after each gauntlet", ""]
     for entry in state.ratings:
         top = sorted(entry["ratings"].items(), key=lambda kv: -kv[1]["rating"])

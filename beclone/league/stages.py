@@ -51,7 +51,7 @@ from beclone.league.plan import Plan, PlanError
 from beclone.league.run import GameOutcome, TrainRequest, TrainResult
 
 # keys of the phase configs that the league fills in from the plan
-_DEMO_OWNED = {"out", "maps", "experts", "opponent", "games", "max_cycles", "seed", "representation", "repr_options"}
+_DEMO_OWNED = {"out", "maps", "experts", "opponents", "games", "max_cycles", "seed", "representation", "repr_options"}
 _DEMO_OWNED |= {"utt", "conflicts", "force"}
 _BC_OWNED = {"data", "out", "seed", "resume", "init"}
 _A2C_OWNED = {"map", "out", "steps", "num_envs", "seed", "init", "opponent", "max_cycles", "representation"}
@@ -82,7 +82,7 @@ def demo_config(plan: Plan, out: Path):
         out=str(out),
         maps=plan.league.maps,
         experts=plan.demos.experts,
-        opponent=plan.demos.opponent,
+        opponents=plan.demos.opponents,
         games=plan.demos.games,
         max_cycles=plan.league.max_cycles,
         seed=plan.league.seed,
@@ -114,7 +114,7 @@ def _expected_manifest(plan: Plan) -> dict[str, Any]:
         "representation": rep.describe(),
         "maps": [map_path(m) for m in cfg.maps],
         "experts": list(cfg.experts),
-        "opponent": cfg.opponent,
+        "opponents": list(cfg.opponents),
         "games_per_expert": cfg.games,
         "max_cycles": cfg.max_cycles,
         "keep_types": list(cfg.keep_types),
@@ -283,16 +283,16 @@ class LocalBackend:
             sizes.add((gm.width, gm.height))
         if len(sizes) > 1:
             raise PlanError(f"{plan.source}: league.maps mixes board sizes {sorted(sizes)}; one network plays one size")
-        for where, specs in (("demos.experts", plan.demos.experts), ("pool.scripted", plan.pool.scripted)):
+        for where, specs in (
+            ("demos.experts", plan.demos.experts),
+            ("demos.opponents", plan.demos.opponents),
+            ("pool.scripted", plan.pool.scripted),
+        ):
             for i, spec in enumerate(specs):
                 try:
                     resolve(spec)
                 except BecloneError as e:
                     raise PlanError(f"{plan.source}: {where}[{i}]: {e}") from None
-        try:
-            resolve(plan.demos.opponent)
-        except BecloneError as e:
-            raise PlanError(f"{plan.source}: demos.opponent: {e}") from None
 
     # ---------------------------------------------------------------- demonstrations and BC
 
@@ -372,13 +372,13 @@ class LocalBackend:
     def evaluate(
         self, plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]], games_dir: Path, seed: int
     ) -> None:
-        from beclone.tournament.config import MapEntry, Participant, TournamentConfig, validate
+        from beclone.tournament.config import MapEntry, TournamentConfig, validate
         from beclone.tournament.runner import run_tournament
 
-        name, spec = challenger
+        name, _ = challenger
         cfg = TournamentConfig(
             name=f"{plan.league.name}:{name}",
-            participants=(Participant(name, spec), *(Participant(n, s) for n, s in opponents)),
+            participants=gauntlet_participants(plan, challenger, opponents),
             maps=tuple(MapEntry(m, plan.eval_max_cycles) for m in plan.league.maps),
             format="gauntlet",
             gauntlet=name,
@@ -400,6 +400,17 @@ class LocalBackend:
 
     def ratings(self, plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]:
         return league_ratings(plan, games_dir)
+
+
+def gauntlet_participants(plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]]) -> tuple:
+    """The tournament entrants of a gauntlet; with ``evaluation.greedy`` learned members play their likeliest action."""
+    from beclone.tournament.config import Participant
+
+    def entrant(name: str, spec: str) -> Participant:
+        learned = spec.startswith("checkpoint:") and plan.evaluation.greedy
+        return Participant(name, spec, {"greedy": True} if learned else {})
+
+    return (entrant(*challenger), *(entrant(n, s) for n, s in opponents))
 
 
 def league_records(games_dir: Path) -> list[dict[str, Any]]:

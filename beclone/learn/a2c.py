@@ -119,7 +119,7 @@ class A2CTrainer:
                 model = build_network(rep.observation_shape, rep.action_nvec, cfg.encoder, cfg.hidden)
         self.model = model
         self.nvec = tuple(int(n) for n in np.asarray(rep.action_nvec).ravel())
-        self.optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr, foreach=True)
+        self.optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr, fused=True)
         self.global_step = 0
         self.updates = 0
         self.episodes: list[dict] = []  # finished training episodes (learner rows)

@@ -54,6 +54,7 @@ from beclone.learn.demos import (
     DatasetError,
     gridnet_loss_weights,
     load_dataset,
+    merge_datasets,
     representation_nvec,
 )
 from beclone.learn.model import ActorCritic, InverseDynamics, MaskedCategorical, NetConfig, build_network
@@ -257,6 +258,9 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     torch_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
     ds = load_dataset(cfg.data)
+    if cfg.extra_data:
+        rep0 = ds.manifest["representation"]
+        ds = merge_datasets(ds, [load_dataset(d, rep0) for d in cfg.extra_data], list(cfg.extra_data))
     if len(ds) == 0:
         raise DatasetError(f"dataset {cfg.data}: holds no samples; record more games or keep more action types")
     rep = ds.manifest["representation"]
@@ -278,7 +282,7 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     last = folder / "checkpoints" / "last.pt"
     resume_state = read_checkpoint(last) if (cfg.resume and last.is_file()) else None
     log = MetricsLog(folder / "metrics.csv", resume=resume_state is not None)
-    summary: dict[str, Any] = {"samples": len(ds), "data": cfg.data}
+    summary: dict[str, Any] = {"samples": len(ds), "data": cfg.data, "extra_data": list(cfg.extra_data)}
     labels = ds.actions
     if cfg.inverse_dynamics:
         idm_ds = load_dataset(cfg.idm_data, rep) if cfg.idm_data else ds

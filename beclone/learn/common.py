@@ -258,6 +258,11 @@ def _parse_options(text: str) -> dict[str, Any]:
     return out
 
 
+def _shown(v: Any) -> str:
+    """How a default list item reads in ``--help`` (booleans as off/on, as they are typed)."""
+    return ("on" if v else "off") if isinstance(v, bool) else str(v)
+
+
 def add_config_arguments(parser, cls, helps: dict[str, str], skip: tuple[str, ...] = ()) -> None:
     """One ``--field-name`` option per field of a config dataclass, typed from its default."""
     import argparse
@@ -268,7 +273,7 @@ def add_config_arguments(parser, cls, helps: dict[str, str], skip: tuple[str, ..
         default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
         flag = "--" + f.name.replace("_", "-")
         help_ = helps.get(f.name, "")
-        shown = ",".join(map(str, default)) if isinstance(default, tuple) else default
+        shown = ",".join(map(_shown, default)) if isinstance(default, tuple) else default
         help_ = f"{help_} (default: {shown})" if help_ else f"(default: {shown})"
         if isinstance(default, bool):
             parser.add_argument(flag, dest=f.name, action=argparse.BooleanOptionalAction, default=None, help=help_)

@@ -17,6 +17,9 @@ class BCConfig:
 
     #: Dataset folder (from ``beclone demos``).
     data: str = "runs/demos"
+    #: More dataset folders of the same representation trained on together with ``data``
+    #: (DAgger: datasets recorded with ``demos --driver``, aggregated).
+    extra_data: tuple[str, ...] = ()
     #: Run folder to write.
     out: str = "runs/bc"
     epochs: int = 30

@@ -49,10 +49,11 @@ A dataset is a folder::
     ...
 
 Manifest fields: ``format`` ("beclone-demos"), ``format_version``, ``representation``
-(its ``describe()``), ``maps``, ``experts``, ``opponent``, ``games_per_expert``, ``seeds``
+(its ``describe()``), ``maps``, ``experts``, ``games_per_expert``, ``seeds``
 (first and count), ``max_cycles``, ``keep_types``, ``units``, ``has_actions``,
 ``has_next_obs``, ``samples``, ``samples_by_action_type``, ``skipped`` (counts by
-reason), ``shards`` (file, samples, sha256), ``expert_scores``.
+reason), ``shards`` (file, samples, sha256), ``expert_scores`` (with a ``driver``:
+the driver's games), ``opponents``, ``seats``, ``driver``.
 
 The folder is written under a temporary name next to the target and renamed at the
 end, so an interrupted run leaves nothing that looks like a dataset. Loading checks
@@ -96,11 +97,16 @@ class DemoConfig:
     out: str = "runs/demos"
     #: Maps (paper short names 4x4/6x6/8x8 or map files); all of one size.
     maps: tuple[str, ...] = ("4x4",)
-    #: Expert policy specs, each plays ``games`` games per map as player 0.
+    #: Expert policy specs, each plays ``games`` games per map, opponent and seat.
     experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
-    #: The opponent spec (player 1).
-    opponent: str = "Idle"
-    #: Games per expert per map.
+    #: Opponent specs: each expert plays ``games`` games against each, from every seat of ``seats``.
+    opponents: tuple[str, ...] = ("Idle",)
+    #: The seats the expert plays from (0, 1 or both); samples are seen from the expert's seat.
+    seats: tuple[int, ...] = (0,)
+    #: DAgger (Ross et al. 2011): a policy spec (e.g. ``checkpoint:bc/final.pt``) that plays the
+    #: expert's seat while the expert only labels the states it reaches. Empty: the expert plays.
+    driver: str = ""
+    #: Games per expert, opponent, seat and map.
     games: int = 100
     #: Cycle limit of a game.
     max_cycles: int = 2000
@@ -180,33 +186,47 @@ def sha256(path: str | os.PathLike) -> str:
     return h.hexdigest()
 
 
-def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_index: int, counts: dict, skipped: dict):
-    """Play one game; return its samples (before the harvester filter) and the expert's score."""
+def _record_game(
+    cfg: DemoConfig,
+    rep,
+    gmap,
+    expert,
+    opponent,
+    seed: int,
+    game_index: int,
+    counts: dict,
+    skipped: dict,
+    me: int = 0,
+    driver=None,
+):
+    """Play one game with the expert in seat ``me``; return its samples (before the harvester filter) and score."""
     gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
     skip_rng = random.Random(seed * 7_919 + 13)
     views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
-    expert.reset(0, views[0])
-    opponent.reset(1, views[1])
+    expert.reset(me, views[me])
+    opponent.reset(1 - me, views[1 - me])
+    if driver is not None:
+        driver.reset(me, views[me])
     samples: list[dict[str, Any]] = []
     waiting: list[tuple[int, int]] = []  # (sample index, unit id) whose next_obs is still unknown
     gatherers: set[int] = set()
     keep = set(cfg.keep_types)
     names = rep.action_type_names
     while True:
-        a0 = expert.act(views[0]) or []
-        a1 = opponent.act(views[1]) or []
+        a0 = expert.act(views[me]) or []
+        a1 = opponent.act(views[1 - me]) or []
         state = gs
         commands: list[tuple[int, Any]] = []
         accepted = []
         for uid, action in a0:
             u = gs.unit(uid)
-            if u is None or u.player != 0 or not gs.is_idle(u) or uid in accepted:
+            if u is None or u.player != me or not gs.is_idle(u) or uid in accepted:
                 skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
             elif not gs.is_legal(u, action):
                 skipped["illegal"] = skipped.get("illegal", 0) + 1
             elif cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob:
                 skipped["withheld"] = skipped.get("withheld", 0) + 1
-            elif cfg.restrict and not _kept(rep, gs, uid, action, keep, names):
+            elif cfg.restrict and not _kept(rep, gs, me, uid, action, keep, names):
                 skipped["not_played"] = skipped.get("not_played", 0) + 1
             else:
                 accepted.append(uid)
@@ -216,8 +236,8 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
                 # the j-th command of this cycle is seen with the earlier ones already issued
                 if state is gs:
                     state = gs.clone()
-                state.issue(0, [commands[j - 1]])
-            vec = rep.encode(state, 0, uid, action)
+                state.issue(me, [commands[j - 1]])
+            vec = rep.encode(state, me, uid, action)
             if vec is None:
                 skipped["not_expressible"] = skipped.get("not_expressible", 0) + 1
                 continue
@@ -227,7 +247,7 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
             if keep and tname not in keep:
                 skipped["type_filtered"] = skipped.get("type_filtered", 0) + 1
                 continue
-            mask = rep.flat_mask(state, 0)
+            mask = rep.flat_mask(state, me)
             if rep.name == "global" and int(vec[2]) == 0:
                 # a wait ignores its direction: label it with the first direction the mask allows
                 od = int(np.sum(np.asarray(rep.action_nvec).ravel()[:3]))
@@ -240,7 +260,7 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
                 continue
             samples.append(
                 {
-                    "obs": rep.observe(state, 0).copy(),
+                    "obs": rep.observe(state, me).copy(),
                     "actions": vec,
                     "masks": mask.copy(),
                     "game": game_index,
@@ -251,8 +271,11 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
             )
             if cfg.next_obs:
                 waiting.append((len(samples) - 1, uid))
-        gs.issue(0, commands if (cfg.restrict or cfg.skip_prob > 0) else a0)
-        gs.issue(1, a1)
+        if driver is not None:
+            gs.issue(me, driver.act(views[me]) or [])
+        else:
+            gs.issue(me, commands if (cfg.restrict or cfg.skip_prob > 0) else a0)
+        gs.issue(1 - me, a1)
         over = gs.cycle()
         if waiting:
             still = []
@@ -261,7 +284,7 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
                 u = gs.unit(uid)
                 if u is None or gs.is_idle(u):
                     if obs_now is None:
-                        obs_now = rep.observe(gs, 0).copy()
+                        obs_now = rep.observe(gs, me).copy()
                     samples[idx]["next_obs"] = obs_now
                 else:
                     still.append((idx, uid))
@@ -269,7 +292,7 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
         if over or gs.time >= cfg.max_cycles:
             break
     if waiting:
-        final = rep.observe(gs, 0).copy()
+        final = rep.observe(gs, me).copy()
         for idx, _ in waiting:
             samples[idx]["next_obs"] = final
     if cfg.units == "harvesters":
@@ -278,8 +301,9 @@ def _record_game(cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_i
         samples = kept
     for s in samples:
         counts[s["_type"]] = counts.get(s["_type"], 0) + 1
-    st = gs.stats[0]
-    score = {"returned": st.returned, "harvested": st.harvested, "winner": gs.winner(), "cycles": gs.time}
+    st = gs.stats[me]
+    winner = gs.winner()
+    score = {"returned": st.returned, "harvested": st.harvested, "won": winner == me, "cycles": gs.time}
     return samples, score
 
 
@@ -326,19 +350,31 @@ def gridnet_loss_weights(actions: np.ndarray, masks: np.ndarray, n_cells: int) -
 
 
 def _record_game_gridnet(
-    cfg: DemoConfig, rep, gmap, expert, opponent, seed: int, game_index: int, counts: dict, skipped: dict
+    cfg: DemoConfig,
+    rep,
+    gmap,
+    expert,
+    opponent,
+    seed: int,
+    game_index: int,
+    counts: dict,
+    skipped: dict,
+    me: int = 0,
+    driver=None,
 ):
     """One game in GridNet: one sample per cycle in which the expert commanded a unit (see the module doc)."""
     gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
     skip_rng = random.Random(seed * 7_919 + 13)
     views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
-    expert.reset(0, views[0])
-    opponent.reset(1, views[1])
+    expert.reset(me, views[me])
+    opponent.reset(1 - me, views[1 - me])
+    if driver is not None:
+        driver.reset(me, views[me])
     samples: list[dict[str, Any]] = []
     n_cells = rep.n_cells
     while True:
-        a0 = expert.act(views[0]) or []
-        a1 = opponent.act(views[1]) or []
+        a0 = expert.act(views[me]) or []
+        a1 = opponent.act(views[1 - me]) or []
         mask = None
         vec = np.zeros(n_cells * 7, dtype=np.int64)
         labelled: list[int] = []
@@ -346,23 +382,23 @@ def _record_game_gridnet(
         seen: set[int] = set()
         for uid, action in a0:
             u = gs.unit(uid)
-            if u is None or u.player != 0 or not gs.is_idle(u) or uid in seen:
+            if u is None or u.player != me or not gs.is_idle(u) or uid in seen:
                 skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
                 continue
             if not gs.is_legal(u, action):
                 skipped["illegal"] = skipped.get("illegal", 0) + 1
                 continue
             seen.add(uid)
-            one = rep.encode(gs, 0, uid, action)
+            one = rep.encode(gs, me, uid, action)
             withheld = cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob
             if one is None:
                 skipped["not_expressible"] = skipped.get("not_expressible", 0) + 1
                 if not cfg.restrict and not withheld:
                     played.append((uid, action))
                 continue
-            cell = rep.unit_cells(gs, 0, [u])[0]
+            cell = rep.unit_cells(gs, me, [u])[0]
             if mask is None:
-                mask = rep.flat_mask(gs, 0)
+                mask = rep.flat_mask(gs, me)
             part = one[cell * 7 : cell * 7 + 7]
             if not _cell_allowed(mask[cell * CELL_MASK : (cell + 1) * CELL_MASK], part):
                 skipped["not_in_mask"] = skipped.get("not_in_mask", 0) + 1
@@ -385,7 +421,7 @@ def _record_game_gridnet(
                 counts["none"] = counts.get("none", 0) + idle_unlabelled
             samples.append(
                 {
-                    "obs": rep.observe(gs, 0).copy(),
+                    "obs": rep.observe(gs, me).copy(),
                     "actions": vec,
                     "masks": mask,
                     "game": game_index,
@@ -393,13 +429,17 @@ def _record_game_gridnet(
                     "unit": -1,
                 }
             )
-        gs.issue(0, played if (cfg.restrict or cfg.skip_prob > 0) else a0)
-        gs.issue(1, a1)
+        if driver is not None:
+            gs.issue(me, driver.act(views[me]) or [])
+        else:
+            gs.issue(me, played if (cfg.restrict or cfg.skip_prob > 0) else a0)
+        gs.issue(1 - me, a1)
         over = gs.cycle()
         if over or gs.time >= cfg.max_cycles:
             break
-    st = gs.stats[0]
-    score = {"returned": st.returned, "harvested": st.harvested, "winner": gs.winner(), "cycles": gs.time}
+    st = gs.stats[me]
+    winner = gs.winner()
+    score = {"returned": st.returned, "harvested": st.harvested, "won": winner == me, "cycles": gs.time}
     return samples, score
 
 
@@ -413,8 +453,8 @@ def _cell_allowed(cell_mask: np.ndarray, part: np.ndarray) -> bool:
     return all(cell_mask[_CELL_OFFSETS[k] + int(part[k])] for k in _CELL_READS[int(part[0])])
 
 
-def _kept(rep, gs, uid: int, action, keep: set[str], names) -> bool:
-    vec = rep.encode(gs, 0, uid, action)
+def _kept(rep, gs, player: int, uid: int, action, keep: set[str], names) -> bool:
+    vec = rep.encode(gs, player, uid, action)
     return vec is not None and (not keep or names[int(vec[2])] in keep)
 
 
@@ -433,8 +473,10 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
 
     if cfg.units not in UNIT_FILTERS:
         raise DatasetError(f"demos: field 'units' is {cfg.units!r}, expected one of {UNIT_FILTERS}")
-    if cfg.games < 1 or not cfg.experts or not cfg.maps:
-        raise DatasetError("demos: fields 'games', 'experts' and 'maps' need at least one entry each")
+    if cfg.games < 1 or not cfg.experts or not cfg.maps or not cfg.opponents:
+        raise DatasetError("demos: fields 'games', 'experts', 'opponents' and 'maps' need at least one entry each")
+    if not cfg.seats or any(s not in (0, 1) for s in cfg.seats) or len(set(cfg.seats)) != len(cfg.seats):
+        raise DatasetError(f"demos: field 'seats' is {cfg.seats!r}, expected 0, 1 or 0,1")
     out = Path(cfg.out)
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
@@ -473,16 +515,23 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         counts: dict[str, int] = {}
         skipped: dict[str, int] = {}
         scores: dict[str, dict[str, list]] = {}
-        jobs = [(mi, e) for mi in range(len(gmaps)) for e in cfg.experts]
+        jobs = [
+            (mi, e, o, me) for mi in range(len(gmaps)) for e in cfg.experts for o in cfg.opponents for me in cfg.seats
+        ]
         bar = _bar(progress, len(jobs) * cfg.games)
         game_index = 0
-        for mi, spec in jobs:
-            opponent = make_policy(cfg.opponent)
+        for mi, spec, opp, me in jobs:
+            opponent = make_policy(opp)
             expert = make_policy(spec)
+            driver = make_policy(cfg.driver) if cfg.driver else None
             key = f"{cfg.maps[mi]}|{spec}"
+            if len(cfg.opponents) > 1:
+                key += f"|vs {opp}"
+            if cfg.seats != (0,):
+                key += f"|seat {me}"
             for g in range(cfg.games):
                 samples, score = record_game(
-                    cfg, rep, gmaps[mi], expert, opponent, cfg.seed + g, game_index, counts, skipped
+                    cfg, rep, gmaps[mi], expert, opponent, cfg.seed + g, game_index, counts, skipped, me, driver
                 )
                 game_index += 1
                 for s in samples:
@@ -493,7 +542,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                 rec = scores.setdefault(key, {"returned": [], "harvested": [], "wins": []})
                 rec["returned"].append(score["returned"])
                 rec["harvested"].append(score["harvested"])
-                rec["wins"].append(1 if score["winner"] == 0 else 0)
+                rec["wins"].append(1 if score["won"] else 0)
                 if bar is not None:
                     bar.update(1)
                     bar.set_postfix(samples=writer.total + len(writer.buf["obs"]))
@@ -506,7 +555,9 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "representation": rep.describe(),
             "maps": [map_path(m) for m in cfg.maps],
             "experts": list(cfg.experts),
-            "opponent": cfg.opponent,
+            "opponents": list(cfg.opponents),
+            "seats": list(cfg.seats),
+            "driver": cfg.driver,
             "games_per_expert": cfg.games,
             "seeds": {"first": cfg.seed, "count": cfg.games},
             "max_cycles": cfg.max_cycles,
@@ -568,6 +619,52 @@ class Dataset:
 
     def __len__(self) -> int:
         return len(self.obs)
+
+
+def merge_datasets(first: Dataset, others: list[Dataset], names: list[str]) -> Dataset:
+    """One dataset of several recorded for the same representation (DAgger's aggregation).
+
+    Game numbers of each further dataset are shifted past the previous ones, so that
+    validation splits still hold out whole games.
+    """
+    if not others:
+        return first
+    rep = first.manifest["representation"]
+    parts = [first]
+    for name, ds in zip(names, others):
+        found = ds.manifest["representation"]
+        for key in ("name", "version", "observation_shape", "action_nvec", "cell_nvec", "n_cells"):
+            if found.get(key) != rep.get(key):
+                raise DatasetError(
+                    f"dataset {name}: recorded for representation {key}={found.get(key)!r}, "
+                    f"but the first dataset has {rep.get(key)!r}"
+                )
+        if (ds.actions is None) != (first.actions is None):
+            raise DatasetError(
+                f"dataset {name}: {'has no' if ds.actions is None else 'has'} action labels, unlike the first"
+            )
+        parts.append(ds)
+    offset, games = 0, []
+    for ds in parts:
+        games.append(ds.game + offset)
+        offset += int(ds.game.max()) + 1 if len(ds.game) else 0
+
+    def cat(attr: str):
+        arrays = [getattr(ds, attr) for ds in parts]
+        return None if any(a is None for a in arrays) else np.concatenate(arrays)
+
+    manifest = dict(first.manifest)
+    manifest["samples"] = sum(len(ds) for ds in parts)
+    return Dataset(
+        manifest=manifest,
+        obs=cat("obs"),
+        masks=cat("masks"),
+        actions=cat("actions"),
+        next_obs=cat("next_obs"),
+        game=np.concatenate(games),
+        time=cat("time"),
+        unit=cat("unit"),
+    )
 
 
 def read_manifest(folder: str | os.PathLike) -> dict[str, Any]:

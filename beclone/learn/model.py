@@ -155,13 +155,25 @@ class InverseDynamics(nn.Module):
         return self.net(torch.cat([obs.reshape(b, -1), next_obs.reshape(b, -1)], dim=1))
 
 
+def _period(nvec: tuple[int, ...]) -> int:
+    """The length of the shortest block that ``nvec`` repeats (GridNet: one cell's components)."""
+    n = len(nvec)
+    for p in range(1, n + 1):
+        if n % p == 0 and nvec == nvec[:p] * (n // p):
+            return p
+    return n
+
+
 @dataclass
 class MaskedCategorical:
     """Independent categoricals over the action components, optionally masked.
 
     ``logits`` is ``(B, sum(nvec))``; ``mask`` (bool, same shape) marks allowed
-    entries. A component whose mask is all false is left unmasked so that it stays
-    a valid distribution.
+    entries. A component whose mask is all false (nothing to decide) is a constant
+    uniform distribution: it can be sampled, but its log-probability carries no
+    gradient and its entropy counts as 0, as gym-microrts's masked categoricals. When ``nvec`` repeats a block (GridNet's per-cell
+    components), the components of all blocks are handled together, one tensor
+    operation per component of the block.
     """
 
     logits: torch.Tensor
@@ -171,30 +183,48 @@ class MaskedCategorical:
     _masks: list[torch.Tensor] | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        parts = list(torch.split(self.logits, list(self.nvec), dim=1))
+        nvec = tuple(int(n) for n in self.nvec)
+        p = _period(nvec)
+        self._block = list(nvec[:p])
+        self._reps = len(nvec) // p
+        b = self.logits.shape[0]
+        shape = (b, self._reps, sum(self._block))
+        parts = list(torch.split(self.logits.reshape(shape), self._block, dim=2))
         self._masks = None
         if self.mask is not None:
-            masks = list(torch.split(self.mask.bool(), list(self.nvec), dim=1))
-            fixed = []
+            masks = list(torch.split(self.mask.bool().reshape(shape), self._block, dim=2))
             for i, m in enumerate(masks):
-                m = m | ~m.any(dim=1, keepdim=True)
-                parts[i] = torch.where(m, parts[i], torch.full_like(parts[i], MASKED_LOGIT))
-                fixed.append(m)
-            self._masks = fixed
-        self._parts = [p - torch.logsumexp(p, dim=1, keepdim=True) for p in parts]
+                live = m.any(dim=2, keepdim=True)
+                masked = torch.where(m, parts[i], torch.full_like(parts[i], MASKED_LOGIT))
+                # a component with nothing allowed (a GridNet cell without an idle unit, a row with
+                # no decision to make) becomes a constant uniform distribution: it can still be
+                # sampled, but carries no gradient and no entropy
+                parts[i] = torch.where(live, masked, torch.zeros_like(masked).detach())
+            self._masks = masks
+        # each part: (B, blocks, n) normalised log-probabilities
+        self._parts = [q - torch.logsumexp(q, dim=2, keepdim=True) for q in parts]
+
+    def _join(self, cols: list[torch.Tensor]) -> torch.Tensor:
+        """``(B, blocks)`` per block component -> ``(B, n_components)`` in ``nvec`` order."""
+        return torch.stack(cols, dim=2).reshape(cols[0].shape[0], -1)
 
     def sample(self, generator: torch.Generator | None = None) -> torch.Tensor:
         """``(B, n_components)`` int64 actions."""
-        cols = [torch.multinomial(p.exp(), 1, generator=generator) for p in self._parts]
-        return torch.cat(cols, dim=1)
+        b, r = self.logits.shape[0], self._reps
+        cols = [
+            torch.multinomial(q.exp().reshape(b * r, -1), 1, generator=generator).reshape(b, r) for q in self._parts
+        ]
+        return self._join(cols)
 
     def mode(self) -> torch.Tensor:
-        return torch.stack([p.argmax(dim=1) for p in self._parts], dim=1)
+        return self._join([q.argmax(dim=2) for q in self._parts])
 
     def component_log_probs(self, actions: torch.Tensor) -> torch.Tensor:
         """``(B, n_components)``: log-probability of each component's choice."""
-        cols = [p.gather(1, actions[:, i : i + 1].long()).squeeze(1) for i, p in enumerate(self._parts)]
-        return torch.stack(cols, dim=1)
+        b = actions.shape[0]
+        acts = actions.long().reshape(b, self._reps, len(self._block))
+        cols = [q.gather(2, acts[:, :, i : i + 1]).squeeze(2) for i, q in enumerate(self._parts)]
+        return self._join(cols)
 
     def log_prob(self, actions: torch.Tensor) -> torch.Tensor:
         """Joint log-probability: the sum over components (the paper's equation 1)."""
@@ -206,8 +236,8 @@ class MaskedCategorical:
             plogp = logp.exp() * logp
             if self._masks is not None:
                 plogp = torch.where(self._masks[i], plogp, torch.zeros_like(plogp))
-            cols.append(-plogp.sum(dim=1))
-        return torch.stack(cols, dim=1)
+            cols.append(-plogp.sum(dim=2))
+        return self._join(cols)
 
     def entropy(self) -> torch.Tensor:
         """The sum of the components' entropies (the paper's equation 2, sign made positive)."""

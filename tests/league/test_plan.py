@@ -26,7 +26,7 @@ def test_minimal_plan_gets_documented_defaults(tmp_path):
     plan = load_plan(write(tmp_path, MINIMAL))
     assert plan.league.maps == ("4x4/baseTwoWorkersMaxResources4x4.xml",)
     assert plan.league.payoff_decay == 0.99
-    assert plan.demos.opponent == "Idle"
+    assert plan.demos.opponents == ("Idle",)
     assert (plan.mix.self_play, plan.mix.pfsp, plan.mix.scripted) == (0.35, 0.5, 0.15)
     assert plan.mix.weighting == "hard" and plan.mix.hard_power == 2.0
     assert plan.a2c.representation == "global"

@@ -192,12 +192,15 @@ max_cycles = 100
 generations = 1
 seed = 5
 [demos]
-experts = ["WorkerRush"]
+experts = ["WorkerSwarm"]
+opponents = ["Idle", "WorkerRush"]
 games = 2
+options = { skip_prob = 0.05 }
 [bc]
 options = { epochs = 2, encoder = "conv", hidden = [16] }
 [a2c]
 representation = "gridnet"
+repr_options = { rotate = true }
 num_envs = 2
 chunk_steps = 64
 options = { masking = true }
@@ -208,6 +211,7 @@ every_steps = 64
 [evaluation]
 games = 2
 workers = 0
+greedy = true
 [exploiter]
 enabled = false
 """
@@ -224,4 +228,19 @@ def test_a_gridnet_learner_goes_through_demos_bc_and_a2c(tmp_path):
     manifest = json.loads(next(folder.rglob("manifest.json")).read_text())
     assert manifest["representation"]["name"] == "gridnet" and manifest["samples"] > 0
     assert manifest["samples_by_action_type"]["move"] > 0
+    assert manifest["opponents"] == ["Idle", "WorkerRush"] and manifest["representation"]["options"]["rotate"] is True
+    assert manifest["skipped"].get("withheld", 0) > 0
     assert state.learners["main"].steps >= 64
+
+
+def test_greedy_evaluation_applies_to_learned_members_only(plan_file, tmp_path):
+    from beclone.league.stages import gauntlet_participants
+
+    plan = load_plan(plan_file)
+    opponents = [("Idle", "Idle"), ("main-g1", "checkpoint:/x/main-g1.pt")]
+    sampled = gauntlet_participants(plan, ("bc", "checkpoint:/x/bc.pt"), opponents)
+    assert all(p.kwargs == {} for p in sampled)
+    greedy_file = tmp_path / "greedy.toml"
+    greedy_file.write_text(TINY.replace("workers = 0\n", "workers = 0\ngreedy = true\n"))
+    greedy = gauntlet_participants(load_plan(greedy_file), ("bc", "checkpoint:/x/bc.pt"), opponents)
+    assert [p.kwargs for p in greedy] == [{"greedy": True}, {}, {"greedy": True}]

@@ -4,7 +4,7 @@ import pytest
 
 from beclone.learn.bc import BCConfig, run
 from beclone.learn.checkpoint import load_model, read_checkpoint
-from beclone.learn.demos import DatasetError, DemoConfig, record
+from beclone.learn.demos import DatasetError, DemoConfig, read_manifest, record
 
 KEEP = ("move", "harvest", "return")
 
@@ -87,3 +87,12 @@ def test_inverse_dynamics_recovers_expert_actions(datasets):
     assert "recovered_actions" not in s["idm"] and s["samples"] > 0
     with pytest.raises(DatasetError, match="no action labels"):
         run(BCConfig(data=str(only_states), out=str(root / "bad"), epochs=1))
+
+
+def test_extra_datasets_are_trained_on_together(datasets):
+    root, train, other, _, single = datasets
+    s = run(BCConfig(data=str(single), extra_data=(str(other),), out=str(root / "agg"), epochs=1, hidden=(8,)))
+    assert s["samples"] == read_manifest(single)["samples"] + read_manifest(other)["samples"]
+    assert s["extra_data"] == [str(other)]
+    with pytest.raises(DatasetError, match="missing"):
+        run(BCConfig(data=str(single), extra_data=(str(root / "missing"),), out=str(root / "agg2"), epochs=1))

@@ -144,3 +144,69 @@ def test_gridnet_samples_are_whole_cycles_of_commands(tmp_path):
     assert allowed[w > 0].all()
     with pytest.raises(DatasetError, match="keep_types"):
         _record(tmp_path, representation="gridnet", keep_types=("move",), force=True)
+
+
+def test_each_expert_plays_every_opponent(tmp_path):
+    out = _record(tmp_path, experts=("WorkerRush",), opponents=("Idle", "WorkerDefense"), games=2, max_cycles=120)
+    m = read_manifest(out)
+    ds = load_dataset(out)
+    assert m["opponents"] == ["Idle", "WorkerDefense"]
+    assert set(m["expert_scores"]) == {"4x4|WorkerRush|vs Idle", "4x4|WorkerRush|vs WorkerDefense"}
+    assert all(s["games"] == 2 for s in m["expert_scores"].values())
+    assert set(np.unique(ds.game)) <= {0, 1, 2, 3} and len(np.unique(ds.game)) == 4
+
+
+def test_no_opponent_is_refused(tmp_path):
+    with pytest.raises(DatasetError, match="opponents"):
+        _record(tmp_path, opponents=())
+
+
+@pytest.mark.parametrize("representation", ["global", "gridnet"])
+def test_the_expert_plays_from_both_seats(tmp_path, representation):
+    out = _record(
+        tmp_path, experts=("WorkerRush",), seats=(0, 1), games=1, max_cycles=150, representation=representation
+    )
+    m = read_manifest(out)
+    ds = load_dataset(out)
+    assert m["seats"] == [0, 1]
+    assert set(m["expert_scores"]) == {"4x4|WorkerRush|seat 0", "4x4|WorkerRush|seat 1"}
+    seat0, seat1 = (ds.obs[ds.game == g] for g in (0, 1))
+    assert len(seat0) and len(seat1)
+    # the first sample of each game is the same state seen from the other side: not the same observation
+    assert not np.array_equal(seat0[0], seat1[0])
+    # every label of the seat-1 game is allowed by its own mask
+    assert ds.masks[ds.game == 1].any(axis=1).all()
+
+
+def test_bad_seats_are_refused(tmp_path):
+    with pytest.raises(DatasetError, match="seats"):
+        _record(tmp_path, seats=(2,))
+
+
+@pytest.mark.parametrize("representation", ["global", "gridnet"])
+def test_a_driver_plays_while_the_expert_labels(tmp_path, representation):
+    # DAgger: Idle drives, so nothing the expert asks for happens, but every cycle is labelled
+    out = _record(
+        tmp_path, experts=("WorkerRush",), driver="Idle", games=1, max_cycles=60, representation=representation
+    )
+    m = read_manifest(out)
+    ds = load_dataset(out)
+    assert m["driver"] == "Idle"
+    assert m["expert_scores"]["4x4|WorkerRush"]["mean_harvested"] == 0  # the driver's game
+    # the expert keeps asking for commands that never happen: it labels later cycles too,
+    # while the board barely changes
+    assert len(ds) >= 2 and ds.time.max() > ds.time.min()
+    assert len({ds.obs[i].tobytes() for i in range(len(ds))}) <= 4
+
+
+def test_datasets_merge_with_games_kept_apart(tmp_path):
+    from beclone.learn.demos import merge_datasets
+
+    a = load_dataset(_record(tmp_path / "a", experts=("WorkerRush",), games=2, max_cycles=80))
+    b = load_dataset(_record(tmp_path / "b", experts=("WorkerRush",), games=2, max_cycles=80, driver="Idle"))
+    ab = merge_datasets(a, [b], ["b"])
+    assert len(ab) == len(a) + len(b) and ab.manifest["samples"] == len(ab)
+    assert set(np.unique(ab.game)) == {0, 1, 2, 3}
+    g = load_dataset(_record(tmp_path / "g", experts=("WorkerRush",), games=1, max_cycles=40, representation="gridnet"))
+    with pytest.raises(DatasetError, match="dataset g: recorded for representation name"):
+        merge_datasets(a, [g], ["g"])

@@ -42,15 +42,47 @@ def test_masked_entries_are_never_sampled_and_have_no_entropy():
     ent = d.component_entropies()
     assert torch.allclose(ent[:, 0], torch.zeros(200), atol=1e-6)
     assert torch.allclose(ent[:, 2], torch.full((200,), float(np.log(2))), atol=1e-5)
-    assert d._parts[0][0, 0] < MASKED_LOGIT / 2
+    assert d.component_log_probs(torch.zeros((200, 4), dtype=torch.long))[0, 0] < MASKED_LOGIT / 2
 
 
-def test_all_false_component_stays_a_distribution():
-    d = MaskedCategorical(torch.zeros(1, 16), NVEC, torch.zeros(1, 16, dtype=torch.bool))
-    assert torch.isfinite(d.entropy()).all()
-    assert d.sample().shape == (1, 4)
+def test_all_false_component_stays_a_distribution_without_gradient_or_entropy():
+    logits = torch.randn(1, 16, requires_grad=True)
+    mask = torch.zeros(1, 16, dtype=torch.bool)
+    mask[0, 4 + 1] = True  # only the second component has something to decide
+    d = MaskedCategorical(logits, NVEC, mask)
+    acts = d.sample()
+    assert acts.shape == (1, 4) and acts[0, 1] == 1
+    assert torch.allclose(d.component_entropies(), torch.zeros(1, 4))
+    lp = d.component_log_probs(acts)
+    assert torch.allclose(lp[0, [0, 2, 3]], torch.full((3,), -float(np.log(4))))
+    (lp.sum() + d.entropy().sum()).backward()
+    assert torch.count_nonzero(logits.grad) == 0  # the one live component is certain: nothing to learn
 
 
 def test_inverse_dynamics_shape():
     idm = InverseDynamics(NetConfig("mlp", (16,), (4, 4, 35), NVEC))
     assert idm(torch.zeros(2, 4, 4, 35), torch.zeros(2, 4, 4, 35)).shape == (2, 16)
+
+
+def test_repeated_blocks_match_one_component_at_a_time():
+    # GridNet's nvec repeats one cell's block; the grouped computation equals a per-component one
+    nvec = (3, 2, 4) * 5
+    torch.manual_seed(0)
+    logits = torch.randn(6, sum(nvec))
+    mask = torch.rand(6, sum(nvec)) > 0.4
+    d = MaskedCategorical(logits, nvec, mask)
+    acts = d.sample(torch.Generator().manual_seed(2))
+    off, lp, ent = 0, torch.zeros(6), torch.zeros(6)
+    for i, n in enumerate(nvec):
+        m = mask[:, off : off + n]
+        live = m.any(dim=1, keepdim=True)
+        part = torch.where(m, logits[:, off : off + n], torch.full_like(logits[:, off : off + n], MASKED_LOGIT))
+        part = torch.where(live, part, torch.zeros_like(part))
+        logp = part - torch.logsumexp(part, dim=1, keepdim=True)
+        assert (m | ~live).gather(1, acts[:, i : i + 1]).all()
+        lp += logp.gather(1, acts[:, i : i + 1]).squeeze(1)
+        ent -= torch.where(m, logp.exp() * logp, torch.zeros_like(logp)).sum(dim=1)
+        off += n
+    assert torch.allclose(d.log_prob(acts), lp, atol=1e-5)
+    assert torch.allclose(d.entropy(), ent, atol=1e-5)
+    assert d.mode().shape == acts.shape == (6, len(nvec))
