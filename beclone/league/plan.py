@@ -15,7 +15,10 @@ file, the field and what was expected.
  ``[demos]``               ``experts`` (required), ``opponents`` (["Idle"]), ``games`` (20 per expert, opponent and map),
                            ``options`` (table passed to the demo recorder), ``dataset`` ("" = record
                            into the league folder; a path = reuse that dataset when it matches)
- ``[bc]``                  ``options`` (table passed to behaviour cloning)
+ ``[bc]``                  ``options`` (table passed to behaviour cloning), ``dagger_rounds`` (0:
+                           after BC, each round lets the network play the demos' games while the
+                           experts label what it meets, and retrains on all the data from the last
+                           weights; DAgger), ``dagger_games`` (2 per expert, opponent, seat and map)
  ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
                            ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
                            ``seat_swap`` (true: half the envs put the learner in seat 1;
@@ -87,6 +90,8 @@ class DemoSettings:
 @dataclass(frozen=True)
 class BCSettings:
     options: dict[str, Any] = field(default_factory=dict)
+    dagger_rounds: int = 0
+    dagger_games: int = 2
 
 
 @dataclass(frozen=True)
@@ -264,6 +269,11 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: demos.experts must name at least one bot")
     if not plan.demos.opponents or not all(o.strip() for o in plan.demos.opponents):
         raise PlanError(f"{s}: demos.opponents must name at least one bot")
+    if plan.bc.dagger_rounds < 0 or plan.bc.dagger_games < 1:
+        raise PlanError(
+            f"{s}: bc.dagger_rounds must be 0 or more and bc.dagger_games at least 1, "
+            f"got {plan.bc.dagger_rounds} and {plan.bc.dagger_games}"
+        )
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
     a = plan.a2c

@@ -39,6 +39,7 @@ representation, the folders, the seeds) are refused with an error naming the key
 from __future__ import annotations
 
 import dataclasses
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -312,10 +313,42 @@ class LocalBackend:
         record(demo_config(plan, out), progress=self.verbose)
 
     def train_bc(self, plan: Plan, dataset: Path, out: Path) -> Path:
-        from beclone.learn.bc import run as run_bc
+        """BC on the demonstrations, then ``bc.dagger_rounds`` DAgger rounds; returns the last checkpoint.
 
-        summary = run_bc(bc_config(plan, dataset, out))
-        return Path(summary["checkpoint"])
+        Round k records ``bc.dagger_games`` games per expert, opponent, seat and map in
+        which the previous checkpoint plays while the experts label (``<out>-dagger-k/demos``),
+        then trains on the demonstrations and every round's data so far, starting from the
+        previous weights (``<out>-dagger-k/bc``). A finished step (its ``summary.json`` or
+        ``manifest.json`` written) is not redone when a killed league resumes.
+        """
+        from beclone.learn.bc import run as run_bc
+        from beclone.learn.demos import record
+
+        def bc_once(cfg) -> Path:
+            done = Path(cfg.out) / "summary.json"
+            if done.is_file():
+                return Path(json.loads(done.read_text())["checkpoint"])
+            return Path(run_bc(cfg)["checkpoint"])
+
+        checkpoint = bc_once(bc_config(plan, dataset, out))
+        extra: list[str] = []
+        for k in range(1, plan.bc.dagger_rounds + 1):
+            root = out.with_name(f"{out.name}-dagger-{k}")
+            data = root / "demos"
+            if not (data / "manifest.json").is_file():
+                cfg = dataclasses.replace(
+                    demo_config(plan, data),
+                    driver=f"checkpoint:{checkpoint.resolve()}",
+                    games=plan.bc.dagger_games,
+                    seed=plan.league.seed + 1_000_003 * k,
+                )
+                record(cfg, progress=self.verbose)
+            extra.append(str(data))
+            cfg = dataclasses.replace(
+                bc_config(plan, dataset, root / "bc"), extra_data=tuple(extra), init=str(checkpoint)
+            )
+            checkpoint = bc_once(cfg)
+        return checkpoint
 
     # ---------------------------------------------------------------- A2C
 

@@ -62,6 +62,8 @@ def test_round_trip_through_dict(tmp_path):
         (("every_steps = 100", "window = 5"), "no snapshot is ever taken"),
         (("every_steps = 100", "every_steps = 100\nmin_steps = 50\nmax_steps = 10"), "below snapshots.min_steps"),
         (("[pool]", "[evaluation]\ngames = 3\n[pool]"), "evaluation.games must be an even number"),
+        (("[pool]", "[bc]\ndagger_rounds = -1\n[pool]"), "bc.dagger_rounds must be 0 or more"),
+        (("[pool]", "[evaluation]\ngreedy = 1\n[pool]"), "evaluation.greedy: expected"),
         (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
         (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),
         (('experts = ["WorkerRush"]', "games = 3"), "[demos] needs 'experts'"),

@@ -198,6 +198,8 @@ games = 2
 options = { skip_prob = 0.05 }
 [bc]
 options = { epochs = 2, encoder = "conv", hidden = [16] }
+dagger_rounds = 1
+dagger_games = 1
 [a2c]
 representation = "gridnet"
 repr_options = { rotate = true }
@@ -230,6 +232,13 @@ def test_a_gridnet_learner_goes_through_demos_bc_and_a2c(tmp_path):
     assert manifest["samples_by_action_type"]["move"] > 0
     assert manifest["opponents"] == ["Idle", "WorkerRush"] and manifest["representation"]["options"]["rotate"] is True
     assert manifest["skipped"].get("withheld", 0) > 0
+    # one DAgger round: the BC network drove, the expert labelled, and BC went on from there
+    dagger = json.loads((folder / "bc-dagger-1" / "demos" / "manifest.json").read_text())
+    assert dagger["driver"] == f"checkpoint:{(folder / 'bc' / 'final.pt').resolve()}"
+    assert dagger["games_per_expert"] == 1 and dagger["samples"] > 0
+    assert state.bc_checkpoint == "bc-dagger-1/bc/final.pt"
+    summary = json.loads((folder / "bc-dagger-1" / "bc" / "summary.json").read_text())
+    assert summary["samples"] == manifest["samples"] + dagger["samples"]
     assert state.learners["main"].steps >= 64
 
 
