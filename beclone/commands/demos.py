@@ -20,6 +20,7 @@ HELP = {
     "opponents": "opponent policy specs (each expert plays --games games against each)",
     "seats": "seats the expert plays from: 0, 1 or 0,1",
     "driver": "DAgger: a policy (e.g. checkpoint:runs/bc/final.pt) plays the expert's seat; the expert only labels",
+    "driver_greedy_games": "of the games per expert, opponent, seat and map, how many the driver plays with its likeliest actions",
     "games": "games per expert, opponent and map",
     "max_cycles": "cycle limit of a game",
     "seed": "seed of game 0 (game i uses seed + i)",

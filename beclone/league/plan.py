@@ -16,9 +16,13 @@ file, the field and what was expected.
                            ``options`` (table passed to the demo recorder), ``dataset`` ("" = record
                            into the league folder; a path = reuse that dataset when it matches)
  ``[bc]``                  ``options`` (table passed to behaviour cloning), ``dagger_rounds`` (0:
-                           after BC, each round lets the network play the demos' games while the
-                           experts label what it meets, and retrains on all the data from the last
-                           weights; DAgger), ``dagger_games`` (2 per expert, opponent, seat and map)
+                           after BC, each round lets the last network play the demos' games while
+                           the experts label what it meets, and retrains on all the data from its
+                           weights; DAgger; every round's network joins the pool as ``bc-d<k>``
+                           and the learners start from the best one), ``dagger_games`` (2 per
+                           expert, opponent, seat and map), ``dagger_greedy_games`` (0: of those,
+                           how many the network plays with its likeliest actions, as greedy
+                           evaluation does; it samples in the rest)
  ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
                            ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
                            ``seat_swap`` (true: half the envs put the learner in seat 1;
@@ -92,6 +96,7 @@ class BCSettings:
     options: dict[str, Any] = field(default_factory=dict)
     dagger_rounds: int = 0
     dagger_games: int = 2
+    dagger_greedy_games: int = 0
 
 
 @dataclass(frozen=True)
@@ -273,6 +278,11 @@ def _check(plan: Plan) -> None:
         raise PlanError(
             f"{s}: bc.dagger_rounds must be 0 or more and bc.dagger_games at least 1, "
             f"got {plan.bc.dagger_rounds} and {plan.bc.dagger_games}"
+        )
+    if not 0 <= plan.bc.dagger_greedy_games <= plan.bc.dagger_games:
+        raise PlanError(
+            f"{s}: bc.dagger_greedy_games must be between 0 and bc.dagger_games ({plan.bc.dagger_games}), "
+            f"got {plan.bc.dagger_greedy_games}"
         )
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")

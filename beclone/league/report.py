@@ -32,7 +32,7 @@ from typing import Any
 
 from beclone.league.payoff import Payoff
 from beclone.league.pool import Pool
-from beclone.league.run import stored_plan
+from beclone.league.run import best_start, stored_plan
 from beclone.league.sampling import exploiter_mix, main_mix
 from beclone.league.state import load_state, write_atomic, write_json_atomic
 
@@ -113,20 +113,26 @@ def worst_scripted_score(row: dict[str, Any]) -> float | None:
 def champion(rows: list[dict[str, Any]]) -> dict[str, Any] | None:
     """The strongest learned member against the scripted pool: best worst-case score, then rating.
 
-    Among the BC start and the main agent's snapshots, the one whose lowest score
-    against a scripted bot is highest (ties: the higher rating, then the later one).
+    Among the BC members (the BC start and its DAgger rounds) and the main agent's
+    snapshots, the one whose lowest score against a scripted bot is highest (ties:
+    the higher rating, then the later one); None when none has met a scripted bot.
+    The same rule picks the BC member the learners start from.
     """
-    best, key = None, None
-    for i, r in enumerate(rows):
-        if r["kind"] == "scripted" or (r["kind"] == "snapshot" and r["role"] != "main"):
-            continue
-        worst = worst_scripted_score(r)
-        if worst is None:
-            continue
-        k = (worst, r["rating"] if r["rating"] is not None else -math.inf, i)
-        if key is None or k > key:
-            best, key = r, k
-    return best
+    cands = [
+        r
+        for r in rows
+        if (r["kind"] == "bc" or (r["kind"] == "snapshot" and r["role"] == "main"))
+        and worst_scripted_score(r) is not None
+    ]
+    if not cands:
+        return None
+    scores = {
+        r["name"]: {b: (c["w"] + 0.5 * c["d"]) / n for b, c in r["vs_scripted"].items() if (n := sum(c.values()))}
+        for r in cands
+    }
+    scripted = sorted({b for v in scores.values() for b in v})
+    name = best_start([r["name"] for r in cands], scores, scripted, {r["name"]: r["rating"] for r in cands})
+    return next(r for r in cands if r["name"] == name)
 
 
 def _champion_line(rows: list[dict[str, Any]]) -> str:
@@ -137,6 +143,19 @@ def _champion_line(rows: list[dict[str, Any]]) -> str:
         f"champion: {c['name']} (lowest score against a scripted bot {100 * worst_scripted_score(c):.0f}%, "
         f"rating {_fmt(c['rating'])})"
     )
+
+
+def _start_lines(state: Any, prefix: str) -> list[str]:
+    """Which BC member the learners started from, when there was a choice (DAgger rounds)."""
+    bcs = [m["name"] for m in state.members if m["kind"] == "bc"]
+    if len(bcs) < 2:
+        return []
+    if not state.start:
+        return [f"{prefix}BC members {', '.join(bcs)}; the learners' start is chosen after the last one"]
+    return [
+        f"{prefix}the learners started from {state.start}, of the BC members {', '.join(bcs)} "
+        "(the best lowest score against a scripted bot)"
+    ]
 
 
 def current_mixes(folder: Path) -> dict[str, dict[str, Any]]:
@@ -182,6 +201,7 @@ def status_text(folder: Path) -> str:
     ]
     for role, ls in state.learners.items():
         lines.append(f"learner {role}: {ls.steps} steps in {ls.chunk} chunks, weights {ls.checkpoint}")
+    lines += _start_lines(state, "")
     lines.append("")
     header = [
         "member",
@@ -231,7 +251,7 @@ def status_text(folder: Path) -> str:
 # ------------------------------------------------------------------ the report files
 
 
-def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
+def _ratings_png(rows: list[dict[str, Any]], start: str = "bc") -> bytes:
     import io
 
     import matplotlib
@@ -240,8 +260,9 @@ def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
     import matplotlib.pyplot as plt
     from matplotlib.ticker import MaxNLocator
 
-    line = [r for r in rows if r["kind"] == "bc" or (r["kind"] == "snapshot" and r["role"] == "main")]
+    line = [r for r in rows if r["name"] == start or (r["kind"] == "snapshot" and r["role"] == "main")]
     line.sort(key=lambda r: r["generation"])
+    others = [r for r in rows if r["kind"] == "bc" and r["name"] != start]  # DAgger rounds not chosen as the start
     ex = [r for r in rows if r["kind"] == "snapshot" and r["role"] == "exploiter"]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     try:
@@ -254,7 +275,19 @@ def _ratings_png(rows: list[dict[str, Any]]) -> bytes:
                 yerr=[r["ci95"] or 0 for r in pts],
                 marker="o",
                 capsize=3,
-                label="main (generation 0 = BC start)",
+                label=f"main (generation 0 = its start, {start})",
+            )
+        pts = [r for r in others if r["rating"] is not None]
+        if pts:
+            ax.errorbar(
+                [0] * len(pts),
+                [r["rating"] for r in pts],
+                yerr=[r["ci95"] or 0 for r in pts],
+                marker="o",
+                linestyle="none",
+                mfc="none",
+                capsize=3,
+                label="other BC members (" + ", ".join(r["name"] for r in pts) + ")",
             )
         pts = [r for r in ex if r["rating"] is not None]
         if pts:
@@ -357,6 +390,7 @@ def write_report(folder: Path) -> list[Path]:
     )
     for role, ls in state.learners.items():
         md.append(f"- learner `{role}`: {ls.steps} steps in {ls.chunk} chunks")
+    md += _start_lines(state, "- ")
     md += ["", "## Members", ""]
     md.append(
         "| member | kind | gen | step | rating | 95% | games | W-D-L | score | returned/game "
@@ -411,7 +445,7 @@ def write_report(folder: Path) -> list[Path]:
     ]
 
     out.mkdir(parents=True, exist_ok=True)
-    write_atomic(out / "ratings.png", _ratings_png(rows))
+    write_atomic(out / "ratings.png", _ratings_png(rows, state.start or "bc"))
     write_atomic(out / "training.png", _training_png(state.history))
     written += [out / "ratings.png", out / "training.png"]
     if records:

@@ -10,9 +10,15 @@ state; a killed league resumes at the stage it was in.
 ==============  ==========================================================================
  ``demos``       reuses the plan's dataset, or one already in ``DIR/demos``, when it matches
                  the plan's demo settings; otherwise records one into ``DIR/demos``
- ``bc``          trains the BC network; it becomes the pool member ``bc`` and the starting
-                 weights of every learner
+ ``bc``          trains the BC network; it becomes the pool member ``bc``
  ``bc_eval``     a gauntlet of ``bc`` against the pool (``evaluation.bc``), then ratings
+ ``dagger``      (``bc.dagger_rounds``, one stage per round) DAgger round k: the previous BC
+                 member plays while the experts label the states it reaches, a network is
+                 trained on all the data so far from its weights, joins the pool as
+                 ``bc-d<k>`` and plays its gauntlet. After the last BC member, the learners
+                 start from the best of them by the champion's rule: the highest lowest
+                 score against a scripted bot, then the higher rating, then the later one
+                 (the last one when they are not evaluated)
  ``train``       one chunk of A2C for the main agent (``a2c.chunk_steps`` env steps): each
                  env's opponent is drawn from the mix, the chunk's games update the decayed
                  payoff and the snapshot trigger; ends the generation when the trigger fires
@@ -34,6 +40,7 @@ uninterrupted one would have drawn.
 from __future__ import annotations
 
 import hashlib
+import math
 import random
 import shutil
 import time
@@ -94,6 +101,7 @@ class TrainRequest:
     specs: dict[str, str]  # member name -> policy spec
     steps: int
     seed: int
+    reference: Path | None = None  # the learners' start (the BC member): the KL reference of a2c kl_coef
 
 
 class Backend(Protocol):
@@ -111,9 +119,11 @@ class Backend(Protocol):
 
     def train(self, plan: Plan, request: TrainRequest) -> TrainResult: ...
 
+    def train_dagger(self, plan: Plan, dataset: Path, round: int, driver: Path, out: Path) -> Path: ...
+
     def evaluate(
         self, plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]], games_dir: Path, seed: int
-    ) -> None: ...
+    ) -> dict[str, float]: ...  # the challenger's score (wins + half the draws) per opponent
 
     def ratings(self, plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]: ...
 
@@ -197,6 +207,9 @@ class League:
     def spec_of(self, name: str) -> str:
         return self.pool[name].policy_spec(self.dir)
 
+    def start_name(self) -> str:
+        return self.state.start or "bc"  # folders from before DAgger members start from bc
+
     def learner(self, role: str) -> LearnerState:
         return self.state.learners[role]
 
@@ -276,17 +289,51 @@ class League:
         out = Path(self.backend.train_bc(self.plan, self.path(self.state.dataset), self.dir / "bc"))
         if not out.is_file():
             raise LeagueStateError(f"{out}: behaviour cloning wrote no checkpoint")
-        self.state.bc_checkpoint = self.rel(out)
         if "bc" not in self.pool:
-            self.pool.add(Member(name="bc", kind="bc", checkpoint=self.state.bc_checkpoint, role="bc"))
-        roles = ["main"] + (["exploiter"] if self.plan.exploiter.enabled else [])
-        for role in roles:
-            self.state.learners[role] = LearnerState(checkpoint=self.state.bc_checkpoint)
+            self.pool.add(Member(name="bc", kind="bc", checkpoint=self.rel(out), role="bc"))
         self.state.stage = "bc_eval"
 
     def stage_bc_eval(self) -> None:
         if self.plan.evaluation.bc and self.plan.evaluation.games:
             self._gauntlet("bc", generation=0)
+        self._after_bc_member()
+
+    def stage_dagger(self) -> None:
+        k = self.state.dagger_round + 1
+        name = f"bc-d{k}"
+        if name not in self.pool:
+            driver = self.pool["bc" if k == 1 else f"bc-d{k - 1}"]
+            self.log(f"dagger: round {k} of {self.plan.bc.dagger_rounds}, {driver.name} playing")
+            out = Path(
+                self.backend.train_dagger(
+                    self.plan, self.path(self.state.dataset), k, self.path(driver.checkpoint), self.dir / "bc"
+                )
+            )
+            if not out.is_file():
+                raise LeagueStateError(f"{out}: DAgger round {k} wrote no checkpoint")
+            self.pool.add(Member(name=name, kind="bc", checkpoint=self.rel(out), role="bc", parent=driver.name))
+            self.save()
+        if self.plan.evaluation.bc and self.plan.evaluation.games:
+            self._gauntlet(name, generation=0)
+        self.state.dagger_round = k
+        self._after_bc_member()
+
+    def _after_bc_member(self) -> None:
+        """Another DAgger round, or the learners' start."""
+        if self.state.dagger_round < self.plan.bc.dagger_rounds:
+            self.state.stage = "dagger"
+            return
+        bcs = [m.name for m in self.pool if m.kind == "bc"]
+        scripted = [m.name for m in self.pool.scripted()]
+        ratings = self.state.ratings[-1]["ratings"] if self.state.ratings else {}
+        start = best_start(bcs, self.state.scores, scripted, {n: v["rating"] for n, v in ratings.items()})
+        self.state.start = start
+        self.state.bc_checkpoint = self.pool[start].checkpoint
+        roles = ["main"] + (["exploiter"] if self.plan.exploiter.enabled else [])
+        for role in roles:
+            self.state.learners[role] = LearnerState(checkpoint=self.state.bc_checkpoint)
+        if len(bcs) > 1:
+            self.log(f"start: the learners start from {start}")
         self.state.stage = "train"
 
     def stage_train(self) -> None:
@@ -316,7 +363,7 @@ class League:
                     checkpoint=self.rel(dst),
                     role="main",
                     generation=g,
-                    parent=parent.name if parent else "bc",
+                    parent=parent.name if parent else self.start_name(),
                     step=learner.steps,
                 )
             )
@@ -349,7 +396,7 @@ class League:
                     checkpoint=self.rel(dst),
                     role="exploiter",
                     generation=g,
-                    parent="bc",
+                    parent=self.start_name(),
                     step=learner.steps,
                 )
             )
@@ -394,6 +441,7 @@ class League:
             specs=specs,
             steps=steps,
             seed=derive_seed(plan.league.seed, "train", role, chunk),
+            reference=self.path(self.state.bc_checkpoint) if self.state.bc_checkpoint else None,
         )
         result = self.backend.train(plan, request)
         if not out.is_file():
@@ -452,16 +500,40 @@ class League:
                 opponents = [m.name for m in self.pool if m.name != name and m.role != "exploiter"]
         if plan.evaluation.games and opponents:
             self.log(f"evaluate: {name} against {', '.join(opponents)} ({plan.evaluation.games} games each)")
-            self.backend.evaluate(
+            scores = self.backend.evaluate(
                 plan,
                 (name, self.spec_of(name)),
                 [(n, self.spec_of(n)) for n in opponents],
                 self.dir / "games",
                 derive_seed(plan.league.seed, "evaluate", name),
             )
+            self.state.scores[name] = {k: float(v) for k, v in sorted(scores.items())}
         ratings = self.backend.ratings(plan, self.dir / "games")
         self.state.ratings = [r for r in self.state.ratings if r.get("after") != name]
         self.state.ratings.append({"generation": generation, "after": name, "ratings": ratings})
+
+
+def best_start(
+    candidates: list[str],
+    scores: dict[str, dict[str, float]],
+    scripted: list[str],
+    ratings: dict[str, float] | None = None,
+) -> str:
+    """The candidate with the highest lowest score against a scripted bot, then the higher rating, then the later.
+
+    The rule of the league's champion (:func:`beclone.league.report.champion`).
+    Candidates without gauntlet scores against the scripted bots rank below those
+    with them; when none has any, the last candidate wins.
+    """
+    ratings = ratings or {}
+    best, key = candidates[-1], None
+    for i, name in enumerate(candidates):
+        vs = [v for k, v in scores.get(name, {}).items() if k in scripted]
+        r = ratings.get(name)
+        k = (min(vs) if vs else -1.0, r if r is not None else -math.inf, i)
+        if key is None or k > key:
+            best, key = name, k
+    return best
 
 
 def open_league(config: LeagueConfig, backend: Backend | None = None) -> League:

@@ -14,13 +14,17 @@ config of the phase it calls:
                     games, cycle limit, action types and unit filter
  train_bc           :func:`beclone.learn.bc.run` into ``DIR/bc`` (resumable by epoch), plus
                     ``[bc].options``
+ train_dagger       a DAgger round: :func:`beclone.learn.demos.record` with the previous
+                    BC member as the driver into ``DIR/bc-dagger-<k>/demos``, then
+                    :func:`beclone.learn.bc.run` on all the data so far from its weights
+                    into ``DIR/bc-dagger-<k>/bc``
  train              the A2C trainer of ``beclone.learn.a2c`` for one chunk, each env's
                     opponent set from the mix with ``VecEnv.set_opponent``; with
                     ``a2c.seat_swap`` the learner plays seat 1 in half of the envs
  evaluate           :func:`beclone.tournament.runner.run_tournament`: a gauntlet of the
                     challenger against the opponents, ``evaluation.games`` per opponent
                     and map, seats swapped, into ``DIR/games/<challenger>/results.jsonl``
-                    (resumable game by game)
+                    (resumable game by game); returns the challenger's score per opponent
  ratings            :func:`beclone.tournament.ratings.fit_ratings` over every stored
                     game, anchored at the first scripted member (rating 0)
 =================  =====================================================================
@@ -40,6 +44,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -50,6 +55,7 @@ import numpy as np
 from beclone.errors import BecloneError
 from beclone.league.plan import Plan, PlanError
 from beclone.league.run import GameOutcome, TrainRequest, TrainResult
+from beclone.league.state import LeagueStateError
 
 # keys of the phase configs that the league fills in from the plan
 _DEMO_OWNED = {"out", "maps", "experts", "opponents", "games", "max_cycles", "seed", "representation", "repr_options"}
@@ -57,6 +63,7 @@ _DEMO_OWNED |= {"utt", "conflicts", "force"}
 _BC_OWNED = {"data", "out", "seed", "resume", "init"}
 _A2C_OWNED = {"map", "out", "steps", "num_envs", "seed", "init", "opponent", "max_cycles", "representation"}
 _A2C_OWNED |= {"repr_options", "reward_weights", "resume", "progress", "tensorboard", "log_every", "checkpoint_every"}
+_A2C_OWNED |= {"kl_ref"}
 
 
 def _options(cls: type, options: dict[str, Any], owned: set[str], where: str, source: str) -> dict[str, Any]:
@@ -125,7 +132,8 @@ def _expected_manifest(plan: Plan) -> dict[str, Any]:
     }
 
 
-def a2c_config(plan: Plan, init: Path, seed: int):
+def a2c_config(plan: Plan, init: Path, seed: int, reference: Path | None = None):
+    """The A2C config of a learner's chunk; ``reference`` (the league's start) is the KL reference of ``kl_coef``."""
     from beclone.learn.a2c import A2CConfig
 
     extra = _options(A2CConfig, plan.a2c.options, _A2C_OWNED, "a2c.options", plan.source)
@@ -134,6 +142,7 @@ def a2c_config(plan: Plan, init: Path, seed: int):
         num_envs=plan.a2c.num_envs,
         seed=seed,
         init=str(init),
+        kl_ref=str(reference) if reference is not None else "",
         max_cycles=plan.league.max_cycles,
         representation=plan.a2c.representation,
         repr_options=dict(plan.a2c.repr_options),
@@ -313,42 +322,44 @@ class LocalBackend:
         record(demo_config(plan, out), progress=self.verbose)
 
     def train_bc(self, plan: Plan, dataset: Path, out: Path) -> Path:
-        """BC on the demonstrations, then ``bc.dagger_rounds`` DAgger rounds; returns the last checkpoint.
+        """BC on the demonstrations into ``out``; returns the checkpoint (a finished run is reused)."""
+        return _bc_once(bc_config(plan, dataset, out))
 
-        Round k records ``bc.dagger_games`` games per expert, opponent, seat and map in
-        which the previous checkpoint plays while the experts label (``<out>-dagger-k/demos``),
-        then trains on the demonstrations and every round's data so far, starting from the
-        previous weights (``<out>-dagger-k/bc``). A finished step (its ``summary.json`` or
-        ``manifest.json`` written) is not redone when a killed league resumes.
+    def train_dagger(self, plan: Plan, dataset: Path, round: int, driver: Path, out: Path) -> Path:
+        """DAgger round ``round``: the ``driver`` network plays, the experts label; returns the new checkpoint.
+
+        Records ``bc.dagger_games`` games per expert, opponent, seat and map in which
+        ``driver`` plays the expert's seat (``<out>-dagger-<round>/demos``), then trains
+        on the demonstrations and the data of rounds 1 to ``round`` together, starting
+        from the driver's weights (``<out>-dagger-<round>/bc``). A finished step (its
+        ``manifest.json`` or ``summary.json`` written) is not redone when a killed
+        league resumes.
         """
-        from beclone.learn.bc import run as run_bc
         from beclone.learn.demos import record
 
-        def bc_once(cfg) -> Path:
-            done = Path(cfg.out) / "summary.json"
-            if done.is_file():
-                return Path(json.loads(done.read_text())["checkpoint"])
-            return Path(run_bc(cfg)["checkpoint"])
-
-        checkpoint = bc_once(bc_config(plan, dataset, out))
-        extra: list[str] = []
-        for k in range(1, plan.bc.dagger_rounds + 1):
-            root = out.with_name(f"{out.name}-dagger-{k}")
-            data = root / "demos"
-            if not (data / "manifest.json").is_file():
-                cfg = dataclasses.replace(
-                    demo_config(plan, data),
-                    driver=f"checkpoint:{checkpoint.resolve()}",
-                    games=plan.bc.dagger_games,
-                    seed=plan.league.seed + 1_000_003 * k,
-                )
-                record(cfg, progress=self.verbose)
-            extra.append(str(data))
+        out = Path(out)
+        rounds = [out.with_name(f"{out.name}-dagger-{k}") / "demos" for k in range(1, round + 1)]
+        data = rounds[-1]
+        for k, d in enumerate(rounds[:-1], start=1):
+            if not (d / "manifest.json").is_file():
+                raise LeagueStateError(f"{d}: DAgger round {k}'s data is missing; round {round} trains on it")
+        if not (data / "manifest.json").is_file():
+            if data.exists():
+                shutil.rmtree(data)  # an incomplete recording from a killed run
             cfg = dataclasses.replace(
-                bc_config(plan, dataset, root / "bc"), extra_data=tuple(extra), init=str(checkpoint)
+                demo_config(plan, data),
+                driver=f"checkpoint:{Path(driver).resolve()}",
+                games=plan.bc.dagger_games,
+                driver_greedy_games=plan.bc.dagger_greedy_games,
+                seed=plan.league.seed + 1_000_003 * round,
             )
-            checkpoint = bc_once(cfg)
-        return checkpoint
+            record(cfg, progress=self.verbose)
+        cfg = dataclasses.replace(
+            bc_config(plan, dataset, data.parent / "bc"),
+            extra_data=tuple(str(d) for d in rounds),
+            init=str(driver),
+        )
+        return _bc_once(cfg)
 
     # ---------------------------------------------------------------- A2C
 
@@ -361,7 +372,7 @@ class LocalBackend:
         if live is None or live.last_out != Path(request.init):
             if live is not None:
                 live.trainer.venv.close()
-            cfg = a2c_config(plan, request.init, request.seed)
+            cfg = a2c_config(plan, request.init, request.seed, request.reference)
             torch_threads(cfg.threads)
             trainer = A2CTrainer(cfg, venv=make_league_venv(plan, request.seed, swap=plan.a2c.seat_swap))
             trainer.load(request.init)  # weights, and the optimizer and step count of an A2C chunk
@@ -404,7 +415,7 @@ class LocalBackend:
 
     def evaluate(
         self, plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]], games_dir: Path, seed: int
-    ) -> None:
+    ) -> dict[str, float]:
         from beclone.tournament.config import MapEntry, TournamentConfig, validate
         from beclone.tournament.runner import run_tournament
 
@@ -422,14 +433,18 @@ class LocalBackend:
             source=plan.source,
         )
         validate(cfg)
+        folder = Path(games_dir) / name
         run_tournament(
             cfg,
-            Path(games_dir) / name,
+            folder,
             workers=plan.evaluation.workers,
             progress=self.verbose,
             report=False,
             command=f"beclone league run {plan.source}",
         )
+        from beclone.tournament.results import read_results
+
+        return gauntlet_scores(read_results(folder / "results.jsonl"), name)
 
     def ratings(self, plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]:
         return league_ratings(plan, games_dir)
@@ -444,6 +459,27 @@ def gauntlet_participants(plan: Plan, challenger: tuple[str, str], opponents: li
         return Participant(name, spec, {"greedy": True} if learned else {})
 
     return (entrant(*challenger), *(entrant(n, s) for n, s in opponents))
+
+
+def _bc_once(cfg) -> Path:
+    """Run behaviour cloning unless ``cfg.out`` holds a finished run; the checkpoint either way."""
+    from beclone.learn.bc import run as run_bc
+
+    done = Path(cfg.out) / "summary.json"
+    if done.is_file():  # named inside cfg.out, so that a league folder can move
+        return Path(cfg.out) / Path(json.loads(done.read_text())["checkpoint"]).name
+    return Path(run_bc(cfg)["checkpoint"])
+
+
+def gauntlet_scores(records: list[dict[str, Any]], name: str) -> dict[str, float]:
+    """``name``'s score (wins + half the draws) against each opponent over evaluation records."""
+    tally: dict[str, list[float]] = {}
+    for r in records:
+        for seat in (0, 1):
+            if r[f"p{seat}"] == name and r[f"p{1 - seat}"] != name:
+                w = r["winner"]
+                tally.setdefault(r[f"p{1 - seat}"], []).append(0.5 if w == -1 else float(w == seat))
+    return {k: sum(v) / len(v) for k, v in sorted(tally.items())}
 
 
 def league_records(games_dir: Path) -> list[dict[str, Any]]:

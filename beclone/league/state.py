@@ -8,6 +8,8 @@ Layout of a league folder::
       plan.json            the same plan, resolved (every default written out)
       demos/               the demonstration dataset (unless the plan reuses one elsewhere)
       bc/                  the behaviour-cloning checkpoint
+      bc-dagger-<k>/       DAgger round k: the games the previous round's network played ("demos/")
+                           with the experts' labels, and the network trained on all the data so far ("bc/")
       learners/<role>/     the learners' working checkpoints, one file per chunk (the newest two kept)
       snapshots/           frozen members: main-g1.pt, exploiter-g1.pt, ...
       games/               the tournament results store of every evaluation game
@@ -22,7 +24,13 @@ missing or half-written checkpoint.
 Stages, in order (``stage`` is the next one to run; ``generation`` the
 generation it belongs to)::
 
-    demos -> bc -> bc_eval -> train -> snapshot -> evaluate -> [exploiter] -> train (next generation) ... -> done
+    demos -> bc -> bc_eval -> [dagger (one per round)] -> train -> snapshot -> evaluate -> [exploiter]
+          -> train (next generation) ... -> done
+
+The BC members (``bc`` and one ``bc-d<k>`` per DAgger round) are all in the
+pool; ``start`` names the one every learner starts from (and the exploiter
+returns to), and ``scores`` holds each evaluated member's gauntlet score
+against each opponent.
 """
 
 from __future__ import annotations
@@ -40,7 +48,7 @@ from beclone.fsutil import write_atomic
 
 FORMAT = 1
 STATE_FILE = "league.json"
-STAGES = ("demos", "bc", "bc_eval", "train", "snapshot", "evaluate", "exploiter", "done")
+STAGES = ("demos", "bc", "bc_eval", "dagger", "train", "snapshot", "evaluate", "exploiter", "done")
 
 
 class LeagueStateError(BecloneError, ValueError):
@@ -87,7 +95,10 @@ class LeagueState:
     stage: str = "demos"
     generation: int = 1
     dataset: str = ""
-    bc_checkpoint: str = ""
+    bc_checkpoint: str = ""  # the checkpoint of the start member
+    start: str = ""  # the BC member the learners start from
+    dagger_round: int = 0  # DAgger rounds finished
+    scores: dict[str, dict[str, float]] = field(default_factory=dict)  # member -> opponent -> gauntlet score
     learners: dict[str, LearnerState] = field(default_factory=dict)
     members: list[dict[str, Any]] = field(default_factory=list)
     payoff: dict[str, Any] = field(default_factory=dict)

@@ -12,6 +12,7 @@ over or at the 2000-cycle limit, cuts the sum) and minimises, over the batch,
     - (G_t - V(s_t)) * sum_i log pi(a_i | s_t)         policy gradient (equations 1 and 3)
     + beta * 1/2 (G_t - V(s_t))^2                       value estimation
     - eta * sum_i H(pi_i(. | s_t))                      entropy regularisation (equation 2)
+    + kappa * sum_i KL(pi_ref,i(. | s_t) || pi_i(. | s_t))  (``kl_coef``; 0 in the paper)
 
 with Adam (lr 7e-4), gradients clipped to norm 0.5, gamma 0.99, beta 0.25, eta 0.1.
 
@@ -24,6 +25,8 @@ with Adam (lr 7e-4), gradients clipped to norm 0.5, gamma 0.99, beta 0.25, eta 0
  ``masking``              off         the paper trains without masks; on = masked logits
  ``unit_masks``           off         masks conditioned on the chosen unit (unitmask.py)
  ``value_warmup``         0           first steps train only the critic (keeps BC weights)
+ ``kl_coef``              0           KL to a frozen reference (``kl_ref``, default the init
+                                      checkpoint), as AlphaStar's KL to its supervised policy
  ``init``                 (none)      scratch = the paper's "HA"; a BC checkpoint = BeClone,
                                       its weights transferred unchanged
  ``opponent``             Idle        a bot spec, ``checkpoint:PATH`` (frozen), or ``self``
@@ -119,6 +122,17 @@ class A2CTrainer:
                 model = build_network(rep.observation_shape, rep.action_nvec, cfg.encoder, cfg.hidden)
         self.model = model
         self.nvec = tuple(int(n) for n in np.asarray(rep.action_nvec).ravel())
+        self.reference: ActorCritic | None = None
+        if cfg.kl_coef < 0 or not math.isfinite(cfg.kl_coef):
+            raise ConfigError(f"a2c: field 'kl_coef' is {cfg.kl_coef}, expected a number >= 0")
+        if cfg.kl_coef > 0:
+            ref = cfg.kl_ref or cfg.init
+            if not ref:
+                raise ConfigError("a2c: field 'kl_coef' needs a reference network: set 'kl_ref' or 'init'")
+            self.reference, _ = load_model(ref, self.rep_desc)
+            self.reference.eval()
+            for p in self.reference.parameters():
+                p.requires_grad_(False)
         self.optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr, fused=True)
         self.global_step = 0
         self.updates = 0
@@ -211,10 +225,17 @@ class A2CTrainer:
         advantages = ret - values
         pg_loss = -(advantages.detach() * logp).mean()
         v_loss = 0.5 * advantages.pow(2).mean()
+        kl = None
+        if self.reference is not None:
+            with torch.no_grad():
+                ref = self._dist(self.reference.logits(obs), masks)
+            kl = dist.kl_from(ref).mean()
         if self.global_step <= cfg.value_warmup:
             loss = cfg.value_coef * v_loss
         else:
             loss = pg_loss + cfg.value_coef * v_loss - cfg.entropy_coef * entropy
+            if kl is not None:
+                loss = loss + cfg.kl_coef * kl
         self.optimizer.zero_grad()
         loss.backward()
         grad_norm = nn.utils.clip_grad_norm_(self.model.parameters(), cfg.max_grad_norm)
@@ -225,6 +246,7 @@ class A2CTrainer:
             "entropy": entropy.item(),
             "grad_norm": float(grad_norm),
             "value_mean": values.mean().item(),
+            **({"kl": kl.item()} if kl is not None else {}),
         }
 
     # -------------------------------------------------------- checkpoints

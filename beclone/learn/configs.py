@@ -30,7 +30,7 @@ class BCConfig:
     #: Stop after this many epochs without a better validation loss.
     patience: int = 5
     seed: int = 0
-    #: Network: ``mlp`` (the paper's) or ``conv``; hidden widths.
+    #: Network: ``mlp`` (the paper's), ``conv`` or ``fcn`` (fully convolutional, GridNet only); hidden widths.
     encoder: str = "mlp"
     hidden: tuple[int, ...] = (256, 256)
     #: Apply the recorded masks to the logits in the loss.
@@ -73,6 +73,11 @@ class A2CConfig:
     seed: int = 1
     #: BC checkpoint to start from (BeClone); empty = from scratch (HA).
     init: str = ""
+    #: Weight of KL(pi_ref || pi) on the visited states, pi_ref a frozen reference network
+    #: (AlphaStar's KL to its supervised policy): keeps a fine-tuned clone near what it imitated.
+    kl_coef: float = 0.0
+    #: The reference checkpoint of ``kl_coef``; empty = ``init``.
+    kl_ref: str = ""
     #: Apply the env's masks to the logits when sampling and in the loss.
     masking: bool = False
     #: Unit-level masks (global representation): y given x, type given the unit, direction

@@ -106,6 +106,9 @@ class DemoConfig:
     #: DAgger (Ross et al. 2011): a policy spec (e.g. ``checkpoint:bc/final.pt``) that plays the
     #: expert's seat while the expert only labels the states it reaches. Empty: the expert plays.
     driver: str = ""
+    #: In the first this many games of each expert, opponent, seat and map the driver plays its
+    #: most likely action (the games a greedy evaluation plays); in the rest it samples.
+    driver_greedy_games: int = 0
     #: Games per expert, opponent, seat and map.
     games: int = 100
     #: Cycle limit of a game.
@@ -477,6 +480,10 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         raise DatasetError("demos: fields 'games', 'experts', 'opponents' and 'maps' need at least one entry each")
     if not cfg.seats or any(s not in (0, 1) for s in cfg.seats) or len(set(cfg.seats)) != len(cfg.seats):
         raise DatasetError(f"demos: field 'seats' is {cfg.seats!r}, expected 0, 1 or 0,1")
+    if cfg.driver_greedy_games < 0 or (cfg.driver_greedy_games and not cfg.driver):
+        raise DatasetError(
+            f"demos: field 'driver_greedy_games' is {cfg.driver_greedy_games}, expected 0 or more, and 0 without a driver"
+        )
     out = Path(cfg.out)
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
@@ -523,13 +530,15 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         for mi, spec, opp, me in jobs:
             opponent = make_policy(opp)
             expert = make_policy(spec)
-            driver = make_policy(cfg.driver) if cfg.driver else None
+            sampled = make_policy(cfg.driver) if cfg.driver else None
+            greedy = make_policy(cfg.driver, greedy=True) if cfg.driver and cfg.driver_greedy_games else None
             key = f"{cfg.maps[mi]}|{spec}"
             if len(cfg.opponents) > 1:
                 key += f"|vs {opp}"
             if cfg.seats != (0,):
                 key += f"|seat {me}"
             for g in range(cfg.games):
+                driver = greedy if g < cfg.driver_greedy_games else sampled
                 samples, score = record_game(
                     cfg, rep, gmaps[mi], expert, opponent, cfg.seed + g, game_index, counts, skipped, me, driver
                 )
@@ -558,6 +567,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "opponents": list(cfg.opponents),
             "seats": list(cfg.seats),
             "driver": cfg.driver,
+            "driver_greedy_games": min(cfg.driver_greedy_games, cfg.games) if cfg.driver else 0,
             "games_per_expert": cfg.games,
             "seeds": {"first": cfg.seed, "count": cfg.games},
             "max_cycles": cfg.max_cycles,

@@ -39,16 +39,18 @@ import torch
 from torch import nn
 
 MASKED_LOGIT = -1e8
-ENCODERS = ("mlp", "conv")
+ENCODERS = ("mlp", "conv", "fcn")
 
 
 @dataclass(frozen=True)
 class NetConfig:
     """The network description stored in every checkpoint."""
 
-    #: ``mlp`` (the paper's Figure 3) or ``conv`` (a small convolutional encoder).
+    #: ``mlp`` (the paper's Figure 3), ``conv`` (a small convolutional encoder) or ``fcn``
+    #: (fully convolutional, for per-cell action layouts such as GridNet; see :class:`CellConvNet`).
     encoder: str = "mlp"
-    #: Widths of the hidden layers of each MLP (the conv encoder uses the last one).
+    #: Widths of the hidden layers of each MLP (the conv encoder uses the last one, the fcn
+    #: encoder the first as its number of channels).
     hidden: tuple[int, ...] = (256, 256)
     #: Observation shape ``(h, w, planes)``.
     observation_shape: tuple[int, ...] = ()
@@ -86,6 +88,46 @@ def _init(layer: nn.Module, gain: float) -> nn.Module:
     return layer
 
 
+class CellConvNet(nn.Module):
+    """A fully convolutional actor-critic for action layouts with one block of components per cell.
+
+    Every cell's logits come from the features at that cell, so the same pattern
+    (a worker beside a resource, an enemy in range) gives the same decision
+    anywhere on the board, as gym-microrts's GridNet encoder-decoder. Layers:
+    three 3x3 convolutions with dilations 1, 2 and 4 (a receptive field of 15
+    cells), each followed by ReLU; the board's mean and max features are
+    appended at every cell; a 1x1 convolution with ReLU, then a 1x1 convolution
+    to the cell's logits. The value is a linear layer on the board's mean and
+    max features after the last hidden layer.
+    """
+
+    def __init__(self, h: int, w: int, c: int, block: int, width: int):
+        super().__init__()
+        self.h, self.w, self.block = h, w, block
+        layers: list[nn.Module] = []
+        for i, d in enumerate((1, 2, 4)):
+            layers += [
+                _init(nn.Conv2d(c if i == 0 else width, width, 3, padding=d, dilation=d), math.sqrt(2)),
+                nn.ReLU(),
+            ]
+        self.trunk = nn.Sequential(*layers)
+        self.mix = nn.Sequential(_init(nn.Conv2d(3 * width, 2 * width, 1), math.sqrt(2)), nn.ReLU())
+        self.policy = _init(nn.Conv2d(2 * width, block, 1), 0.01)
+        self.value = _init(nn.Linear(4 * width, 1), 1.0)
+
+    def features(self, obs: torch.Tensor) -> torch.Tensor:
+        x = self.trunk(obs.permute(0, 3, 1, 2))
+        g = torch.cat([x.mean(dim=(2, 3)), x.amax(dim=(2, 3))], dim=1)
+        return self.mix(torch.cat([x, g[:, :, None, None].expand(-1, -1, self.h, self.w)], dim=1))
+
+    def logits_of(self, z: torch.Tensor) -> torch.Tensor:
+        # (B, block, h, w) -> (B, h*w*block), cell by cell in row-major order
+        return self.policy(z).permute(0, 2, 3, 1).reshape(z.shape[0], -1)
+
+    def value_of(self, z: torch.Tensor) -> torch.Tensor:
+        return self.value(torch.cat([z.mean(dim=(2, 3)), z.amax(dim=(2, 3))], dim=1)).squeeze(-1)
+
+
 class ActorCritic(nn.Module):
     """Policy logits and state value from a batch of observations ``(B, h, w, planes)``."""
 
@@ -102,6 +144,15 @@ class ActorCritic(nn.Module):
         if config.encoder == "mlp":
             self.policy_net = _mlp([n_in, *config.hidden], n_out, 0.01)
             self.value_net = _mlp([n_in, *config.hidden], 1, 1.0)
+        elif config.encoder == "fcn":
+            h, w, c = config.observation_shape
+            block = _period(self.nvec)
+            if len(self.nvec) != h * w * block:
+                raise ValueError(
+                    f"the fcn encoder needs one block of action components per board cell (GridNet's layout): "
+                    f"{len(self.nvec)} components do not split into {h}x{w} cells"
+                )
+            self.cells = CellConvNet(h, w, c, int(sum(self.nvec[:block])), config.hidden[0] if config.hidden else 64)
         else:
             h, w, c = config.observation_shape
             width = config.hidden[-1] if config.hidden else 256
@@ -122,17 +173,24 @@ class ActorCritic(nn.Module):
         if self.config.encoder == "mlp":
             flat = obs.reshape(obs.shape[0], -1)
             return self.policy_net(flat), self.value_net(flat).squeeze(-1)
+        if self.config.encoder == "fcn":
+            z = self.cells.features(obs)
+            return self.cells.logits_of(z), self.cells.value_of(z)
         z = self.encoder(obs.permute(0, 3, 1, 2))
         return self.policy_head(z), self.value_head(z).squeeze(-1)
 
     def logits(self, obs: torch.Tensor) -> torch.Tensor:
         if self.config.encoder == "mlp":
             return self.policy_net(obs.reshape(obs.shape[0], -1))
+        if self.config.encoder == "fcn":
+            return self.cells.logits_of(self.cells.features(obs))
         return self.policy_head(self.encoder(obs.permute(0, 3, 1, 2)))
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         if self.config.encoder == "mlp":
             return self.value_net(obs.reshape(obs.shape[0], -1)).squeeze(-1)
+        if self.config.encoder == "fcn":
+            return self.cells.value_of(self.cells.features(obs))
         return self.value_head(self.encoder(obs.permute(0, 3, 1, 2))).squeeze(-1)
 
 
@@ -238,6 +296,20 @@ class MaskedCategorical:
                 plogp = torch.where(self._masks[i], plogp, torch.zeros_like(plogp))
             cols.append(-plogp.sum(dim=2))
         return self._join(cols)
+
+    def kl_from(self, other: MaskedCategorical) -> torch.Tensor:
+        """``(B,)``: the sum over components of KL(other || self), over the allowed entries.
+
+        ``other`` must share ``nvec`` and the masks; components with nothing allowed count 0.
+        """
+        total = None
+        for i, (q, o) in enumerate(zip(self._parts, other._parts)):
+            term = o.exp() * (o - q)
+            if self._masks is not None:
+                term = torch.where(self._masks[i], term, torch.zeros_like(term))
+            s = term.sum(dim=(1, 2))
+            total = s if total is None else total + s
+        return total
 
     def entropy(self) -> torch.Tensor:
         """The sum of the components' entropies (the paper's equation 2, sign made positive)."""

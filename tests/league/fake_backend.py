@@ -26,9 +26,10 @@ BOT_STRENGTH = {"Idle": 0.0, "WorkerRush": 1.0}
 
 
 class FakeBackend:
-    def __init__(self, kill_at: tuple[str, int, str] | None = None):
+    def __init__(self, kill_at: tuple[str, int, str] | None = None, dagger_strengths: tuple[float, ...] = ()):
         # kill_at = (method, n-th call, "before" | "after" its work)
         self.kill_at = kill_at
+        self.dagger_strengths = dagger_strengths  # the strength of each DAgger round's network (default: +0.1 a round)
         self.calls: dict[str, int] = {}
 
     def _maybe_kill(self, method: str, when: str) -> None:
@@ -60,6 +61,15 @@ class FakeBackend:
         _write(out / "final.pt", 0.5)
         self._maybe_kill("train_bc", "after")
         return out / "final.pt"
+
+    def train_dagger(self, plan, dataset, round, driver, out):
+        self._enter("train_dagger")
+        assert (Path(dataset) / "manifest.json").is_file()
+        s = self.dagger_strengths[round - 1] if self.dagger_strengths else _strength(driver) + 0.1
+        ckpt = Path(out).with_name(f"{Path(out).name}-dagger-{round}") / "bc" / "final.pt"
+        _write(ckpt, s)
+        self._maybe_kill("train_dagger", "after")
+        return ckpt
 
     def _opp_strength(self, spec: str) -> float:
         if spec.startswith("checkpoint:"):
@@ -100,6 +110,12 @@ class FakeBackend:
                     f.write(json.dumps({"id": gid, "a": name, "b": opp, "score": score}) + "\n")
                 if i == len(opponents) - 1 and g == 1:
                     self._maybe_kill("evaluate", "after")  # mid-gauntlet
+        scores: dict[str, list[float]] = {}
+        for line in store.read_text().splitlines():
+            r = json.loads(line)
+            if r["a"] == name:
+                scores.setdefault(r["b"], []).append(r["score"])
+        return {k: sum(v) / len(v) for k, v in scores.items()}
 
     def ratings(self, plan, games_dir):
         store = games_dir / "results.jsonl"

@@ -63,6 +63,10 @@ def test_round_trip_through_dict(tmp_path):
         (("every_steps = 100", "every_steps = 100\nmin_steps = 50\nmax_steps = 10"), "below snapshots.min_steps"),
         (("[pool]", "[evaluation]\ngames = 3\n[pool]"), "evaluation.games must be an even number"),
         (("[pool]", "[bc]\ndagger_rounds = -1\n[pool]"), "bc.dagger_rounds must be 0 or more"),
+        (
+            ("[pool]", "[bc]\ndagger_games = 2\ndagger_greedy_games = 3\n[pool]"),
+            "bc.dagger_greedy_games must be between 0",
+        ),
         (("[pool]", "[evaluation]\ngreedy = 1\n[pool]"), "evaluation.greedy: expected"),
         (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
         (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),

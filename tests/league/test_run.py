@@ -5,7 +5,7 @@ import subprocess
 import pytest
 
 from beclone.league.plan import load_plan
-from beclone.league.run import SELF, League, LeagueConfig, run
+from beclone.league.run import SELF, League, LeagueConfig, best_start, run
 from beclone.league.state import LeagueStateError, load_state
 from tests.league.fake_backend import FakeBackend, Killed
 
@@ -215,3 +215,94 @@ def test_a_setting_added_with_a_default_does_not_orphan_a_league(plan_file, tmp_
     longer.write_text(PLAN.replace("generations = 2", "generations = 3"))
     state = run(LeagueConfig(str(longer), str(folder), verbose=False), FakeBackend())
     assert state.stage == "done" and "main-g3" in [m["name"] for m in state.members]
+
+
+DAGGER_PLAN = PLAN.replace("[a2c]", "[bc]\ndagger_rounds = 2\ndagger_games = 1\n[a2c]")
+
+
+@pytest.fixture
+def dagger_plan(tmp_path):
+    p = tmp_path / "dagger.toml"
+    p.write_text(DAGGER_PLAN)
+    return p
+
+
+def test_dagger_rounds_join_the_pool_and_the_best_one_is_the_start(dagger_plan, tmp_path):
+    folder = tmp_path / "L"
+    # bc has strength 0.5; round 1's network 1.5 beats both scripted bots every game, round 2's 0.5 never beats WorkerRush
+    backend = FakeBackend(dagger_strengths=(1.5, 0.5))
+    state = run(LeagueConfig(str(dagger_plan), str(folder), verbose=False), backend)
+    assert backend.calls["train_dagger"] == 2 and backend.calls["train_bc"] == 1
+    names = [m["name"] for m in state.members]
+    assert names[:5] == ["Idle", "WorkerRush", "bc", "bc-d1", "bc-d2"]
+    d1, d2 = (next(m for m in state.members if m["name"] == n) for n in ("bc-d1", "bc-d2"))
+    assert (d1["kind"], d1["parent"], d1["checkpoint"]) == ("bc", "bc", "bc-dagger-1/bc/final.pt")
+    assert (d2["parent"], d2["checkpoint"]) == ("bc-d1", "bc-dagger-2/bc/final.pt")
+    # each BC member played its gauntlet; the second round's network meets the first
+    assert [r["after"] for r in state.ratings][:3] == ["bc", "bc-d1", "bc-d2"]
+    assert state.scores["bc-d1"] == {"Idle": 1.0, "WorkerRush": 1.0, "bc": 1.0}
+    assert state.scores["bc-d2"]["WorkerRush"] == 0.0 and set(state.scores["bc-d2"]) == {
+        "Idle",
+        "WorkerRush",
+        "bc",
+        "bc-d1",
+    }
+    # the learners start from round 1's network, the exploiter returns to it, the first snapshot descends from it
+    assert state.start == "bc-d1" and state.bc_checkpoint == "bc-dagger-1/bc/final.pt"
+    assert state.learners["exploiter"].checkpoint == "bc-dagger-1/bc/final.pt"
+    g1 = next(m for m in state.members if m["name"] == "main-g1")
+    assert g1["parent"] == "bc-d1"
+    assert [h["steps"] for h in state.history if h["role"] == "main"][:1] == [100]
+
+
+def test_without_evaluation_the_last_dagger_round_is_the_start(tmp_path):
+    p = tmp_path / "noeval.toml"
+    p.write_text(DAGGER_PLAN.replace("[evaluation]\ngames = 4", "[evaluation]\ngames = 4\nbc = false"))
+    state = run(LeagueConfig(str(p), str(tmp_path / "L"), verbose=False), FakeBackend(dagger_strengths=(1.5, 0.5)))
+    assert state.start == "bc-d2" and "bc-d1" not in state.scores
+
+
+DAGGER_KILLS = [
+    ("train_dagger", 1, "before"),
+    ("train_dagger", 1, "after"),  # round 1's network written, not yet in the pool
+    ("evaluate", 2, "after"),  # bc-d1's gauntlet, half-way
+    ("train_dagger", 2, "after"),
+    ("evaluate", 3, "before"),  # bc-d2's gauntlet
+    ("train", 1, "before"),  # the first chunk from the chosen start
+]
+
+
+@pytest.mark.parametrize("kill_at", DAGGER_KILLS, ids=["-".join(map(str, k)) for k in DAGGER_KILLS])
+def test_resume_after_a_kill_in_a_dagger_round(dagger_plan, tmp_path, kill_at):
+    ref = tmp_path / "ref"
+    run(LeagueConfig(str(dagger_plan), str(ref), verbose=False), FakeBackend(dagger_strengths=(1.5, 0.5)))
+    folder = tmp_path / "killed"
+    with pytest.raises(Killed):
+        run(LeagueConfig(str(dagger_plan), str(folder), verbose=False), FakeBackend(kill_at, (1.5, 0.5)))
+    (folder / ".lock").unlink(missing_ok=True)
+    state = run(LeagueConfig(str(dagger_plan), str(folder), verbose=False), FakeBackend(dagger_strengths=(1.5, 0.5)))
+    assert state.stage == "done" and state.start == "bc-d1"
+    assert comparable(folder) == comparable(ref)
+    assert results(folder) == results(ref)
+
+
+@pytest.mark.parametrize(
+    ("scores", "ratings", "expected"),
+    [
+        # the highest lowest score against a scripted bot wins, even with a lower rating
+        ({"a": {"X": 1.0, "Y": 0.4}, "b": {"X": 0.6, "Y": 0.6}}, {"a": 900, "b": 100}, "b"),
+        # equal lowest score: the higher rating
+        ({"a": {"X": 0.5, "Y": 1.0}, "b": {"X": 0.5, "Y": 0.9}}, {"a": 100, "b": 300}, "b"),
+        # equal on both: the later candidate; no ratings count as equal
+        ({"a": {"X": 1.0, "Y": 1.0}, "b": {"X": 1.0, "Y": 1.0}}, {"a": 10, "b": 10}, "b"),
+        ({"a": {"X": 1.0, "Y": 1.0}, "b": {"X": 1.0, "Y": 1.0}}, {}, "b"),
+        # a rating beats no rating
+        ({"a": {"X": 1.0}, "b": {"X": 1.0}}, {"a": -50}, "a"),
+        # scores against learned members do not count; an unevaluated candidate ranks below an evaluated one
+        ({"a": {"X": 0.9, "Y": 0.9, "b": 0.0}, "b": {"X": 0.8, "Y": 0.95, "a": 1.0}}, {}, "a"),
+        ({"a": {"X": 0.1, "Y": 0.1}}, {}, "a"),
+        ({}, {}, "b"),
+    ],
+)
+def test_best_start(scores, ratings, expected):
+    assert best_start(["a", "b"], scores, ["X", "Y"], ratings) == expected

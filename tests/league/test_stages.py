@@ -7,7 +7,7 @@ import pytest
 
 from beclone.cli import main
 from beclone.league.plan import PlanError, load_plan
-from beclone.league.run import LeagueConfig, run
+from beclone.league.run import LeagueConfig, best_start, run
 from beclone.league.stages import LocalBackend, bc_config, demo_config, make_league_venv
 from beclone.league.state import load_state
 
@@ -197,7 +197,7 @@ opponents = ["Idle", "WorkerRush"]
 games = 2
 options = { skip_prob = 0.05 }
 [bc]
-options = { epochs = 2, encoder = "conv", hidden = [16] }
+options = { epochs = 2, encoder = "fcn", hidden = [8] }
 dagger_rounds = 1
 dagger_games = 1
 [a2c]
@@ -226,7 +226,7 @@ def test_a_gridnet_learner_goes_through_demos_bc_and_a2c(tmp_path):
     assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 0
     state = load_state(folder)
     assert state.stage == "done"
-    assert [m["name"] for m in state.members] == ["Idle", "bc", "main-g1"]
+    assert [m["name"] for m in state.members] == ["Idle", "bc", "bc-d1", "main-g1"]
     manifest = json.loads(next(folder.rglob("manifest.json")).read_text())
     assert manifest["representation"]["name"] == "gridnet" and manifest["samples"] > 0
     assert manifest["samples_by_action_type"]["move"] > 0
@@ -236,7 +236,20 @@ def test_a_gridnet_learner_goes_through_demos_bc_and_a2c(tmp_path):
     dagger = json.loads((folder / "bc-dagger-1" / "demos" / "manifest.json").read_text())
     assert dagger["driver"] == f"checkpoint:{(folder / 'bc' / 'final.pt').resolve()}"
     assert dagger["games_per_expert"] == 1 and dagger["samples"] > 0
-    assert state.bc_checkpoint == "bc-dagger-1/bc/final.pt"
+    members = {m["name"]: m for m in state.members}
+    assert members["bc-d1"]["checkpoint"] == "bc-dagger-1/bc/final.pt"
+    # both BC members played their gauntlets; the learner starts from the better one
+    assert set(state.scores) >= {"bc", "bc-d1"} and set(state.scores["bc-d1"]) == {"Idle", "bc"}
+    ratings = {n: v["rating"] for n, v in state.ratings[1]["ratings"].items()}  # after bc-d1's gauntlet
+    assert [r["after"] for r in state.ratings[:2]] == ["bc", "bc-d1"]
+    assert state.start == best_start(["bc", "bc-d1"], state.scores, ["Idle"], ratings)
+    assert state.bc_checkpoint == members[state.start]["checkpoint"]
+    assert members["main-g1"]["parent"] == state.start
+    assert main(["league", "status", str(folder)]) == 0
+    assert main(["league", "report", str(folder)]) == 0
+    md = (folder / "report" / "report.md").read_text()
+    assert f"the learners started from {state.start}, of the BC members bc, bc-d1" in md
+    assert "| bc-d1 | bc |" in md
     summary = json.loads((folder / "bc-dagger-1" / "bc" / "summary.json").read_text())
     assert summary["samples"] == manifest["samples"] + dagger["samples"]
     assert state.learners["main"].steps >= 64

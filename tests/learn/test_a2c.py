@@ -84,3 +84,39 @@ def test_value_warmup_keeps_the_policy():
     tr.train(40)
     assert all(torch.equal(a, b) for a, b in zip(pol, tr.model.policy_net.parameters()))
     assert any(not torch.equal(a, b) for a, b in zip(val, tr.model.value_net.parameters()))
+
+
+def _kl_to(trainer, ref_path, obs):
+    from beclone.learn.checkpoint import load_model
+    from beclone.learn.model import MaskedCategorical
+
+    ref, _ = load_model(ref_path)
+    with torch.no_grad():
+        nvec = trainer.nvec
+        return (
+            MaskedCategorical(trainer.model.logits(obs), nvec).kl_from(MaskedCategorical(ref.logits(obs), nvec)).mean()
+        )
+
+
+def test_kl_to_the_reference_keeps_a_fine_tuned_policy_near_it(tmp_path):
+    from beclone.env.global_repr import GlobalRepresentation
+    from beclone.learn.checkpoint import save_checkpoint
+
+    rep = GlobalRepresentation(4, 4)
+    torch.manual_seed(0)
+    start = save_checkpoint(
+        tmp_path / "start.pt", build_network(rep.observation_shape, rep.action_nvec, "mlp", (32, 32)), rep.describe()
+    )
+    with pytest.raises(ConfigError, match="kl_coef"):
+        A2CTrainer(A2CConfig(kl_coef=1.0, **TINY))
+    with pytest.raises(ConfigError, match="kl_coef"):
+        A2CTrainer(A2CConfig(kl_coef=-1.0, init=str(start), **TINY))
+    kls = {}
+    for coef in (0.0, 5.0):
+        tr = A2CTrainer(A2CConfig(init=str(start), kl_coef=coef, lr=3e-3, entropy_coef=0.0, **TINY))
+        stats = tr.train(10)
+        if coef:
+            assert stats["kl"] == pytest.approx(0.0, abs=1e-6)  # the first update starts at the reference
+        tr.train(600)
+        kls[coef] = float(_kl_to(tr, start, tr._obs))
+    assert kls[5.0] < 0.5 * kls[0.0]

@@ -96,3 +96,35 @@ def test_extra_datasets_are_trained_on_together(datasets):
     assert s["extra_data"] == [str(other)]
     with pytest.raises(DatasetError, match="missing"):
         run(BCConfig(data=str(single), extra_data=(str(root / "missing"),), out=str(root / "agg2"), epochs=1))
+
+
+def test_a_fully_convolutional_gridnet_clone_learns_and_plays(tmp_path):
+    from beclone.match import play_match
+    from beclone.policy import make_policy
+
+    data = record(
+        DemoConfig(
+            out=str(tmp_path / "d"),
+            maps=("4x4",),
+            experts=("WorkerRush",),
+            opponents=("Idle",),
+            games=4,
+            max_cycles=150,
+            representation="gridnet",
+        )
+    )
+    s = run(
+        BCConfig(
+            data=str(data), out=str(tmp_path / "bc"), epochs=25, encoder="fcn", hidden=(16,), lr=3e-3, batch_size=16
+        )
+    )
+    assert s["best"]["val_acc"] > 0.8
+    model, _ = load_model(tmp_path / "bc" / "final.pt")
+    assert model.config.encoder == "fcn"
+    r = play_match(
+        "4x4/baseTwoWorkersMaxResources4x4.xml",
+        make_policy(f"checkpoint:{tmp_path / 'bc' / 'final.pt'}", greedy=True),
+        make_policy("Idle"),
+        max_cycles=150,
+    )
+    assert r.players[0].decisions > 0 and r.fault == ""

@@ -199,6 +199,34 @@ def test_a_driver_plays_while_the_expert_labels(tmp_path, representation):
     assert len({ds.obs[i].tobytes() for i in range(len(ds))}) <= 4
 
 
+def _games(ds):
+    return [b"".join(ds.obs[i].tobytes() for i in np.flatnonzero(ds.game == g)) for g in np.unique(ds.game)]
+
+
+def test_a_greedy_driver_replays_the_game_a_greedy_evaluation_plays(tmp_path):
+    from beclone.env.global_repr import GlobalRepresentation
+    from beclone.learn.checkpoint import save_checkpoint
+    from beclone.learn.model import build_network
+
+    rep = GlobalRepresentation(4, 4)
+    ckpt = save_checkpoint(
+        tmp_path / "c.pt", build_network(rep.observation_shape, rep.action_nvec, "mlp", (16,)), rep.describe()
+    )
+    opts = dict(
+        experts=("WorkerRush",), opponents=("WorkerRush",), games=3, max_cycles=120, driver=f"checkpoint:{ckpt}"
+    )
+    greedy = load_dataset(_record(tmp_path / "g", driver_greedy_games=2, **opts))
+    sampled = load_dataset(_record(tmp_path / "s", **opts))
+    assert read_manifest(tmp_path / "g" / "d")["driver_greedy_games"] == 2
+    assert read_manifest(tmp_path / "s" / "d")["driver_greedy_games"] == 0
+    g, s = _games(greedy), _games(sampled)
+    # two deterministic bots and a greedy network: the same game twice, whatever the game seed
+    assert g[0] == g[1] and g[2] != g[0]
+    assert s[0] != s[1]  # sampling: other games
+    with pytest.raises(DatasetError, match="driver_greedy_games"):
+        _record(tmp_path / "x", experts=("WorkerRush",), driver_greedy_games=1)
+
+
 def test_datasets_merge_with_games_kept_apart(tmp_path):
     from beclone.learn.demos import merge_datasets
 

@@ -15,6 +15,54 @@ def test_mlp_and_conv_shapes():
         assert torch.allclose(net.logits(torch.zeros(3, 4, 4, 35)), logits)
 
 
+def test_fcn_gives_each_cell_the_logits_of_its_neighbourhood():
+    from beclone.env.gridnet import GridnetRepresentation
+
+    rep = GridnetRepresentation(8, 8)
+    torch.manual_seed(0)
+    net = build_network(rep.observation_shape, rep.action_nvec, "fcn", (16,))
+    obs = torch.zeros(2, 8, 8, rep.observation_shape[2])
+    logits, value = net(obs)
+    assert logits.shape == (2, 64 * 78) and value.shape == (2,)
+    assert torch.allclose(net.logits(obs), logits) and torch.allclose(net.value(obs), value)
+    # one unit on an empty board, then the same unit one cell to the right: with the board's
+    # pooled features unchanged (a lone unit anywhere in the interior), the logits move with it
+    a, b = obs.clone(), obs.clone()
+    a[0, 4, 3, 5] = 1.0
+    b[0, 4, 4, 5] = 1.0
+    la, lb = net.logits(a[:1]).reshape(8, 8, 78), net.logits(b[:1]).reshape(8, 8, 78)
+    assert torch.allclose(la[4, 3], lb[4, 4], atol=1e-5)
+    assert not torch.allclose(la[4, 3], la[0, 0], atol=1e-5)  # and it is a local pattern, not the same everywhere
+    with pytest.raises(ValueError, match="one block of action components per board cell"):
+        build_network((4, 4, 35), NVEC, "fcn", (16,))
+
+
+def test_kl_from_matches_torch_and_ignores_what_the_mask_rules_out():
+    torch.manual_seed(1)
+    a, b = torch.randn(4, 16), torch.randn(4, 16)
+    kl = MaskedCategorical(a, NVEC).kl_from(MaskedCategorical(b, NVEC))
+    ref = sum(
+        torch.distributions.kl_divergence(
+            torch.distributions.Categorical(logits=pb), torch.distributions.Categorical(logits=pa)
+        )
+        for pa, pb in zip(torch.split(a, list(NVEC), dim=1), torch.split(b, list(NVEC), dim=1))
+    )
+    assert torch.allclose(kl, ref, atol=1e-5)
+    assert torch.allclose(MaskedCategorical(a, NVEC).kl_from(MaskedCategorical(a, NVEC)), torch.zeros(4), atol=1e-6)
+    # masked: one entry allowed in component 0 (no choice: KL 0), nothing in component 1 (0 too)
+    mask = torch.ones(4, 16, dtype=torch.bool)
+    mask[:, 0:4] = torch.tensor([False, True, False, False])
+    mask[:, 4:8] = False
+    km = MaskedCategorical(a, NVEC, mask).kl_from(MaskedCategorical(b, NVEC, mask))
+    ref = sum(
+        torch.distributions.kl_divergence(
+            torch.distributions.Categorical(logits=pb), torch.distributions.Categorical(logits=pa)
+        )
+        for pa, pb in zip(torch.split(a, list(NVEC), dim=1)[2:], torch.split(b, list(NVEC), dim=1)[2:])
+    )
+    assert torch.allclose(km, ref, atol=1e-5)
+
+
 def test_unknown_encoder_is_refused():
     with pytest.raises(ValueError, match="encoder"):
         ActorCritic(NetConfig("transformer", (8,), (4, 4, 35), NVEC))
