@@ -37,6 +37,7 @@ Run folder (see :mod:`beclone.learn.common`): ``config.json``, ``run.json``,
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from pathlib import Path
@@ -138,16 +139,30 @@ def _fit(
     on_epoch=None,
     start_epoch: int = 0,
     optimizer: torch.optim.Optimizer | None = None,
-    best: tuple[float, dict] | None = None,
+    progress: dict[str, Any] | None = None,
     groups: list[np.ndarray] | None = None,
 ) -> dict[str, Any]:
-    """Mini-batch Adam with early stopping on the validation loss; returns the best epoch's figures."""
+    """Mini-batch Adam with early stopping on the validation loss; returns the best epoch's figures.
+
+    ``on_epoch(epoch, optimizer, progress)`` is called after every epoch with what a resumed
+    run needs to go on exactly as an uninterrupted one (``progress``: the best loss, weights
+    and figures so far, the epochs without improvement, the shuffling generator's state);
+    passing that ``progress`` back with ``start_epoch`` resumes.
+    """
     nvec = module.nvec
     opt = optimizer or torch.optim.Adam(module.parameters(), lr=cfg.lr)
     gen = torch.Generator().manual_seed(cfg.seed + 7919 * (phase == "idm"))
-    best_loss, best_state = best if best is not None else (math.inf, None)
-    best_row: dict[str, Any] = {}
-    stale = 0
+    best_loss, best_state, best_row, stale = math.inf, None, {}, 0
+    if progress is not None:
+        if progress.get("best_loss") is not None:
+            best_loss = float(progress["best_loss"])
+        best_state = progress.get("best_state")
+        best_row = dict(progress.get("best_row") or {})
+        stale = int(progress.get("stale", 0))
+        if progress.get("generator") is not None:
+            gen.set_state(progress["generator"])
+    if stale >= cfg.patience:
+        epochs = start_epoch  # the run had already stopped early
     bar = None
     if cfg.progress:
         from tqdm import tqdm
@@ -189,7 +204,17 @@ def _fit(
         else:
             stale += 1
         if on_epoch is not None:
-            on_epoch(epoch + 1, opt, (best_loss, best_state))
+            on_epoch(
+                epoch + 1,
+                opt,
+                {
+                    "best_loss": best_loss if math.isfinite(best_loss) else None,
+                    "best_state": best_state,
+                    "best_row": best_row,
+                    "stale": stale,
+                    "generator": gen.get_state(),
+                },
+            )
         if bar is not None:
             bar.update(1)
             bar.set_postfix(val_loss=f"{va['loss']:.3f}", val_acc=f"{va['acc']:.3f}")
@@ -304,21 +329,24 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         tensors["weights"] = torch.as_tensor(gridnet_loss_weights(labels, ds.masks, int(rep["n_cells"])))
     train_idx, val_idx = _split(ds, cfg.val_fraction, cfg.seed)
     optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr)
-    start_epoch, best = 0, None
+    start_epoch, progress = 0, None
     if resume_state is not None and resume_state["meta"].get("phase") == "bc":
         model.load_state_dict(resume_state["state_dict"])
         if "optimizer" in resume_state:
             optimizer.load_state_dict(resume_state["optimizer"])
-        start_epoch = int(resume_state["meta"].get("epoch", 0))
+        meta = resume_state["meta"]
+        start_epoch = int(meta.get("epoch", 0))
         log.rows = [r for r in log.rows if r.get("phase") != "bc" or int(r.get("epoch", 0)) <= start_epoch]
-        if resume_state["meta"].get("best_loss") is not None:
-            best = (float(resume_state["meta"]["best_loss"]), None)
+        progress = {k: meta.get(k) for k in ("best_loss", "best_state", "stale", "generator")}
+        progress["best_row"] = json.loads(meta["best_row"]) if meta.get("best_row") else {}
 
     def forward(t, b):
         return model.logits(t["obs"][b])
 
-    def on_epoch(epoch: int, opt, best_now) -> None:
-        meta = {"phase": "bc", "epoch": epoch, "best_loss": best_now[0] if math.isfinite(best_now[0]) else None}
+    def on_epoch(epoch: int, opt, now: dict[str, Any]) -> None:
+        # everything a resumed run needs to finish as an uninterrupted one would
+        meta = {"phase": "bc", "epoch": epoch, **{k: v for k, v in now.items() if k != "best_row"}}
+        meta["best_row"] = json.dumps(now["best_row"])
         save_checkpoint(last, model, rep, optimizer=opt, meta=meta)
 
     best_row = _fit(
@@ -335,7 +363,7 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         on_epoch,
         start_epoch,
         optimizer,
-        best,
+        progress,
         groups,
     )
     log.close()

@@ -128,3 +128,36 @@ def test_a_fully_convolutional_gridnet_clone_learns_and_plays(tmp_path):
         max_cycles=150,
     )
     assert r.players[0].decisions > 0 and r.fault == ""
+
+
+def test_a_killed_bc_run_resumes_to_the_same_weights_as_an_uninterrupted_one(datasets, monkeypatch):
+    import torch
+
+    import beclone.learn.bc as bc
+
+    root, _, _, _, train = datasets
+    opts = dict(data=str(train), epochs=8, hidden=(32,), lr=3e-3, patience=2, batch_size=16)
+    ref = run(BCConfig(out=str(root / "whole"), **opts))
+    # the same run, killed after its third epoch
+    real = bc.save_checkpoint
+    calls = {"n": 0}
+
+    def dying(path, *a, **kw):
+        real(path, *a, **kw)
+        if str(path).endswith("last.pt"):
+            calls["n"] += 1
+            if calls["n"] == 3:
+                raise KeyboardInterrupt
+
+    monkeypatch.setattr(bc, "save_checkpoint", dying)
+    with pytest.raises(KeyboardInterrupt):
+        run(BCConfig(out=str(root / "killed"), **opts))
+    monkeypatch.setattr(bc, "save_checkpoint", real)
+    again = run(BCConfig(out=str(root / "killed"), **opts))
+    assert again["best"] == {**ref["best"], "seconds": again["best"]["seconds"]}
+    a, _ = load_model(root / "whole" / "final.pt")
+    b, _ = load_model(root / "killed" / "final.pt")
+    assert all(torch.equal(x, y) for x, y in zip(a.state_dict().values(), b.state_dict().values()))
+    whole = [r["val_loss"] for r in csv.DictReader(open(root / "whole" / "metrics.csv"))]
+    killed = [r["val_loss"] for r in csv.DictReader(open(root / "killed" / "metrics.csv"))]
+    assert killed == whole
