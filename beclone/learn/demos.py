@@ -189,45 +189,73 @@ def sha256(path: str | os.PathLike) -> str:
     return h.hexdigest()
 
 
-def _record_game(
-    cfg: DemoConfig,
-    rep,
-    gmap,
-    expert,
-    opponent,
-    seed: int,
-    game_index: int,
-    counts: dict,
-    skipped: dict,
-    me: int = 0,
-    driver=None,
-):
-    """Play one game with the expert in seat ``me``; return its samples (before the harvester filter) and score."""
-    gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
-    skip_rng = random.Random(seed * 7_919 + 13)
-    views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
-    expert.reset(me, views[me])
-    opponent.reset(1 - me, views[1 - me])
-    if driver is not None:
-        driver.reset(me, views[me])
+class _DemoGame:
+    """What both recorders share of a game: the board, the views, the seats and the step."""
+
+    def __init__(self, cfg: DemoConfig, gmap, expert, opponent, seed: int, me: int, driver):
+        self.cfg, self.me, self.expert, self.opponent, self.driver = cfg, me, expert, opponent, driver
+        self.gs = gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
+        self.skip_rng = random.Random(seed * 7_919 + 13)
+        self.views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
+        expert.reset(me, self.views[me])
+        opponent.reset(1 - me, self.views[1 - me])
+        if driver is not None:
+            driver.reset(me, self.views[me])
+
+    def decide(self) -> tuple[list, list]:
+        """The expert's and the opponent's commands for this cycle."""
+        me = self.me
+        return self.expert.act(self.views[me]) or [], self.opponent.act(self.views[1 - me]) or []
+
+    def usable(self, uid: int, action, seen, skipped: dict) -> bool:
+        """Whether an expert command is for an own idle unit not yet commanded, and legal (else counted)."""
+        gs = self.gs
+        u = gs.unit(uid)
+        if u is None or u.player != self.me or not gs.is_idle(u) or uid in seen:
+            skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
+            return False
+        if not gs.is_legal(u, action):
+            skipped["illegal"] = skipped.get("illegal", 0) + 1
+            return False
+        return True
+
+    def step(self, played: list, a0: list, a1: list) -> bool:
+        """Issue the seat's commands (the driver's, or the expert's ``played`` ones) and the opponent's; one cycle.
+
+        Returns whether the game is over (ended, or at the cycle limit).
+        """
+        cfg, gs, me = self.cfg, self.gs, self.me
+        if self.driver is not None:
+            gs.issue(me, self.driver.act(self.views[me]) or [])
+        else:
+            gs.issue(me, played if (cfg.restrict or cfg.skip_prob > 0) else a0)
+        gs.issue(1 - me, a1)
+        over = gs.cycle()
+        return over or gs.time >= cfg.max_cycles
+
+    def score(self) -> dict[str, Any]:
+        gs, me = self.gs, self.me
+        st = gs.stats[me]
+        return {"returned": st.returned, "harvested": st.harvested, "won": gs.winner() == me, "cycles": gs.time}
+
+
+def _record_game(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts: dict, skipped: dict):
+    """Play ``game`` (the expert in seat ``game.me``); return its samples (before the harvester filter) and score."""
+    gs, skip_rng, me = game.gs, game.skip_rng, game.me
     samples: list[dict[str, Any]] = []
     waiting: list[tuple[int, int]] = []  # (sample index, unit id) whose next_obs is still unknown
     gatherers: set[int] = set()
     keep = set(cfg.keep_types)
     names = rep.action_type_names
     while True:
-        a0 = expert.act(views[me]) or []
-        a1 = opponent.act(views[1 - me]) or []
+        a0, a1 = game.decide()
         state = gs
         commands: list[tuple[int, Any]] = []
         accepted = []
         for uid, action in a0:
-            u = gs.unit(uid)
-            if u is None or u.player != me or not gs.is_idle(u) or uid in accepted:
-                skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
-            elif not gs.is_legal(u, action):
-                skipped["illegal"] = skipped.get("illegal", 0) + 1
-            elif cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob:
+            if not game.usable(uid, action, accepted, skipped):
+                continue
+            if cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob:
                 skipped["withheld"] = skipped.get("withheld", 0) + 1
             elif cfg.restrict and not _kept(rep, gs, me, uid, action, keep, names):
                 skipped["not_played"] = skipped.get("not_played", 0) + 1
@@ -274,12 +302,7 @@ def _record_game(
             )
             if cfg.next_obs:
                 waiting.append((len(samples) - 1, uid))
-        if driver is not None:
-            gs.issue(me, driver.act(views[me]) or [])
-        else:
-            gs.issue(me, commands if (cfg.restrict or cfg.skip_prob > 0) else a0)
-        gs.issue(1 - me, a1)
-        over = gs.cycle()
+        done = game.step(commands, a0, a1)
         if waiting:
             still = []
             obs_now = None
@@ -292,7 +315,7 @@ def _record_game(
                 else:
                     still.append((idx, uid))
             waiting = still
-        if over or gs.time >= cfg.max_cycles:
+        if done:
             break
     if waiting:
         final = rep.observe(gs, me).copy()
@@ -304,10 +327,7 @@ def _record_game(
         samples = kept
     for s in samples:
         counts[s["_type"]] = counts.get(s["_type"], 0) + 1
-    st = gs.stats[me]
-    winner = gs.winner()
-    score = {"returned": st.returned, "harvested": st.harvested, "won": winner == me, "cycles": gs.time}
-    return samples, score
+    return samples, game.score()
 
 
 GRIDNET_TYPE_NAMES = ("none", "move", "harvest", "return", "produce", "attack")
@@ -352,44 +372,20 @@ def gridnet_loss_weights(actions: np.ndarray, masks: np.ndarray, n_cells: int) -
     return w.reshape(n, n_cells * 7)
 
 
-def _record_game_gridnet(
-    cfg: DemoConfig,
-    rep,
-    gmap,
-    expert,
-    opponent,
-    seed: int,
-    game_index: int,
-    counts: dict,
-    skipped: dict,
-    me: int = 0,
-    driver=None,
-):
+def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts: dict, skipped: dict):
     """One game in GridNet: one sample per cycle in which the expert commanded a unit (see the module doc)."""
-    gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
-    skip_rng = random.Random(seed * 7_919 + 13)
-    views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
-    expert.reset(me, views[me])
-    opponent.reset(1 - me, views[1 - me])
-    if driver is not None:
-        driver.reset(me, views[me])
+    gs, skip_rng, me = game.gs, game.skip_rng, game.me
     samples: list[dict[str, Any]] = []
     n_cells = rep.n_cells
     while True:
-        a0 = expert.act(views[me]) or []
-        a1 = opponent.act(views[1 - me]) or []
+        a0, a1 = game.decide()
         mask = None
         vec = np.zeros(n_cells * 7, dtype=np.int64)
         labelled: list[int] = []
         played: list[tuple[int, Any]] = []
         seen: set[int] = set()
         for uid, action in a0:
-            u = gs.unit(uid)
-            if u is None or u.player != me or not gs.is_idle(u) or uid in seen:
-                skipped["busy_or_foreign"] = skipped.get("busy_or_foreign", 0) + 1
-                continue
-            if not gs.is_legal(u, action):
-                skipped["illegal"] = skipped.get("illegal", 0) + 1
+            if not game.usable(uid, action, seen, skipped):
                 continue
             seen.add(uid)
             one = rep.encode(gs, me, uid, action)
@@ -399,7 +395,7 @@ def _record_game_gridnet(
                 if not cfg.restrict and not withheld:
                     played.append((uid, action))
                 continue
-            cell = rep.unit_cells(gs, me, [u])[0]
+            cell = rep.unit_cells(gs, me, [gs.unit(uid)])[0]
             if mask is None:
                 mask = rep.flat_mask(gs, me)
             part = one[cell * 7 : cell * 7 + 7]
@@ -432,18 +428,9 @@ def _record_game_gridnet(
                     "unit": -1,
                 }
             )
-        if driver is not None:
-            gs.issue(me, driver.act(views[me]) or [])
-        else:
-            gs.issue(me, played if (cfg.restrict or cfg.skip_prob > 0) else a0)
-        gs.issue(1 - me, a1)
-        over = gs.cycle()
-        if over or gs.time >= cfg.max_cycles:
+        if game.step(played, a0, a1):
             break
-    st = gs.stats[me]
-    winner = gs.winner()
-    score = {"returned": st.returned, "harvested": st.harvested, "won": winner == me, "cycles": gs.time}
-    return samples, score
+    return samples, game.score()
 
 
 # the components a GridNet cell's type reads, by type: none, move, harvest, return, produce, attack
@@ -539,9 +526,8 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                 key += f"|seat {me}"
             for g in range(cfg.games):
                 driver = greedy if g < cfg.driver_greedy_games else sampled
-                samples, score = record_game(
-                    cfg, rep, gmaps[mi], expert, opponent, cfg.seed + g, game_index, counts, skipped, me, driver
-                )
+                game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver)
+                samples, score = record_game(cfg, rep, game, game_index, counts, skipped)
                 game_index += 1
                 for s in samples:
                     s.pop("_type", None)
