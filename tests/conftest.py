@@ -18,3 +18,21 @@ GOLDEN_GAMES = {
 @pytest.fixture
 def golden_dir() -> Path:
     return GOLDEN
+
+
+@pytest.fixture
+def java():
+    """The reference Java microRTS (``benchmarks/javaref``); skips with the reason where it is missing.
+
+    Under CI (``CI`` set in the environment) a missing Java is a failure, never a skip.
+    """
+    import os
+
+    from benchmarks import javaref
+
+    reason = javaref.unavailable_reason()
+    if reason:
+        if os.environ.get("CI"):
+            pytest.fail(f"Java is required under CI: {reason}")
+        pytest.skip(f"Java reference engine unavailable: {reason}")
+    return javaref

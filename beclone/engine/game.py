@@ -664,6 +664,15 @@ class GameState:
         if self.events is not None:
             self.events.append((EV_DEATH, u._player, u._id, u._type.name))
 
+    def drop_unit(self, u: Unit) -> None:
+        """Take a unit off the board without counting it as lost (building partial copies)."""
+        events, self.events = self.events, None
+        lost = self.stats[u._player].lost if u._player >= 0 else 0
+        self.remove_unit(u)
+        if u._player >= 0:
+            self.stats[u._player].lost = lost
+        self.events = events
+
     # ------------------------------------------------------------------- copy
     def clone(self) -> GameState:
         """A deep copy (same rules, same generator state)."""

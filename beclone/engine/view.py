@@ -200,6 +200,27 @@ class View:
                 return False
         return True
 
+    # ------------------------------------------------------------ search
+    def game_copy(self) -> GameState:
+        """A deep copy of the game as this player may see it, for look-ahead searches to play on.
+
+        The copy is the engine's own state: it can be issued to and cycled
+        freely, and nothing done to it reaches the real game. Under partial
+        observability it holds only what this player sees (the units out of
+        sight are left out, with their pending actions), as microRTS's
+        partially observable state does.
+        """
+        g = self._gs.clone()
+        if self.partial:
+            w = g.width
+            self._refresh()
+            vis = self._vis if self._vis is not None else self._visibility()
+            me = self.player
+            for u in list(g.units):
+                if u.player != me and not vis[u.x + u.y * w]:
+                    g.drop_unit(u)
+        return g
+
     # -------------------------------------------------------------- result
     def gameover(self) -> bool:
         return self._gs.gameover()

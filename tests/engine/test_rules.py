@@ -475,3 +475,24 @@ def test_issue_for_a_player_that_does_not_exist_is_a_programming_error():
     for bad in (-1, 2):
         with pytest.raises(ValueError, match="player must be 0..1"):
             gs.issue(bad, [])
+
+
+# ------------------------------------------------------- search copies
+def test_a_game_copy_plays_on_without_touching_the_real_game():
+    gs = game("W0 . . . . . W1")
+    gs.issue(1, [(1, move(LEFT))])
+    copy = View(gs, 0).game_copy()
+    assert [u.id for u in copy.units] == [0, 1] and copy.assignment(copy.unit(1)).action == move(LEFT)
+    copy.issue(0, [(0, move(RIGHT))])
+    run(copy, 10)
+    assert at(copy, 1, 0) == "W0" and at(copy, 5, 0) == "W1"
+    assert gs.time == 0 and at(gs, 0, 0) == "W0" and at(gs, 6, 0) == "W1" and gs.is_idle(gs.unit(0))
+
+
+def test_a_partial_game_copy_holds_only_what_the_player_sees():
+    gs = game("W0 . . . . . W1 $5")
+    gs.issue(1, [(1, move(LEFT))])
+    copy = View(gs, 0, partial=True).game_copy()
+    assert [u.id for u in copy.units] == [0]
+    assert copy.free(5, 0) and not gs.free(5, 0)  # the unseen move's reservation is gone too
+    assert copy.stats[1].lost == 0 and gs.stats[1].lost == 0
