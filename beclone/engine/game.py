@@ -1,17 +1,28 @@
 """The game state of microRTS and its two rule-bearing operations: issue and cycle.
 
-:meth:`GameState.issue` is microRTS's ``issueSafe`` followed by ``issue``:
+:meth:`GameState.issue` is microRTS's ``issueSafe`` followed by ``issue``. It
+takes a player action's ``(unit_id, action)`` pairs in order:
 
-1. an action for a unit that does not exist, belongs to the other player or is
-   busy (has a pending action) is ignored and counted;
+1. an action for a unit that does not exist or belongs to the other player is
+   ignored and counted;
 2. an action that is not in the unit's legal list becomes ``wait`` of the
    illegal action's own duration;
 3. the action's reservations (the target cell of a move or produce, the cost of
    a produce) are checked pairwise against every pending action of both
-   players. Against an action issued in the same cycle, the conflict policy
-   decides and a cancelled action becomes ``wait(min(d_old, d_new))``; against
-   an action from an earlier cycle only the new one is cancelled, into
-   ``wait(-1)`` (idle again after the next cycle).
+   players, in issue order. Against an action issued in the same cycle, the
+   conflict policy decides and a cancelled action becomes
+   ``wait(min(d_old, d_new))``; against an action from an earlier cycle only the
+   new one is cancelled, into ``wait(-1)`` (idle again after the next cycle);
+4. the action is stored under its unit. A unit that already has a pending
+   action (a second action for it in the same player action, or a unit still
+   busy with an action from an earlier cycle) has that action *replaced*: the
+   checks of step 3 ran against it like against any other, then the old
+   action, its reservations and its scheduled completion are gone. The new
+   action keeps the old one's place in issue order, as a re-``put`` in
+   microRTS's ``LinkedHashMap`` of unit actions does.
+
+With ``busy_units="refuse"`` (not microRTS) step 4 instead ignores and counts
+an action for a unit that has a pending action; see :class:`IssueReport`.
 
 :meth:`GameState.cycle` is microRTS's ``cycle``: the clock ticks first, then every
 action whose duration has elapsed takes effect, in issue order, even the
@@ -59,6 +70,9 @@ EV_ATTACK = "attack"  # (kind, player, unit_id, target_id, target_player, damage
 EV_DEATH = "death"  # (kind, player, unit_id, type name)
 
 
+BUSY_UNITS = ("replace", "refuse")
+
+
 def conflict_policy_id(policy: str | int) -> int:
     """Accept 'cancel-both' | 'cancel-random' | 'alternating' or microRTS's 1, 2, 3."""
     if isinstance(policy, int) and policy in (1, 2, 3):
@@ -71,7 +85,7 @@ def conflict_policy_id(policy: str | int) -> int:
 
 @dataclass
 class PlayerStats:
-    """What happened to one player over a game (completed effects and issue faults)."""
+    """What happened to one player over a game: completed effects, and the sums of its :class:`IssueReport` counts."""
 
     harvested: int = 0
     returned: int = 0
@@ -84,6 +98,8 @@ class PlayerStats:
     foreign_unit: int = 0
     busy_unit: int = 0
     cancelled: int = 0
+    replaced: int = 0
+    duplicate: int = 0
     produced_by_type: dict[str, int] = field(default_factory=dict)
 
     @property
@@ -94,7 +110,18 @@ class PlayerStats:
 
 @dataclass
 class IssueReport:
-    """What happened to the actions of one ``issue`` call."""
+    """What happened to the actions of one ``issue`` call.
+
+    ``issued`` counts the actions stored under a unit (step 4 of ``issue``);
+    ``unknown_unit``, ``foreign_unit`` and ``busy_unit`` count the ones ignored
+    (``busy_unit`` only with ``busy_units="refuse"``); ``illegal`` counts issued
+    actions that became ``wait``, ``cancelled`` the conflict cancellations
+    (new and old actions alike). ``replaced`` counts issued actions that took
+    the place of a pending action from before this call (a unit still busy),
+    ``duplicate`` those that took the place of an action given to the same unit
+    earlier in this call. Replacing is microRTS's rule, not a fault, so
+    :attr:`invalid` leaves those two out.
+    """
 
     issued: int = 0
     illegal: int = 0
@@ -102,9 +129,12 @@ class IssueReport:
     foreign_unit: int = 0
     busy_unit: int = 0
     cancelled: int = 0
+    replaced: int = 0
+    duplicate: int = 0
 
     @property
     def invalid(self) -> int:
+        """Actions not carried out as asked: illegal ones and ignored ones."""
         return self.illegal + self.unknown_unit + self.foreign_unit + self.busy_unit
 
 
@@ -114,6 +144,9 @@ class GameState:
     Units live in ``units`` in unit-list order (map order, then produced units in
     the order they appeared). ``events`` may be set to a list to collect event
     tuples (see the ``EV_*`` constants); it is ``None`` by default.
+    ``busy_units`` is ``"replace"`` (microRTS: an action for a unit with a
+    pending action replaces it) or ``"refuse"`` (such actions are ignored and
+    counted as ``busy_unit``).
     """
 
     def __init__(
@@ -128,7 +161,11 @@ class GameState:
         seed: int | None = 0,
         next_id: int | None = None,
         name: str = "",
+        busy_units: str = "replace",
     ):
+        if busy_units not in BUSY_UNITS:
+            raise ValueError(f"busy_units must be one of {', '.join(BUSY_UNITS)}, not {busy_units!r}")
+        self.busy_units = busy_units
         self.width = width
         self.height = height
         self.terrain = bytes(terrain)
@@ -147,6 +184,7 @@ class GameState:
         self._reserved: dict[int, Assignment] = {}
         self._producing: list[dict[int, Assignment]] = [{} for _ in self.res]
         self._seq = 0
+        self._batch = 0  # issue calls so far: tells a duplicate from a replaced earlier action
         self._cancel_counter = 0
         self.rng = random.Random(seed)
         self.stats = [PlayerStats() for _ in self.res]
@@ -388,24 +426,35 @@ class GameState:
         rep = IssueReport()
         stats = self.stats[player]
         events = self.events
+        pending = self.pending
+        by_id = self._by_id
+        refuse = self.busy_units == "refuse"
+        self._batch += 1
+        batch = self._batch
         for uid, action in actions:
-            u = self._by_id.get(uid)
+            u = by_id.get(uid)
             if u is None:
                 rep.unknown_unit += 1
                 continue
             if u._player != player:
                 rep.foreign_unit += 1
                 continue
-            if uid in self.pending:
-                rep.busy_unit += 1
-                continue
+            old = pending.get(uid)
+            if old is not None:
+                if refuse:
+                    rep.busy_unit += 1
+                    continue
+                if old.batch == batch:
+                    rep.duplicate += 1
+                else:
+                    rep.replaced += 1
             requested = action
             if not self.is_legal(u, action):
                 action = UnitAction(NONE, self.duration(u, action))
                 rep.illegal += 1
             else:
                 action = _canonical(action)
-            action = self._assign(u, action, rep)
+            action = self._assign(u, action, rep, old)
             rep.issued += 1
             if events is not None:
                 events.append((EV_ISSUE, player, uid, action, requested))
@@ -414,9 +463,12 @@ class GameState:
         stats.foreign_unit += rep.foreign_unit
         stats.busy_unit += rep.busy_unit
         stats.cancelled += rep.cancelled
+        stats.replaced += rep.replaced
+        stats.duplicate += rep.duplicate
         return rep
 
-    def _assign(self, u: Unit, action: UnitAction, rep: IssueReport) -> UnitAction:
+    def _assign(self, u: Unit, action: UnitAction, rep: IssueReport, old: Assignment | None = None) -> UnitAction:
+        """Check ``action`` against every pending action (``old``, the unit's own, included), then store it."""
         t = self.time
         p = u._player
         at = action.type
@@ -438,8 +490,15 @@ class GameState:
                         conflicts.sort(key=_seq_key)
             if conflicts:
                 action = self._resolve(u, action, conflicts, rep)
-        a = Assignment(u, action, t, self._seq)
-        self._seq += 1
+        if old is None:
+            a = Assignment(u, action, t, self._seq)
+            self._seq += 1
+            if p >= 0:
+                self._busy[p] += 1
+        else:  # the new action takes the old one's place in issue order
+            self._withdraw(old)
+            a = Assignment(u, action, t, old.seq)
+        a.batch = self._batch
         at = action.type
         if at == MOVE or at == PRODUCE:
             a.cell = cell
@@ -448,8 +507,6 @@ class GameState:
                 a.cost = cost
                 self._producing[p][a.seq] = a
         self.pending[u._id] = a
-        if p >= 0:
-            self._busy[p] += 1
         dur = action.parameter if at == NONE else self.duration(u, action)
         finish = t + dur if dur > 1 else t + 1
         a.finish = finish
@@ -503,6 +560,16 @@ class GameState:
         if a.cost:
             self._producing[a.unit._player].pop(a.seq, None)
             a.cost = 0
+
+    def _withdraw(self, a: Assignment) -> None:
+        """Forget a pending action that is being replaced: its reservations and its scheduled completion."""
+        self._unreserve(a)
+        a.live = False
+        lst = self._by_finish.get(a.finish)
+        if lst is not None:
+            lst.remove(a)
+            if not lst:
+                del self._by_finish[a.finish]
 
     def _cancel(self, a: Assignment, duration: int) -> None:
         self._unreserve(a)
@@ -687,6 +754,7 @@ class GameState:
             None,
             self.next_id,
             self.name,
+            self.busy_units,
         )
         g.time = self.time
         g.rng.setstate(self.rng.getstate())

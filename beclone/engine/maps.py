@@ -67,8 +67,14 @@ class GameMap:
     units: tuple[UnitSpec, ...]
     path: str = ""
 
-    def new_game(self, utt: int | UnitTypeTable = 2, conflict_policy: str | int = "cancel-both", seed: int | None = 0):
-        """A fresh :class:`~beclone.engine.game.GameState` at time 0 on this map."""
+    def new_game(
+        self,
+        utt: int | UnitTypeTable = 2,
+        conflict_policy: str | int = "cancel-both",
+        seed: int | None = 0,
+        busy_units: str = "replace",
+    ):
+        """A fresh :class:`~beclone.engine.game.GameState` at time 0 on this map (``busy_units``: see there)."""
         from beclone.engine.game import GameState
 
         table = utt if isinstance(utt, UnitTypeTable) else unit_type_table(utt)
@@ -83,6 +89,7 @@ class GameMap:
             conflict_policy,
             seed,
             name=self.name,
+            busy_units=busy_units,
         )
 
     def to_xml(self, compress_terrain: bool = False) -> str:

@@ -51,10 +51,12 @@ class Assignment:
     """A unit's pending action: issued at ``time``, finishing at ``finish``.
 
     ``seq`` is the global issue order; actions finishing in the same cycle run
-    in that order (microRTS's LinkedHashMap insertion order).
+    in that order (microRTS's LinkedHashMap insertion order). An action that
+    replaces a unit's pending one inherits its ``seq``. ``batch`` numbers the
+    ``issue`` call that stored it.
     """
 
-    __slots__ = ("unit", "action", "time", "seq", "finish", "live", "cell", "cost")
+    __slots__ = ("unit", "action", "time", "seq", "finish", "live", "cell", "cost", "batch")
 
     def __init__(self, unit: Unit, action: UnitAction, time: int, seq: int):
         self.unit = unit
@@ -65,6 +67,7 @@ class Assignment:
         self.live = True
         self.cell = -1  # reserved cell, -1 for none
         self.cost = 0  # reserved money
+        self.batch = 0
 
     def __repr__(self) -> str:
         return f"Assignment(unit={self.unit.id}, {self.action}@{self.time})"

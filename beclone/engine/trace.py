@@ -9,6 +9,10 @@ Schema (one JSON object per line)::
 
     UNIT = [ID, "Type", player, x, y, hitpoints, carried, "action@issue_time" or "-"]
 
+Unit IDs in a trace need not be the engine's: :func:`replay` pairs units by
+creation (type, owner and the cell where they first appear), so traces of the
+reference engine whose IDs have gaps replay too.
+
 Files ending in ``.gz`` are gzip-compressed. Writers write to a temporary file
 and rename it on close, so an interrupted game leaves no trace that looks
 complete.
@@ -20,7 +24,7 @@ import gzip
 import json
 import os
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
 
@@ -123,35 +127,92 @@ def read_trace(path: str | os.PathLike) -> Iterator[dict]:
 
 @dataclass
 class ReplayResult:
-    """Outcome of a replay: ``identical`` or the first difference found."""
+    """Outcome of a replay: ``identical`` or the first difference found.
+
+    ``ids`` pairs each trace unit ID with the engine's ID for the same unit
+    (see :func:`replay`); ``renumbered`` counts the pairs whose IDs differ.
+    """
 
     identical: bool
     cycles: int
     message: str
     time: int | None = None
     unit_id: int | None = None
+    ids: dict[int, int] = field(default_factory=dict)
+
+    @property
+    def renumbered(self) -> int:
+        return sum(1 for a, b in self.ids.items() if a != b)
 
     def __str__(self) -> str:
         return self.message
 
 
+class _Pairing:
+    """Trace unit IDs and engine unit IDs of the same units, paired by creation.
+
+    A unit is paired the first time a state record lists it: with the engine
+    unit, not paired yet, of the same type and owner on the same cell. The
+    reference draws IDs from one counter shared by every state in the process,
+    so a bot that simulates on copies leaves gaps; pairing by creation makes
+    such traces comparable.
+    """
+
+    __slots__ = ("to_engine", "to_trace")
+
+    def __init__(self) -> None:
+        self.to_engine: dict[int, int] = {}
+        self.to_trace: dict[int, int] = {}
+
+    def update(self, gs: GameState, units: list) -> None:
+        fresh = None
+        for rec in units:
+            try:
+                tid = rec[0]
+            except (TypeError, IndexError):
+                continue
+            if tid in self.to_engine:
+                continue
+            if fresh is None:
+                fresh = [u for u in gs.units if u.id not in self.to_trace]
+            for u in fresh:
+                if rec[1:5] == [u.type.name, u.player, u.x, u.y]:
+                    self.to_engine[tid] = u.id
+                    self.to_trace[u.id] = tid
+                    fresh.remove(u)
+                    break
+
+    def engine_id(self, tid: int) -> int:
+        """The engine's ID of a trace unit; an ID no engine unit has when the trace's unit is unknown."""
+        eid = self.to_engine.get(tid)
+        return eid if eid is not None else -1 - abs(tid)
+
+
 def replay(path: str | os.PathLike, gs: GameState, on_state: Callable[[GameState], None] | None = None) -> ReplayResult:
     """Re-simulate the actions of a trace on ``gs`` and compare every recorded state.
 
-    ``on_state``, if given, is called with ``gs`` after each recorded state that matched.
+    Units are matched by creation, not by ID value (see :class:`_Pairing`):
+    actions are given to the paired engine unit, and states are compared with
+    the engine's IDs written as the trace's. ``on_state``, if given, is called
+    with ``gs`` after each recorded state that matched.
     """
     path = Path(path)
     cycles = 0
+    ids = _Pairing()
     for n, rec in enumerate(read_trace(path), 1):
         if "issue_player" in rec:
             try:
                 player = int(rec["issue_player"])
-                actions = [(int(uid), parse_action(text)) for uid, text in rec["actions"]]
+                actions = [(ids.engine_id(int(uid)), parse_action(text)) for uid, text in rec["actions"]]
             except (KeyError, TypeError, ValueError) as e:
                 raise TraceError(f"{path}: line {n}: malformed actions record ({e})") from None
             if rec.get("t") != gs.time:
                 return ReplayResult(
-                    False, cycles, f"line {n}: actions for t={rec.get('t')} but the game is at t={gs.time}", gs.time
+                    False,
+                    cycles,
+                    f"line {n}: actions for t={rec.get('t')} but the game is at t={gs.time}",
+                    gs.time,
+                    ids=ids.to_engine,
                 )
             gs.issue(player, actions)
             continue
@@ -161,21 +222,30 @@ def replay(path: str | os.PathLike, gs: GameState, on_state: Callable[[GameState
             cycles += 1
         elif tag != "init":
             raise TraceError(f"{path}: line {n}: record has neither 'issue_player' nor a known 'tag'")
-        diff = compare_state(gs, rec)
+        units = rec.get("units")
+        if isinstance(units, list):
+            ids.update(gs, units)
+        diff = compare_state(gs, rec, ids.to_trace)
         if diff is not None:
-            return ReplayResult(False, cycles, diff[0], gs.time, diff[1])
+            return ReplayResult(False, cycles, diff[0], gs.time, diff[1], ids=ids.to_engine)
         if on_state is not None:
             on_state(gs)
-    return ReplayResult(True, cycles, "identical")
+    return ReplayResult(True, cycles, "identical", ids=ids.to_engine)
 
 
-def compare_state(gs: GameState, rec: dict) -> tuple[str, int | None] | None:
-    """None if ``gs`` matches a state record, else (message, unit ID or None)."""
+def compare_state(gs: GameState, rec: dict, trace_ids: dict[int, int] | None = None) -> tuple[str, int | None] | None:
+    """None if ``gs`` matches a state record, else (message, unit ID or None).
+
+    ``trace_ids`` maps engine unit IDs to the trace's; without it IDs must be equal.
+    """
     if rec.get("t") != gs.time:
         return f"t={rec.get('t')}: the game is at t={gs.time}", None
     if list(rec.get("res", [])) != list(gs.res):
         return f"t={gs.time}: resources {gs.res} but the trace has {rec.get('res')}", None
     mine = unit_records(gs)
+    if trace_ids:
+        for r in mine:
+            r[0] = trace_ids.get(r[0], r[0])
     theirs = rec.get("units", [])
     for a, b in zip(mine, theirs):
         if a != b:

@@ -39,6 +39,7 @@ def game(
     utt: int | UnitTypeTable = 2,
     conflicts: str = "cancel-both",
     seed: int = 0,
+    busy_units: str = "replace",
 ) -> GameState:
     """A game at time 0 on the pictured board."""
     table = utt if isinstance(utt, UnitTypeTable) else unit_type_table(utt)
@@ -66,7 +67,7 @@ def game(
             hp = int(m.group(3)) if m.group(3) else ut.hp
             carried = int(m.group(4)) if m.group(4) else 0
             units.append(Unit(uid, ut, int(m.group(2)), x, y, hp, carried))
-    return GameState(width, height, terrain, list(res), units, table, conflicts, seed)
+    return GameState(width, height, terrain, list(res), units, table, conflicts, seed, busy_units=busy_units)
 
 
 def at(gs: GameState, x: int, y: int) -> str:

@@ -2,7 +2,8 @@
 
 Each example draws a board, a unit-type table, a conflict policy and a seed;
 the seed drives a stream of orders that mixes legal actions, malformed and
-illegal ones, orders for busy, foreign and missing units. After every issue
+illegal ones, orders for busy, foreign and missing units, second orders for a
+unit in the same player action. After every issue
 and every cycle the invariants must hold: no exception, one unit per cell at
 most, resources conserved (piles + carried + players' money + spent on
 production + what died with its unit), hit points within bounds, and the
@@ -77,6 +78,12 @@ def _orders(gs: GameState, player: int, rng: random.Random) -> list[tuple[int, U
             out.append((u.id, a))
     if rng.random() < 0.1:
         out.append((gs.next_id + rng.randrange(5), UnitAction(MOVE, 0)))
+    for _ in range(2):  # a second action for a unit already ordered (Mayari does this)
+        if out and rng.random() < 0.3:
+            uid = rng.choice(out)[0]
+            u = gs.unit(uid)
+            if u is not None:
+                out.append((uid, rng.choice(gs.legal_actions(u))))
     rng.shuffle(out)
     return out
 
@@ -228,8 +235,8 @@ def _literal_issue(gs: GameState, player: int, actions, rng: random.Random, coun
     pend = [[a.unit, a.action, a.time] for a in sorted(gs.pending.values(), key=lambda a: a.seq)]
     for uid, action in actions:
         u = gs.unit(uid)
-        if u is None or u.player != player or any(e[0] is u for e in pend):
-            continue  # unknown, foreign or busy: never issued
+        if u is None or u.player != player:
+            continue  # unknown or foreign: never issued
         eta = _eta(gs, u, action)
         if not any(_java_equal(action, ok) for ok in gs.legal_actions(u, eta)):
             action = UnitAction(NONE, eta)
@@ -254,7 +261,12 @@ def _literal_issue(gs: GameState, player: int, actions, rng: random.Random, coun
                     action = UnitAction(NONE, m)
             else:
                 action = UnitAction(NONE, -1)
-        pend.append([u, action, gs.time])
+        # unitActions.put: a unit that has a pending action keeps its place with the new one
+        mine = next((i for i, e in enumerate(pend) if e[0] is u), None)
+        if mine is None:
+            pend.append([u, action, gs.time])
+        else:
+            pend[mine] = [u, action, gs.time]
     return [[e[0].id, e[1], e[2]] for e in pend]
 
 

@@ -153,13 +153,117 @@ def test_an_illegal_action_becomes_a_wait_of_its_own_duration(picture, res, uid,
     assert pending(gs, uid) == f"{expected}@0"
 
 
-def test_orders_for_missing_foreign_and_busy_units_are_ignored_and_counted():
+def test_orders_for_missing_and_foreign_units_are_ignored_and_counted():
     gs = game("W0 . W1")
+    rep = gs.issue(0, [(1, move(LEFT)), (99, wait(1))])
+    assert (rep.foreign_unit, rep.unknown_unit, rep.issued) == (1, 1, 0)
+    assert pending(gs, 1) is None
+    assert gs.stats[0].invalid == 2
+
+
+# ------------------------------------------- a unit that already has an action
+def test_a_second_action_in_one_player_action_replaces_the_first():
+    gs = game(
+        """
+        W0 . B1
+        .  . .
+        """
+    )
+    rep = gs.issue(0, [(0, move(RIGHT)), (0, move(DOWN))])
+    assert (rep.issued, rep.duplicate, rep.replaced, rep.invalid) == (2, 1, 0, 0)
+    assert pending(gs, 0) == "move(down)@0"
+    assert gs.free(1, 0) and not gs.free(0, 1)  # the first move's cell is no longer reserved
+    assert gs.idle_count(0) == 0
+    run(gs, 10)
+    assert at(gs, 0, 1) == "W0" and at(gs, 1, 0) == "." and gs.is_idle(gs.unit(0))
+    assert gs.next_completion() is None  # the first move left no completion behind
+
+
+def test_the_second_action_is_checked_against_the_first_and_a_clash_cancels_both():
+    gs = game("B0 . W1", res=(1, 0))
+    rep = gs.issue(0, [(0, produce(RIGHT, "Worker")), (0, produce(DOWN, "Worker"))])
+    # DOWN is off the board: illegal, so a wait of its duration; no clash with the first
+    assert pending(gs, 0) == "wait(50)@0" and rep.illegal == 1 and gs.reserved_money(0) == 0
+    gs = game(
+        """
+        B0 .
+        .  W1
+        """,
+        res=(1, 0),
+    )
+    rep = gs.issue(0, [(0, produce(RIGHT, "Worker")), (0, produce(DOWN, "Worker"))])
+    # 1 + 1 exceeds the money: the pending first produce and the second cancel each other
+    assert rep.cancelled == 2 and rep.duplicate == 1
+    assert pending(gs, 0) == "wait(50)@0" and gs.reserved_money(0) == 0 and gs.free(1, 0)
+
+
+def test_a_clash_of_the_replaced_action_with_another_unit_stays():
+    gs = game(
+        """
+        W0 . W0
+        .  . .
+        """
+    )
+    gs.issue(0, [(0, move(RIGHT)), (1, move(LEFT)), (0, move(DOWN))])
+    # unit 0's first move and unit 1's move cancelled each other; unit 0's second move replaced its wait
+    assert pending(gs, 1) == "wait(10)@0" and pending(gs, 0) == "move(down)@0"
+    run(gs, 10)
+    assert at(gs, 0, 1) == "W0" and at(gs, 2, 0) == "W0"
+
+
+def test_an_action_for_a_busy_unit_replaces_its_pending_action():
+    gs = game(
+        """
+        W0 . B1
+        .  . .
+        """
+    )
     gs.issue(0, [(0, move(RIGHT))])
-    rep = gs.issue(0, [(0, wait(3)), (1, move(LEFT)), (99, wait(1))])
-    assert (rep.busy_unit, rep.foreign_unit, rep.unknown_unit, rep.issued) == (1, 1, 1, 0)
-    assert pending(gs, 0) == "move(right)@0" and pending(gs, 1) is None
-    assert gs.stats[0].invalid == 3
+    run(gs, 3)
+    rep = gs.issue(0, [(0, move(DOWN))])
+    assert (rep.issued, rep.replaced, rep.duplicate, rep.invalid) == (1, 1, 0, 0)
+    assert gs.stats[0].replaced == 1
+    assert pending(gs, 0) == "move(down)@3" and gs.free(1, 0)
+    run_to(gs, 10)
+    assert at(gs, 0, 0) == "W0" and not gs.is_idle(gs.unit(0))  # the first move never lands
+    run_to(gs, 13)
+    assert at(gs, 0, 1) == "W0" and gs.is_idle(gs.unit(0))
+
+
+def test_a_busy_unit_reissued_into_its_own_reservation_is_cancelled_and_stops():
+    gs = game("W0 . B1")
+    gs.issue(0, [(0, move(RIGHT))])
+    run(gs, 3)
+    rep = gs.issue(0, [(0, move(RIGHT))])  # clashes with its own move of an earlier cycle
+    assert rep.cancelled == 1 and rep.replaced == 1
+    assert pending(gs, 0) == "wait(-1)@3" and gs.free(1, 0)
+    gs.cycle()
+    assert gs.is_idle(gs.unit(0)) and at(gs, 0, 0) == "W0"
+    run_to(gs, 12)
+    assert at(gs, 0, 0) == "W0"
+
+
+def test_a_replacing_action_keeps_the_old_ones_place_in_issue_order():
+    gs = game("W1 W0 W0 W1")
+    gs.events = []
+    gs.issue(0, [(1, attack(0, 0)), (2, attack(3, 0)), (1, attack(0, 0))])
+    run(gs, 5)
+    attacks = [e[2] for e in gs.events if e[0] == "attack"]
+    assert attacks == [1, 2]  # unit 1's second attack runs in the first one's place
+
+
+def test_busy_units_refuse_ignores_and_counts_actions_for_units_with_a_pending_action():
+    gs = game("W0 . B1", busy_units="refuse")
+    gs.issue(0, [(0, move(RIGHT))])
+    rep = gs.issue(0, [(0, wait(3))])
+    assert (rep.busy_unit, rep.issued, rep.invalid) == (1, 0, 1)
+    assert pending(gs, 0) == "move(right)@0" and gs.stats[0].busy_unit == 1
+    gs2 = game("W0 . B1", busy_units="refuse")
+    rep = gs2.issue(0, [(0, move(RIGHT)), (0, wait(3))])
+    assert (rep.busy_unit, rep.issued) == (1, 1) and pending(gs2, 0) == "move(right)@0"
+    assert gs2.clone().busy_units == "refuse"
+    with pytest.raises(ValueError, match="busy_units"):
+        game("W0", busy_units="sometimes")
 
 
 def test_follow_the_leader_is_illegal_in_one_cycle():
