@@ -36,6 +36,7 @@ per-player table of pending productions.
 from __future__ import annotations
 
 import random
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from numbers import Integral
@@ -51,7 +52,7 @@ from beclone.engine.actions import (
     RETURN,
     UnitAction,
 )
-from beclone.engine.state import Assignment, Unit
+from beclone.engine.state import Assignment, Unit, copy_unit
 from beclone.engine.units import UnitType, UnitTypeTable, unit_type_table
 
 CANCEL_BOTH, CANCEL_RANDOM, CANCEL_ALTERNATING = 1, 2, 3
@@ -106,6 +107,12 @@ class PlayerStats:
     def invalid(self) -> int:
         """Actions the engine did not carry out as asked."""
         return self.illegal + self.unknown_unit + self.foreign_unit + self.busy_unit
+
+    def copy(self) -> PlayerStats:
+        c = PlayerStats.__new__(PlayerStats)
+        c.__dict__.update(self.__dict__)
+        c.produced_by_type = dict(self.produced_by_type)
+        return c
 
 
 @dataclass
@@ -186,7 +193,8 @@ class GameState:
         self._seq = 0
         self._batch = 0  # issue calls so far: tells a duplicate from a replaced earlier action
         self._cancel_counter = 0
-        self.rng = random.Random(seed)
+        self._rng = random.Random(seed)
+        self._rng_shared = False  # True while a clone shares the generator (copied before the next draw)
         self.stats = [PlayerStats() for _ in self.res]
         self.events: list | None = None
         self._nbrs = _neighbour_table(width, height)
@@ -195,6 +203,16 @@ class GameState:
         for u in units:
             self._place(u)
         self.next_id = next_id if next_id is not None else max((u.id for u in units), default=-1) + 1
+
+    @property
+    def rng(self) -> random.Random:
+        """The game's generator (cancel-random conflicts, unit-type table 3's damage)."""
+        if self._rng_shared:
+            g = random.Random()
+            g.setstate(self._rng.getstate())
+            self._rng = g
+            self._rng_shared = False
+        return self._rng
 
     # ------------------------------------------------------------------ queries
     def in_bounds(self, x: int, y: int) -> bool:
@@ -742,37 +760,86 @@ class GameState:
 
     # ------------------------------------------------------------------- copy
     def clone(self) -> GameState:
-        """A deep copy (same rules, same generator state)."""
-        g = GameState(
-            self.width,
-            self.height,
-            self.terrain,
-            self.res,
-            [u.copy() for u in self.units],
-            self.utt,
-            self.conflict_policy,
-            None,
-            self.next_id,
-            self.name,
-            self.busy_units,
-        )
+        """A deep copy (same rules, same generator state); nothing done to either reaches the other."""
+        return self._copy(None)
+
+    def _copy(self, keep: Callable[[Unit], bool] | None) -> GameState:
+        """A deep copy holding only the units ``keep`` accepts (all when None), with their pending actions.
+
+        Units left out vanish without a trace in the copy's statistics, as
+        :meth:`drop_unit` would have them. The copy shares the immutable parts
+        (terrain, unit-type table, lookup tables) and, until either draws from
+        it, the generator.
+        """
+        g = GameState.__new__(GameState)
+        g.width = w = self.width
+        g.height = self.height
+        g.terrain = self.terrain
+        g.utt = self.utt
+        g.conflict_policy = self.conflict_policy
+        g.name = self.name
+        g.busy_units = self.busy_units
         g.time = self.time
-        g.rng.setstate(self.rng.getstate())
-        g._cancel_counter = self._cancel_counter
+        g.res = list(self.res)
+        g.next_id = self.next_id
         g._seq = self._seq
-        for a in sorted(self.pending.values(), key=_seq_key):
-            b = Assignment(g._by_id[a.unit._id], a.action, a.time, a.seq)
+        g._batch = self._batch
+        g._cancel_counter = self._cancel_counter
+        g._rng = self._rng
+        g._rng_shared = self._rng_shared = True
+        g.stats = [s.copy() for s in self.stats]
+        g.events = None
+        g._nbrs = self._nbrs
+        g._attacks = self._attacks
+        g._produce = self._produce
+        grid: list[Unit | None] = [None] * len(self._grid)
+        by_id: dict[int, Unit] = {}
+        units = []
+        counts = [0] * len(self.res)
+        for u in self.units:
+            if keep is not None and not keep(u):
+                continue
+            v = copy_unit(u)
+            units.append(v)
+            grid[v._x + v._y * w] = v
+            by_id[v._id] = v
+            if v._player >= 0:
+                counts[v._player] += 1
+        g.units = units
+        g._grid = grid
+        g._by_id = by_id
+        g._counts = counts
+        busy = [0] * len(self.res)
+        pending: dict[int, Assignment] = {}
+        by_finish: dict[int, list[Assignment]] = {}
+        reserved: dict[int, Assignment] = {}
+        producing: list[dict[int, Assignment]] = [{} for _ in self.res]
+        for uid, a in self.pending.items():
+            v = by_id.get(uid)
+            if v is None:
+                continue
+            b = Assignment(v, a.action, a.time, a.seq)
+            b.finish = a.finish
+            b.batch = a.batch
             if a.cell >= 0:
                 b.cell = a.cell
-                g._reserved[a.cell] = b
+                reserved[a.cell] = b
             if a.cost:
                 b.cost = a.cost
-                g._producing[b.unit._player][b.seq] = b
-            g.pending[b.unit._id] = b
-            if b.unit._player >= 0:
-                g._busy[b.unit._player] += 1
-            g._schedule(b, a.finish)
-        g.stats = [PlayerStats(**{**vars(s), "produced_by_type": dict(s.produced_by_type)}) for s in self.stats]
+                producing[v._player][a.seq] = b
+            pending[uid] = b
+            if v._player >= 0:
+                busy[v._player] += 1
+            lst = by_finish.get(a.finish)
+            if lst is None:
+                by_finish[a.finish] = [b]
+            else:
+                lst.append(b)
+        g.pending = pending
+        g._busy = busy
+        g._by_finish = by_finish
+        g._reserved = reserved
+        g._producing = producing
         return g
 
     def __repr__(self) -> str:
@@ -821,6 +888,7 @@ def _attack_table(width: int, height: int) -> tuple[UnitAction, ...]:
     return tuple(UnitAction(ATTACK, -1, c % width, c // width) for c in range(width * height))
 
 
+@lru_cache(maxsize=16)
 def _produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, tuple[UnitAction, ...]], ...], ...]:
     """Per type ID, for each type it produces in ``produces`` order: (cost, the produce action per direction)."""
     return tuple(

@@ -47,6 +47,23 @@ class Unit:
         )
 
 
+def copy_unit(u: Unit) -> Unit:
+    """A copy of a unit (the engine's fast path for copying states)."""
+    v = _new_unit(Unit)
+    v._id = u._id
+    v._type = u._type
+    v._player = u._player
+    v._x = u._x
+    v._y = u._y
+    v._hp = u._hp
+    v._res = u._res
+    v._alive = u._alive
+    return v
+
+
+_new_unit = object.__new__
+
+
 class Assignment:
     """A unit's pending action: issued at ``time``, finishing at ``finish``.
 

@@ -210,16 +210,13 @@ class View:
         sight are left out, with their pending actions), as microRTS's
         partially observable state does.
         """
-        g = self._gs.clone()
-        if self.partial:
-            w = g.width
-            self._refresh()
-            vis = self._vis if self._vis is not None else self._visibility()
-            me = self.player
-            for u in list(g.units):
-                if u.player != me and not vis[u.x + u.y * w]:
-                    g.drop_unit(u)
-        return g
+        if not self.partial:
+            return self._gs.clone()
+        self._refresh()
+        vis = self._vis if self._vis is not None else self._visibility()
+        w = self._gs.width
+        me = self._player
+        return self._gs._copy(lambda u: u._player == me or vis[u._x + u._y * w])
 
     # -------------------------------------------------------------- result
     def gameover(self) -> bool:

@@ -26,6 +26,7 @@ from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE,
 from beclone.engine.game import CANCEL_ALTERNATING, CANCEL_RANDOM, GameState
 from beclone.engine.maps import load_map
 from beclone.engine.trace import TraceWriter, replay, unit_records
+from beclone.engine.view import View
 from tests.engine.pictures import game
 
 MAPS = [
@@ -111,9 +112,39 @@ def _check_invariants(gs: GameState, all_units: dict, spent: list[int], total: i
     assert held + sum(gs.res) + spent[0] + lost == total, f"resources not conserved at t={gs.time}"
 
 
+def _structure(g: GameState) -> tuple:
+    """Everything a game state is made of, in comparable form."""
+    pend = sorted((uid, a.seq, a.finish, a.cell, a.cost, str(a.action), a.time) for uid, a in g.pending.items())
+    return (
+        g.time,
+        list(g.res),
+        g.next_id,
+        g._seq,
+        g._cancel_counter,
+        unit_records(g),
+        pend,
+        sorted((c, a.unit.id) for c, a in g._reserved.items()),
+        [sorted((k, a.unit.id) for k, a in d.items()) for d in g._producing],
+        list(g._busy),
+        list(g._counts),
+        {t: sorted(a.unit.id for a in lst) for t, lst in g._by_finish.items()},
+        [vars(s) for s in g.stats],
+        g.rng.getstate(),
+    )
+
+
 def _check_clone(gs: GameState, orders: list) -> None:
-    """A clone given the same orders runs the same next cycles as the original would."""
+    """A clone is the same state; clones given the same orders run the same next cycles."""
     a, b = gs.clone(), gs.clone()
+    assert _structure(a) == _structure(gs) == _structure(b.clone())
+    for p in (0, 1):  # a partial copy is the clone without the units out of sight
+        view = View(gs, p, partial=True)
+        seen = {u.id for u in view.units}
+        dropped = gs.clone()
+        for u in list(dropped.units):
+            if u.id not in seen:
+                dropped.drop_unit(u)
+        assert _structure(view.game_copy()) == _structure(dropped)
     for g in (a, b):
         for p in (0, 1):
             g.issue(p, orders[p])

@@ -593,6 +593,15 @@ def test_a_game_copy_plays_on_without_touching_the_real_game():
     assert gs.time == 0 and at(gs, 0, 0) == "W0" and at(gs, 6, 0) == "W1" and gs.is_idle(gs.unit(0))
 
 
+def test_a_clone_draws_the_same_numbers_as_the_original_independently():
+    gs = game("W0 . W1", conflicts="cancel-random", seed=3)
+    first = gs.clone()
+    second = first.clone()
+    draws = [g.rng.random() for g in (second, gs, first)]
+    assert draws[0] == draws[1] == draws[2]
+    assert gs.rng.random() == first.rng.random() == second.rng.random()
+
+
 def test_a_partial_game_copy_holds_only_what_the_player_sees():
     gs = game("W0 . . . . . W1 $5")
     gs.issue(1, [(1, move(LEFT))])
