@@ -13,10 +13,13 @@ does:
    or that are completed; for each unit that is idle in the engine, ask its
    order for an action. ``claimed`` collects the cells (and money) the actions
    asked for so far reserve, and the pathfinder treats claimed cells as blocked.
-3. Start from the reservations of all pending actions of both players and
-   accept each wanted action in order only when its cell is not reserved yet
-   and its cost fits the player's money; accepted ones reserve as they go.
-4. Every idle own unit without an accepted action gets ``wait(10)``.
+3. Start from the ledger of all pending actions of both players
+   (``View.resource_usage``) and accept each wanted action in order only when
+   the ledger fits it (:meth:`ResourceUsage.fits`: its cell is not reserved
+   yet and its cost fits the player's money); accepted ones are merged into
+   the ledger as they go.
+4. Every idle own unit without an accepted action gets
+   :attr:`AbstractionLayerAI.idle_action` (``wait(10)``).
 
 Returned list: accepted actions in order-dict order, then the waits in
 unit-list order (that is the order the reference bots list them in).
@@ -40,15 +43,25 @@ unit-list order (that is the order the reference bots list them in).
 ============  ==============================================================
 
 Every move is checked like microRTS's ``isUnitActionAllowed``: the cell must be
-in the map, free terrain and empty, it must not be reserved by a pending
-action, and for every player with money reserved, that reservation plus the
-action's cost must fit the player's money.
+in the map, free terrain and empty, and the action must be admitted by the
+ledger of the pending actions (:meth:`ResourceUsage.admits`: the cell is not
+reserved, and for every player with money reserved, that reservation plus the
+action's cost fits the player's money).
+
+Extending the layer (as microRTS's ``AbstractionLayerAIWait1`` does): subclass
+:class:`AbstractionLayerAI`, implement :meth:`~AbstractionLayerAI.decide`, give
+orders with the helpers or put any :class:`Order` subclass into ``orders``;
+set ``idle_action`` for what idle units without an action get; override
+:meth:`~AbstractionLayerAI.translate` to change the whole cycle. An order's
+``execute`` reads the game through its :class:`Frame` (``fr.view`` is the
+player's :class:`~beclone.engine.view.View`).
 """
 
 from __future__ import annotations
 
 from agents.pathfinding import Geometry, geometry, pathfinder
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
+from beclone.engine.legal import ResourceUsage
 from beclone.engine.state import Unit
 from beclone.engine.units import UnitType
 from beclone.engine.view import View
@@ -104,8 +117,7 @@ class Frame:
         "resources",
         "search",
         "_geo",
-        "_pending_cells",
-        "_pending_money",
+        "_ledger",
         "_state_blocked",
         "_path_blocked",
         "_occupied",
@@ -126,19 +138,18 @@ class Frame:
         idle: set[int] = set()
         is_idle = view.is_idle
         for u in units:
-            p = u._player
+            p = u.player
             if p == me:
                 own.append(u)
                 if is_idle(u):
-                    idle.add(u._id)
+                    idle.add(u.id)
             elif p >= 0:
                 enemies.append(u)
-            elif u._type.is_resource:
+            elif u.type.is_resource:
                 resources.append(u)
         self.own, self.idle, self.enemies, self.resources = own, idle, enemies, resources
         self._geo = None
-        self._pending_cells = None
-        self._pending_money = None
+        self._ledger = None
         self._state_blocked = None
         self._path_blocked = None
         self._occupied = None
@@ -148,10 +159,10 @@ class Frame:
         w = self.width
         occ = bytearray(self.view.terrain)
         for u in self.units:
-            occ[u._x + u._y * w] = 1
+            occ[u.x + u.y * w] = 1
         self._occupied = bytes(occ)  # walls and units: microRTS's getAllFree, negated
         n = len(occ)
-        for c in self.pending_cells:
+        for c in self.ledger.cells:
             if 0 <= c < n:
                 occ[c] = 1
         self._state_blocked = bytes(occ)
@@ -164,18 +175,21 @@ class Frame:
         return self._geo
 
     @property
+    def ledger(self) -> ResourceUsage:
+        """What the pending actions of both players reserve, as the player sees them (do not modify)."""
+        if self._ledger is None:
+            self._ledger = self.view.resource_usage()
+        return self._ledger
+
+    @property
     def pending_cells(self) -> set[int]:
         """Cells reserved by pending moves and produces of both players."""
-        if self._pending_cells is None:
-            self._pending_cells = self.view.reserved_cells()
-        return self._pending_cells
+        return self.ledger.cells
 
     @property
     def pending_money(self) -> list[int]:
         """Money reserved by pending produces, per player."""
-        if self._pending_money is None:
-            self._pending_money = [self.view.reserved_money(p) for p in range(len(self.money))]
-        return self._pending_money
+        return self.ledger.money
 
     @property
     def path_blocked(self) -> bytearray:
@@ -186,9 +200,9 @@ class Frame:
     # ------------------------------------------------------------ queries
     def exists(self, u: Unit | None) -> bool:
         """Whether the unit is still in the game (and in sight)."""
-        if u is None or not u._alive:
+        if u is None or not u.alive:
             return False
-        return not self.partial or self.view.unit(u._id) is u
+        return not self.partial or self.view.unit(u.id) is u
 
     def free(self, x: int, y: int) -> bool:
         """microRTS's ``GameState.free`` (no claims of this frame)."""
@@ -207,47 +221,30 @@ class Frame:
     def unit_at(self, x: int, y: int) -> Unit | None:
         return self.view.unit_at(x, y)
 
-    def usage(self, u: Unit, a: UnitAction) -> tuple[int, int]:
-        """(cell or -1, cost) an action reserves, with microRTS's raw cell arithmetic."""
-        t = a.type
-        if t == MOVE:
-            d = a.parameter
-            return u._x + u._y * self.width + DX[d] + DY[d] * self.width, 0
-        if t == PRODUCE:
-            d = a.parameter
-            return u._x + u._y * self.width + DX[d] + DY[d] * self.width, self.view.utt[a.unit_type].cost
-        return -1, 0
+    def usage(self, u: Unit, a: UnitAction) -> tuple[int | None, int]:
+        """(cell or None, cost) an action reserves (:func:`beclone.engine.legal.usage`)."""
+        return self.view.usage(u, a)
 
     def allowed(self, u: Unit, a: UnitAction) -> bool:
-        """microRTS's ``isUnitActionAllowed`` against the pending actions of both players."""
+        """microRTS's ``isUnitActionAllowed`` against the pending actions of both players (as the player sees them)."""
         if a.type == MOVE:
             d = a.parameter
-            x2, y2 = u._x + DX[d], u._y + DY[d]
-            if not (0 <= x2 < self.width and 0 <= y2 < self.height):
+            x2, y2 = u.x + DX[d], u.y + DY[d]
+            if not (0 <= x2 < self.width and 0 <= y2 < self.height) or not self.all_free(x2, y2):
                 return False
-            if self.view.terrain[x2 + y2 * self.width] or self.view.unit_at(x2, y2) is not None:
-                return False
-        cell, cost = self.usage(u, a)
-        if cell >= 0 and cell in self.pending_cells:
-            return False
-        money = self.money
-        for p, reserved in enumerate(self.pending_money):
-            if reserved:
-                add = cost if p == u._player else 0
-                if add + reserved > money[p]:
-                    return False
-        return True
+        cell, cost = self.view.usage(u, a)
+        return self.ledger.admits(cell, cost, u.player, self.money)
 
     def claim(self, u: Unit, a: UnitAction) -> None:
         """Merge a wanted action's reservation into this frame's claims (blocks its cell for later searches)."""
-        cell, _ = self.usage(u, a)
+        cell, _ = self.view.usage(u, a)
         blocked = self.path_blocked
-        if 0 <= cell < len(blocked):
+        if cell is not None and 0 <= cell < len(blocked):
             blocked[cell] = 1
 
     def step(self, u: Unit, tx: int, ty: int, rng: int) -> int:
         """First step toward a cell within ``rng`` of (tx, ty), or -1."""
-        return self.search(self.geo, self.path_blocked, u._x + u._y * self.width, tx, ty, rng * rng)
+        return self.search(self.geo, self.path_blocked, u.x + u.y * self.width, tx, ty, rng * rng)
 
     def move_if_allowed(self, u: Unit, d: int) -> UnitAction | None:
         a = _MOVES[d]
@@ -270,7 +267,7 @@ class Order:
         raise NotImplementedError
 
     def __repr__(self) -> str:
-        return f"{type(self).__name__}(unit={self.unit._id})"
+        return f"{type(self).__name__}(unit={self.unit.id})"
 
 
 class MoveTo(Order):
@@ -281,7 +278,7 @@ class MoveTo(Order):
         self.x, self.y = x, y
 
     def completed(self, fr: Frame) -> bool:
-        return self.unit._x == self.x and self.unit._y == self.y
+        return self.unit.x == self.x and self.unit.y == self.y
 
     def execute(self, fr: Frame) -> UnitAction | None:
         d = fr.step(self.unit, self.x, self.y, 0)
@@ -298,22 +295,22 @@ class Harvest(Order):
         self.target, self.base = target, base
 
     def completed(self, fr: Frame) -> bool:
-        if self.unit._res > 0:
+        if self.unit.resources > 0:
             return not fr.exists(self.base)
         return not fr.exists(self.target)
 
     def execute(self, fr: Frame) -> UnitAction | None:
         u = self.unit
-        goal = self.target if u._res == 0 else self.base
+        goal = self.target if u.resources == 0 else self.base
         if goal is None:
             return None
-        d = fr.step(u, goal._x, goal._y, 1)
+        d = fr.step(u, goal.x, goal.y, 1)
         if d >= 0:
             return fr.move_if_allowed(u, d)
-        d = _adjacent_direction(u._x, u._y, goal._x, goal._y)
+        d = _adjacent_direction(u.x, u.y, goal.x, goal.y)
         if d < 0:
             return None
-        return _HARVESTS[d] if u._res == 0 else _RETURNS[d]
+        return _HARVESTS[d] if u.resources == 0 else _RETURNS[d]
 
 
 class Attack(Order):
@@ -330,11 +327,11 @@ class Attack(Order):
 
     def execute(self, fr: Frame) -> UnitAction | None:
         u, t = self.unit, self.target
-        dx, dy = t._x - u._x, t._y - u._y
-        r = u._type.attack_range
+        dx, dy = t.x - u.x, t.y - u.y
+        r = u.type.attack_range
         if dx * dx + dy * dy <= r * r:
-            return UnitAction(ATTACK, -1, t._x, t._y)
-        d = fr.step(u, t._x, t._y, r)
+            return UnitAction(ATTACK, -1, t.x, t.y)
+        d = fr.step(u, t.x, t.y, r)
         return fr.move_if_allowed(u, d) if d >= 0 else None
 
 
@@ -355,22 +352,22 @@ class Train(Order):
         best = None
         if self.utype.can_harvest:
             for o in fr.units:
-                if o._type.is_resource:
-                    d = abs(o._x - x) + abs(o._y - y)
+                if o.type.is_resource:
+                    d = abs(o.x - x) + abs(o.y - y)
                     if best is None or d < best:
                         best = d
         else:
-            me = self.unit._player
+            me = self.unit.player
             for o in fr.units:
-                if o._player >= 0 and o._player != me:
-                    d = abs(o._x - x) + abs(o._y - y)
+                if o.player >= 0 and o.player != me:
+                    d = abs(o.x - x) + abs(o.y - y)
                     if best is None or d < best:
                         best = d
         return -(best or 0)
 
     def execute(self, fr: Frame) -> UnitAction | None:
         u = self.unit
-        x, y = u._x, u._y
+        x, y = u.x, u.y
         best_d, best_score = -1, -1
         for d, (cx, cy) in enumerate(((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y))):
             if fr.free(cx, cy):
@@ -401,7 +398,7 @@ class Build(Order):
         d = fr.step(u, self.x, self.y, 1)
         if d >= 0:
             return fr.move_if_allowed(u, d)
-        d = _adjacent_direction(u._x, u._y, self.x, self.y)
+        d = _adjacent_direction(u.x, u.y, self.x, self.y)
         if d < 0:
             return None
         a = UnitAction(PRODUCE, d, -1, -1, self.utype.name)
@@ -418,14 +415,14 @@ class IdleOrder(Order):
 
     def execute(self, fr: Frame) -> UnitAction | None:
         u = self.unit
-        if not u._type.can_attack:
+        if not u.type.can_attack:
             return None
-        r2 = u._type.attack_range * u._type.attack_range
+        r2 = u.type.attack_range * u.type.attack_range
         for t in fr.units:
-            if t._player != -1 and t._player != u._player:
-                dx, dy = t._x - u._x, t._y - u._y
+            if t.player != -1 and t.player != u.player:
+                dx, dy = t.x - u.x, t.y - u.y
                 if dx * dx + dy * dy <= r2:
-                    return UnitAction(ATTACK, -1, t._x, t._y)
+                    return UnitAction(ATTACK, -1, t.x, t.y)
         return None
 
 
@@ -443,6 +440,8 @@ class AbstractionLayerAI(Policy):
     """
 
     acts_only_when_idle = True
+    #: what an idle own unit without an accepted action is given (microRTS's ``fillWithNones``)
+    idle_action = WAIT10
 
     def __init__(self, seed: int | None = None, pathfinding: str = "astar"):
         super().__init__(seed)
@@ -459,25 +458,25 @@ class AbstractionLayerAI(Policy):
 
     # ---------------------------------------------------------- order helpers
     def move(self, u: Unit, x: int, y: int) -> None:
-        self.orders[u._id] = MoveTo(u, x, y)
+        self.orders[u.id] = MoveTo(u, x, y)
 
     def train(self, u: Unit, utype: UnitType) -> None:
-        self.orders[u._id] = Train(u, utype)
+        self.orders[u.id] = Train(u, utype)
 
     def build(self, u: Unit, utype: UnitType, x: int, y: int) -> None:
-        self.orders[u._id] = Build(u, utype, x, y)
+        self.orders[u.id] = Build(u, utype, x, y)
 
     def harvest(self, u: Unit, target: Unit | None, base: Unit | None) -> None:
-        self.orders[u._id] = Harvest(u, target, base)
+        self.orders[u.id] = Harvest(u, target, base)
 
     def attack(self, u: Unit, target: Unit | None) -> None:
-        self.orders[u._id] = Attack(u, target)
+        self.orders[u.id] = Attack(u, target)
 
     def idle(self, u: Unit) -> None:
-        self.orders[u._id] = IdleOrder(u)
+        self.orders[u.id] = IdleOrder(u)
 
     def order_of(self, u: Unit) -> Order | None:
-        return self.orders.get(u._id)
+        return self.orders.get(u.id)
 
     def find_building_position(self, fr: Frame, reserved: list[int], x0: int, y0: int) -> int:
         """First cell with no wall and no unit, not in ``reserved``, on square rings around (x0, y0); -1 if none.
@@ -506,10 +505,10 @@ class AbstractionLayerAI(Policy):
 
     def build_if_not_already_building(self, fr: Frame, u: Unit, utype: UnitType, reserved: list[int]) -> bool:
         """Order a build of ``utype`` near the unit unless it already has one; reserve the chosen cell."""
-        o = self.orders.get(u._id)
+        o = self.orders.get(u.id)
         if isinstance(o, Build) and o.utype is utype:
             return False
-        pos = self.find_building_position(fr, reserved, u._x, u._y)
+        pos = self.find_building_position(fr, reserved, u.x, u.y)
         x, y = java_cell(pos, fr.width)
         self.build(u, utype, x, y)
         reserved.append(pos)
@@ -547,23 +546,19 @@ class AbstractionLayerAI(Policy):
         out: list[tuple[int, UnitAction]] = []
         given: set[int] = set()
         if wanted:
-            cells = set(fr.pending_cells)
-            money_used = list(fr.pending_money)
+            ledger = fr.ledger.copy()
             money = fr.money
+            usage = fr.view.usage
             for u, a in wanted:
-                cell, cost = fr.usage(u, a)
-                if cell >= 0 and cell in cells:
-                    continue
-                p = u._player
-                if cost and money_used[p] + cost > money[p]:
-                    continue
-                if cell >= 0:
-                    cells.add(cell)
-                money_used[p] += cost
-                out.append((u._id, a))
-                given.add(u._id)
+                cell, cost = usage(u, a)
+                p = u.player
+                if ledger.fits(cell, cost, p, money):
+                    ledger.add(cell, cost, p)
+                    out.append((u.id, a))
+                    given.add(u.id)
+        wait = self.idle_action
         for u in fr.own:
-            uid = u._id
+            uid = u.id
             if uid in idle and uid not in given:
-                out.append((uid, WAIT10))
+                out.append((uid, wait))
         return out

@@ -41,9 +41,9 @@ from beclone.engine.view import View
 
 def _closest(u: Unit, candidates: list[Unit]) -> tuple[Unit | None, int]:
     best, best_d = None, 0
-    x, y = u._x, u._y
+    x, y = u.x, u.y
     for o in candidates:
-        d = abs(o._x - x) + abs(o._y - y)
+        d = abs(o.x - x) + abs(o.y - y)
         if best is None or d < best_d:
             best, best_d = o, d
     return best, best_d
@@ -67,8 +67,8 @@ class _Script(AbstractionLayerAI):
         base_type = self.base_type
         self._enemies = fr.enemies
         self._resources = fr.resources
-        self._stockpiles = [o for o in fr.own if o._type.is_stockpile]
-        self._bases = [o for o in fr.own if o._type is base_type]
+        self._stockpiles = [o for o in fr.own if o.type.is_stockpile]
+        self._bases = [o for o in fr.own if o.type is base_type]
 
     def _rush(self, u: Unit) -> None:
         """Attack the closest enemy (no order when there is none)."""
@@ -82,7 +82,7 @@ class _Script(AbstractionLayerAI):
         home = 0
         if self._bases:
             b = self._bases[-1]
-            home = abs(b._x - u._x) + abs(b._y - u._y)
+            home = abs(b.x - u.x) + abs(b.y - u.y)
         half = fr.height // 2
         if target is not None and (d < half or home < half):
             self.attack(u, target)
@@ -93,8 +93,8 @@ class _Script(AbstractionLayerAI):
         """Return when carrying, else harvest the closest resource; False when neither is possible."""
         res, _ = _closest(u, self._resources)
         base, _ = _closest(u, self._stockpiles)
-        o = self.orders.get(u._id)
-        if u._res > 0:
+        o = self.orders.get(u.id)
+        if u.resources > 0:
             if base is None:
                 return False
             if not isinstance(o, Harvest) or o.base is not base:
@@ -112,14 +112,14 @@ class _Script(AbstractionLayerAI):
         base, _ = _closest(u, self._stockpiles)
         if res is None or base is None:
             return False
-        o = self.orders.get(u._id)
+        o = self.orders.get(u.id)
         if not isinstance(o, Harvest) or o.target is not res or o.base is not base:
             self.harvest(u, res, base)
         return True
 
     def _own_idle(self, fr: Frame) -> list[Unit]:
         idle = fr.idle
-        return [u for u in fr.own if u._id in idle] if idle else []
+        return [u for u in fr.own if u.id in idle] if idle else []
 
 
 class _WorkerScript(_Script):
@@ -133,12 +133,12 @@ class _WorkerScript(_Script):
         money = fr.money[self.player]
         idle = self._own_idle(fr)
         for u in idle:
-            if u._type is self.base_type and money >= self.worker_type.cost:
+            if u.type is self.base_type and money >= self.worker_type.cost:
                 self.train(u, self.worker_type)
         for u in idle:
-            if u._type.can_attack and not u._type.can_harvest:
+            if u.type.can_attack and not u.type.can_harvest:
                 self.combat(fr, u)
-        workers = [u for u in fr.own if u._type.can_harvest]
+        workers = [u for u in fr.own if u.type.can_harvest]
         if workers:
             self.workers(fr, workers, money)
 
@@ -232,24 +232,24 @@ class _BarracksScript(_Script):
         idle = self._own_idle(fr)
         if idle:
             worker_type = self.worker_type
-            nworkers = sum(1 for o in fr.own if o._type is worker_type)
+            nworkers = sum(1 for o in fr.own if o.type is worker_type)
             for u in idle:
-                if u._type is self.base_type and nworkers < 1 and money >= worker_type.cost:
+                if u.type is self.base_type and nworkers < 1 and money >= worker_type.cost:
                     self.train(u, worker_type)
             for u in idle:
-                if u._type is self.barracks_type and money >= self.troop_type.cost:
+                if u.type is self.barracks_type and money >= self.troop_type.cost:
                     self.train(u, self.troop_type)
             for u in idle:
-                if u._type.can_attack and not u._type.can_harvest:
+                if u.type.can_attack and not u.type.can_harvest:
                     self.combat(fr, u)
-        workers = [u for u in fr.own if u._type.can_harvest]
+        workers = [u for u in fr.own if u.type.can_harvest]
         if workers:
             self.workers(fr, workers, money)
 
     def workers(self, fr: Frame, workers: list[Unit], money: int) -> None:
         free = list(workers)
         barracks_type = self.barracks_type
-        has_barracks = any(o._type is barracks_type for o in fr.own)
+        has_barracks = any(o.type is barracks_type for o in fr.own)
         reserved: list[int] = []
         used = 0
         if not self._bases and free and money >= self.base_type.cost + used:

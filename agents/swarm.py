@@ -73,7 +73,7 @@ class WorkerSwarm(_WorkerScript):
         for u in gatherers:
             if not (self._harvest_or_return(u) if self.returns else self._harvest(u)):
                 army.append(u)
-        fighters = army + [u for u in fr.own if u._type.can_attack and not u._type.can_harvest]
+        fighters = army + [u for u in fr.own if u.type.can_attack and not u.type.can_harvest]
         if len(fighters) >= max(self.wave, 1):
             self.attacking = True
         elif len(fighters) < self.regroup:
@@ -85,5 +85,5 @@ class WorkerSwarm(_WorkerScript):
         self._lists(fr)
         g = self.guard
         homes = self._stockpiles
-        self._near_home = [e for e in self._enemies if any(abs(e._x - b._x) + abs(e._y - b._y) <= g for b in homes)]
+        self._near_home = [e for e in self._enemies if any(abs(e.x - b.x) + abs(e.y - b.y) <= g for b in homes)]
         super().decide(fr)

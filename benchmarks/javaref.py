@@ -119,3 +119,49 @@ def run_games(
     proc = subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
     rows = [json.loads(line) for line in proc.stdout.splitlines() if line.startswith("{")]
     return [r for r in rows if not r.get("summary")], next(r for r in rows if r.get("summary"))
+
+
+class JavaSession:
+    """One warm JVM running the ``Bench`` harness: send it a command line, get its JSON answer.
+
+    The JVM stays up between commands, so a benchmark can warm the JIT once
+    and then alternate timed rounds with the Python side in one run. Use as a
+    context manager, or call :meth:`close`.
+    """
+
+    def __init__(self, jvm: tuple[str, ...] = ()):
+        cmd = java_command("Bench", harness=("Bench",), jvm=jvm)
+        self._proc = subprocess.Popen(
+            cmd, cwd=ROOT, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
+        )
+
+    def request(self, *words: object) -> dict:
+        """Send one command (its words joined by spaces); its answer, or RuntimeError with the harness's message."""
+        proc = self._proc
+        if proc.poll() is not None:
+            raise RuntimeError(f"the Java bench harness exited with status {proc.returncode}")
+        proc.stdin.write(" ".join(str(w) for w in words) + "\n")
+        proc.stdin.flush()
+        line = proc.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the Java bench harness stopped answering (status {proc.poll()})")
+        answer = json.loads(line)
+        if "error" in answer:
+            raise RuntimeError(f"Java bench harness: {answer['error']}")
+        return answer
+
+    def close(self) -> None:
+        if self._proc.poll() is None:
+            try:
+                self._proc.stdin.write("quit\n")
+                self._proc.stdin.flush()
+                self._proc.wait(timeout=10)
+            except (OSError, subprocess.TimeoutExpired):
+                self._proc.kill()
+                self._proc.wait()
+
+    def __enter__(self) -> JavaSession:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

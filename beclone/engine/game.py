@@ -38,9 +38,9 @@ from __future__ import annotations
 import random
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
 from numbers import Integral
 
+from beclone.engine import legal as _legal
 from beclone.engine.actions import (
     ATTACK,
     DX,
@@ -52,7 +52,8 @@ from beclone.engine.actions import (
     RETURN,
     UnitAction,
 )
-from beclone.engine.state import Assignment, Unit, copy_unit
+from beclone.engine.legal import ResourceUsage
+from beclone.engine.state import Assignment, Unit, copy_unit, mark_removed, move_unit, set_hp, set_resources
 from beclone.engine.units import UnitType, UnitTypeTable, unit_type_table
 
 CANCEL_BOTH, CANCEL_RANDOM, CANCEL_ALTERNATING = 1, 2, 3
@@ -197,9 +198,10 @@ class GameState:
         self._rng_shared = False  # True while a clone shares the generator (copied before the next draw)
         self.stats = [PlayerStats() for _ in self.res]
         self.events: list | None = None
-        self._nbrs = _neighbour_table(width, height)
-        self._attacks = _attack_table(width, height)
-        self._produce = _produce_table(self.utt)
+        self._nbrs = _legal.neighbour_table(width, height)
+        self._around = _legal.neighbour_getters(width, height)
+        self._attacks = _legal.attack_table(width, height)
+        self._produce = _legal.produce_table(self.utt)
         for u in units:
             self._place(u)
         self.next_id = next_id if next_id is not None else max((u.id for u in units), default=-1) + 1
@@ -260,6 +262,11 @@ class GameState:
             return not (c[0] and c[1])
         return sum(1 for n in c if n > 0) <= 1
 
+    def idle_units(self, player: int) -> list[Unit]:
+        """The player's units that have no pending action, in unit-list order."""
+        pending = self.pending
+        return [u for u in self.units if u._player == player and u._id not in pending]
+
     def idle_count(self, player: int) -> int:
         """How many of the player's units have no pending action (O(1))."""
         return self._counts[player] - self._busy[player]
@@ -286,155 +293,17 @@ class GameState:
             return 10
 
     # ---------------------------------------------------------------- legality
-    def is_legal(self, unit: Unit, action: UnitAction) -> bool:
-        """Whether ``action`` is in the unit's legal list (microRTS's ``canExecuteAction``)."""
-        t = action.type
-        if t == NONE:
-            return type(action.parameter) is int or isinstance(action.parameter, Integral)
-        ut = unit._type
-        w = self.width
-        x, y = unit._x, unit._y
-        if t == ATTACK:
-            if not ut.can_attack:
-                return False
-            tx, ty = action.x, action.y
-            if not (0 <= tx < w and 0 <= ty < self.height):
-                return False
-            target = self._grid[tx + ty * w]
-            if target is None or target._player < 0 or target._player == unit._player:
-                return False
-            dx, dy = tx - x, ty - y
-            if ut.attack_range == 1:
-                return abs(dx) + abs(dy) == 1
-            return dx * dx + dy * dy <= ut.attack_range * ut.attack_range
-        d = action.parameter
-        if not ((type(d) is int or isinstance(d, Integral)) and 0 <= d < 4):
-            return False
-        nx, ny = x + DX[d], y + DY[d]
-        if not (0 <= nx < w and 0 <= ny < self.height):
-            return False
-        c = nx + ny * w
-        if t == MOVE:
-            return ut.can_move and self.terrain[c] == 0 and self._grid[c] is None
-        if t == HARVEST:
-            other = self._grid[c]
-            return ut.can_harvest and unit._res == 0 and other is not None and other._type.is_resource
-        if t == RETURN:
-            other = self._grid[c]
-            return (
-                ut.can_harvest
-                and unit._res > 0
-                and other is not None
-                and other._type.is_stockpile
-                and other._player == unit._player
-            )
-        if t == PRODUCE:
-            name = action.unit_type
-            if name not in self.utt:
-                return False
-            pt = self.utt[name]
-            return (
-                pt.id in ut.produces_ids
-                and self.res[unit._player] >= pt.cost
-                and self.terrain[c] == 0
-                and self._grid[c] is None
-            )
-        return False
+    # the rules of legality and reservations live in beclone.engine.legal; these are the same functions
+    legal_actions = _legal.legal_actions
+    is_legal = _legal.is_legal
+    unit_options = _legal.unit_options
+    options_key = _legal.options_key
+    usage = _legal.usage
+    action_allowed = _legal.action_allowed
 
-    def legal_actions(self, unit: Unit, none_duration: int = 10) -> list[UnitAction]:
-        """The unit's legal actions in microRTS's order (``Unit.getUnitActions``).
-
-        The actions are shared immutable values (see ``_action_tables``).
-        """
-        ut = unit._type
-        me = unit._player
-        grid = self._grid
-        w = self.width
-        nbrs = self._nbrs[unit._x + unit._y * w]
-        out: list[UnitAction] = []
-        if ut.can_attack:
-            attacks = self._attacks
-            if ut.attack_range == 1:
-                for _, c in nbrs:
-                    o = grid[c]
-                    if o is not None and o._player >= 0 and o._player != me:
-                        out.append(attacks[c])
-            else:
-                x, y = unit._x, unit._y
-                r2 = ut.attack_range * ut.attack_range
-                for o in self.units:
-                    if o._player < 0 or o._player == me:
-                        continue
-                    dx, dy = o._x - x, o._y - y
-                    if dx * dx + dy * dy <= r2:
-                        out.append(attacks[o._x + o._y * w])
-        if ut.can_harvest:
-            if unit._res == 0:
-                for d, c in nbrs:
-                    o = grid[c]
-                    if o is not None and o._type.is_resource:
-                        out.append(_HARVEST_ACTIONS[d])
-            else:
-                for d, c in nbrs:
-                    o = grid[c]
-                    if o is not None and o._type.is_stockpile and o._player == me:
-                        out.append(_RETURN_ACTIONS[d])
-        terrain = self.terrain
-        open_dirs = [d for d, c in nbrs if terrain[c] == 0 and grid[c] is None]
-        if open_dirs:
-            if ut.produces:
-                money = self.res[me]
-                for cost, acts in self._produce[ut.id]:
-                    if money >= cost:
-                        for d in open_dirs:
-                            out.append(acts[d])
-            if ut.can_move:
-                for d in open_dirs:
-                    out.append(_MOVE_ACTIONS[d])
-        if type(none_duration) is int and 0 <= none_duration < 256:
-            out.append(_WAIT_ACTIONS[none_duration])
-        else:
-            out.append(UnitAction(NONE, none_duration))
-        return out
-
-    def usage(self, unit: Unit, action: UnitAction) -> tuple[int, int]:
-        """(reserved cell or -1, reserved money) of an action, as microRTS's ``resourceUsage``."""
-        t = action.type
-        if t == MOVE or t == PRODUCE:
-            d = action.parameter
-            cell = unit._x + DX[d] + (unit._y + DY[d]) * self.width
-            cost = self.utt[action.unit_type].cost if t == PRODUCE else 0
-            return cell, cost
-        return -1, 0
-
-    def action_allowed(self, unit: Unit, action: UnitAction) -> bool:
-        """microRTS's ``isUnitActionAllowed``: consistent with all reservations of both players.
-
-        For a move the target must also be in the map, free terrain and empty.
-        The money check is the reference's: for every player with money reserved,
-        that reservation plus what this action would spend for that player must
-        not exceed the player's money (so any action is refused while some
-        player's pending productions already exceed its money).
-        """
-        t = action.type
-        if t == MOVE:
-            d = action.parameter
-            nx, ny = unit._x + DX[d], unit._y + DY[d]
-            if not (0 <= nx < self.width and 0 <= ny < self.height):
-                return False
-            c = nx + ny * self.width
-            if self.terrain[c] != 0 or self._grid[c] is not None:
-                return False
-        cell, cost = self.usage(unit, action)
-        if cell >= 0 and cell in self._reserved:
-            return False
-        for p, producing in enumerate(self._producing):
-            if producing:
-                reserved = sum(a.cost for a in producing.values())
-                spend = cost if p == unit._player else 0
-                if reserved != 0 and spend + reserved > self.res[p]:
-                    return False
-        return True
+    def resource_usage(self) -> ResourceUsage:
+        """The ledger of every pending action of both players (a fresh copy)."""
+        return ResourceUsage.of_pending(self)
 
     # ------------------------------------------------------------------- issue
     def issue(self, player: int, actions) -> IssueReport:
@@ -650,7 +519,7 @@ class GameState:
                 if grid[u._x + u._y * w] is u:
                     grid[u._x + u._y * w] = None
                 grid[nx + ny * w] = u
-            u._x, u._y = nx, ny
+            move_unit(u, nx, ny)
             return
         if t == ATTACK:
             target = self.unit_at(act.x, act.y)
@@ -659,7 +528,7 @@ class GameState:
             ut = u._type
             lo, hi = ut.min_damage, ut.max_damage
             dmg = lo if lo == hi else self.rng.randint(lo, hi)
-            target._hp -= dmg
+            set_hp(target, target._hp - dmg)
             self.stats[u._player].damage_dealt += dmg
             if self.events is not None:
                 self.events.append((EV_ATTACK, u._player, u._id, target._id, target._player, dmg))
@@ -674,10 +543,10 @@ class GameState:
             pile = self.unit_at(tx, ty)
             if pile is not None and pile._type.is_resource and u._type.can_harvest and u._res == 0:
                 amount = u._type.harvest_amount
-                pile._res -= amount
+                set_resources(pile, pile._res - amount)
                 if pile._res <= 0:
                     self.remove_unit(pile)
-                u._res = amount
+                set_resources(u, amount)
                 self.stats[u._player].harvested += amount
                 if self.events is not None:
                     self.events.append((EV_HARVEST, u._player, u._id, amount))
@@ -687,7 +556,7 @@ class GameState:
             if base is not None and base._type.is_stockpile and u._res > 0:
                 amount = u._res
                 self.res[u._player] += amount
-                u._res = 0
+                set_resources(u, 0)
                 self.stats[u._player].returned += amount
                 if self.events is not None:
                     self.events.append((EV_RETURN, u._player, u._id, amount))
@@ -725,7 +594,7 @@ class GameState:
         """Take a unit off the board, with its pending action (engine use)."""
         if not u._alive:
             return
-        u._alive = False
+        mark_removed(u)
         self.units.remove(u)
         del self._by_id[u._id]
         c = u._x + u._y * self.width
@@ -790,6 +659,7 @@ class GameState:
         g.stats = [s.copy() for s in self.stats]
         g.events = None
         g._nbrs = self._nbrs
+        g._around = self._around
         g._attacks = self._attacks
         g._produce = self._produce
         grid: list[Unit | None] = [None] * len(self._grid)
@@ -859,42 +729,6 @@ def _canonical(a: UnitAction) -> UnitAction:
     if a.x != -1 or a.y != -1 or a.unit_type is not None:
         return UnitAction(t, a.parameter)
     return a
-
-
-_MOVE_ACTIONS = tuple(UnitAction(MOVE, d) for d in range(4))
-_HARVEST_ACTIONS = tuple(UnitAction(HARVEST, d) for d in range(4))
-_RETURN_ACTIONS = tuple(UnitAction(RETURN, d) for d in range(4))
-_WAIT_ACTIONS = tuple(UnitAction(NONE, n) for n in range(256))
-
-
-@lru_cache(maxsize=64)
-def _neighbour_table(width: int, height: int) -> tuple[tuple[tuple[int, int], ...], ...]:
-    """Per cell, the ``(direction, cell)`` pairs of its in-map neighbours, in the order up, right, down, left."""
-    table = []
-    for c in range(width * height):
-        x, y = c % width, c // width
-        row = []
-        for d in range(4):
-            nx, ny = x + DX[d], y + DY[d]
-            if 0 <= nx < width and 0 <= ny < height:
-                row.append((d, nx + ny * width))
-        table.append(tuple(row))
-    return tuple(table)
-
-
-@lru_cache(maxsize=64)
-def _attack_table(width: int, height: int) -> tuple[UnitAction, ...]:
-    """Per cell, the attack action that targets it."""
-    return tuple(UnitAction(ATTACK, -1, c % width, c // width) for c in range(width * height))
-
-
-@lru_cache(maxsize=16)
-def _produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, tuple[UnitAction, ...]], ...], ...]:
-    """Per type ID, for each type it produces in ``produces`` order: (cost, the produce action per direction)."""
-    return tuple(
-        tuple((utt[name].cost, tuple(UnitAction(PRODUCE, d, -1, -1, name) for d in range(4))) for name in ut.produces)
-        for ut in utt.types
-    )
 
 
 def new_unit(uid: int, utype: UnitType, player: int, x: int, y: int, hp: int | None = None, res: int = 0) -> Unit:

@@ -12,8 +12,9 @@ out, together with its pending action and reservations.
 
 from __future__ import annotations
 
-from beclone.engine.actions import UnitAction
+from beclone.engine.actions import DX, DY, MOVE, UnitAction
 from beclone.engine.game import GameState
+from beclone.engine.legal import ResourceUsage, UnitOptions
 from beclone.engine.state import Unit
 from beclone.engine.units import UnitTypeTable
 
@@ -21,7 +22,7 @@ from beclone.engine.units import UnitTypeTable
 class View:
     """What player ``player`` may see of ``gs``."""
 
-    __slots__ = ("_gs", "_player", "_partial", "_seed", "_cache_t", "_cache", "_vis")
+    __slots__ = ("_gs", "_player", "_partial", "_seed", "_cache_t", "_cache", "_vis", "_ledger_key", "_ledger_cache")
 
     def __init__(self, gs: GameState, player: int, partial: bool = False, seed: int = 0):
         self._gs = gs
@@ -31,6 +32,8 @@ class View:
         self._cache_t = -1
         self._cache: tuple[Unit, ...] = ()
         self._vis: bytearray | None = None
+        self._ledger_key: tuple | None = None
+        self._ledger_cache: ResourceUsage | None = None
 
     player = property(lambda self: self._player, doc="the player this view belongs to")
     partial = property(lambda self: self._partial, doc="True for microRTS's partially observable view")
@@ -149,16 +152,56 @@ class View:
         a = self._gs.pending.get(unit._id)
         return (a.action, a.time) if a is not None else None
 
+    def idle_units(self) -> list[Unit]:
+        """The player's own units that have no pending action, in unit-list order."""
+        return self._gs.idle_units(self._player)
+
     def legal_actions(self, unit: Unit, none_duration: int = 10) -> list[UnitAction]:
+        """The unit's legal actions (:func:`beclone.engine.legal.legal_actions`).
+
+        Legality reads only the unit's neighbouring cells and, for a ranged
+        attacker, the enemies within its range: all within the unit's own sight
+        for the unit-type tables of microRTS, so the answer is the same under
+        partial observability.
+        """
         return self._gs.legal_actions(unit, none_duration)
 
     def is_legal(self, unit: Unit, action: UnitAction) -> bool:
         return self._gs.is_legal(unit, action)
 
+    def unit_options(self, unit: Unit) -> UnitOptions:
+        """The unit's legal actions taken apart (:func:`beclone.engine.legal.unit_options`)."""
+        return self._gs.unit_options(unit)
+
     def duration(self, unit: Unit, action: UnitAction) -> int:
         return self._gs.duration(unit, action)
 
+    def usage(self, unit: Unit, action: UnitAction) -> tuple[int | None, int]:
+        """``(cell or None, cost)`` the action would reserve (:func:`beclone.engine.legal.usage`)."""
+        return self._gs.usage(unit, action)
+
     # ------------------------------------------------------ reservations
+    def resource_usage(self) -> ResourceUsage:
+        """The ledger of the pending actions this player can see (a fresh copy it may merge into).
+
+        With full observability that is every pending action of both players;
+        under partial observability only those of own and visible units count,
+        as in microRTS's ``PartiallyObservableGameState``. Every reservation
+        query of the view answers from this ledger.
+        """
+        return self._ledger().copy()
+
+    def _ledger(self) -> ResourceUsage:
+        gs = self._gs
+        key = (gs.time, gs._batch, len(gs.units))
+        if self._ledger_key != key:
+            self._ledger_key = key
+            self._ledger_cache = ResourceUsage.of_pending(gs, self._seen_unit if self._partial else None)
+        return self._ledger_cache
+
+    def _seen_unit(self, u: Unit) -> bool:
+        return self._seen(u) is not None
+
     def free(self, x: int, y: int) -> bool:
         """In the map, no wall, no (visible) unit, not the target of a (visible) pending move/produce."""
         gs = self._gs
@@ -166,39 +209,33 @@ class View:
             return gs.free(x, y)
         if gs.is_wall(x, y) or self.unit_at(x, y) is not None:
             return False
-        a = gs._reserved.get(x + y * gs.width)
-        return a is None or self._seen(a.unit) is None
+        return x + y * gs.width not in self._ledger().cells
 
     def reserved_cells(self) -> set[int]:
-        gs = self._gs
-        if not self.partial:
-            return set(gs._reserved)
-        return {c for c, a in gs._reserved.items() if self._seen(a.unit) is not None}
+        """Cells targeted by the (visible) pending moves and produces (a fresh set)."""
+        return set(self._ledger().cells)
 
     def reserved_money(self, player: int) -> int:
-        return self._gs.reserved_money(player)
+        """Money the (visible) pending productions of ``player`` reserve."""
+        return self._ledger().money[player]
 
     def action_allowed(self, unit: Unit, action: UnitAction) -> bool:
-        """Consistent with all (visible) reservations (microRTS's ``isUnitActionAllowed``)."""
-        if not self.partial:
-            return self._gs.action_allowed(unit, action)
-        gs = self._gs
-        if action.type == 1:  # move
-            from beclone.engine.actions import DX, DY
+        """microRTS's ``isUnitActionAllowed`` against what this player sees.
 
+        A move's target must be in the map, free terrain and empty of visible
+        units, and the action consistent with :meth:`resource_usage`
+        (see :func:`beclone.engine.legal.action_allowed`).
+        """
+        gs = self._gs
+        if not self.partial:
+            return gs.action_allowed(unit, action)
+        if action.type == MOVE:
             d = action.parameter
             nx, ny = unit._x + DX[d], unit._y + DY[d]
             if gs.is_wall(nx, ny) or self.unit_at(nx, ny) is not None:
                 return False
         cell, cost = gs.usage(unit, action)
-        if cell >= 0 and cell in self.reserved_cells():
-            return False
-        for p in range(len(gs.res)):
-            reserved = gs.reserved_money(p)
-            spend = cost if p == unit._player else 0
-            if reserved != 0 and spend + reserved > gs.res[p]:
-                return False
-        return True
+        return self._ledger().admits(cell, cost, unit._player, gs.res)
 
     # ------------------------------------------------------------ search
     def game_copy(self) -> GameState:
@@ -220,9 +257,17 @@ class View:
 
     # -------------------------------------------------------------- result
     def gameover(self) -> bool:
+        """Whether the game is over: the true result, also under partial observability.
+
+        microRTS's ``PartiallyObservableGameState`` answers from what the
+        player sees (game over as soon as no enemy unit is in sight); this view
+        answers for the real game, so a policy is never told it has won while
+        enemies are only out of sight.
+        """
         return self._gs.gameover()
 
     def winner(self) -> int:
+        """The real game's winner (-1 while undecided or on a draw), also under partial observability."""
         return self._gs.winner()
 
     def __repr__(self) -> str:

@@ -40,7 +40,7 @@ def unit_table(gs: GameState, player: int = 0, partial: bool = False) -> list[tu
     w = gs.width
     get = gs.pending.get
     return [
-        (u._x + u._y * w, u._hp, u._res, u._player, u._type.id, a.action.type if (a := get(u._id)) is not None else 0)
+        (u.x + u.y * w, u.hp, u.resources, u.player, u.type.id, a.action.type if (a := get(u.id)) is not None else 0)
         for u in units
     ]
 

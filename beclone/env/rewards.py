@@ -88,8 +88,8 @@ def weight_vector(weights: dict[str, float] | None = None) -> np.ndarray:
 def _nearest_resource(gs: GameState, x: int, y: int) -> int:
     best = -1
     for u in gs.units:
-        if u._type.is_resource:
-            d = abs(u._x - x) + abs(u._y - y)
+        if u.type.is_resource:
+            d = abs(u.x - x) + abs(u.y - y)
             if best < 0 or d < best:
                 best = d
     return best
@@ -127,17 +127,17 @@ def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | N
                 r[4] += 1
             if req.type == RETURN and t != RETURN:
                 u = gs.unit(ev[2])
-                if u is None or u._res == 0:
+                if u is None or u.resources == 0:
                     r[8] -= 1
             elif t == MOVE:
                 u = gs.unit(ev[2])
-                if u is not None and u._type.can_harvest and u._res == 0:
+                if u is not None and u.type.can_harvest and u.resources == 0:
                     d = a.parameter
-                    asg = gs.pending.get(u._id)
+                    asg = gs.pending.get(u.id)
                     if asg is not None and asg.time == gs.time - 1:
-                        ox, oy = u._x, u._y  # issued this step and not finished: the unit has not moved
+                        ox, oy = u.x, u.y  # issued this step and not finished: the unit has not moved
                     else:
-                        ox, oy = u._x - DX[d], u._y - DY[d]
+                        ox, oy = u.x - DX[d], u.y - DY[d]
                     before = _nearest_resource(gs, ox, oy)
                     after = _nearest_resource(gs, ox + DX[d], oy + DY[d])
                     if before < 0 or after >= before:

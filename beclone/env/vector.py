@@ -596,15 +596,15 @@ def _table_and_idle(gs: GameState) -> tuple[list[tuple[int, int, int, int, int, 
     add = table.append
     idle: tuple[list, list] = ([], [])
     for u in gs.units:
-        a = get(u._id)
-        p = u._player
-        c = u._x + u._y * w
+        a = get(u.id)
+        p = u.player
+        c = u.x + u.y * w
         if a is None:
-            add((c, u._hp, u._res, p, u._type.id, 0))
+            add((c, u.hp, u.resources, p, u.type.id, 0))
             if p == 0 or p == 1:
                 idle[p].append((c, u))
         else:
-            add((c, u._hp, u._res, p, u._type.id, a.action.type))
+            add((c, u.hp, u.resources, p, u.type.id, a.action.type))
     return table, idle
 
 

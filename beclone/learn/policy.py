@@ -69,10 +69,11 @@ class CheckpointPolicy(Policy):
         self._np_rng = np.random.default_rng(seed)
 
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        gs = view._gs  # the representation reads the state; it sees only what the view allows (partial option)
         me = self.player
-        if not any(u.player == me and view.is_idle(u) for u in view.units):
+        if not view.idle_units():
             return []
+        # the representation reads a copy of the game as the player sees it (the view's own copy for searches)
+        gs = view.game_copy()
         rep = self._rep
         obs = torch.from_numpy(np.ascontiguousarray(rep.observe(gs, me))[None])
         if self.unit_masks and rep.name == "global":

@@ -32,10 +32,10 @@ def _legal_vectors(rep, gs, player: int) -> list[tuple[int, int, int, int]]:
     pending = gs.pending
     out = []
     for u in gs.units:
-        if u._player != player or u._id in pending:
+        if u.player != player or u.id in pending:
             continue
         for a in gs.legal_actions(u, rep.wait_duration):
-            vec = rep.encode(gs, player, u._id, a)
+            vec = rep.encode(gs, player, u.id, a)
             if vec is not None:
                 out.append((int(vec[0]), int(vec[1]), int(vec[2]), int(vec[3])))
     return out

@@ -28,11 +28,11 @@ def test_every_action_is_legal_and_no_two_claim_one_cell(cls):
                 u = gs.unit(uid)
                 assert u.player == p and gs.is_idle(u) and gs.is_legal(u, a), (uid, a)
                 cell, cost = gs.usage(u, a)
-                if cell >= 0:
+                if cell is not None:
                     assert cell not in cells
                     cells.add(cell)
             rep = gs.issue(p, acts)
-            assert rep.illegal == 0 and rep.busy_unit == 0
+            assert rep.illegal == 0 and rep.replaced == rep.duplicate == 0
         if gs.cycle():
             break
 

@@ -1,0 +1,437 @@
+"""Legality and reservations: which actions a unit may take, and what pending and chosen actions reserve.
+
+This module is the one home of these rules. The game state, the view, the
+abstraction layer of the scripted bots, the random players and the env's
+representations all ask it; nobody outside the engine rebuilds them.
+
+Legal actions (microRTS's ``Unit.getUnitActions`` / ``canExecuteAction``)
+--------------------------------------------------------------------------
+
+``legal_actions(gs, unit, none_duration=10)``
+    the unit's legal actions, in microRTS's order: attacks (every adjacent
+    enemy, or every enemy within Euclidean range for a ranged unit, in
+    unit-list order), harvests from adjacent piles (carrying nothing) or
+    returns to adjacent own stockpiles (carrying), productions of each
+    affordable type (in ``produces`` order) into each open neighbouring cell,
+    moves into each open neighbouring cell, and ``wait(none_duration)``.
+    Neighbours are visited up, right, down, left; a cell is open when it is in
+    the map, not a wall and holds no unit (reservations do not matter here).
+    The actions are shared immutable values.
+``is_legal(gs, unit, action)``
+    whether ``action`` is in that list (for a wait, any integer duration).
+``unit_options(gs, unit) -> UnitOptions``
+    the same list taken apart, for encoders that turn it into masks:
+    ``attacks`` (target offsets ``(dx, dy)``), ``harvests`` and ``returns``
+    (directions), ``produces`` (affordable :class:`UnitType` objects),
+    ``moves`` (directions) and ``open`` (directions a production may go to).
+    ``legal_actions`` is exactly: an attack per ``attacks``, a harvest per
+    ``harvests``, a return per ``returns``, for each type in ``produces`` a
+    produce per direction in ``open``, a move per ``moves``, then the wait.
+``options_key(gs, unit)``
+    a hashable value such that, for one unit, equal keys mean equal
+    ``unit_options``: the unit's cell and carried resources, its player's
+    money when it produces, and what stands on its neighbouring cells. None
+    for ranged attackers, whose options depend on every enemy.
+
+Reservations (microRTS's ``ResourceUsage``)
+-------------------------------------------
+
+``usage(gs, unit, action) -> (cell, cost)``
+    what an action reserves: the target cell of a move or produce (microRTS's
+    raw ``x + dx + (y + dy) * width``, so an off-board target of an illegal
+    action still names some number) or None, and a production's cost.
+:class:`ResourceUsage`
+    a ledger of reserved cells and money per player with microRTS's
+    ``consistentWith`` and ``merge``. ``ResourceUsage.of_pending(gs)`` is the
+    ledger of every pending action; ``View.resource_usage()`` that of the
+    pending actions the view's player can see.
+``action_allowed(gs, unit, action, ledger=None)``
+    microRTS's ``GameState.isUnitActionAllowed``: a move's target must be in
+    the map, free terrain and empty, and the action must be consistent with
+    the ledger (default: all pending actions).
+
+``GameState`` has ``legal_actions``, ``is_legal``, ``unit_options``,
+``options_key``, ``usage`` and ``action_allowed`` as methods (the same
+functions), and ``resource_usage()``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from functools import lru_cache
+from numbers import Integral
+from operator import itemgetter
+from typing import TYPE_CHECKING, NamedTuple
+
+from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
+from beclone.engine.state import Unit
+from beclone.engine.units import UnitType, UnitTypeTable
+
+if TYPE_CHECKING:
+    from beclone.engine.game import GameState
+
+MOVE_ACTIONS = tuple(UnitAction(MOVE, d) for d in range(4))
+HARVEST_ACTIONS = tuple(UnitAction(HARVEST, d) for d in range(4))
+RETURN_ACTIONS = tuple(UnitAction(RETURN, d) for d in range(4))
+WAIT_ACTIONS = tuple(UnitAction(NONE, n) for n in range(256))
+
+
+class UnitOptions(NamedTuple):
+    """A unit's legal actions taken apart (see the module docstring); directions 0 up, 1 right, 2 down, 3 left."""
+
+    attacks: tuple[tuple[int, int], ...]
+    harvests: tuple[int, ...]
+    returns: tuple[int, ...]
+    produces: tuple[UnitType, ...]
+    moves: tuple[int, ...]
+    open: tuple[int, ...]
+
+
+# ------------------------------------------------------------------ lookup tables
+@lru_cache(maxsize=64)
+def neighbour_table(width: int, height: int) -> tuple[tuple[tuple[int, int], ...], ...]:
+    """Per cell, the ``(direction, cell)`` pairs of its in-map neighbours, in the order up, right, down, left."""
+    table = []
+    for c in range(width * height):
+        x, y = c % width, c // width
+        row = []
+        for d in range(4):
+            nx, ny = x + DX[d], y + DY[d]
+            if 0 <= nx < width and 0 <= ny < height:
+                row.append((d, nx + ny * width))
+        table.append(tuple(row))
+    return tuple(table)
+
+
+@lru_cache(maxsize=64)
+def attack_table(width: int, height: int) -> tuple[UnitAction, ...]:
+    """Per cell, the attack action that targets it."""
+    return tuple(UnitAction(ATTACK, -1, c % width, c // width) for c in range(width * height))
+
+
+@lru_cache(maxsize=16)
+def produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, UnitType, tuple[UnitAction, ...]], ...], ...]:
+    """Per type ID, for each type it produces in ``produces`` order: (cost, type, the produce action per direction)."""
+    return tuple(
+        tuple(
+            (utt[name].cost, utt[name], tuple(UnitAction(PRODUCE, d, -1, -1, name) for d in range(4)))
+            for name in ut.produces
+        )
+        for ut in utt.types
+    )
+
+
+def _no_neighbours(grid) -> tuple:
+    return ()
+
+
+@lru_cache(maxsize=64)
+def neighbour_getters(width: int, height: int) -> tuple[Callable, ...]:
+    """Per cell, a function of the occupancy list returning what stands on the cell's neighbours."""
+    out = []
+    for row in neighbour_table(width, height):
+        cells = [c for _, c in row]
+        if not cells:
+            out.append(_no_neighbours)
+        elif len(cells) == 1:
+            get = itemgetter(cells[0])
+            out.append(lambda grid, get=get: (get(grid),))
+        else:
+            out.append(itemgetter(*cells))
+    return tuple(out)
+
+
+# ------------------------------------------------------------------ legal actions
+def legal_actions(gs: GameState, unit: Unit, none_duration: int = 10) -> list[UnitAction]:
+    """The unit's legal actions in microRTS's order (``Unit.getUnitActions``); see the module docstring."""
+    ut = unit._type
+    me = unit._player
+    grid = gs._grid
+    w = gs.width
+    nbrs = gs._nbrs[unit._x + unit._y * w]
+    out: list[UnitAction] = []
+    if ut.can_attack:
+        attacks = gs._attacks
+        if ut.attack_range == 1:
+            for _, c in nbrs:
+                o = grid[c]
+                if o is not None and o._player >= 0 and o._player != me:
+                    out.append(attacks[c])
+        else:
+            x, y = unit._x, unit._y
+            r2 = ut.attack_range * ut.attack_range
+            for o in gs.units:
+                if o._player < 0 or o._player == me:
+                    continue
+                dx, dy = o._x - x, o._y - y
+                if dx * dx + dy * dy <= r2:
+                    out.append(attacks[o._x + o._y * w])
+    if ut.can_harvest:
+        if unit._res == 0:
+            for d, c in nbrs:
+                o = grid[c]
+                if o is not None and o._type.is_resource:
+                    out.append(HARVEST_ACTIONS[d])
+        else:
+            for d, c in nbrs:
+                o = grid[c]
+                if o is not None and o._type.is_stockpile and o._player == me:
+                    out.append(RETURN_ACTIONS[d])
+    terrain = gs.terrain
+    open_dirs = [d for d, c in nbrs if terrain[c] == 0 and grid[c] is None]
+    if open_dirs:
+        if ut.produces:
+            money = gs.res[me]
+            for cost, _, acts in gs._produce[ut.id]:
+                if money >= cost:
+                    for d in open_dirs:
+                        out.append(acts[d])
+        if ut.can_move:
+            for d in open_dirs:
+                out.append(MOVE_ACTIONS[d])
+    if type(none_duration) is int and 0 <= none_duration < 256:
+        out.append(WAIT_ACTIONS[none_duration])
+    else:
+        out.append(UnitAction(NONE, none_duration))
+    return out
+
+
+def unit_options(gs: GameState, unit: Unit) -> UnitOptions:
+    """The unit's legal actions taken apart (see :class:`UnitOptions` and the module docstring)."""
+    ut = unit._type
+    me = unit._player
+    grid = gs._grid
+    ux, uy = unit._x, unit._y
+    nbrs = gs._nbrs[ux + uy * gs.width]
+    attacks: tuple[tuple[int, int], ...] = ()
+    if ut.can_attack:
+        if ut.attack_range == 1:
+            attacks = tuple(
+                (DX[d], DY[d]) for d, c in nbrs if (o := grid[c]) is not None and o._player >= 0 and o._player != me
+            )
+        else:
+            r2 = ut.attack_range * ut.attack_range
+            found = []
+            for o in gs.units:
+                if o._player < 0 or o._player == me:
+                    continue
+                dx, dy = o._x - ux, o._y - uy
+                if dx * dx + dy * dy <= r2:
+                    found.append((dx, dy))
+            attacks = tuple(found)
+    harvests: tuple[int, ...] = ()
+    returns: tuple[int, ...] = ()
+    if ut.can_harvest:
+        if unit._res == 0:
+            harvests = tuple(d for d, c in nbrs if (o := grid[c]) is not None and o._type.is_resource)
+        else:
+            returns = tuple(
+                d for d, c in nbrs if (o := grid[c]) is not None and o._type.is_stockpile and o._player == me
+            )
+    terrain = gs.terrain
+    open_dirs = tuple(d for d, c in nbrs if terrain[c] == 0 and grid[c] is None)
+    produces: tuple[UnitType, ...] = ()
+    moves: tuple[int, ...] = ()
+    if open_dirs:
+        if ut.produces:
+            money = gs.res[me]
+            produces = tuple(pt for cost, pt, _ in gs._produce[ut.id] if money >= cost)
+        if ut.can_move:
+            moves = open_dirs
+    return UnitOptions(attacks, harvests, returns, produces, moves, open_dirs)
+
+
+def options_key(gs: GameState, unit: Unit) -> tuple | None:
+    """A key such that equal keys of one unit mean equal :func:`unit_options` (None for ranged attackers)."""
+    ut = unit._type
+    if ut.can_attack and ut.attack_range != 1:
+        return None
+    c = unit._x + unit._y * gs.width
+    return (c, unit._res, gs.res[unit._player] if ut.produces else -1, gs._around[c](gs._grid))
+
+
+def is_legal(gs: GameState, unit: Unit, action: UnitAction) -> bool:
+    """Whether ``action`` is in the unit's legal list (microRTS's ``canExecuteAction``)."""
+    t = action.type
+    if t == NONE:
+        return type(action.parameter) is int or isinstance(action.parameter, Integral)
+    ut = unit._type
+    w = gs.width
+    x, y = unit._x, unit._y
+    if t == ATTACK:
+        if not ut.can_attack:
+            return False
+        tx, ty = action.x, action.y
+        if not (0 <= tx < w and 0 <= ty < gs.height):
+            return False
+        target = gs._grid[tx + ty * w]
+        if target is None or target._player < 0 or target._player == unit._player:
+            return False
+        dx, dy = tx - x, ty - y
+        if ut.attack_range == 1:
+            return abs(dx) + abs(dy) == 1
+        return dx * dx + dy * dy <= ut.attack_range * ut.attack_range
+    d = action.parameter
+    if not ((type(d) is int or isinstance(d, Integral)) and 0 <= d < 4):
+        return False
+    nx, ny = x + DX[d], y + DY[d]
+    if not (0 <= nx < w and 0 <= ny < gs.height):
+        return False
+    c = nx + ny * w
+    if t == MOVE:
+        return ut.can_move and gs.terrain[c] == 0 and gs._grid[c] is None
+    if t == HARVEST:
+        other = gs._grid[c]
+        return ut.can_harvest and unit._res == 0 and other is not None and other._type.is_resource
+    if t == RETURN:
+        other = gs._grid[c]
+        return (
+            ut.can_harvest
+            and unit._res > 0
+            and other is not None
+            and other._type.is_stockpile
+            and other._player == unit._player
+        )
+    if t == PRODUCE:
+        name = action.unit_type
+        if name not in gs.utt:
+            return False
+        pt = gs.utt[name]
+        return (
+            pt.id in ut.produces_ids and gs.res[unit._player] >= pt.cost and gs.terrain[c] == 0 and gs._grid[c] is None
+        )
+    return False
+
+
+# ------------------------------------------------------------------ reservations
+def usage(gs: GameState, unit: Unit, action: UnitAction) -> tuple[int | None, int]:
+    """``(cell or None, cost)`` an action reserves, as microRTS's ``UnitAction.resourceUsage``."""
+    t = action.type
+    if t == MOVE:
+        d = action.parameter
+        return unit._x + DX[d] + (unit._y + DY[d]) * gs.width, 0
+    if t == PRODUCE:
+        d = action.parameter
+        return unit._x + DX[d] + (unit._y + DY[d]) * gs.width, gs.utt[action.unit_type].cost
+    return None, 0
+
+
+class ResourceUsage:
+    """Reserved cells and money per player: microRTS's ``ResourceUsage``.
+
+    ``cells`` is a set of cell indices, ``money`` a list indexed by player.
+    microRTS's consistency test is not symmetric in the money: ``a`` is
+    consistent with ``b`` when they share no cell and, for every player ``p``
+    that ``b`` spends money of, ``a.money[p] + b.money[p]`` does not exceed
+    that player's money. Both directions are used by the reference:
+
+    * :meth:`fits` is ``self.consistentWith(action)`` (the money test only for
+      the player the action spends for): ``PlayerAction.consistentWith``,
+      RandomAI and the abstraction layer's ``translateActions``;
+    * :meth:`admits` is ``action.consistentWith(self)`` (the money test for
+      every player with money in the ledger): ``isUnitActionAllowed``,
+      RandomBiasedAI and gym-microrts's ``fromVectorAction``.
+    """
+
+    __slots__ = ("cells", "money")
+
+    def __init__(self, cells: Iterable[int] = (), money: Sequence[int] = (0, 0)):
+        self.cells: set[int] = set(cells)
+        self.money: list[int] = list(money)
+
+    @classmethod
+    def of_pending(cls, gs: GameState, seen: Callable[[Unit], bool] | None = None) -> ResourceUsage:
+        """The ledger of every pending action (of the units ``seen`` accepts, when given)."""
+        r = cls.__new__(cls)
+        if seen is None:
+            r.cells = set(gs._reserved)
+            r.money = [sum(a.cost for a in d.values()) if d else 0 for d in gs._producing]
+            return r
+        r.cells = {c for c, a in gs._reserved.items() if seen(a.unit)}
+        r.money = [sum(a.cost for a in d.values() if seen(a.unit)) if d else 0 for d in gs._producing]
+        return r
+
+    def copy(self) -> ResourceUsage:
+        r = ResourceUsage.__new__(ResourceUsage)
+        r.cells = set(self.cells)
+        r.money = list(self.money)
+        return r
+
+    def add(self, cell: int | None, cost: int, player: int) -> None:
+        """Merge one action's usage (as returned by :func:`usage`)."""
+        if cell is not None:
+            self.cells.add(cell)
+        if cost:
+            self.money[player] += cost
+
+    def merge(self, other: ResourceUsage) -> None:
+        """microRTS's ``merge``: take on the other ledger's cells and money."""
+        self.cells |= other.cells
+        for p, m in enumerate(other.money):
+            self.money[p] += m
+
+    def consistent_with(self, other: ResourceUsage, money: Sequence[int]) -> bool:
+        """microRTS's ``this.consistentWith(other, gs)``, ``money`` being the players' money."""
+        if not self.cells.isdisjoint(other.cells):
+            return False
+        mine = self.money
+        for p, m in enumerate(other.money):
+            if m:
+                total = mine[p] + m
+                if total > 0 and total > money[p]:
+                    return False
+        return True
+
+    def fits(self, cell: int | None, cost: int, player: int, money: Sequence[int]) -> bool:
+        """Whether this ledger is consistent with an action's usage (``self.consistentWith(action)``)."""
+        if cell is not None and cell in self.cells:
+            return False
+        if cost:
+            total = self.money[player] + cost
+            return not (total > 0 and total > money[player])
+        return True
+
+    def admits(self, cell: int | None, cost: int, player: int, money: Sequence[int]) -> bool:
+        """Whether an action's usage is consistent with this ledger (``action.consistentWith(self)``)."""
+        if cell is not None and cell in self.cells:
+            return False
+        for p, m in enumerate(self.money):
+            if m:
+                total = m + (cost if p == player else 0)
+                if total > 0 and total > money[p]:
+                    return False
+        return True
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, ResourceUsage) and self.cells == other.cells and self.money == other.money
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"ResourceUsage(cells={sorted(self.cells)}, money={self.money})"
+
+
+def action_allowed(gs: GameState, unit: Unit, action: UnitAction, ledger: ResourceUsage | None = None) -> bool:
+    """microRTS's ``isUnitActionAllowed`` against ``ledger`` (default: every pending action of both players)."""
+    t = action.type
+    if t == MOVE:
+        d = action.parameter
+        nx, ny = unit._x + DX[d], unit._y + DY[d]
+        if not (0 <= nx < gs.width and 0 <= ny < gs.height):
+            return False
+        c = nx + ny * gs.width
+        if gs.terrain[c] != 0 or gs._grid[c] is not None:
+            return False
+    cell, cost = usage(gs, unit, action)
+    if ledger is not None:
+        return ledger.admits(cell, cost, unit._player, gs.res)
+    if cell is not None and cell in gs._reserved:
+        return False
+    for p, producing in enumerate(gs._producing):
+        if producing:
+            reserved = sum(a.cost for a in producing.values())
+            spend = cost if p == unit._player else 0
+            total = reserved + spend
+            if reserved != 0 and total > 0 and total > gs.res[p]:
+                return False
+    return True
