@@ -61,7 +61,7 @@ from __future__ import annotations
 
 from agents.pathfinding import Geometry, geometry, pathfinder
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
-from beclone.engine.legal import ResourceUsage
+from beclone.engine.legal import ResourceUsage, usage_of
 from beclone.engine.state import Unit
 from beclone.engine.units import UnitType
 from beclone.engine.view import View
@@ -101,6 +101,11 @@ class Frame:
     ``free`` is false (wall, unit, target of a pending move or produce);
     ``path_blocked`` adds the cells claimed by actions wanted earlier in the
     same frame, and is what the pathfinder reads.
+
+    ``memo`` (a dict the policy keeps for a game, or None) remembers the first
+    steps the pathfinder found: a step depends only on the board size, the
+    blocked cells, the start and the goal, so a repeated search is answered
+    from it (exact; the policy empties it when it grows large).
     """
 
     __slots__ = (
@@ -116,6 +121,8 @@ class Frame:
         "enemies",
         "resources",
         "search",
+        "memo",
+        "utt",
         "_geo",
         "_ledger",
         "_state_blocked",
@@ -123,31 +130,21 @@ class Frame:
         "_occupied",
     )
 
-    def __init__(self, view: View, search):
+    def __init__(self, view: View, search, memo: dict | None = None):
         self.view = view
-        self.player = me = view.player
+        self.player = view.player
         self.width = view.width
         self.height = view.height
-        self.units = units = view.units
+        self.units = view.units
         self.partial = view.partial
         self.money = view.resources
+        self.utt = view.utt
         self.search = search
-        own: list[Unit] = []
-        enemies: list[Unit] = []
-        resources: list[Unit] = []
-        idle: set[int] = set()
-        is_idle = view.is_idle
-        for u in units:
-            p = u.player
-            if p == me:
-                own.append(u)
-                if is_idle(u):
-                    idle.add(u.id)
-            elif p >= 0:
-                enemies.append(u)
-            elif u.type.is_resource:
-                resources.append(u)
-        self.own, self.idle, self.enemies, self.resources = own, idle, enemies, resources
+        self.memo = memo
+        self.own = view.my_units()
+        self.idle = {u.id for u in view.idle_units()}
+        self.enemies = view.enemy_units()
+        self.resources = view.resource_units()
         self._geo = None
         self._ledger = None
         self._state_blocked = None
@@ -156,10 +153,7 @@ class Frame:
 
     # ------------------------------------------------------- lazy tables
     def _build_grids(self) -> None:
-        w = self.width
-        occ = bytearray(self.view.terrain)
-        for u in self.units:
-            occ[u.x + u.y * w] = 1
+        occ = self.view.occupancy()
         self._occupied = bytes(occ)  # walls and units: microRTS's getAllFree, negated
         n = len(occ)
         for c in self.ledger.cells:
@@ -223,7 +217,7 @@ class Frame:
 
     def usage(self, u: Unit, a: UnitAction) -> tuple[int | None, int]:
         """(cell or None, cost) an action reserves (:func:`beclone.engine.legal.usage`)."""
-        return self.view.usage(u, a)
+        return usage_of(u, a, self.width, self.utt)
 
     def allowed(self, u: Unit, a: UnitAction) -> bool:
         """microRTS's ``isUnitActionAllowed`` against the pending actions of both players (as the player sees them)."""
@@ -232,19 +226,28 @@ class Frame:
             x2, y2 = u.x + DX[d], u.y + DY[d]
             if not (0 <= x2 < self.width and 0 <= y2 < self.height) or not self.all_free(x2, y2):
                 return False
-        cell, cost = self.view.usage(u, a)
+        cell, cost = usage_of(u, a, self.width, self.utt)
         return self.ledger.admits(cell, cost, u.player, self.money)
 
     def claim(self, u: Unit, a: UnitAction) -> None:
         """Merge a wanted action's reservation into this frame's claims (blocks its cell for later searches)."""
-        cell, _ = self.view.usage(u, a)
+        cell, _ = usage_of(u, a, self.width, self.utt)
         blocked = self.path_blocked
         if cell is not None and 0 <= cell < len(blocked):
             blocked[cell] = 1
 
     def step(self, u: Unit, tx: int, ty: int, rng: int) -> int:
         """First step toward a cell within ``rng`` of (tx, ty), or -1."""
-        return self.search(self.geo, self.path_blocked, u.x + u.y * self.width, tx, ty, rng * rng)
+        blocked = self.path_blocked
+        start = u.x + u.y * self.width
+        memo = self.memo
+        if memo is None:
+            return self.search(self.geo, blocked, start, tx, ty, rng * rng)
+        key = (bytes(blocked), start, tx, ty, rng)
+        d = memo.get(key)
+        if d is None:
+            d = memo[key] = self.search(self.geo, blocked, start, tx, ty, rng * rng)
+        return d
 
     def move_if_allowed(self, u: Unit, d: int) -> UnitAction | None:
         a = _MOVES[d]
@@ -451,10 +454,12 @@ class AbstractionLayerAI(Policy):
             raise PolicyError(f"{type(self).__name__}: argument pathfinding: {e}") from None
         self.pathfinding = pathfinding
         self.orders: dict[int, Order] = {}
+        self._memo: dict = {}
 
     def reset(self, player: int, view: View) -> None:
         super().reset(player, view)
         self.orders = {}
+        self._memo = {}
 
     # ---------------------------------------------------------- order helpers
     def move(self, u: Unit, x: int, y: int) -> None:
@@ -519,8 +524,13 @@ class AbstractionLayerAI(Policy):
         """Give orders for this cycle (subclasses)."""
         raise NotImplementedError
 
+    #: how many first steps the pathfinding memo keeps before it starts afresh
+    memo_size = 4096
+
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        fr = Frame(view, self._search)
+        if len(self._memo) > self.memo_size:
+            self._memo = {}
+        fr = Frame(view, self._search, self._memo)
         self.decide(fr)
         return self.translate(fr)
 
@@ -547,13 +557,12 @@ class AbstractionLayerAI(Policy):
         given: set[int] = set()
         if wanted:
             ledger = fr.ledger.copy()
+            try_fit = ledger.try_fit
             money = fr.money
-            usage = fr.view.usage
+            w, utt = fr.width, fr.utt
             for u, a in wanted:
-                cell, cost = usage(u, a)
-                p = u.player
-                if ledger.fits(cell, cost, p, money):
-                    ledger.add(cell, cost, p)
+                cell, cost = usage_of(u, a, w, utt)
+                if try_fit(cell, cost, u.player, money):
                     out.append((u.id, a))
                     given.add(u.id)
         wait = self.idle_action

@@ -62,28 +62,28 @@ def random_biased_actions(gs: GameState, player: int, rng: random.Random) -> lis
     if not gs.idle_count(player):
         return []
     ledger = gs.resource_usage()
+    try_admit = ledger.try_admit
     money = gs.res
     usage = gs.usage
     legal_actions = gs.legal_actions
-    admits = ledger.admits
+    draw = rng.random
     out = []
     for u in gs.idle_units(player):
         legal = legal_actions(u)
         # the biased types (attack, harvest, return) come first in a legal list, so the
         # weighted draw is a prefix of weight-5 entries followed by weight-1 entries
-        k = 0
         n = len(legal)
-        while k < n and legal[k].type in BIASED:
+        k = 0
+        while legal[k].type in BIASED:  # the list ends with a wait, which is not biased
             k += 1
-        r = rng.random() * (BIASED_WEIGHT * k + n - k)
-        i = int(r / BIASED_WEIGHT) if r < BIASED_WEIGHT * k else k + int(r - BIASED_WEIGHT * k)
-        a = legal[min(i, n - 1)]
-        cell, cost = usage(u, a)
-        if admits(cell, cost, player, money):
-            ledger.add(cell, cost, player)
-            out.append((u.id, a))
+        r = draw() * (BIASED_WEIGHT * k + n - k)
+        if r < BIASED_WEIGHT * k:
+            a = legal[int(r / BIASED_WEIGHT)]
         else:
-            out.append((u.id, WAIT10))
+            i = k + int(r - BIASED_WEIGHT * k)
+            a = legal[i if i < n else n - 1]
+        cell, cost = usage(u, a)
+        out.append((u.id, a if try_admit(cell, cost, player, money) else WAIT10))
     return out
 
 

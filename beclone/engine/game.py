@@ -39,6 +39,7 @@ import random
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from numbers import Integral
+from operator import attrgetter
 
 from beclone.engine import legal as _legal
 from beclone.engine.actions import (
@@ -53,8 +54,21 @@ from beclone.engine.actions import (
     UnitAction,
 )
 from beclone.engine.legal import ResourceUsage
-from beclone.engine.state import Assignment, Unit, copy_unit, mark_removed, move_unit, set_hp, set_resources
+from beclone.engine.state import (
+    Assignment,
+    Unit,
+    _set_x,
+    _set_y,
+    copy_unit,
+    mark_removed,
+    move_unit,
+    set_hp,
+    set_resources,
+)
 from beclone.engine.units import UnitType, UnitTypeTable, unit_type_table
+
+_new_ledger = object.__new__
+_cost_of = attrgetter("cost")
 
 CANCEL_BOTH, CANCEL_RANDOM, CANCEL_ALTERNATING = 1, 2, 3
 CONFLICT_POLICIES = {
@@ -184,6 +198,9 @@ class GameState:
         self.res = list(resources)
         self.units: list[Unit] = []
         self._grid: list[Unit | None] = [None] * (width * height)
+        self._occ = bytearray(self.terrain)  # 1 where a wall or a unit is
+        self._owned: list[list[Unit]] = [[] for _ in self.res]  # per player, unit-list order
+        self._neutral: list[Unit] = []  # resource piles (player -1), unit-list order
         self._by_id: dict[int, Unit] = {}
         self._counts = [0] * len(self.res)
         self._busy = [0] * len(self.res)  # units with a pending action, per player
@@ -232,6 +249,13 @@ class GameState:
     def is_wall(self, x: int, y: int) -> bool:
         return not (0 <= x < self.width and 0 <= y < self.height) or self.terrain[x + y * self.width] != 0
 
+    def occupancy(self) -> bytearray:
+        """Per cell (``x + y * width``), 1 where a wall or a unit is, else 0: a fresh copy the caller may change.
+
+        microRTS's ``getAllFree``, negated; reservations do not count.
+        """
+        return bytearray(self._occ)
+
     def free(self, x: int, y: int) -> bool:
         """microRTS's ``free``: in the map, no wall, no unit, not the target of a pending move or produce."""
         if not (0 <= x < self.width and 0 <= y < self.height):
@@ -265,7 +289,11 @@ class GameState:
     def idle_units(self, player: int) -> list[Unit]:
         """The player's units that have no pending action, in unit-list order."""
         pending = self.pending
-        return [u for u in self.units if u._player == player and u._id not in pending]
+        return [u for u in self._owned[player] if u._id not in pending]
+
+    def units_of(self, player: int) -> list[Unit]:
+        """The units of ``player`` (-1: the resource piles) in unit-list order (a fresh list)."""
+        return list(self._owned[player] if player >= 0 else self._neutral)
 
     def idle_count(self, player: int) -> int:
         """How many of the player's units have no pending action (O(1))."""
@@ -303,21 +331,33 @@ class GameState:
 
     def resource_usage(self) -> ResourceUsage:
         """The ledger of every pending action of both players (a fresh copy)."""
-        return ResourceUsage.of_pending(self)
+        r = _new_ledger(ResourceUsage)
+        r.cells = set(self._reserved)
+        r.money = money = [0] * len(self._producing)
+        for p, d in enumerate(self._producing):
+            if d:
+                money[p] = sum(map(_cost_of, d.values()))
+        return r
 
     # ------------------------------------------------------------------- issue
     def issue(self, player: int, actions) -> IssueReport:
         """Issue one player's actions, a sequence of ``(unit_id, UnitAction)`` pairs."""
-        if not (isinstance(player, Integral) and 0 <= player < len(self.res)):
-            raise ValueError(f"player must be 0..{len(self.res) - 1}, not {player!r}")
+        if type(player) is not int or not 0 <= player < len(self.res):
+            if not (isinstance(player, Integral) and 0 <= player < len(self.res)):
+                raise ValueError(f"player must be 0..{len(self.res) - 1}, not {player!r}")
+            player = int(player)
         rep = IssueReport()
-        stats = self.stats[player]
         events = self.events
         pending = self.pending
         by_id = self._by_id
+        reserved = self._reserved
+        by_finish = self._by_finish
         refuse = self.busy_units == "refuse"
-        self._batch += 1
-        batch = self._batch
+        is_legal = _legal.is_legal
+        t = self.time
+        w = self.width
+        self._batch = batch = self._batch + 1
+        issued = illegal = 0
         for uid, action in actions:
             u = by_id.get(uid)
             if u is None:
@@ -336,22 +376,67 @@ class GameState:
                 else:
                     rep.replaced += 1
             requested = action
-            if not self.is_legal(u, action):
+            if not is_legal(self, u, action):
                 action = UnitAction(NONE, self.duration(u, action))
-                rep.illegal += 1
-            else:
+                illegal += 1
+            elif action.x != -1 or action.y != -1 or action.unit_type is not None:
                 action = _canonical(action)
-            action = self._assign(u, action, rep, old)
-            rep.issued += 1
+            issued += 1
+            at = action.type
+            if at == PRODUCE or (
+                at == MOVE and (u._x + DX[action.parameter] + (u._y + DY[action.parameter]) * w) in reserved
+            ):
+                action = self._assign(u, action, rep, old)  # a reservation that may clash
+            else:
+                # an action that reserves nothing, or a move into a cell nobody reserved: no conflict is possible
+                if old is None:
+                    seq = self._seq
+                    self._seq = seq + 1
+                    self._busy[player] += 1
+                else:  # the new action takes the old one's place in issue order
+                    self._withdraw(old)
+                    seq = old.seq
+                if at == NONE:
+                    dur = action.parameter
+                elif at == MOVE or at == RETURN:
+                    dur = u._type.move_time
+                elif at == HARVEST:
+                    dur = u._type.harvest_time
+                else:
+                    dur = u._type.attack_time
+                finish = t + dur if dur > 1 else t + 1
+                a = Assignment(u, action, t, seq, finish, batch)
+                if at == MOVE:
+                    d = action.parameter
+                    a.cell = cell = u._x + DX[d] + (u._y + DY[d]) * w
+                    reserved[cell] = a
+                pending[uid] = a
+                lst = by_finish.get(finish)
+                if lst is None:
+                    by_finish[finish] = [a]
+                else:
+                    lst.append(a)
             if events is not None:
                 events.append((EV_ISSUE, player, uid, action, requested))
-        stats.illegal += rep.illegal
-        stats.unknown_unit += rep.unknown_unit
-        stats.foreign_unit += rep.foreign_unit
-        stats.busy_unit += rep.busy_unit
-        stats.cancelled += rep.cancelled
-        stats.replaced += rep.replaced
-        stats.duplicate += rep.duplicate
+        rep.issued = issued
+        rep.illegal = illegal
+        if (
+            illegal
+            or rep.cancelled
+            or rep.unknown_unit
+            or rep.foreign_unit
+            or rep.busy_unit
+            or rep.replaced
+            or rep.duplicate
+        ):
+            stats = self.stats[player]
+            stats.illegal += illegal
+            stats.unknown_unit += rep.unknown_unit
+            stats.foreign_unit += rep.foreign_unit
+            stats.busy_unit += rep.busy_unit
+            stats.cancelled += rep.cancelled
+            stats.replaced += rep.replaced
+            stats.duplicate += rep.duplicate
         return rep
 
     def _assign(self, u: Unit, action: UnitAction, rep: IssueReport, old: Assignment | None = None) -> UnitAction:
@@ -364,39 +449,51 @@ class GameState:
             d = action.parameter
             cell = u._x + DX[d] + (u._y + DY[d]) * self.width
             o = self._reserved.get(cell)
-            conflicts = [o] if o is not None else []
+            conflicts = [o] if o is not None else None
             if at == PRODUCE:
                 cost = self.utt[action.unit_type].cost
                 producing = self._producing[p]
                 if cost > 0 and producing:
                     money = self.res[p]
                     for o in producing.values():
-                        if o.cost + cost > money and o not in conflicts:
-                            conflicts.append(o)
-                    if len(conflicts) > 1:
+                        if o.cost + cost > money:
+                            if conflicts is None:
+                                conflicts = [o]
+                            elif o not in conflicts:
+                                conflicts.append(o)
+                    if conflicts is not None and len(conflicts) > 1:
                         conflicts.sort(key=_seq_key)
-            if conflicts:
+            if conflicts is not None:
                 action = self._resolve(u, action, conflicts, rep)
+                at = action.type
         if old is None:
-            a = Assignment(u, action, t, self._seq)
-            self._seq += 1
+            seq = self._seq
+            self._seq = seq + 1
             if p >= 0:
                 self._busy[p] += 1
         else:  # the new action takes the old one's place in issue order
             self._withdraw(old)
-            a = Assignment(u, action, t, old.seq)
-        a.batch = self._batch
-        at = action.type
+            seq = old.seq
+        ut = u._type
+        if at == NONE:
+            dur = action.parameter
+        elif at == MOVE or at == RETURN:
+            dur = ut.move_time
+        elif at == HARVEST:
+            dur = ut.harvest_time
+        elif at == ATTACK:
+            dur = ut.attack_time
+        else:
+            dur = self.utt[action.unit_type].produce_time
+        finish = t + dur if dur > 1 else t + 1
+        a = Assignment(u, action, t, seq, finish, self._batch)
         if at == MOVE or at == PRODUCE:
             a.cell = cell
             self._reserved[cell] = a
             if cost:
                 a.cost = cost
-                self._producing[p][a.seq] = a
+                self._producing[p][seq] = a
         self.pending[u._id] = a
-        dur = action.parameter if at == NONE else self.duration(u, action)
-        finish = t + dur if dur > 1 else t + 1
-        a.finish = finish
         lst = self._by_finish.get(finish)
         if lst is None:
             self._by_finish[finish] = [a]
@@ -479,13 +576,43 @@ class GameState:
             for a in ready:
                 if not a.live:
                     continue
-                uid = a.unit._id
+                u = a.unit
+                uid = u._id
                 if pending.get(uid) is a:
                     del pending[uid]
-                    if a.unit._player >= 0:
-                        self._busy[a.unit._player] -= 1
-                    self._unreserve(a)
-                self._execute(a)
+                    if u._player >= 0:
+                        self._busy[u._player] -= 1
+                    cell = a.cell
+                    if cell >= 0:
+                        if self._reserved.get(cell) is a:
+                            del self._reserved[cell]
+                        a.cell = -1
+                    if a.cost:
+                        self._producing[u._player].pop(a.seq, None)
+                        a.cost = 0
+                act = a.action
+                at = act.type
+                if at == MOVE:
+                    d = act.parameter
+                    w = self.width
+                    nx, ny = u._x + DX[d], u._y + DY[d]
+                    if u._alive:
+                        grid = self._grid
+                        occ = self._occ
+                        c = u._x + u._y * w
+                        if grid[c] is u:
+                            grid[c] = None
+                            occ[c] = 0
+                        c = nx + ny * w
+                        grid[c] = u
+                        occ[c] = 1
+                    _set_x(u, nx)
+                    _set_y(u, ny)
+                elif at != NONE:
+                    self._execute(a)
+        c = self._counts
+        if len(c) == 2:
+            return not (c[0] and c[1])
         return self.gameover()
 
     def skip_quiet_cycles(self, until: int) -> int:
@@ -518,7 +645,9 @@ class GameState:
                 grid = self._grid
                 if grid[u._x + u._y * w] is u:
                     grid[u._x + u._y * w] = None
+                    self._occ[u._x + u._y * w] = 0
                 grid[nx + ny * w] = u
+                self._occ[nx + ny * w] = 1
             move_unit(u, nx, ny)
             return
         if t == ATTACK:
@@ -585,10 +714,14 @@ class GameState:
         if self._grid[c] is not None:
             raise ValueError(f"two units on cell ({u._x},{u._y})")
         self._grid[c] = u
+        self._occ[c] = 1
         self.units.append(u)
         self._by_id[u._id] = u
         if u._player >= 0:
             self._counts[u._player] += 1
+            self._owned[u._player].append(u)
+        else:
+            self._neutral.append(u)
 
     def remove_unit(self, u: Unit) -> None:
         """Take a unit off the board, with its pending action (engine use)."""
@@ -596,10 +729,12 @@ class GameState:
             return
         mark_removed(u)
         self.units.remove(u)
+        (self._owned[u._player] if u._player >= 0 else self._neutral).remove(u)
         del self._by_id[u._id]
         c = u._x + u._y * self.width
         if self._grid[c] is u:
             self._grid[c] = None
+            self._occ[c] = 0
         if u._player >= 0:
             self._counts[u._player] -= 1
             self.stats[u._player].lost += 1
@@ -663,20 +798,29 @@ class GameState:
         g._attacks = self._attacks
         g._produce = self._produce
         grid: list[Unit | None] = [None] * len(self._grid)
+        occ = bytearray(self.terrain)
         by_id: dict[int, Unit] = {}
         units = []
         counts = [0] * len(self.res)
+        owned: list[list[Unit]] = [[] for _ in self.res]
+        neutral: list[Unit] = []
         for u in self.units:
             if keep is not None and not keep(u):
                 continue
             v = copy_unit(u)
             units.append(v)
-            grid[v._x + v._y * w] = v
+            (owned[v._player] if v._player >= 0 else neutral).append(v)
+            c = v._x + v._y * w
+            grid[c] = v
+            occ[c] = 1
             by_id[v._id] = v
             if v._player >= 0:
                 counts[v._player] += 1
         g.units = units
+        g._owned = owned
+        g._neutral = neutral
         g._grid = grid
+        g._occ = occ
         g._by_id = by_id
         g._counts = counts
         busy = [0] * len(self.res)

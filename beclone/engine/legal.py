@@ -36,7 +36,7 @@ Legal actions (microRTS's ``Unit.getUnitActions`` / ``canExecuteAction``)
 Reservations (microRTS's ``ResourceUsage``)
 -------------------------------------------
 
-``usage(gs, unit, action) -> (cell, cost)``
+``usage(gs, unit, action) -> (cell, cost)`` (``usage_of(unit, action, width, utt)`` without a game)
     what an action reserves: the target cell of a move or produce (microRTS's
     raw ``x + dx + (y + dy) * width``, so an off-board target of an illegal
     action still names some number) or None, and a production's cost.
@@ -74,6 +74,16 @@ MOVE_ACTIONS = tuple(UnitAction(MOVE, d) for d in range(4))
 HARVEST_ACTIONS = tuple(UnitAction(HARVEST, d) for d in range(4))
 RETURN_ACTIONS = tuple(UnitAction(RETURN, d) for d in range(4))
 WAIT_ACTIONS = tuple(UnitAction(NONE, n) for n in range(256))
+WAIT10 = WAIT_ACTIONS[10]
+_BIT = (1, 2, 4, 8)
+
+
+def _by_mask(per_direction: Sequence[UnitAction]) -> tuple[tuple[UnitAction, ...], ...]:
+    """For each set of directions (bit d for direction d), the actions of those directions in direction order."""
+    return tuple(tuple(per_direction[d] for d in range(4) if mask & _BIT[d]) for mask in range(16))
+
+
+MOVES_BY_MASK = _by_mask(MOVE_ACTIONS)
 
 
 class UnitOptions(NamedTuple):
@@ -110,11 +120,15 @@ def attack_table(width: int, height: int) -> tuple[UnitAction, ...]:
 
 
 @lru_cache(maxsize=16)
-def produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, UnitType, tuple[UnitAction, ...]], ...], ...]:
-    """Per type ID, for each type it produces in ``produces`` order: (cost, type, the produce action per direction)."""
+def produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, UnitType, tuple], ...], ...]:
+    """Per type ID, for each type it produces in ``produces`` order: (cost, type, the produce actions by direction set).
+
+    The third item, indexed by a set of directions (bit d for direction d),
+    gives the produce actions toward those directions in direction order.
+    """
     return tuple(
         tuple(
-            (utt[name].cost, utt[name], tuple(UnitAction(PRODUCE, d, -1, -1, name) for d in range(4)))
+            (utt[name].cost, utt[name], _by_mask([UnitAction(PRODUCE, d, -1, -1, name) for d in range(4)]))
             for name in ut.produces
         )
         for ut in utt.types
@@ -147,49 +161,59 @@ def legal_actions(gs: GameState, unit: Unit, none_duration: int = 10) -> list[Un
     ut = unit._type
     me = unit._player
     grid = gs._grid
-    w = gs.width
-    nbrs = gs._nbrs[unit._x + unit._y * w]
-    out: list[UnitAction] = []
-    if ut.can_attack:
-        attacks = gs._attacks
-        if ut.attack_range == 1:
-            for _, c in nbrs:
-                o = grid[c]
-                if o is not None and o._player >= 0 and o._player != me:
-                    out.append(attacks[c])
-        else:
-            x, y = unit._x, unit._y
-            r2 = ut.attack_range * ut.attack_range
-            for o in gs.units:
-                if o._player < 0 or o._player == me:
-                    continue
-                dx, dy = o._x - x, o._y - y
-                if dx * dx + dy * dy <= r2:
-                    out.append(attacks[o._x + o._y * w])
-    if ut.can_harvest:
-        if unit._res == 0:
-            for d, c in nbrs:
-                o = grid[c]
-                if o is not None and o._type.is_resource:
-                    out.append(HARVEST_ACTIONS[d])
-        else:
-            for d, c in nbrs:
-                o = grid[c]
-                if o is not None and o._type.is_stockpile and o._player == me:
-                    out.append(RETURN_ACTIONS[d])
     terrain = gs.terrain
-    open_dirs = [d for d, c in nbrs if terrain[c] == 0 and grid[c] is None]
-    if open_dirs:
+    out: list[UnitAction] = []
+    opened = 0  # bit d set: the neighbour in direction d is open
+    gathered = None  # harvests or returns: listed after every attack
+    melee = ut.can_attack and ut.attack_range == 1
+    harvester = ut.can_harvest
+    empty = unit._res == 0
+    for d, c in gs._nbrs[unit._x + unit._y * gs.width]:
+        o = grid[c]
+        if o is None:
+            if not terrain[c]:
+                opened |= _BIT[d]
+            continue
+        op = o._player
+        if melee and op >= 0 and op != me:
+            out.append(gs._attacks[c])
+        if harvester:
+            if empty:
+                if o._type.is_resource:
+                    if gathered is None:
+                        gathered = [HARVEST_ACTIONS[d]]
+                    else:
+                        gathered.append(HARVEST_ACTIONS[d])
+            elif op == me and o._type.is_stockpile:
+                if gathered is None:
+                    gathered = [RETURN_ACTIONS[d]]
+                else:
+                    gathered.append(RETURN_ACTIONS[d])
+    if not melee and ut.can_attack:
+        attacks = gs._attacks
+        x, y = unit._x, unit._y
+        r2 = ut.attack_range * ut.attack_range
+        w = gs.width
+        for o in gs.units:
+            op = o._player
+            if op < 0 or op == me:
+                continue
+            dx, dy = o._x - x, o._y - y
+            if dx * dx + dy * dy <= r2:
+                out.append(attacks[o._x + o._y * w])
+    if gathered is not None:
+        out += gathered
+    if opened:
         if ut.produces:
             money = gs.res[me]
-            for cost, _, acts in gs._produce[ut.id]:
+            for cost, _, by_mask in gs._produce[ut.id]:
                 if money >= cost:
-                    for d in open_dirs:
-                        out.append(acts[d])
+                    out += by_mask[opened]
         if ut.can_move:
-            for d in open_dirs:
-                out.append(MOVE_ACTIONS[d])
-    if type(none_duration) is int and 0 <= none_duration < 256:
+            out += MOVES_BY_MASK[opened]
+    if none_duration == 10:
+        out.append(WAIT10)
+    elif type(none_duration) is int and 0 <= none_duration < 256:
         out.append(WAIT_ACTIONS[none_duration])
     else:
         out.append(UnitAction(NONE, none_duration))
@@ -316,6 +340,18 @@ def usage(gs: GameState, unit: Unit, action: UnitAction) -> tuple[int | None, in
     return None, 0
 
 
+def usage_of(unit: Unit, action: UnitAction, width: int, utt: UnitTypeTable) -> tuple[int | None, int]:
+    """:func:`usage` on a board of ``width`` columns with the unit-type table ``utt`` (no game needed)."""
+    t = action.type
+    if t == MOVE:
+        d = action.parameter
+        return unit._x + DX[d] + (unit._y + DY[d]) * width, 0
+    if t == PRODUCE:
+        d = action.parameter
+        return unit._x + DX[d] + (unit._y + DY[d]) * width, utt[action.unit_type].cost
+    return None, 0
+
+
 class ResourceUsage:
     """Reserved cells and money per player: microRTS's ``ResourceUsage``.
 
@@ -331,6 +367,9 @@ class ResourceUsage:
     * :meth:`admits` is ``action.consistentWith(self)`` (the money test for
       every player with money in the ledger): ``isUnitActionAllowed``,
       RandomBiasedAI and gym-microrts's ``fromVectorAction``.
+
+    :meth:`try_fit` and :meth:`try_admit` test and, when the action passes,
+    merge it in one call (the usual "if consistent, merge" of the reference).
     """
 
     __slots__ = ("cells", "money")
@@ -342,11 +381,9 @@ class ResourceUsage:
     @classmethod
     def of_pending(cls, gs: GameState, seen: Callable[[Unit], bool] | None = None) -> ResourceUsage:
         """The ledger of every pending action (of the units ``seen`` accepts, when given)."""
-        r = cls.__new__(cls)
         if seen is None:
-            r.cells = set(gs._reserved)
-            r.money = [sum(a.cost for a in d.values()) if d else 0 for d in gs._producing]
-            return r
+            return gs.resource_usage()
+        r = cls.__new__(cls)
         r.cells = {c for c, a in gs._reserved.items() if seen(a.unit)}
         r.money = [sum(a.cost for a in d.values() if seen(a.unit)) if d else 0 for d in gs._producing]
         return r
@@ -400,6 +437,40 @@ class ResourceUsage:
                 total = m + (cost if p == player else 0)
                 if total > 0 and total > money[p]:
                     return False
+        return True
+
+    def try_fit(self, cell: int | None, cost: int, player: int, money: Sequence[int]) -> bool:
+        """:meth:`fits`, and if so :meth:`add` the action's usage (microRTS's "if consistent, merge")."""
+        if cell is not None:
+            if cell in self.cells:
+                return False
+            if cost:
+                total = self.money[player] + cost
+                if total > 0 and total > money[player]:
+                    return False
+                self.money[player] += cost
+            self.cells.add(cell)
+        elif cost:
+            total = self.money[player] + cost
+            if total > 0 and total > money[player]:
+                return False
+            self.money[player] += cost
+        return True
+
+    def try_admit(self, cell: int | None, cost: int, player: int, money: Sequence[int]) -> bool:
+        """:meth:`admits`, and if so :meth:`add` the action's usage."""
+        if cell is not None and cell in self.cells:
+            return False
+        used = self.money
+        for p, m in enumerate(used):
+            if m:
+                total = m + (cost if p == player else 0)
+                if total > 0 and total > money[p]:
+                    return False
+        if cell is not None:
+            self.cells.add(cell)
+        if cost:
+            used[player] += cost
         return True
 
     def __eq__(self, other: object) -> bool:

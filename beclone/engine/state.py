@@ -135,16 +135,16 @@ class Assignment:
 
     __slots__ = ("unit", "action", "time", "seq", "finish", "live", "cell", "cost", "batch")
 
-    def __init__(self, unit: Unit, action: UnitAction, time: int, seq: int):
+    def __init__(self, unit: Unit, action: UnitAction, time: int, seq: int, finish: int = 0, batch: int = 0):
         self.unit = unit
         self.action = action
         self.time = time
         self.seq = seq
-        self.finish = 0
+        self.finish = finish
         self.live = True
         self.cell = -1  # reserved cell, -1 for none
         self.cost = 0  # reserved money
-        self.batch = 0
+        self.batch = batch
 
     def __repr__(self) -> str:
         return f"Assignment(unit={self.unit.id}, {self.action}@{self.time})"

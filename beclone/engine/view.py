@@ -114,15 +114,28 @@ class View:
         self._refresh()
         return self._cache
 
+    def units_of(self, player: int) -> list[Unit]:
+        """The (visible) units of ``player`` (-1: the resource piles) in unit-list order (a fresh list)."""
+        got = self._gs.units_of(player)
+        if not self._partial or player == self._player:
+            return got
+        self._refresh()
+        vis = self._vis if self._vis is not None else self._visibility()
+        w = self._gs.width
+        return [u for u in got if vis[u._x + u._y * w]]
+
     def my_units(self) -> list[Unit]:
-        return [u for u in self.units if u._player == self.player]
+        return self.units_of(self._player)
 
     def enemy_units(self) -> list[Unit]:
+        players = len(self._gs.res)
+        if players == 2:
+            return self.units_of(1 - self._player)
         me = self.player
         return [u for u in self.units if u._player >= 0 and u._player != me]
 
     def resource_units(self) -> list[Unit]:
-        return [u for u in self.units if u._type.is_resource]
+        return [u for u in self.units_of(-1) if u._type.is_resource]
 
     def visible(self, x: int, y: int) -> bool:
         if not self.partial:
@@ -189,6 +202,8 @@ class View:
         as in microRTS's ``PartiallyObservableGameState``. Every reservation
         query of the view answers from this ledger.
         """
+        if not self._partial:
+            return self._gs.resource_usage()
         return self._ledger().copy()
 
     def _ledger(self) -> ResourceUsage:
@@ -210,6 +225,17 @@ class View:
         if gs.is_wall(x, y) or self.unit_at(x, y) is not None:
             return False
         return x + y * gs.width not in self._ledger().cells
+
+    def occupancy(self) -> bytearray:
+        """Per cell, 1 where a wall or a (visible) unit is, else 0 (a fresh bytearray; microRTS's ``getAllFree`` negated)."""
+        gs = self._gs
+        if not self._partial:
+            return gs.occupancy()
+        occ = bytearray(gs.terrain)
+        w = gs.width
+        for u in self.units:
+            occ[u._x + u._y * w] = 1
+        return occ
 
     def reserved_cells(self) -> set[int]:
         """Cells targeted by the (visible) pending moves and produces (a fresh set)."""
