@@ -1,35 +1,46 @@
-"""Env speed: steps per second of :class:`beclone.env.vector.VecEnv` with random masked actions.
+"""Env speed: agent rows stepped per second with random masked actions, beside gym-microrts 0.6.0 in the same run.
 
-Every step builds every row's observation and flat mask, samples a uniformly
-random action allowed by each row's mask (:func:`beclone.env.vector.sample_masked`),
-decodes and issues it, runs the bot if any, cycles the games and computes the
-rewards. Configurations, for each representation:
+Every step reads every row's observation and mask, samples a uniformly random
+action allowed by each row's mask (per component, as
+:func:`beclone.env.sample_masked` draws), decodes and issues it, runs the bot
+if any, cycles the games and computes the rewards. Workloads:
 
-==============  ==============================  ==========================  ================
- name            map                             games                       rows per step
-==============  ==============================  ==========================  ================
- selfplay-4      16x16/basesWorkers16x16         4 self-play games           8
- selfplay-8      16x16/basesWorkers16x16         8 self-play games           16
- bots-8          8x8/basesWorkers8x8             8 games vs WorkerRush       8
-==============  ==============================  ==========================  ================
+=============  ==========================================  ==========================  =====  =======================
+ name           path                                        games                       rows   gym-microrts side
+=============  ==========================================  ==========================  =====  =======================
+ parallel-16    ``parallel_env(...).step``, 16x16           1 self-play game            2      2 self-play envs
+ parallel-8     the same on ``8x8/basesWorkers8x8``         1 self-play game            2      2 self-play envs, 8x8
+ supersuit-8    SuperSuit ``pettingzoo_env_to_vec_env_v1``  8 self-play games, 16x16    16     8 self-play envs
+                + ``concat_vec_envs_v1`` over the env
+ selfplay-4     ``VecEnv``, 16x16                           4 self-play games           8      8 self-play envs
+ selfplay-8     ``VecEnv``, 16x16                           8 self-play games           16     16 self-play envs
+ bots-8         ``VecEnv``, 8x8, vs WorkerRush              8 games                     8      8 envs vs workerRushAI
+=============  ==========================================  ==========================  =====  =======================
 
-gym-microrts 0.6.0 counts a row as one "env" (``num_selfplay_envs=8`` is 4
-games, 8 rows), so ``rows/s`` compares with its figures: about 14.8k env
-steps/s for 8 self-play envs on 16x16 and 4k vs scripted bots on 8x8 on a
-2-core machine. ``cycles/s`` counts game cycles. ``env %`` is the share of
-the time spent in ``VecEnv.step`` (the rest is the sampling of actions).
+16x16 is ``16x16/basesWorkers16x16.xml``. A row is one agent of one game (a
+gym-microrts "env"), so ``rows/s`` is agent-steps per second; ``cycles/s``
+counts game cycles; ``env %`` is the share of the time spent inside the env's
+``step`` (the rest is the sampling of actions and, for ``parallel_env``, the
+flattening of the per-agent dicts).
+
+``--gym-microrts-python PATH`` runs ``benchmarks/gym_microrts_env.py`` under
+that Python (one with gym-microrts 0.6.0 and Java; its docstring says how to
+install it) for the GridNet rows, once with ``MicroRTSGridModeVecEnv`` and
+once with ``MicroRTSGridModeSharedMemVecEnv``, and prints the faster one's
+figures: ``gm rows/s`` (its own sampling included, the same sampler) and
+``gm env rows/s`` (the time inside its ``step`` and ``get_action_mask``
+only). ``ratio`` divides our ``rows/s`` (sampling included) by ``gm env
+rows/s``: the comparison least favourable to us.
 
 Usage::
 
-    python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only selfplay-4 ...] [--repeat 1] [--profile]
+    python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only parallel-16 ...] [--repr gridnet global]
+                              [--repeat 1] [--profile] [--gym-microrts-python PATH] [--mask-layout flat|tuple]
 
 ``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
-shared machine; ``--repeat N`` runs each configuration N times and keeps the
-run with the best CPU-time figure. ``--profile`` prints the top functions by
-own time for each configuration;
-``--supersuit`` adds ``supersuit-4``: the same 4 self-play games on 16x16
-through SuperSuit's ``pettingzoo_env_to_vec_env_v1`` + ``concat_vec_envs_v1``
-over the PettingZoo env (masks as tuples of per-component arrays).
+shared machine; ``--repeat N`` runs each of our workloads N times and keeps
+the run with the best CPU-time figure. ``--profile`` prints the top functions
+by own time for each of our workloads.
 """
 
 from __future__ import annotations
@@ -37,7 +48,10 @@ from __future__ import annotations
 import argparse
 import cProfile
 import io
+import json
+import os
 import pstats
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -47,23 +61,43 @@ if __package__ in (None, ""):
 
 import numpy as np
 
-from beclone.env.vector import VecEnv, sample_masked
+import beclone.env as benv
+from beclone.env.vector import VecEnv
 
+try:
+    from beclone.env import sample_masked
+except ImportError:  # an older layout of the package
+    from beclone.env.vector import sample_masked
+
+MAP16 = "16x16/basesWorkers16x16.xml"
+MAP8 = "8x8/basesWorkers8x8.xml"
+# name: (kind, map, games, opponent)
 CONFIGS = {
-    "selfplay-4": ("16x16/basesWorkers16x16.xml", 4, None),
-    "selfplay-8": ("16x16/basesWorkers16x16.xml", 8, None),
-    "bots-8": ("8x8/basesWorkers8x8.xml", 8, "WorkerRush"),
+    "parallel-16": ("parallel", MAP16, 1, None),
+    "parallel-8": ("parallel", MAP8, 1, None),
+    "supersuit-8": ("supersuit", MAP16, 8, None),
+    "selfplay-4": ("vector", MAP16, 4, None),
+    "selfplay-8": ("vector", MAP16, 8, None),
+    "bots-8": ("vector", MAP8, 8, "WorkerRush"),
 }
-GYM_MICRORTS = {"selfplay-4": 14_800, "selfplay-8": 14_800, "bots-8": 4_000}
+# name: gym-microrts driver arguments (its envs are agent rows)
+GYM_MICRORTS = {
+    "parallel-16": ["--map", "maps/" + MAP16, "--selfplay-envs", "2"],
+    "parallel-8": ["--map", "maps/" + MAP8, "--selfplay-envs", "2"],
+    "supersuit-8": ["--map", "maps/" + MAP16, "--selfplay-envs", "8"],
+    "selfplay-4": ["--map", "maps/" + MAP16, "--selfplay-envs", "8"],
+    "selfplay-8": ["--map", "maps/" + MAP16, "--selfplay-envs", "16"],
+    "bots-8": ["--map", "maps/" + MAP8, "--selfplay-envs", "0", "--bot-envs", "8", "--bot", "workerRushAI"],
+}
+DRIVER = Path(__file__).resolve().parent / "gym_microrts_env.py"
 
 
-def run(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
-    map_name, games, opponent = CONFIGS[name]
-    venv = VecEnv(map_name, num_envs=games, representation=rep, opponent=opponent, max_cycles=2000, seed=seed)
-    rng = np.random.default_rng(seed)
-    obs, masks = venv.reset(seed=seed)
-    for _ in range(20):  # warm-up
-        obs, masks, *_ = venv.step(sample_masked(rng, masks, venv.action_nvec))
+def _flat(mask) -> np.ndarray:
+    return np.concatenate(mask) if isinstance(mask, tuple) else mask
+
+
+def _timed(step, sample, steps: int, profile: bool) -> tuple[float, float, float, int, str]:
+    """Run ``steps`` of ``step(sample())``; (wall, cpu, time inside step, episodes, profile text)."""
     prof = cProfile.Profile() if profile else None
     env_time = 0.0
     episodes = 0
@@ -72,64 +106,138 @@ def run(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
     if prof:
         prof.enable()
     for _ in range(steps):
-        a = sample_masked(rng, masks, venv.action_nvec)
+        a = sample()
         s = time.perf_counter()
-        obs, masks, rewards, dones, infos = venv.step(a)
+        episodes += step(a)
         env_time += time.perf_counter() - s
-        episodes += len(infos["episodes"])
     if prof:
         prof.disable()
     wall = time.perf_counter() - t0
     cpu = time.process_time() - c0
-    venv.close()
-    out = {
-        "config": name,
-        "repr": rep,
-        "rows": venv.num_rows,
-        "rows/s": venv.num_rows * steps / wall,
-        "rows/cpu-s": venv.num_rows * steps / cpu,
-        "cycles/s": games * steps / wall,
-        "env %": 100.0 * env_time / wall,
-        "episodes": episodes,
-    }
+    text = ""
     if prof:
         buf = io.StringIO()
         pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(25)
-        out["profile"] = buf.getvalue()
-    return out
+        text = buf.getvalue()
+    return wall, cpu, env_time, episodes, text
 
 
-def run_supersuit(rep: str, steps: int, seed: int) -> dict:
-    """4 self-play games on 16x16 through SuperSuit (``supersuit_vec_env``), for comparison."""
-    from beclone.env.vector import supersuit_vec_env
+def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
+    _, map_name, games, opponent = CONFIGS[name]
+    venv = VecEnv(map_name, num_envs=games, representation=rep, opponent=opponent, max_cycles=2000, seed=seed)
+    rng = np.random.default_rng(seed)
+    state = {}
+    state["obs"], state["masks"] = venv.reset(seed=seed)
+    for _ in range(20):  # warm-up
+        state["obs"], state["masks"], *_ = venv.step(sample_masked(rng, state["masks"], venv.action_nvec))
 
-    venv = supersuit_vec_env(4, map=CONFIGS["selfplay-4"][0], representation=rep, max_cycles=2000)
+    def sample():
+        return sample_masked(rng, state["masks"], venv.action_nvec)
+
+    def step(a):
+        state["obs"], state["masks"], rewards, dones, infos = venv.step(a)
+        return len(infos["episodes"])
+
+    wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
+    venv.close()
+    return _figures(name, rep, venv.num_rows, games, steps, wall, cpu, env_time, episodes, text)
+
+
+def run_parallel(name: str, rep: str, steps: int, seed: int, profile: bool, layout: str | None) -> dict:
+    """One self-play game through ``parallel_env(...).step``, as a PettingZoo user steps it."""
+    _, map_name, games, _ = CONFIGS[name]
+    kw = {} if layout is None else {"mask_layout": layout}
+    env = benv.parallel_env(map=map_name, representation=rep, max_cycles=2000, **kw)
+    nvec = env.action_space(env.possible_agents[0]).nvec
+    rng = np.random.default_rng(seed)
+    state = {"episodes": 0}
+    state["obs"], _ = env.reset(seed=seed)
+
+    def sample():
+        obs = state["obs"]
+        masks = np.stack([_flat(obs[a]["action_mask"]) for a in env.possible_agents])
+        acts = sample_masked(rng, masks, nvec)
+        return {a: acts[i] for i, a in enumerate(env.possible_agents)}
+
+    def step(a):
+        obs, rewards, terms, truncs, infos = env.step(a)
+        for o in obs.values():
+            o["observation"]  # noqa: B018 - read, as a learner reads it
+        if not env.agents:
+            obs, _ = env.reset()
+            state["obs"] = obs
+            return 1
+        state["obs"] = obs
+        return 0
+
+    for _ in range(20):  # warm-up
+        step(sample())
+    wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
+    env.close()
+    return _figures(name, rep, len(env.possible_agents), games, steps, wall, cpu, env_time, episodes, text)
+
+
+def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, layout: str | None) -> dict:
+    """8 self-play games on 16x16 through SuperSuit's vector constructors, as the README's recipe builds them."""
+    import supersuit as ss
+
+    _, map_name, games, _ = CONFIGS[name]
+    kw = {} if layout is None else {"mask_layout": layout}
+    venv = ss.pettingzoo_env_to_vec_env_v1(benv.parallel_env(map=map_name, representation=rep, max_cycles=2000, **kw))
+    venv = ss.concat_vec_envs_v1(venv, games, num_cpus=0, base_class="gymnasium")
     nvec = venv.action_space.nvec
     rng = np.random.default_rng(seed)
-    obs, _ = venv.reset(seed=seed)
-    t0 = time.perf_counter()
-    c0 = time.process_time()
-    env_time = 0.0
-    for _ in range(steps):
-        masks = np.concatenate(obs["action_mask"], axis=1).astype(bool)
-        a = sample_masked(rng, masks, nvec)
-        s = time.perf_counter()
-        obs, *_ = venv.step(a)
-        env_time += time.perf_counter() - s
-    wall = time.perf_counter() - t0
-    cpu = time.process_time() - c0
+    state = {}
+    state["obs"], _ = venv.reset(seed=seed)
+
+    def sample():
+        m = state["obs"]["action_mask"]
+        masks = np.concatenate(m, axis=1) if isinstance(m, tuple) else m
+        return sample_masked(rng, masks, nvec)
+
+    def step(a):
+        state["obs"], rewards, terms, truncs, infos = venv.step(a)
+        return int(np.sum(terms | truncs))
+
+    for _ in range(10):  # warm-up
+        step(sample())
+    wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
     venv.close()
-    rows = venv.num_envs
-    return {
-        "config": "supersuit-4",
+    return _figures(name, rep, venv.num_envs, games, steps, wall, cpu, env_time, episodes, text)
+
+
+def _figures(name, rep, rows, games, steps, wall, cpu, env_time, episodes, text) -> dict:
+    out = {
+        "config": name,
         "repr": rep,
         "rows": rows,
         "rows/s": rows * steps / wall,
         "rows/cpu-s": rows * steps / cpu,
-        "cycles/s": 4 * steps / wall,
+        "cycles/s": games * steps / wall,
         "env %": 100.0 * env_time / wall,
-        "episodes": 0,
+        "episodes": episodes,
     }
+    if text:
+        out["profile"] = text
+    return out
+
+
+def gym_microrts(python: str, name: str, steps: int, seed: int) -> dict | None:
+    """gym-microrts's figures for a workload: the faster of its two GridNet vec envs (None if it fails)."""
+    best = None
+    for kind in ("plain", "shared"):
+        cmd = [python, str(DRIVER), "--env", kind, "--steps", str(steps), "--seed", str(seed), *GYM_MICRORTS[name]]
+        env = dict(os.environ)
+        env.pop("PYTHONPATH", None)
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        lines = [ln for ln in p.stdout.splitlines() if ln.startswith("{")]
+        if p.returncode != 0 or not lines:
+            print(f"gym-microrts ({kind}) failed for {name}: {p.stderr.strip().splitlines()[-1:]}", file=sys.stderr)
+            continue
+        r = json.loads(lines[-1])
+        if best is None or r["env rows/s"] > best["env rows/s"]:
+            best = r
+    return best
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -138,33 +246,45 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--only", nargs="*", default=list(CONFIGS), choices=list(CONFIGS))
     ap.add_argument("--repr", nargs="*", default=["gridnet", "global"], choices=["gridnet", "global"])
-    ap.add_argument("--repeat", type=int, default=1, help="runs per configuration; the best CPU-time run is shown")
+    ap.add_argument("--repeat", type=int, default=1, help="runs per workload; the best CPU-time run is shown")
     ap.add_argument("--profile", action="store_true")
-    ap.add_argument("--supersuit", action="store_true", help="also time 4 self-play games through SuperSuit")
+    ap.add_argument("--mask-layout", choices=["flat", "tuple"], default=None, help="parallel_env's mask_layout")
+    ap.add_argument("--gym-microrts-python", default="", help="a Python with gym-microrts 0.6.0, for its columns")
     args = ap.parse_args(argv)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average at start: {load:.2f} on {os.cpu_count()} cores; steps {args.steps}, seed {args.seed}")
     print(
-        f"{'config':<11} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} "
-        f"{'env %':>6} {'episodes':>8} {'gym-microrts':>12} {'ratio':>6}"
+        f"{'config':<12} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
+        f"{'episodes':>8} {'gm rows/s':>10} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6}"
     )
     for name in args.only:
+        kind = CONFIGS[name][0]
+        ref = None
+        if args.gym_microrts_python and "gridnet" in args.repr:
+            ref = gym_microrts(args.gym_microrts_python, name, args.steps, args.seed)
         for rep in args.repr:
-            runs = [run(name, rep, args.steps, args.seed, args.profile) for _ in range(max(1, args.repeat))]
+            runs = []
+            for _ in range(max(1, args.repeat)):
+                if kind == "vector":
+                    runs.append(run_vector(name, rep, args.steps, args.seed, args.profile))
+                elif kind == "parallel":
+                    runs.append(run_parallel(name, rep, args.steps, args.seed, args.profile, args.mask_layout))
+                else:
+                    steps = max(1, args.steps // 4)
+                    runs.append(run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout))
             r = max(runs, key=lambda x: x["rows/cpu-s"])
-            ref = GYM_MICRORTS[name]
+            gm = ref if rep == "gridnet" else None
+            cols = "" if gm is None else f"{gm['rows/s']:>10.0f} {gm['env rows/s']:>13.0f} {gm['env']:>23}"
+            ratio = "" if gm is None else f"{r['rows/s'] / gm['env rows/s']:>6.2f}"
             print(
-                f"{r['config']:<11} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
-                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {ref:>12} {r['rows/s'] / ref:>6.2f}"
+                f"{r['config']:<12} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
+                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>48} {ratio:>6}",
+                flush=True,
             )
             if "profile" in r:
                 print(r["profile"])
-    if args.supersuit:
-        for rep in args.repr:
-            r = run_supersuit(rep, max(1, args.steps // 4), args.seed)
-            print(
-                f"{r['config']:<11} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
-                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {'':>8} {GYM_MICRORTS['selfplay-4']:>12} "
-                f"{r['rows/s'] / GYM_MICRORTS['selfplay-4']:>6.2f}"
-            )
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average at end: {load:.2f}")
     return 0
 
 
