@@ -1,17 +1,41 @@
-"""The game loop of two policies on the engine.
+"""The one game loop: two seats on the engine, a cycle at a time; every face plays its games through it.
 
-Each cycle both policies see the same state (player 0 does not see player 1's
-new orders, nor the other way round), then player 0's actions are issued, then
-player 1's, then the cycle runs; the game stops at game over or at the cycle
-limit, exactly as microRTS's ``Game`` loop.
+:class:`Match` is one game. Its :meth:`Match.cycle_step` is the loop's body,
+and ``beclone play``, tournaments (:func:`play_match`), ``parallel_env``,
+``VecEnv``, demonstration recording and the evaluations all call it, so a
+rule of the loop lives here once:
 
-Faults end the game against the faulty player, as in microRTS's tournaments:
-a policy that raises (``crash``), returns something that is not a list of
-``(unit_id, UnitAction)`` pairs or, with ``strict``, commands units that are
-not its own (``invalid``), or takes longer than ``time_budget`` seconds plus
-a 20 ms tolerance for one decision (``timeout``). Illegal actions, actions for
-dead or busy units are not faults: the engine handles them as the reference
-does and they are counted per player.
+1. seats played by a policy decide, each on its own view of the same state
+   (player 0 does not see player 1's new orders, nor the other way round);
+2. seat 0's commands are issued, then seat 1's; a seat given by the caller
+   (a learner's decoded action, a recorder's filtered commands) is asked for
+   its commands at its turn, so seat 1's decoding sees seat 0's reservations,
+   as in gym-microrts;
+3. the cycle runs; the game ends at game over or at the cycle limit, exactly
+   as microRTS's ``Game`` loop.
+
+**Seeds.** ``seed`` seeds the game's generator (random damage, cancel-random)
+and, by one rule, :func:`player_seed`, the view of each player
+(``seed * 2 + 1 + player``), from which a policy's ``rng`` is re-seeded at
+reset. The same seed therefore plays the same game whichever face runs it.
+
+**Skipping.** A policy marked ``acts_only_when_idle`` is asked only in cycles
+where it has an idle unit, and when every seat is such a policy and nobody is
+idle the clock jumps straight to the next cycle in which an action finishes;
+both only while nothing watches every cycle (no trace, no ``on_cycle``), and
+both leave exactly the same game.
+
+**Faults** end the game against the faulty player, as in microRTS's
+tournaments: a policy that raises (``crash``), returns something that is not
+a list of ``(unit_id, UnitAction)`` pairs or, with ``strict``, commands units
+that are not its own (``invalid``), or takes longer than ``time_budget``
+seconds plus a 20 ms tolerance for one decision (``timeout``). Illegal
+actions, actions for dead or busy units are not faults: the engine handles
+them as the reference does and they are counted per player.
+
+**The game's digest.** Every command that enters the game passes through one
+method, :meth:`Match.record`, with the cycle and the seat; a per-game digest
+of both players' actions belongs there, so that every face gets the same one.
 """
 
 from __future__ import annotations
@@ -23,13 +47,15 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from beclone.engine.actions import UnitAction
-from beclone.engine.game import GameState
+from beclone.engine.game import GameState, IssueReport
 from beclone.engine.maps import GameMap, load_map
 from beclone.engine.trace import TraceWriter
 from beclone.engine.view import View
 from beclone.policy import PolicyLike, policy_name
 
 TIMEOUT_TOLERANCE_S = 0.020
+#: The orders a caller gives a seat for one cycle (see :meth:`Match.cycle_step`).
+Orders = list | Callable[[int], list] | None
 REASONS = ("elimination", "time_limit", "crash", "timeout", "invalid")
 
 
@@ -98,6 +124,220 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
     return out
 
 
+def player_seed(game_seed: int, player: int) -> int:
+    """The seed of ``player``'s view in the game seeded ``game_seed``: the one rule every face uses."""
+    return game_seed * 2 + 1 + player
+
+
+class Match:
+    """One game between two seats on the engine (see the module docstring).
+
+    ``policies[p]`` plays seat ``p``, or is ``None`` for a seat whose commands
+    the caller gives each cycle (a learner, a recorder). With ``events`` the
+    engine's events of each cycle are kept in :attr:`events` (the env's
+    rewards read them). ``trace`` writes a golden-format trace; ``on_cycle``
+    is called with the game after every cycle.
+    """
+
+    def __init__(
+        self,
+        game_map: GameMap | str,
+        policies: tuple[PolicyLike | None, PolicyLike | None] | list,
+        *,
+        max_cycles: int = 3000,
+        utt: int = 2,
+        conflicts: str | int = "cancel-both",
+        seed: int = 0,
+        partial: bool = False,
+        time_budget: float | None = None,
+        strict: bool = True,
+        trace: str | None = None,
+        on_cycle: Callable[[GameState], None] | None = None,
+        names: tuple[str, str] | None = None,
+        events: bool = False,
+    ):
+        self.map = load_map(game_map) if isinstance(game_map, str) else game_map
+        self.seed = int(seed)
+        self.max_cycles = int(max_cycles)
+        self.time_budget = time_budget
+        self.strict = strict
+        self.on_cycle = on_cycle
+        self.policies = tuple(policies)
+        self.names = names or tuple(policy_name(p) if p is not None else "learner" for p in self.policies)
+        self.gs = gs = self.map.new_game(utt, conflicts, self.seed)
+        self.views = tuple(View(gs, p, partial, player_seed(self.seed, p)) for p in (0, 1))
+        self.events: list | None = [] if events else None
+        self._events = events
+        self.reports: list[IssueReport | None] = [None, None]
+        self.quiet = False
+        self.fault: _Fault | None = None
+        self.over = False
+        self._dec_n = [0, 0]
+        self._dec_sum = [0.0, 0.0]
+        self._dec_max = [0.0, 0.0]
+        self._writer = TraceWriter(trace) if trace else None
+        watched = self._writer is not None or on_cycle is not None
+        self._idle_only = tuple(
+            not watched and p is not None and bool(getattr(p, "acts_only_when_idle", False)) for p in self.policies
+        )
+        self._jump = all(self._idle_only)
+        try:
+            for p in (0, 1):
+                pol = self.policies[p]
+                if pol is None:
+                    continue
+                try:
+                    pol.reset(p, self.views[p])
+                except Exception as e:
+                    raise _Fault(p, "crash", f"reset() raised {type(e).__name__}: {e}") from e
+            if self._writer:
+                self._writer.init(gs)
+        except _Fault as f:
+            self._end(f)
+
+    # ------------------------------------------------------------------ loop
+    def decide(self, seat: int) -> list[tuple[int, UnitAction]]:
+        """Ask seat ``seat``'s policy for its commands (timed, validated; a fault raises ``_Fault``)."""
+        gs = self.gs
+        t0 = _time.perf_counter()
+        try:
+            raw = self.policies[seat].act(self.views[seat])
+        except Exception as e:
+            tb = traceback.format_exception_only(type(e), e)[-1].strip()
+            raise _Fault(seat, "crash", f"act() raised at t={gs.time}: {tb}") from e
+        dt = _time.perf_counter() - t0
+        self._dec_n[seat] += 1
+        self._dec_sum[seat] += dt
+        if dt > self._dec_max[seat]:
+            self._dec_max[seat] = dt
+        budget = self.time_budget
+        if budget is not None and dt > budget + TIMEOUT_TOLERANCE_S:
+            raise _Fault(
+                seat, "timeout", f"act() took {dt * 1000:.0f} ms at t={gs.time} (budget {budget * 1000:.0f} ms)"
+            )
+        return _validate(raw, seat, gs, self.strict)
+
+    def record(self, seat: int, commands: list) -> None:
+        """Every command entering the game passes here, once, before it is issued (see the module doc)."""
+        if self._writer:
+            self._writer.actions(self.gs.time, seat, commands)
+
+    def cycle_step(self, orders: tuple[Orders, Orders] = (None, None)) -> bool:
+        """Play one cycle; return whether the game has ended (game over, the cycle limit or a fault).
+
+        ``orders[p]`` for a seat without a policy: its commands, a list, or a
+        function of the seat called at the seat's turn to issue; ``None`` gives
+        it nothing. A seat with a policy ignores ``orders`` unless given a list
+        (what the caller decided for it, e.g. the expert's commands a recorder
+        filtered). After the call, :attr:`reports` holds each seat's
+        ``IssueReport`` (``None`` when nothing was issued), :attr:`quiet` says
+        whether the cycle was quiet (nothing issued, nothing finished: the board
+        is as before but the clock) and, with ``events``, :attr:`events` holds
+        the cycle's events.
+        """
+        if self.over:
+            return True
+        gs = self.gs
+        policies = self.policies
+        idle_only = self._idle_only
+        try:
+            if self._jump and gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
+                gs.skip_quiet_cycles(self.max_cycles - 1)
+            chosen: list = [orders[0], orders[1]]
+            for p in (0, 1):
+                if policies[p] is not None and not isinstance(chosen[p], list):
+                    if idle_only[p] and gs.idle_count(p) == 0:
+                        chosen[p] = []
+                    else:
+                        chosen[p] = self.decide(p)
+        except _Fault as f:
+            self._end(f)
+            return True
+        if self._events:
+            gs.events = self.events = []
+        reports = self.reports
+        for p in (0, 1):
+            cmds = chosen[p]
+            if cmds is not None and not isinstance(cmds, list):
+                cmds = cmds(p)
+            if cmds is None:
+                cmds = []
+            self.record(p, cmds)
+            reports[p] = gs.issue(p, cmds) if cmds else None
+        nxt = gs.next_completion()
+        self.quiet = reports[0] is None and reports[1] is None and (nxt is None or nxt > gs.time + 1)
+        over = gs.cycle()
+        if self._events:
+            gs.events = None
+        if self._writer:
+            self._writer.after_cycle(gs)
+        if self.on_cycle is not None:
+            self.on_cycle(gs)
+        if over or gs.time >= self.max_cycles:
+            self._end(None)
+            return True
+        return False
+
+    def play(self) -> MatchResult:
+        """Play to the end; the result."""
+        while not self.cycle_step():
+            pass
+        return self.result()
+
+    def _end(self, fault: _Fault | None) -> None:
+        self.over = True
+        self.fault = fault
+        if self._writer:
+            self._writer.close()
+            self._writer = None
+
+    def close(self) -> None:
+        """End a game left unfinished (its trace, if any, is written as far as it went)."""
+        if not self.over:
+            self._end(None)
+
+    # ---------------------------------------------------------------- result
+    def result(self) -> MatchResult:
+        """The game's result (a game not over yet reads as at the cycle limit)."""
+        gs = self.gs
+        fault = self.fault
+        if fault is not None:
+            winner, reason = 1 - fault.player, fault.reason
+        else:
+            winner = gs.winner()
+            reason = "elimination" if gs.gameover() else "time_limit"
+        players = []
+        for p in (0, 1):
+            s = gs.stats[p]
+            n = self._dec_n[p]
+            players.append(
+                PlayerSummary(
+                    name=self.names[p],
+                    harvested=s.harvested,
+                    returned=s.returned,
+                    produced=s.produced,
+                    lost=s.lost,
+                    killed=s.killed,
+                    illegal=s.illegal,
+                    invalid=s.invalid,
+                    decisions=n,
+                    mean_decision_ms=1000 * self._dec_sum[p] / n if n else 0.0,
+                    max_decision_ms=1000 * self._dec_max[p],
+                    produced_by_type=dict(s.produced_by_type),
+                )
+            )
+        return MatchResult(
+            map=self.map.name,
+            seed=self.seed,
+            winner=winner,
+            cycles=gs.time,
+            reason=reason,
+            players=players,
+            fault_player=fault.player if fault else -1,
+            fault=fault.message if fault else "",
+        )
+
+
 def play_match(
     game_map: GameMap | str,
     p0: PolicyLike,
@@ -114,103 +354,23 @@ def play_match(
     on_cycle: Callable[[GameState], None] | None = None,
     names: tuple[str, str] | None = None,
 ) -> MatchResult:
-    """Play one game between two policies and return its result.
-
-    ``seed`` seeds the game's generator (random damage, cancel-random) and the
-    per-player seeds that random policies read from their view.
-    """
-    gmap = load_map(game_map) if isinstance(game_map, str) else game_map
-    gs = gmap.new_game(utt, conflicts, seed)
-    policies = (p0, p1)
+    """Play one game between two policies and return its result (a :class:`Match` played to its end)."""
     names = names or (policy_name(p0), policy_name(p1))
-    views = (View(gs, 0, partial, seed * 2 + 1), View(gs, 1, partial, seed * 2 + 2))
-    dec_n = [0, 0]
-    dec_sum = [0.0, 0.0]
-    dec_max = [0.0, 0.0]
-    writer = TraceWriter(trace) if trace else None
-    skippable = all(getattr(p, "acts_only_when_idle", False) for p in policies)
-    fault: _Fault | None = None
-    try:
-        for p in (0, 1):
-            try:
-                policies[p].reset(p, views[p])
-            except Exception as e:
-                raise _Fault(p, "crash", f"reset() raised {type(e).__name__}: {e}") from e
-        if writer:
-            writer.init(gs)
-        gameover = gs.gameover() and False  # microRTS runs at least one cycle
-        while True:
-            if skippable and writer is None and on_cycle is None:
-                if gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
-                    gs.skip_quiet_cycles(max_cycles - 1)
-            chosen = []
-            for p in (0, 1):
-                t0 = _time.perf_counter()
-                try:
-                    raw = policies[p].act(views[p])
-                except Exception as e:
-                    tb = traceback.format_exception_only(type(e), e)[-1].strip()
-                    raise _Fault(p, "crash", f"act() raised at t={gs.time}: {tb}") from e
-                dt = _time.perf_counter() - t0
-                dec_n[p] += 1
-                dec_sum[p] += dt
-                if dt > dec_max[p]:
-                    dec_max[p] = dt
-                if time_budget is not None and dt > time_budget + TIMEOUT_TOLERANCE_S:
-                    raise _Fault(
-                        p,
-                        "timeout",
-                        f"act() took {dt * 1000:.0f} ms at t={gs.time} (budget {time_budget * 1000:.0f} ms)",
-                    )
-                chosen.append(_validate(raw, p, gs, strict))
-            if writer:
-                writer.actions(gs.time, 0, chosen[0])
-                writer.actions(gs.time, 1, chosen[1])
-            gs.issue(0, chosen[0])
-            gs.issue(1, chosen[1])
-            gameover = gs.cycle()
-            if writer:
-                writer.after_cycle(gs)
-            if on_cycle is not None:
-                on_cycle(gs)
-            if gameover or gs.time >= max_cycles:
-                break
-    except _Fault as f:
-        fault = f
-    finally:
-        if writer:
-            writer.close()
-    if fault is not None:
-        winner, reason = 1 - fault.player, fault.reason
-    else:
-        winner = gs.winner()
-        reason = "elimination" if gs.gameover() else "time_limit"
-    players = []
-    for p in (0, 1):
-        s = gs.stats[p]
-        players.append(
-            PlayerSummary(
-                name=names[p],
-                harvested=s.harvested,
-                returned=s.returned,
-                produced=s.produced,
-                lost=s.lost,
-                killed=s.killed,
-                illegal=s.illegal,
-                invalid=s.invalid,
-                decisions=dec_n[p],
-                mean_decision_ms=1000 * dec_sum[p] / dec_n[p] if dec_n[p] else 0.0,
-                max_decision_ms=1000 * dec_max[p],
-                produced_by_type=dict(s.produced_by_type),
-            )
-        )
-    return MatchResult(
-        map=gmap.name,
+    match = Match(
+        game_map,
+        (p0, p1),
+        max_cycles=max_cycles,
+        utt=utt,
+        conflicts=conflicts,
         seed=seed,
-        winner=winner,
-        cycles=gs.time,
-        reason=reason,
-        players=players,
-        fault_player=fault.player if fault else -1,
-        fault=fault.message if fault else "",
+        partial=partial,
+        time_budget=time_budget,
+        strict=strict,
+        trace=trace,
+        on_cycle=on_cycle,
+        names=names,
     )
+    try:
+        return match.play()
+    finally:
+        match.close()

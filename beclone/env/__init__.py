@@ -1,17 +1,27 @@
-"""The PettingZoo face of the engine: a two-player parallel env, its representations and a batched runner.
+"""The PettingZoo face of the engine: a two-player parallel env, its representations and batched runners.
 
-================================  ===============================================================
- name                              what
-================================  ===============================================================
- ``parallel_env(...)``             the two-player PettingZoo ``ParallelEnv`` (see ``parallel.py``)
- ``env(...)``                      the same game as an AEC env (``parallel_to_aec``)
- ``representation(...)``           a representation by name: "global" (the paper's, see
-                                   ``global_repr.py``) or "gridnet" (gym-microrts's, ``gridnet.py``)
- ``VecEnv``                        N games batched for learning (``vector.py``)
- ``SingleAgentEnv``                one seat as a Gymnasium env, the other a bot (``single_agent.py``)
- ``vector.supersuit_vec_env``      copies of the parallel env through SuperSuit (``vector.py``)
- ``vector.SuperSuitStyleVecEnv``   ``VecEnv`` behind SuperSuit's vector interface (``vector.py``)
-================================  ===============================================================
+==================================  ==============================================================
+ name                                what
+==================================  ==============================================================
+ ``parallel_env(...)``               the two-player PettingZoo ``ParallelEnv`` (``parallel.py``)
+ ``env(...)``                        the same game as an AEC env (``parallel_to_aec``)
+ ``representation(spec, w, h)``      a representation: "global" (the paper's, ``global_repr.py``),
+                                     "gridnet" (gym-microrts's, ``gridnet.py``), or a user's own
+                                     (``representations.py``: the protocol, base class and factory)
+ ``VecEnv``                          N games batched for learning (``vector.py``)
+ ``SingleAgentEnv``                  one seat as a Gymnasium env, the other a bot (``single_agent.py``)
+ ``sample_masked``, ``sample_action`` random legal actions from masks in either layout
+                                     (``sampling.py``)
+ ``SeatSwappedVecEnv``               vector envs side by side, the learner in both seats (``seats.py``)
+ ``supersuit_vec_env``,              the parallel env through SuperSuit, and ``VecEnv`` behind
+ ``SuperSuitStyleVecEnv``            SuperSuit's interface (``supersuit.py``)
+==================================  ==============================================================
+
+Underneath: ``rows.py`` keeps agent rows' observations and masks up to date
+incrementally, for ``parallel_env`` and ``VecEnv`` alike; ``features.py``
+writes the one-hot planes; ``rewards.py`` turns engine events into reward
+components; ``common.py`` holds what the faces share (agent names, episode
+seeds, opponents). Every game is played by :class:`beclone.match.Match`.
 
 Importing this package registers ``beclone/MicroRTS-v0`` with PettingZoo's
 registry, so ``pettingzoo.make("parallel", "beclone/MicroRTS-v0", map=...)``
@@ -23,6 +33,20 @@ from __future__ import annotations
 from typing import Any
 
 ENV_ID = "beclone/MicroRTS-v0"
+
+_LAZY = {
+    "VecEnv": "beclone.env.vector",
+    "SingleAgentEnv": "beclone.env.single_agent",
+    "SeatSwappedVecEnv": "beclone.env.seats",
+    "sample_masked": "beclone.env.sampling",
+    "sample_action": "beclone.env.sampling",
+    "MaskedMultiDiscrete": "beclone.env.sampling",
+    "supersuit_vec_env": "beclone.env.supersuit",
+    "SuperSuitStyleVecEnv": "beclone.env.supersuit",
+    "make_representation": "beclone.env.representations",
+    "BaseRepresentation": "beclone.env.representations",
+    "Representation": "beclone.env.representations",
+}
 
 
 def parallel_env(**kwargs: Any):
@@ -39,23 +63,20 @@ def env(**kwargs: Any):
     return parallel_to_aec(parallel_env(**kwargs))
 
 
-def representation(name: str, width: int, height: int, **options: Any):
-    """``GlobalRepresentation`` or ``GridnetRepresentation`` by name, for a ``width`` x ``height`` board."""
-    from beclone.env.vector import make_representation
+def representation(spec: Any, width: int, height: int, **options: Any):
+    """The representation ``spec`` names for a ``width`` x ``height`` board (see ``representations.py``)."""
+    from beclone.env.representations import make_representation
 
-    return make_representation(name, width, height, **options)
+    return make_representation(spec, width, height, **options)
 
 
 def __getattr__(name: str):
-    if name == "VecEnv":
-        from beclone.env.vector import VecEnv
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'beclone.env' has no attribute {name!r}")
+    import importlib
 
-        return VecEnv
-    if name == "SingleAgentEnv":
-        from beclone.env.single_agent import SingleAgentEnv
-
-        return SingleAgentEnv
-    raise AttributeError(f"module 'beclone.env' has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)
 
 
 def _register() -> None:

@@ -45,6 +45,27 @@ def unit_table(gs: GameState, player: int = 0, partial: bool = False) -> list[tu
     ]
 
 
+def table_and_idle(gs: GameState) -> tuple[list[tuple[int, int, int, int, int, int]], tuple[list, list]]:
+    """:func:`unit_table` of the whole board, and each player's idle units as ``(cell, unit)`` pairs
+    (cells are unique, so sorting the pairs never compares units), in one pass."""
+    w = gs.width
+    get = gs.pending.get
+    table = []
+    add = table.append
+    idle: tuple[list, list] = ([], [])
+    for u in gs.units:
+        a = get(u._id)
+        p = u._player
+        c = u._x + u._y * w
+        if a is None:
+            add((c, u._hp, u._res, p, u._type.id, 0))
+            if p == 0 or p == 1:
+                idle[p].append((c, u))
+        else:
+            add((c, u._hp, u._res, p, u._type.id, a.action.type))
+    return table, idle
+
+
 def empty_template(n_cells: int, n_planes: int, zero_planes) -> np.ndarray:
     """The flat float32 observation of an empty board: ``zero_planes`` set in every cell."""
     t = np.zeros((n_cells, n_planes), dtype=np.float32)
@@ -112,20 +133,20 @@ def write_observations(rep, out: np.ndarray, rows: list[int], tables: list[list]
     out.reshape(-1)[(cell_idx * n_planes)[:, None] + codes] = 1
 
 
-def update_observations(
-    rep, out: np.ndarray, rows: list[int], tables: list[list], seats: list[int], shown: list
-) -> None:
-    """Bring the observations of ``rows`` of ``out`` up to date with their unit tables, cell by cell.
+def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
+    """Bring rows of ``out`` (n, h, w, planes) up to date with their unit tables, cell by cell.
 
-    ``shown[row]`` is the unit table the row's observation currently shows
-    (``None``: unknown, the row is rewritten whole); it is replaced by the new
-    table. Only the cells of entries that left or arrived are written: a cell
-    an entry left is reset to the empty cell, a cell an entry arrived at gets
-    that entry's five planes. Any matching of equal old and new entries gives
-    the same result: tables of equal length (no unit appeared or vanished, the
-    common case) are matched position by position, others as sets. The result
-    is that of :func:`write_observations`; the work is proportional to what
-    changed.
+    ``rows`` holds ``(seat_row, table)`` pairs: ``seat_row`` (a
+    :class:`beclone.env.rows.SeatRow`) names the row of ``out`` and the seat it
+    shows, and its ``shown`` is the unit table the row currently shows
+    (``None``: unknown, the row is rewritten whole); it is replaced by
+    ``table``. Only the cells of entries that left or arrived are written: a
+    cell an entry left is reset to the empty cell, a cell an entry arrived at
+    gets that entry's five planes. Any matching of equal old and new entries
+    gives the same result: tables of equal length (no unit appeared or
+    vanished, the common case) are matched position by position, others as
+    sets. The result is that of :func:`write_observations`; the work is
+    proportional to what changed.
     """
     n_total = out.shape[0]
     n_planes = out.shape[-1]
@@ -140,9 +161,10 @@ def update_observations(
     ones: list[int] = []
     diffs: dict[tuple[int, int], tuple] = {}  # the rows of one game share both tables
     left: Iterable = ()
-    for row, table, seat in zip(rows, tables, seats):
-        old = shown[row]
-        shown[row] = table
+    for rec, table in rows:
+        row, seat = rec.row, rec.seat
+        old = rec.shown
+        rec.shown = table
         if old is None:
             whole.append(row)
             arrived = table

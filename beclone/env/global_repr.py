@@ -72,12 +72,12 @@ import numpy as np
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
 from beclone.engine.units import TYPE_NAMES
-from beclone.env.features import empty_template, write_observation
+from beclone.env.representations import BaseRepresentation
 
 N_FEATURES = 5
 
 
-class GlobalRepresentation:
+class GlobalRepresentation(BaseRepresentation):
     """Observation, action and mask layout of the paper (see the module docstring)."""
 
     name = "global"
@@ -95,18 +95,12 @@ class GlobalRepresentation:
         wait_duration: int = 1,
         partial: bool = False,
     ):
-        if width < 1 or height < 1:
-            raise ValueError(f"global representation: width and height must be positive, not {width}x{height}")
+        super().__init__(width, height, egocentric=egocentric, rotate=rotate, partial=partial)
         if n_classes < 3:
             raise ValueError(f"global representation: n_classes must be at least 3, not {n_classes}")
-        self.width, self.height = int(width), int(height)
         self.full_actions = bool(full_actions)
-        self.egocentric = bool(egocentric)
         self.n_classes = int(n_classes)
-        self.rotate = bool(rotate)
         self.wait_duration = int(wait_duration)
-        self.partial = bool(partial)
-        self.pile_self_seat = -1  # resource piles read "none" from both seats
         # (engine action type, produced type name or None) per action-type index
         types: list[tuple[int, str | None]] = [(NONE, None), (MOVE, None), (HARVEST, None), (RETURN, None)]
         if self.full_actions:
@@ -122,15 +116,13 @@ class GlobalRepresentation:
         # action-type index of producing each type (full actions only), and of an attack
         self._produce_index = {n: i for i, (t, n) in enumerate(types) if t == PRODUCE}
         self._attack_index = len(types) - 1 if self.full_actions else -1
-        self.observation_shape = (self.height, self.width, N_FEATURES * self.n_classes)
         self.action_nvec = np.array([self.width, self.height, len(types), 4], dtype=np.int64)
-        self.mask_size = int(self.action_nvec.sum())
-        self._splits = np.cumsum(self.action_nvec)[:-1]
-        self._offsets = np.arange(N_FEATURES, dtype=np.int64) * self.n_classes
-        self._tops = np.full(N_FEATURES, self.n_classes - 1, dtype=np.int64)
-        self._template = empty_template(
-            self.width * self.height, N_FEATURES * self.n_classes, range(0, 5 * n_classes, n_classes)
+        # five groups of n_classes planes, each value clipped at its group's last plane
+        self._set_planes(
+            np.arange(N_FEATURES) * self.n_classes, np.full(N_FEATURES, self.n_classes - 1), N_FEATURES * self.n_classes
         )
+        # a wait of at most one cycle reserves nothing and is over before the next observation
+        self._skip_wait = self.wait_duration <= 1
 
     # ----------------------------------------------------------------- info
     def describe(self) -> dict:
@@ -151,14 +143,6 @@ class GlobalRepresentation:
                 "partial": self.partial,
             },
         }
-
-    def _flipped(self, player: int) -> bool:
-        return self.rotate and player == 1
-
-    # ---------------------------------------------------------- observation
-    def observe(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
-        """The observation of ``player`` (written into ``out``, C-contiguous, when given)."""
-        return write_observation(self, gs, player, out)
 
     # -------------------------------------------------------------- actions
     def _encode_parts(self, gs: GameState, unit, action: UnitAction) -> tuple[int, int] | None:
@@ -198,9 +182,8 @@ class GlobalRepresentation:
 
     def decode_counted(self, gs: GameState, player: int, action) -> tuple[list[tuple[int, UnitAction]], int]:
         """The command an action vector stands for, and 1 when it names no own idle unit."""
-        try:
-            values = np.asarray(action).reshape(-1)[:4].tolist()
-        except (TypeError, ValueError):
+        values = self.read_action(action, None)
+        if values is None:
             return [], 1
         return self.decode_values(gs, player, values)
 
@@ -228,20 +211,7 @@ class GlobalRepresentation:
             return [(u._id, UnitAction(ATTACK, -1, u._x + DX[d], u._y + DY[d]))], 0
         return [(u._id, UnitAction(t, d))], 0
 
-    def decode(self, gs: GameState, player: int, action) -> list[tuple[int, UnitAction]]:
-        """``[]`` or one ``(unit_id, UnitAction)`` command."""
-        return self.decode_counted(gs, player, action)[0]
-
     # ---------------------------------------------------------------- masks
-    def flat_mask(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
-        """All component masks joined, ``(sum(action_nvec),)`` bool."""
-        if out is None:
-            out = np.zeros(self.mask_size, dtype=bool)
-        else:
-            out.fill(0)
-        out[self.mask_indices(gs, player)] = True
-        return out
-
     def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
         """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``.
 
@@ -327,6 +297,41 @@ class GlobalRepresentation:
             add(od + d)
         return out
 
-    def masks(self, gs: GameState, player: int) -> tuple[np.ndarray, ...]:
-        """One int8 array per component (the layout gymnasium's ``MultiDiscrete.sample(mask=)`` takes)."""
-        return tuple(np.split(self.flat_mask(gs, player).astype(np.int8), self._splits))
+    # ---------------------------------------------------------- the runners' side
+    def write_masks(self, masks: np.ndarray, jobs: list) -> None:
+        """The masks of the rows of ``jobs``, every row afresh, in one scatter for all of them."""
+        msize = self.mask_size
+        rows: list[int] = []
+        idx: list[int] = []
+        for gs, seats, _table, _idle in jobs:
+            for s in seats:
+                rows.append(s.row)
+                self.mask_indices(gs, s.seat, s.row * msize, idx)
+        if len(rows) == masks.shape[0]:
+            masks.fill(False)
+        else:
+            masks[rows] = False
+        if idx:
+            masks.reshape(-1)[idx] = True
+
+    def read_actions(self, actions: np.ndarray, seats: list) -> list:
+        try:
+            values = actions.tolist()
+        except (TypeError, ValueError):
+            return [self.read_action(actions[s.row], s) for s in seats]
+        return [values[s.row][:4] for s in seats]
+
+    def read_action(self, action, seat) -> list | None:
+        try:
+            return np.asarray(action).reshape(-1)[:4].tolist()
+        except (TypeError, ValueError):
+            return None
+
+    def decode_prepared(self, gs: GameState, player: int, prepared, seat) -> tuple[list[tuple[int, UnitAction]], int]:
+        """:meth:`decode_values`; a wait of one cycle is left out (it changes nothing), counted the same."""
+        if prepared is None:
+            return [], 1
+        cmds, bad = self.decode_values(gs, player, prepared)
+        if cmds and self._skip_wait and cmds[0][1] is self._wait:
+            return [], bad
+        return cmds, bad

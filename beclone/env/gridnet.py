@@ -75,7 +75,7 @@ import numpy as np
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
 from beclone.engine.units import TYPE_NAMES
-from beclone.env.features import empty_template, write_observation
+from beclone.env.representations import BaseRepresentation
 
 CELL_NVEC = (6, 4, 4, 4, 4, 7, 49)
 CELL_MASK = sum(CELL_NVEC)  # 78
@@ -133,7 +133,7 @@ def _producible(utt, ut) -> tuple[tuple[int, int], ...]:
     return got[1]
 
 
-class GridnetRepresentation:
+class GridnetRepresentation(BaseRepresentation):
     """gym-microrts's GridNet observation, action and mask (see the module docstring)."""
 
     name = "gridnet"
@@ -150,28 +150,21 @@ class GridnetRepresentation:
         partial: bool = False,
         v060_piles: bool = False,
     ):
-        if width < 1 or height < 1:
-            raise ValueError(f"gridnet representation: width and height must be positive, not {width}x{height}")
-        self.width, self.height = int(width), int(height)
-        self.egocentric = bool(egocentric)
-        self.rotate = bool(rotate)
+        super().__init__(width, height, egocentric=egocentric, rotate=rotate, partial=partial)
         self.noop_duration = int(noop_duration)
-        self.partial = bool(partial)
         self.v060_piles = bool(v060_piles)
         # the seat whose egocentric view shows resource piles as "self" (gym-microrts 0.6.0), or -1
         self.pile_self_seat = 1 if self.v060_piles and self.egocentric else -1
-        hw = self.width * self.height
-        self.n_cells = hw
-        self.observation_shape = (self.height, self.width, N_PLANES)
+        hw = self.n_cells
         self.action_nvec = np.tile(np.array(CELL_NVEC, dtype=np.int64), hw)
-        self.mask_size = hw * CELL_MASK
-        self._splits = np.cumsum(self.action_nvec)[:-1]
+        self._set_planes(_PLANE_OFFSETS, _PLANE_TOPS, N_PLANES)
         self._noop = UnitAction(NONE, self.noop_duration)
-        self._offsets = _PLANE_OFFSETS
-        self._tops = _PLANE_TOPS
-        self._template = empty_template(hw, N_PLANES, _PLANE_OFFSETS)
+        # A wait of at most one cycle reserves nothing, never conflicts, earns no reward and is over before
+        # anything is observed: issuing it or not leaves the same game, so the runners do not issue it.
+        self._skip_waits = self.noop_duration <= 1
         self._pattern_ids: dict[tuple[int, ...], int] = {}
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
+        self._generation = 0  # bumped whenever the pattern table starts afresh (seat caches then empty)
 
     def describe(self) -> dict:
         return {
@@ -192,26 +185,7 @@ class GridnetRepresentation:
             },
         }
 
-    def _flipped(self, player: int) -> bool:
-        return self.rotate and player == 1
-
-    # ---------------------------------------------------------- observation
-    def observe(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
-        """The ``(h, w, 27)`` observation of ``player`` (written into ``out``, C-contiguous, when given)."""
-        return write_observation(self, gs, player, out)
-
     # ---------------------------------------------------------------- masks
-    def flat_mask(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
-        """``(h*w*78,)`` bool: gym-microrts's mask, cell by cell."""
-        if out is None:
-            out = np.zeros(self.mask_size, dtype=bool)
-        else:
-            out.fill(0)
-        idx = self.mask_indices(gs, player)
-        if idx:
-            out[idx] = True
-        return out
-
     def idle_units(self, gs: GameState, player: int) -> list:
         """The player's idle units, ordered by the cell their actions are read from (the observer's cell order)."""
         pending = gs.pending
@@ -378,10 +352,6 @@ class GridnetRepresentation:
         """``(n, 78)`` bool: the cell masks met so far, indexed by :meth:`mask_patterns` (grows; re-read it)."""
         return self._patterns
 
-    def masks(self, gs: GameState, player: int) -> tuple[np.ndarray, ...]:
-        """One int8 array per action component (``h*w*7`` of them, cell by cell)."""
-        return tuple(np.split(self.flat_mask(gs, player).astype(np.int8), self._splits))
-
     # -------------------------------------------------------------- actions
     def _cell_action(self, u, a: list[int], flip: bool) -> UnitAction | None:
         t = int(a[0])
@@ -481,9 +451,103 @@ class GridnetRepresentation:
             out.append((u._id, ua))
         return out, dropped
 
-    def decode(self, gs: GameState, player: int, action) -> list[tuple[int, UnitAction]]:
-        """``(unit_id, UnitAction)`` for every cell holding an own idle unit whose command survives."""
-        return self.decode_counted(gs, player, action)[0]
+    # ---------------------------------------------------------- the runners' side
+    def write_masks(self, masks: np.ndarray, jobs: list) -> None:
+        """The masks of the rows of ``jobs``: only the cells of idle units hold entries (see :mod:`beclone.env.rows`).
+
+        Each seat row keeps the cells it set (``mask_at``, cleared next time)
+        and its idle units with the cells their actions are read from
+        (``idle``, counted over all rows: ``row * n_cells + cell``), which
+        stay exact as long as the game does not change.
+        """
+        hw = self.n_cells
+        if self.forget_mask_patterns():
+            self._generation += 1
+        gen = self._generation
+        cell_rows: list[int] = []
+        patterns: list[int] = []
+        whole: list[int] = []
+        clear: list[int] = []
+        for gs, seats, _table, idle in jobs:
+            for s in seats:
+                seat = s.seat
+                if idle is None:
+                    units = self.idle_units(gs, seat)
+                    cells = self.unit_cells(gs, seat, units)
+                else:  # (cell, unit) pairs: sorted by the observer's cell order, as idle_units does
+                    pairs = idle[seat]
+                    if self._flipped(seat):
+                        pairs.sort(reverse=True)
+                        cells = [hw - 1 - c for c, _ in pairs]
+                    else:
+                        pairs.sort()
+                        cells = [c for c, _ in pairs]
+                    units = [u for _, u in pairs]
+                if s.mask_at is None:
+                    whole.append(s.row)
+                else:
+                    clear += s.mask_at
+                cache = s.cache
+                if cache.get(None) != gen:
+                    cache.clear()
+                    cache[None] = gen
+                if units:
+                    rb = s.row * hw
+                    at = [rb + c for c in cells]
+                    s.idle = (units, at)
+                    s.mask_at = at
+                    cell_rows += at
+                    patterns += self.mask_patterns(gs, seat, units, cache)
+                else:
+                    s.idle = None
+                    s.mask_at = []
+        cells2d = masks.reshape(-1, CELL_MASK)
+        if whole:
+            masks[whole] = False
+        if clear:
+            cells2d[clear] = False
+        if cell_rows:
+            cells2d[cell_rows] = self._patterns[patterns]
+
+    def read_actions(self, actions: np.ndarray, seats: list) -> list:
+        """Per seat row, the 7 entries of each idle unit's cell, in one fancy index over all rows."""
+        if actions.dtype != np.int64:
+            try:
+                actions = actions.astype(np.int64)
+            except (TypeError, ValueError):
+                return [self.read_action(actions[s.row], s) for s in seats]
+        ci: list[int] = []
+        spans = []
+        for s in seats:
+            idle = s.idle
+            if idle is None:
+                spans.append(None)
+            else:
+                spans.append((len(ci), len(ci) + len(idle[1])))
+                ci += idle[1]
+        if not ci:
+            return [[] for _ in seats]
+        flat = actions.reshape(-1, 7)[ci].tolist()
+        return [[] if sp is None else flat[sp[0] : sp[1]] for sp in spans]
+
+    def read_action(self, action, seat) -> list | None:
+        """The 7 entries of each idle unit's cell of one agent's action vector (None: not an action vector)."""
+        try:
+            acts = np.asarray(action, dtype=np.int64).reshape(self.n_cells, 7)
+        except (TypeError, ValueError):
+            return None
+        if seat is None or seat.idle is None:
+            return []
+        rb = seat.row * self.n_cells
+        return acts[[c - rb for c in seat.idle[1]]].tolist()
+
+    def decode_prepared(self, gs: GameState, player: int, prepared, seat) -> tuple[list[tuple[int, UnitAction]], int]:
+        """:meth:`decode_units` of the seat row's idle units; one-cycle waits are left out (counted the same)."""
+        if prepared is None:
+            return [], 1
+        if seat.idle is None:
+            return [], 0
+        return self.decode_units(gs, player, seat.idle[0], prepared, skip_waits=self._skip_waits)
 
     def encode(self, gs: GameState, player: int, unit_id: int, action: UnitAction) -> np.ndarray | None:
         """A full action vector commanding ``unit_id`` (every other cell: none), or None if not expressible."""

@@ -24,7 +24,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from beclone.env.parallel import AGENTS, MicroRTSParallelEnv
+from beclone.env.common import AGENTS
+from beclone.env.parallel import MicroRTSParallelEnv
+from beclone.env.sampling import flat_mask_of
 from beclone.policy import PolicyLike
 
 
@@ -55,7 +57,7 @@ class SingleAgentEnv(gym.Env):
         self._mask = np.zeros(rep.mask_size, dtype=bool)
 
     def _unpack(self, obs: dict) -> np.ndarray:
-        self._mask = np.concatenate(obs["action_mask"]).astype(bool)
+        self._mask = flat_mask_of(obs["action_mask"], self.representation.action_nvec).astype(bool)
         return obs["observation"]
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

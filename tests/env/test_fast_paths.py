@@ -8,7 +8,8 @@ from beclone.engine.actions import ATTACK, NONE, PRODUCE
 from beclone.env import rewards as R
 from beclone.env.global_repr import GlobalRepresentation
 from beclone.env.gridnet import CELL_MASK, GridnetRepresentation
-from beclone.env.vector import VecEnv, sample_masked
+from beclone.env.sampling import sample_masked
+from beclone.env.vector import VecEnv
 from tests.env.states import MAPS, random_states
 
 MIXED8 = "8x8/melee8x8Mixed6.xml"  # Light, Heavy and Ranged units
@@ -184,8 +185,13 @@ def test_skipping_one_cycle_waits_leaves_the_same_games(rep, opponent):
     runs = []
     for skip in (True, False):
         v = VecEnv(MAP8, num_envs=2, representation=rep, opponent=opponent, max_cycles=200, seed=9)
-        if not skip:
-            v._skip_waits, v._skip_wait = False, None
+        if not skip:  # the representations' runner path then issues one-cycle waits as decode_counted lists them
+            if rep == "gridnet":
+                assert v.representation._skip_waits
+                v.representation._skip_waits = False
+            else:
+                assert v.representation._skip_wait
+                v.representation._skip_wait = False
         rng = np.random.default_rng(9)
         obs, masks = v.reset(seed=9)
         trace = []

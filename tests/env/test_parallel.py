@@ -11,6 +11,7 @@ from beclone.env import rewards as R
 
 MAP4 = "4x4/basesWorkers4x4.xml"
 REPS = ["global", "gridnet"]
+LAYOUTS = ["flat", "tuple"]
 
 
 def _make(rep, **kw):
@@ -19,35 +20,40 @@ def _make(rep, **kw):
     return benv.parallel_env(representation=rep, **kw)
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("rep", REPS)
-def test_parallel_api(rep):
-    parallel_api_test(_make(rep), num_cycles=300)
+def test_parallel_api(rep, layout):
+    parallel_api_test(_make(rep, mask_layout=layout), num_cycles=300)
 
 
 def test_parallel_api_against_a_bot():
     parallel_api_test(_make("gridnet", opponent="WorkerRush", map="8x8/basesWorkers8x8.xml"), num_cycles=300)
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("rep", REPS)
-def test_aec_api(rep):
-    api_test(parallel_to_aec(_make(rep)), num_cycles=200)
+def test_aec_api(rep, layout):
+    api_test(parallel_to_aec(_make(rep, mask_layout=layout)), num_cycles=200)
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("rep", REPS)
-def test_seed(rep):
-    seed_test(lambda: parallel_to_aec(_make(rep)), num_cycles=200)
+def test_seed(rep, layout):
+    seed_test(lambda: parallel_to_aec(_make(rep, mask_layout=layout)), num_cycles=200)
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("rep", REPS)
-def test_render(rep):
-    render_test(lambda render_mode=None: parallel_to_aec(_make(rep, render_mode=render_mode)))
+def test_render(rep, layout):
+    render_test(lambda render_mode=None: parallel_to_aec(_make(rep, render_mode=render_mode, mask_layout=layout)))
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("rep", REPS)
-def test_max_cycles(rep):
+def test_max_cycles(rep, layout):
     mod = types.SimpleNamespace(
-        parallel_env=lambda max_cycles: _make(rep, max_cycles=max_cycles),
-        env=lambda max_cycles: parallel_to_aec(_make(rep, max_cycles=max_cycles)),
+        parallel_env=lambda max_cycles: _make(rep, max_cycles=max_cycles, mask_layout=layout),
+        env=lambda max_cycles: parallel_to_aec(_make(rep, max_cycles=max_cycles, mask_layout=layout)),
     )
     max_cycles_test(mod)
 
@@ -64,13 +70,14 @@ def _episode(env, seed):
     return out
 
 
+@pytest.mark.parametrize("layout", LAYOUTS)
 @pytest.mark.parametrize("rep", REPS)
-def test_whole_episodes_are_deterministic(rep):
-    a = _episode(_make(rep, max_cycles=120), 11)
-    b = _episode(_make(rep, max_cycles=120), 11)
+def test_whole_episodes_are_deterministic(rep, layout):
+    a = _episode(_make(rep, max_cycles=120, mask_layout=layout), 11)
+    b = _episode(_make(rep, max_cycles=120, mask_layout=layout), 11)
     assert len(a) == len(b) == 121
     assert data_equivalence(a, b)
-    c = _episode(_make(rep, max_cycles=120), 12)
+    c = _episode(_make(rep, max_cycles=120, mask_layout=layout), 12)
     assert not data_equivalence(a, c)
 
 
@@ -78,7 +85,8 @@ def test_agents_removed_at_truncation_and_info_contents():
     env = _make("global", max_cycles=3)
     obs, infos = env.reset(seed=0)
     assert env.agents == ["player_0", "player_1"]
-    assert isinstance(obs["player_0"]["action_mask"], tuple)
+    mask = obs["player_0"]["action_mask"]
+    assert isinstance(mask, np.ndarray) and mask.dtype == np.int8 and mask.shape == (16,)
     for _ in range(3):
         obs, rew, term, trunc, infos = env.step({})
         assert all(isinstance(v, bool) for v in term.values())
@@ -139,7 +147,7 @@ def test_registered_with_pettingzoo():
     env = pettingzoo.make("parallel", benv.ENV_ID, map=MAP4, representation="gridnet")
     obs, _ = env.reset(seed=0)
     assert obs["player_0"]["observation"].shape == (4, 4, 27)
-    assert len(obs["player_0"]["action_mask"]) == 4 * 4 * 7
+    assert obs["player_0"]["action_mask"].shape == (4 * 4 * 78,)
 
 
 def test_spaces_are_cached():

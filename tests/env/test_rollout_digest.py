@@ -15,7 +15,8 @@ import hashlib
 import numpy as np
 import pytest
 
-from beclone.env.vector import VecEnv, sample_masked
+from beclone.env.sampling import sample_masked
+from beclone.env.vector import VecEnv
 
 MAP16 = "16x16/basesWorkers16x16.xml"
 MAP8 = "8x8/basesWorkers8x8.xml"

@@ -1,16 +1,64 @@
 import numpy as np
 import pytest
+import supersuit as ss
 
-from beclone.env.vector import supersuit_vec_env
+import beclone.env as benv
+from beclone.env.sampling import sample_masked
+from beclone.env.supersuit import SuperSuitStyleVecEnv, supersuit_vec_env
+from beclone.env.vector import VecEnv
+
+MAP4 = "4x4/basesWorkers4x4.xml"
+MAP8 = "8x8/basesWorkers8x8.xml"
 
 
-def test_supersuit_vector_env_runs_episodes():
-    v = supersuit_vec_env(3, map="4x4/basesWorkers4x4.xml", max_cycles=20)
+def test_the_readme_recipe_batches_flat_masks_that_the_sampler_reads():
+    env = benv.parallel_env(map=MAP8, representation="gridnet", max_cycles=40)
+    venv = ss.pettingzoo_env_to_vec_env_v1(env)
+    venv = ss.concat_vec_envs_v1(venv, 3, num_cpus=0, base_class="gymnasium")
+    obs, infos = venv.reset(seed=5)
+    assert venv.num_envs == 6 and isinstance(infos, list)
+    assert obs["observation"].shape == (6, 8, 8, 27)
+    assert obs["action_mask"].shape == (6, 8 * 8 * 78) and obs["action_mask"].dtype == np.int8
+    # row 2j + s is seat s of copy j, which plays the game seeded 5 + j: the same as a lone env with that seed
+    lone = benv.parallel_env(map=MAP8, representation="gridnet", max_cycles=40)
+    lone_obs, _ = lone.reset(seed=6)
+    assert np.array_equal(obs["observation"][2], lone_obs["player_0"]["observation"])
+    assert np.array_equal(obs["action_mask"][3], lone_obs["player_1"]["action_mask"])
+    rng = np.random.default_rng(0)
+    nvec = venv.action_space.nvec
+    ended = 0
+    for _ in range(40):
+        a = sample_masked(rng, obs["action_mask"], nvec)
+        obs, rewards, terms, truncs, infos = venv.step(a)
+        assert rewards.shape == (6,) and all("reward_components" in i for i in infos)
+        ended += int((terms | truncs).sum())
+    assert ended == 6  # every game reached its cycle limit once (and was reset)
+    venv.close()
+
+
+def test_the_tuple_layout_goes_through_supersuit_too():
+    env = benv.parallel_env(map=MAP4, representation="gridnet", max_cycles=10, mask_layout="tuple")
+    venv = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 2, num_cpus=0, base_class="gymnasium")
+    obs, _ = venv.reset(seed=0)
+    assert isinstance(obs["action_mask"], tuple) and len(obs["action_mask"]) == 16 * 7
+    flat = np.concatenate(obs["action_mask"], axis=1)
+    lone = benv.parallel_env(map=MAP4, representation="gridnet", max_cycles=10)
+    lone_obs, _ = lone.reset(seed=0)
+    assert np.array_equal(flat[0], lone_obs["player_0"]["action_mask"])
+    for _ in range(10):
+        obs, *_ = venv.step(
+            sample_masked(np.random.default_rng(1), np.concatenate(obs["action_mask"], axis=1), venv.action_space.nvec)
+        )
+    venv.close()
+
+
+def test_supersuit_helper_runs_episodes_and_keeps_seat_bookkeeping():
+    v = supersuit_vec_env(3, map=MAP4, max_cycles=20)
     assert v.num_envs == 6
     assert v.seats.tolist() == [0, 1, 0, 1, 0, 1] and v.env_index.tolist() == [0, 0, 1, 1, 2, 2]
     obs, info = v.reset(seed=0)
     assert obs["observation"].shape == (6, 4, 4, 35)
-    assert isinstance(obs["action_mask"], tuple) and obs["action_mask"][0].shape == (6, 4)
+    assert obs["action_mask"].shape == (6, 4 + 4 + 4 + 4)
     for _ in range(20):
         a = np.stack([v.action_space.sample() for _ in range(v.num_envs)])
         obs, r, term, trunc, infos = v.step(a)
@@ -19,30 +67,36 @@ def test_supersuit_vector_env_runs_episodes():
 
 
 def test_supersuit_against_a_bot_and_refusals():
-    v = supersuit_vec_env(2, map="4x4/basesWorkers4x4.xml", opponent="Idle")
+    v = supersuit_vec_env(2, map=MAP4, opponent="Idle")
     assert v.num_envs == 2 and v.seats.tolist() == [0, 0]
     with pytest.raises(ValueError, match="num_cpus"):
-        supersuit_vec_env(4, num_cpus=2, map="4x4/basesWorkers4x4.xml")
+        supersuit_vec_env(4, num_cpus=2, map=MAP4)
+    with pytest.raises(ValueError, match="mask_layout"):
+        SuperSuitStyleVecEnv(VecEnv(MAP4, num_envs=1), mask_layout="nested")
 
 
-def test_own_runner_with_supersuits_interface_gives_the_same_games():
-    from beclone.env.vector import SuperSuitStyleVecEnv, VecEnv
-
-    ours = SuperSuitStyleVecEnv(VecEnv("4x4/basesWorkers4x4.xml", num_envs=3, opponent=None, max_cycles=20))
-    theirs = supersuit_vec_env(3, map="4x4/basesWorkers4x4.xml", max_cycles=20)
+@pytest.mark.parametrize("layout", ["flat", "tuple"])
+def test_own_runner_with_supersuits_interface_gives_the_same_games(layout):
+    ours = SuperSuitStyleVecEnv(VecEnv(MAP4, num_envs=3, opponent=None, max_cycles=20), mask_layout=layout)
+    theirs = supersuit_vec_env(3, map=MAP4, max_cycles=20, mask_layout=layout)
     o1, i1 = ours.reset(seed=0)
     o2, i2 = theirs.reset(seed=0)
     assert ours.num_envs == theirs.num_envs == 6 and ours.seats.tolist() == theirs.seats.tolist()
     assert o1["observation"].shape == o2["observation"].shape
-    assert [m.shape for m in o1["action_mask"]] == [m.shape for m in o2["action_mask"]]
+    if layout == "tuple":
+        assert [m.shape for m in o1["action_mask"]] == [m.shape for m in o2["action_mask"]]
     assert ours.action_space == theirs.action_space
     assert isinstance(i1, list) and len(i1) == 6
+
+    def flat(m):
+        return np.concatenate(m, axis=1) if isinstance(m, tuple) else m
+
     ours.action_space.seed(1)
     for t in range(20):
         # copy j of both runners plays the game seeded 0 + j: the same actions give the same games
         assert np.array_equal(o1["observation"], o2["observation"])
-        assert all(np.array_equal(a, b) for a, b in zip(o1["action_mask"], o2["action_mask"]))
-        a = np.stack([ours.action_space.sample(mask=tuple(m[r] for m in o1["action_mask"])) for r in range(6)])
+        assert np.array_equal(flat(o1["action_mask"]), flat(o2["action_mask"]))
+        a = np.stack([ours.action_space.sample(mask=flat(o1["action_mask"])[r]) for r in range(6)])
         o1, r1, term1, trunc1, infos1 = ours.step(a)
         o2, r2, term2, trunc2, infos2 = theirs.step(a)
         assert np.array_equal(r1, r2)

@@ -3,7 +3,8 @@ import pytest
 
 from beclone.engine.actions import NONE, UnitAction
 from beclone.env import rewards as R
-from beclone.env.vector import VecEnv, sample_masked
+from beclone.env.sampling import sample_masked
+from beclone.env.vector import VecEnv
 
 MAP4 = "4x4/baseTwoWorkersMaxResources4x4.xml"
 MAP8 = "8x8/basesWorkers8x8.xml"
