@@ -250,6 +250,19 @@ def _maps_dir() -> Path:
     return here.parent / "maps"  # a checkout (or an editable install) has it at the top
 
 
+#: The BeClone paper's short names for its three harvest-benchmark maps.
+PAPER_MAPS = {
+    "4x4": "4x4/baseTwoWorkersMaxResources4x4.xml",
+    "6x6": "6x6/baseTwoWorkersMaxResources6x6.xml",
+    "8x8": "8x8/baseTwoWorkersMaxResources8x8.xml",
+}
+
+
+def map_path(name: str) -> str:
+    """A paper map's short name (``4x4``) to its map name; other names pass through unchanged."""
+    return PAPER_MAPS.get(name, name)
+
+
 def resolve_map_path(name: str | os.PathLike) -> Path:
     """Find a map by file path or by its path under the shipped maps folder."""
     p = Path(name)
