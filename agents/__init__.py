@@ -19,6 +19,7 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  Random                   ``agents.random_ai:RandomAI``               seeded, same rules
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
+ CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
 =======================  ==========================================  ======================
 
@@ -46,6 +47,7 @@ _BUILTIN = {
     "RandomBiased": "agents.random_ai:RandomBiasedAI",
     "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
+    "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
 }
 

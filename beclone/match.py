@@ -19,11 +19,16 @@ and, by one rule, :func:`player_seed`, the view of each player
 (``seed * 2 + 1 + player``), from which a policy's ``rng`` is re-seeded at
 reset. The same seed therefore plays the same game whichever face runs it.
 
-**Skipping.** A policy marked ``acts_only_when_idle`` is asked only in cycles
-where it has an idle unit, and when every seat is such a policy and nobody is
-idle the clock jumps straight to the next cycle in which an action finishes;
-both only while nothing watches every cycle (no trace, no ``on_cycle``), and
-both leave exactly the same game.
+**Skipping.** Every policy is asked every cycle, as microRTS asks its AIs.
+When every seat is a policy marked ``acts_only_when_idle`` and nobody is
+idle, the clock jumps straight to the next cycle in which an action finishes
+(while nothing watches every cycle: no trace, no ``on_cycle``); that leaves
+exactly the same game. (Asking such a policy only when it has an idle unit
+would not: the abstraction-layer bots keep orders that they update every
+cycle, and RangedRush against WorkerDefense on ``TwoBasesBarracks16x16``
+then ends at cycle 525 instead of 545. The env's runners did that before they
+played through this loop, so their bots could play other games than
+``beclone play``.)
 
 **Faults** end the game against the faulty player, as in microRTS's
 tournaments: a policy that raises (``crash``), returns something that is not
@@ -177,10 +182,9 @@ class Match:
         self._dec_max = [0.0, 0.0]
         self._writer = TraceWriter(trace) if trace else None
         watched = self._writer is not None or on_cycle is not None
-        self._idle_only = tuple(
-            not watched and p is not None and bool(getattr(p, "acts_only_when_idle", False)) for p in self.policies
+        self._jump = not watched and all(
+            p is not None and bool(getattr(p, "acts_only_when_idle", False)) for p in self.policies
         )
-        self._jump = all(self._idle_only)
         try:
             for p in (0, 1):
                 pol = self.policies[p]
@@ -239,17 +243,13 @@ class Match:
             return True
         gs = self.gs
         policies = self.policies
-        idle_only = self._idle_only
         try:
             if self._jump and gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
                 gs.skip_quiet_cycles(self.max_cycles - 1)
             chosen: list = [orders[0], orders[1]]
             for p in (0, 1):
                 if policies[p] is not None and not isinstance(chosen[p], list):
-                    if idle_only[p] and gs.idle_count(p) == 0:
-                        chosen[p] = []
-                    else:
-                        chosen[p] = self.decide(p)
+                    chosen[p] = self.decide(p)
         except _Fault as f:
             self._end(f)
             return True

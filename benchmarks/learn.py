@@ -25,8 +25,8 @@ if __package__ in (None, ""):
 
 
 def env_only(map_name: str, steps: int, num_envs: int = 8) -> float:
+    from beclone.engine.maps import map_path
     from beclone.env.vector import VecEnv
-    from beclone.learn.evaluate import map_path
 
     venv = VecEnv(map=map_path(map_name), num_envs=num_envs)
     obs, masks = venv.reset(seed=0)

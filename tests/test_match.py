@@ -163,3 +163,96 @@ def test_unit_actions_for_dead_units_are_ignored():
     r = play_match(MAP8, Scripted(stale), make_policy("Idle"), max_cycles=30)
     assert r.reason == "time_limit" and r.players[0].invalid > 0
     assert isinstance(UnitAction(0, 1), tuple)
+
+
+class Nothing:
+    """A policy that never commands anything (the seat a learner leaves empty)."""
+
+    def reset(self, player, view):
+        pass
+
+    def act(self, view):
+        return []
+
+
+def _streams(monkeypatch):
+    """Capture, per game, every command stream that enters a game through the loop's one door."""
+    from beclone.match import Match
+
+    streams: dict[int, list] = {}
+    real = Match.record
+
+    def record(self, seat, commands):
+        streams.setdefault(id(self), []).append((self.gs.time, seat, tuple(commands)))
+        real(self, seat, commands)
+
+    monkeypatch.setattr(Match, "record", record)
+    return streams
+
+
+def _first(streams: dict) -> list:
+    return next(iter(streams.values()))
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_same_seed_plays_the_same_game_through_every_face(monkeypatch, tmp_path, seed):
+    """``beclone play``, parallel_env with a built-in opponent, VecEnv and a demonstration recording
+    play the seeded random bot's game command for command, and end in the same state."""
+    import numpy as np
+
+    import beclone.env as benv
+    from beclone.learn.demos import DemoConfig, record
+
+    cycles = 250
+    streams = _streams(monkeypatch)
+    r = play_match(MAP8, make_policy("RandomBiased"), Nothing(), seed=seed, max_cycles=cycles)
+    played = _first(streams)
+    assert sum(len(c) for _, s, c in played if s == 0) > 20  # the bot really plays
+    finals = {"play": (r.cycles, r.players[0].harvested, r.players[0].produced, r.players[0].illegal)}
+
+    streams.clear()
+    env = benv.parallel_env(map=MAP8, representation="gridnet", opponent="RandomBiased", opponent_seat=0)
+    env.max_cycles = cycles
+    env.reset(seed=seed)
+    while env.agents:
+        env.step({})
+    assert _first(streams) == played
+    st = env.gs.stats[0]
+    finals["parallel_env"] = (env.gs.time, st.harvested, st.produced, st.illegal)
+
+    streams.clear()
+    venv = benv.VecEnv(
+        MAP8, num_envs=1, representation="gridnet", opponent="RandomBiased", learner_seat=1, max_cycles=cycles
+    )
+    venv.reset(seed=seed)
+    zeros = np.zeros((1, len(venv.action_nvec)), dtype=np.int64)  # every cell "none": no command
+    gs = venv.game_states()[0]
+    for _ in range(cycles):
+        venv.step(zeros)
+    assert _first(streams) == played
+    finals["VecEnv"] = (gs.time, gs.stats[0].harvested, gs.stats[0].produced, gs.stats[0].illegal)
+
+    streams.clear()
+    record(
+        DemoConfig(
+            out=str(tmp_path / "demos"),
+            experts=("RandomBiased",),
+            opponents=("tests.test_match:Nothing",),
+            games=1,
+            seed=seed,
+            maps=(MAP8,),
+            max_cycles=cycles,
+        )
+    )
+    assert _first(streams) == played
+    assert len(set(finals.values())) == 1, finals
+    streams.clear()
+    play_match(MAP8, make_policy("RandomBiased"), Nothing(), seed=seed + 100, max_cycles=cycles)
+    assert _first(streams) != played  # another seed, another game
+
+
+def test_per_player_seeds_follow_one_rule():
+    from beclone.match import Match, player_seed
+
+    m = Match(MAP8, (Nothing(), Nothing()), seed=11)
+    assert [v.seed for v in m.views] == [player_seed(11, 0), player_seed(11, 1)] == [23, 24]

@@ -78,6 +78,8 @@ from beclone.engine.units import TYPE_NAMES
 from beclone.env.representations import BaseRepresentation
 
 CELL_NVEC = (6, 4, 4, 4, 4, 7, 49)
+#: the names of a cell's action types (component 0)
+CELL_TYPE_NAMES = ("none", "move", "harvest", "return", "produce", "attack")
 CELL_MASK = sum(CELL_NVEC)  # 78
 N_PLANES = 27
 ATTACK_WINDOW = 7
@@ -138,6 +140,8 @@ class GridnetRepresentation(BaseRepresentation):
 
     name = "gridnet"
     version = 1
+    per_cell = True
+    action_type_names = CELL_TYPE_NAMES
 
     def __init__(
         self,

@@ -231,7 +231,9 @@ class MicroRTSParallelEnv(ParallelEnv):
             mask = spaces.Box(0, 1, (rep.mask_size,), np.int8)
         else:
             mask = spaces.Tuple(tuple(spaces.Box(0, 1, (int(n),), np.int8) for n in rep.action_nvec))
-        return spaces.Dict({"observation": spaces.Box(0.0, 1.0, rep.observation_shape, np.float32), "action_mask": mask})
+        return spaces.Dict(
+            {"observation": spaces.Box(0.0, 1.0, rep.observation_shape, np.float32), "action_mask": mask}
+        )
 
     @functools.cache  # noqa: B019
     def action_space(self, agent: str) -> MaskedMultiDiscrete:

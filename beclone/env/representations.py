@@ -13,6 +13,9 @@ representation through the same methods, :class:`Representation`:
  ``observation_shape``                   shape of one observation (float32 planes)
  ``action_nvec``                         the ``MultiDiscrete`` of one action vector
  ``mask_size``                           entries of the flat mask, ``sum(action_nvec)``
+ ``per_cell``                            True when an action vector holds a block of entries per
+                                         board cell (GridNet); False when it commands one unit
+ ``action_type_names``                   the names of the action types a command can have
  ``describe()``                          a JSON-able description (name, version, sizes, options)
  ``observe(gs, player, out=None)``       one observation
  ``flat_mask(gs, player, out=None)``     one flat bool mask (every component's entries, joined)
@@ -70,6 +73,8 @@ MEMBERS = (
     "observation_shape",
     "action_nvec",
     "mask_size",
+    "per_cell",
+    "action_type_names",
     "describe",
     "observe",
     "flat_mask",
@@ -101,6 +106,8 @@ class Representation(Protocol):
     observation_shape: tuple[int, ...]
     action_nvec: np.ndarray
     mask_size: int
+    per_cell: bool
+    action_type_names: tuple[str, ...]
 
     def describe(self) -> dict: ...
 
@@ -139,10 +146,16 @@ class BaseRepresentation:
 
     name = ""
     version = 1
+    #: True when an action vector holds a block per board cell (GridNet); False when it commands one unit
+    per_cell = False
+    #: the names of the action types a command can have
+    action_type_names: tuple[str, ...] = ()
     #: the seat whose egocentric view shows resource piles as "self" (gym-microrts 0.6.0's GridNet), or -1
     pile_self_seat = -1
 
-    def __init__(self, width: int, height: int, *, egocentric: bool = True, rotate: bool = False, partial: bool = False):
+    def __init__(
+        self, width: int, height: int, *, egocentric: bool = True, rotate: bool = False, partial: bool = False
+    ):
         if width < 1 or height < 1:
             raise ValueError(
                 f"{self.name or type(self).__name__} representation: width and height must be positive, "

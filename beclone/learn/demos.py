@@ -40,29 +40,15 @@ commands that get no label (not expressible, or outside the mask) are not played
 ``samples_by_action_type`` counts, for GridNet, the labelled cells by type (the
 idle units left uncommanded under "none"); ``unit`` is -1.
 
-A dataset is a folder::
+The dataset format (shards, manifest, loading and its checks) is
+:mod:`beclone.learn.datasets`; the names callers used to find here
+(``load_dataset``, ``read_manifest``, ``DatasetError``, ...) are still importable from
+this module.
 
-    manifest.json        see MANIFEST below
-    shard-00000.npz      obs (N, h, w, planes) uint8, actions (N, n_components) int16 (absent in
-                         a state-only dataset), masks (N, sum(nvec)) bool, [next_obs (N, h, w, planes)
-                         uint8], game (N,) int32, time (N,) int32, unit (N,) int32
-    ...
-
-Manifest fields: ``format`` ("beclone-demos"), ``format_version``, ``representation``
-(its ``describe()``), ``maps``, ``experts``, ``games_per_expert``, ``seeds``
-(first and count), ``max_cycles``, ``keep_types``, ``units``, ``has_actions``,
-``has_next_obs``, ``samples``, ``samples_by_action_type``, ``skipped`` (counts by
-reason), ``shards`` (file, samples, sha256), ``expert_scores`` (with a ``driver``:
-the driver's games), ``opponents``, ``seats``, ``driver``.
-
-The folder is written under a temporary name next to the target and renamed at the
-end, so an interrupted run leaves nothing that looks like a dataset. Loading checks
-every shard's checksum and sample count, and the representation, against the manifest.
 """
 
 from __future__ import annotations
 
-import hashlib
 import os
 import random
 import shutil
@@ -73,20 +59,30 @@ from typing import Any
 
 import numpy as np
 
-from beclone.engine.maps import load_map
-from beclone.engine.view import View
+from beclone.engine.maps import load_map, map_path
 from beclone.env.gridnet import CELL_MASK, CELL_NVEC
-from beclone.errors import BecloneError
-from beclone.learn.common import code_version, make_representation, read_json, write_json
-from beclone.learn.evaluate import map_path
+from beclone.learn.common import code_version, make_representation, write_json
 
-FORMAT = "beclone-demos"
-FORMAT_VERSION = 1
+# the dataset format lives in beclone.learn.datasets; these names are re-exported for this module's callers
+from beclone.learn.datasets import (  # noqa: F401
+    FORMAT,
+    FORMAT_VERSION,
+    GRIDNET_COMPONENTS,
+    GRIDNET_TYPE_NAMES,
+    Dataset,
+    DatasetError,
+    ShardWriter,
+    action_type_names,
+    gridnet_loss_weights,
+    load_dataset,
+    merge_datasets,
+    read_manifest,
+    representation_nvec,
+    sha256,
+)
+from beclone.match import Match, _Fault
+
 UNIT_FILTERS = ("all", "harvesters")
-
-
-class DatasetError(BecloneError, ValueError):
-    """A dataset folder that is missing, damaged, or recorded for another representation."""
 
 
 @dataclass(frozen=True)
@@ -143,69 +139,44 @@ class DemoConfig:
     conflicts: str = "cancel-both"
 
 
-class _ShardWriter:
-    def __init__(self, folder: Path, size: int, has_actions: bool, has_next: bool):
-        self.folder, self.size = folder, size
-        self.has_actions, self.has_next = has_actions, has_next
-        self.buf: dict[str, list] = {k: [] for k in ("obs", "actions", "masks", "next_obs", "game", "time", "unit")}
-        self.shards: list[dict[str, Any]] = []
-        self.total = 0
-
-    def add(self, sample: dict[str, Any]) -> None:
-        for k, v in sample.items():
-            self.buf[k].append(v)
-        if len(self.buf["obs"]) >= self.size:
-            self.flush()
-
-    def flush(self) -> None:
-        n = len(self.buf["obs"])
-        if n == 0:
-            return
-        arrays = {
-            "obs": np.stack(self.buf["obs"]).astype(np.uint8),
-            "masks": np.stack(self.buf["masks"]).astype(bool),
-            "game": np.asarray(self.buf["game"], dtype=np.int32),
-            "time": np.asarray(self.buf["time"], dtype=np.int32),
-            "unit": np.asarray(self.buf["unit"], dtype=np.int32),
-        }
-        if self.has_actions:
-            arrays["actions"] = np.stack(self.buf["actions"]).astype(np.int16)
-        if self.has_next:
-            arrays["next_obs"] = np.stack(self.buf["next_obs"]).astype(np.uint8)
-        name = f"shard-{len(self.shards):05d}.npz"
-        path = self.folder / name
-        np.savez_compressed(path, **arrays)
-        self.shards.append({"file": name, "samples": n, "sha256": sha256(path)})
-        self.total += n
-        for v in self.buf.values():
-            v.clear()
-
-
-def sha256(path: str | os.PathLike) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 class _DemoGame:
-    """What both recorders share of a game: the board, the views, the seats and the step."""
+    """What both recorders share of a game: a :class:`beclone.match.Match`, the seats, and the step.
+
+    The opponent is the match's policy for its seat; the expert's seat is
+    played by the driver when there is one (the expert then only labels),
+    else by the expert's commands as the recorder passes them on.
+    """
 
     def __init__(self, cfg: DemoConfig, gmap, expert, opponent, seed: int, me: int, driver):
         self.cfg, self.me, self.expert, self.opponent, self.driver = cfg, me, expert, opponent, driver
-        self.gs = gs = gmap.new_game(cfg.utt, cfg.conflicts, seed)
+        policies: list = [None, None]
+        policies[me] = driver if driver is not None else expert
+        policies[1 - me] = opponent
+        self.match = Match(gmap, policies, max_cycles=cfg.max_cycles, utt=cfg.utt, conflicts=cfg.conflicts, seed=seed)
+        self._check()
+        self.gs = self.match.gs
+        self.views = self.match.views
         self.skip_rng = random.Random(seed * 7_919 + 13)
-        self.views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
-        expert.reset(me, self.views[me])
-        opponent.reset(1 - me, self.views[1 - me])
         if driver is not None:
-            driver.reset(me, self.views[me])
+            expert.reset(me, self.views[me])
 
-    def decide(self) -> tuple[list, list]:
-        """The expert's and the opponent's commands for this cycle."""
+    def _check(self) -> None:
+        f = self.match.fault
+        if f is not None:
+            who = "the expert's seat" if f.player == self.me else "the opponent"
+            raise DatasetError(f"demos: {who} ({self.match.names[f.player]}) failed ({f.reason}): {f.message}")
+
+    def decide(self) -> list:
+        """The expert's commands for this cycle (the opponent decides in the match's step)."""
         me = self.me
-        return self.expert.act(self.views[me]) or [], self.opponent.act(self.views[1 - me]) or []
+        if self.driver is not None:
+            return self.expert.act(self.views[me]) or []
+        try:
+            return self.match.decide(me)
+        except _Fault as f:
+            self.match.fault = f
+            self._check()
+            raise
 
     def usable(self, uid: int, action, seen, skipped: dict) -> bool:
         """Whether an expert command is for an own idle unit not yet commanded, and legal (else counted)."""
@@ -219,19 +190,19 @@ class _DemoGame:
             return False
         return True
 
-    def step(self, played: list, a0: list, a1: list) -> bool:
-        """Issue the seat's commands (the driver's, or the expert's ``played`` ones) and the opponent's; one cycle.
+    def step(self, played: list, a0: list) -> bool:
+        """One cycle of the match: the seat plays the driver's commands, or the expert's (``played``, the kept
+        ones, with ``restrict`` or ``skip_prob``; else all of ``a0``); the opponent plays its own.
 
         Returns whether the game is over (ended, or at the cycle limit).
         """
-        cfg, gs, me = self.cfg, self.gs, self.me
-        if self.driver is not None:
-            gs.issue(me, self.driver.act(self.views[me]) or [])
-        else:
-            gs.issue(me, played if (cfg.restrict or cfg.skip_prob > 0) else a0)
-        gs.issue(1 - me, a1)
-        over = gs.cycle()
-        return over or gs.time >= cfg.max_cycles
+        cfg = self.cfg
+        orders: list = [None, None]
+        if self.driver is None:
+            orders[self.me] = played if (cfg.restrict or cfg.skip_prob > 0) else a0
+        done = self.match.cycle_step(orders)
+        self._check()
+        return done
 
     def score(self) -> dict[str, Any]:
         gs, me = self.gs, self.me
@@ -248,7 +219,7 @@ def _record_game(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts:
     keep = set(cfg.keep_types)
     names = rep.action_type_names
     while True:
-        a0, a1 = game.decide()
+        a0 = game.decide()
         state = gs
         commands: list[tuple[int, Any]] = []
         accepted = []
@@ -302,7 +273,7 @@ def _record_game(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts:
             )
             if cfg.next_obs:
                 waiting.append((len(samples) - 1, uid))
-        done = game.step(commands, a0, a1)
+        done = game.step(commands, a0)
         if waiting:
             still = []
             obs_now = None
@@ -330,55 +301,13 @@ def _record_game(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts:
     return samples, game.score()
 
 
-GRIDNET_TYPE_NAMES = ("none", "move", "harvest", "return", "produce", "attack")
-#: GridNet cell components, in a cell's order (see beclone/env/gridnet.py).
-GRIDNET_COMPONENTS = ("type", "move", "harvest", "return", "produce", "produce_type", "attack")
-
-
-def action_type_names(rep) -> tuple[str, ...]:
-    """The action type names of a representation (GridNet's cell types when it has none of its own)."""
-    names = getattr(rep, "action_type_names", None)
-    return tuple(names) if names is not None else GRIDNET_TYPE_NAMES
-
-
-def representation_nvec(desc: dict[str, Any]) -> list[int]:
-    """The action vector's ``nvec`` from a representation's ``describe()`` (GridNet: its cell layout per cell)."""
-    if "action_nvec" in desc:
-        return [int(n) for n in desc["action_nvec"]]
-    if "cell_nvec" in desc and "n_cells" in desc:
-        return [int(n) for n in desc["cell_nvec"]] * int(desc["n_cells"])
-    raise DatasetError(f"representation {desc.get('name')!r}: description has neither 'action_nvec' nor 'cell_nvec'")
-
-
-def gridnet_loss_weights(actions: np.ndarray, masks: np.ndarray, n_cells: int) -> np.ndarray:
-    """``(N, n_cells * 7)`` float32: which components of GridNet samples the BC loss counts.
-
-    A cell counts only where it holds an own idle unit (some entry of its mask is
-    set); there the type always counts, plus the components the type reads: the
-    direction of a move, harvest, return or produce, the unit type of a produce, the
-    target of an attack. Everything else (empty cells, busy units, the unused
-    components of a commanded cell) carries no label and weighs 0.
-    """
-    n = len(actions)
-    acts = actions.reshape(n, n_cells, 7)
-    live = masks.reshape(n, n_cells, CELL_MASK).any(axis=2)
-    t = acts[:, :, 0]
-    w = np.zeros((n, n_cells, 7), np.float32)
-    w[:, :, 0] = live
-    for k in (1, 2, 3, 4):
-        w[:, :, k] = live & (t == k)
-    w[:, :, 5] = live & (t == 4)
-    w[:, :, 6] = live & (t == 5)
-    return w.reshape(n, n_cells * 7)
-
-
 def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts: dict, skipped: dict):
     """One game in GridNet: one sample per cycle in which the expert commanded a unit (see the module doc)."""
     gs, skip_rng, me = game.gs, game.skip_rng, game.me
     samples: list[dict[str, Any]] = []
     n_cells = rep.n_cells
     while True:
-        a0, a1 = game.decide()
+        a0 = game.decide()
         mask = None
         vec = np.zeros(n_cells * 7, dtype=np.int64)
         labelled: list[int] = []
@@ -428,7 +357,7 @@ def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int,
                     "unit": -1,
                 }
             )
-        if game.step(played, a0, a1):
+        if game.step(played, a0):
             break
     return samples, game.score()
 
@@ -480,7 +409,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         raise DatasetError(f"demos: field 'maps' mixes board sizes {sorted(sizes)}; one dataset needs one size")
     (w, h) = sizes.pop()
     rep = make_representation(cfg.representation, w, h, cfg.repr_options)
-    gridnet = rep.name == "gridnet"
+    gridnet = rep.per_cell
     if gridnet:
         for name, bad in (
             ("keep_types", bool(cfg.keep_types)),
@@ -489,11 +418,14 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         ):
             if bad:
                 raise DatasetError(
-                    f"demos: field {name!r} is not supported with the gridnet representation (a sample is a whole "
-                    "cycle of commands); leave it at its default"
+                    f"demos: field {name!r} is not supported with the {rep.name} representation (a sample is a "
+                    "whole cycle of commands); leave it at its default"
                 )
-    elif not hasattr(rep, "action_type_names") or len(rep.action_nvec) != 4:
-        raise DatasetError(f"demos: field 'representation' is {cfg.representation!r}; expected 'global' or 'gridnet'")
+    elif len(rep.action_nvec) != 4 or not rep.action_type_names:
+        raise DatasetError(
+            f"demos: field 'representation' is {cfg.representation!r}, whose action vector is not "
+            "[x, y, action type, direction] with named types; expected 'global', 'gridnet' or a layout like one of them"
+        )
     names = action_type_names(rep)
     unknown = set(cfg.keep_types) - set(names)
     if unknown:
@@ -505,7 +437,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
     try:
-        writer = _ShardWriter(tmp, cfg.shard_size, not cfg.state_only, cfg.next_obs)
+        writer = ShardWriter(tmp, cfg.shard_size, not cfg.state_only, cfg.next_obs)
         counts: dict[str, int] = {}
         skipped: dict[str, int] = {}
         scores: dict[str, dict[str, list]] = {}
@@ -598,153 +530,3 @@ def _bar(enabled: bool, total: int):
     from tqdm import tqdm
 
     return tqdm(total=total, unit="game", desc="demos")
-
-
-@dataclass
-class Dataset:
-    """A loaded dataset: arrays concatenated over shards (obs as float32 one-hot)."""
-
-    manifest: dict[str, Any]
-    obs: np.ndarray
-    masks: np.ndarray
-    actions: np.ndarray | None
-    next_obs: np.ndarray | None
-    game: np.ndarray
-    time: np.ndarray
-    unit: np.ndarray
-
-    def __len__(self) -> int:
-        return len(self.obs)
-
-
-def merge_datasets(first: Dataset, others: list[Dataset], names: list[str]) -> Dataset:
-    """One dataset of several recorded for the same representation (DAgger's aggregation).
-
-    Game numbers of each further dataset are shifted past the previous ones, so that
-    validation splits still hold out whole games.
-    """
-    if not others:
-        return first
-    rep = first.manifest["representation"]
-    parts = [first]
-    for name, ds in zip(names, others):
-        found = ds.manifest["representation"]
-        for key in ("name", "version", "observation_shape", "action_nvec", "cell_nvec", "n_cells"):
-            if found.get(key) != rep.get(key):
-                raise DatasetError(
-                    f"dataset {name}: recorded for representation {key}={found.get(key)!r}, "
-                    f"but the first dataset has {rep.get(key)!r}"
-                )
-        if (ds.actions is None) != (first.actions is None):
-            raise DatasetError(
-                f"dataset {name}: {'has no' if ds.actions is None else 'has'} action labels, unlike the first"
-            )
-        parts.append(ds)
-    offset, games = 0, []
-    for ds in parts:
-        games.append(ds.game + offset)
-        offset += int(ds.game.max()) + 1 if len(ds.game) else 0
-
-    def cat(attr: str):
-        arrays = [getattr(ds, attr) for ds in parts]
-        return None if any(a is None for a in arrays) else np.concatenate(arrays)
-
-    manifest = dict(first.manifest)
-    manifest["samples"] = sum(len(ds) for ds in parts)
-    return Dataset(
-        manifest=manifest,
-        obs=cat("obs"),
-        masks=cat("masks"),
-        actions=cat("actions"),
-        next_obs=cat("next_obs"),
-        game=np.concatenate(games),
-        time=cat("time"),
-        unit=cat("unit"),
-    )
-
-
-def read_manifest(folder: str | os.PathLike) -> dict[str, Any]:
-    folder = Path(folder)
-    if not folder.is_dir():
-        raise DatasetError(f"dataset {folder}: no such folder")
-    try:
-        manifest = read_json(folder / "manifest.json", "dataset manifest")
-    except BecloneError as e:
-        raise DatasetError(str(e)) from None
-    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
-        raise DatasetError(f"dataset {folder}/manifest.json: field 'format' should be {FORMAT!r}")
-    if manifest.get("format_version") != FORMAT_VERSION:
-        raise DatasetError(
-            f"dataset {folder}/manifest.json: field 'format_version' is {manifest.get('format_version')!r}, "
-            f"expected {FORMAT_VERSION}"
-        )
-    for key in ("representation", "shards", "samples"):
-        if key not in manifest:
-            raise DatasetError(f"dataset {folder}/manifest.json: field {key!r} is missing")
-    return manifest
-
-
-def load_dataset(folder: str | os.PathLike, representation: dict[str, Any] | None = None) -> Dataset:
-    """Load and check a dataset; with ``representation``, refuse one recorded for another."""
-    folder = Path(folder)
-    manifest = read_manifest(folder)
-    if representation is not None:
-        found = manifest["representation"]
-        for key in ("name", "version", "observation_shape", "action_nvec"):
-            if found.get(key) != representation.get(key):
-                raise DatasetError(
-                    f"dataset {folder}: recorded for representation {key}={found.get(key)!r}, "
-                    f"but {representation.get(key)!r} is expected"
-                )
-    parts: dict[str, list[np.ndarray]] = {}
-    total = 0
-    for shard in manifest["shards"]:
-        path = folder / shard["file"]
-        if not path.is_file():
-            raise DatasetError(f"dataset {folder}: shard {shard['file']} listed in manifest.json is missing")
-        if sha256(path) != shard["sha256"]:
-            raise DatasetError(f"dataset {folder}: shard {shard['file']} does not match its sha256 in manifest.json")
-        try:
-            with np.load(path) as z:
-                arrays = {k: z[k] for k in z.files}
-        except Exception as e:
-            raise DatasetError(f"dataset {folder}: shard {shard['file']} cannot be read ({e})") from None
-        n = len(arrays.get("obs", ()))
-        if n != shard["samples"]:
-            raise DatasetError(
-                f"dataset {folder}: shard {shard['file']} holds {n} samples, manifest.json says {shard['samples']}"
-            )
-        total += n
-        for k, v in arrays.items():
-            parts.setdefault(k, []).append(v)
-    if total != manifest["samples"]:
-        raise DatasetError(
-            f"dataset {folder}: shards hold {total} samples, manifest.json field 'samples' says {manifest['samples']}"
-        )
-    shape = tuple(manifest["representation"]["observation_shape"])
-    nvec = representation_nvec(manifest["representation"])
-    n_comp = len(nvec)
-    mask_size = int(sum(nvec))
-
-    def cat(k: str, dtype, empty_shape) -> np.ndarray | None:
-        if k not in parts:
-            return None
-        return np.concatenate(parts[k]).astype(dtype) if parts[k] else np.zeros(empty_shape, dtype)
-
-    obs = cat("obs", np.float32, (0, *shape))
-    if obs is None:
-        obs = np.zeros((0, *shape), np.float32)
-    masks = cat("masks", bool, (0, mask_size))
-    actions = cat("actions", np.int64, (0, n_comp))
-    if actions is None and manifest.get("has_actions", True) and not manifest["shards"]:
-        actions = np.zeros((0, n_comp), np.int64)
-    return Dataset(
-        manifest=manifest,
-        obs=obs,
-        masks=masks if masks is not None else np.ones((len(obs), mask_size), bool),
-        actions=actions,
-        next_obs=cat("next_obs", np.float32, (0, *shape)),
-        game=cat("game", np.int64, (0,)) if "game" in parts else np.zeros(len(obs), np.int64),
-        time=cat("time", np.int64, (0,)) if "time" in parts else np.zeros(len(obs), np.int64),
-        unit=cat("unit", np.int64, (0,)) if "unit" in parts else np.zeros(len(obs), np.int64),
-    )

@@ -20,24 +20,23 @@ dynamic programme over (cell, carrying) states on the time grid of the action
 durations (move, harvest, return, wait): :func:`single_worker_bound`. Two workers
 cannot do better than the sum of their single bounds (they only get in each other's
 way) nor return more than the piles hold: that sum is an upper bound. A scripted
-harvester, :class:`CeilingHarvester`, then plays the map on the engine; when its
-score equals the bound, the bound is the exact optimum. :func:`ceiling` reports both
+harvester, :class:`agents.ceiling.CeilingHarvester`, then plays the map on the engine;
+when its score equals the bound, the bound is the exact optimum. :func:`ceiling` reports both
 (for the three paper maps they agree: 132, 56 and 36 resources in 2000 cycles).
 """
 
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import asdict, dataclass
 from functools import lru_cache
 from typing import Any
 
-from beclone.engine.actions import DX, DY, HARVEST, MOVE, NONE, RETURN, UnitAction
+from agents.ceiling import CeilingHarvester  # (the bot lives in agents/; its old spec here still resolves)
+from beclone.engine.actions import DX, DY, HARVEST, RETURN
 from beclone.engine.game import GameState
-from beclone.engine.maps import load_map
-from beclone.engine.view import View
-from beclone.policy import Policy
+from beclone.engine.maps import PAPER_MAPS, load_map, map_path  # noqa: F401 - map_path moved to the engine's maps
+from beclone.match import Match
 
 PAPER_TABLE3 = {
     # map -> method -> (t_first_harvest, t_first_return, r); None where the paper has "-"
@@ -45,16 +44,6 @@ PAPER_TABLE3 = {
     "6x6": {"ha": (533.33, 1931.20, 0.07), "beclone": (155.71, 834.00, 0.1)},
     "8x8": {"ha": (1464.53, None, 0.00), "beclone": (656.00, None, 0.00)},
 }
-PAPER_MAPS = {
-    "4x4": "4x4/baseTwoWorkersMaxResources4x4.xml",
-    "6x6": "6x6/baseTwoWorkersMaxResources6x6.xml",
-    "8x8": "8x8/baseTwoWorkersMaxResources8x8.xml",
-}
-
-
-def map_path(name: str) -> str:
-    """A paper map's short name (``4x4``) to its file name; other names pass through."""
-    return PAPER_MAPS.get(name, name)
 
 
 # ------------------------------------------------------------------ the ceiling
@@ -136,211 +125,6 @@ def single_worker_bound(gs: GameState, unit_id: int, max_cycles: int, objective:
     return top
 
 
-def _bfs(blocked: list[bool], w: int, h: int, goals: set[int]) -> list[int]:
-    """Distance of every cell to the nearest goal (-1 where unreachable)."""
-    dist = [-1] * (w * h)
-    q = deque()
-    for c in goals:
-        dist[c] = 0
-        q.append(c)
-    while q:
-        c = q.popleft()
-        x, y = c % w, c // w
-        for d in range(4):
-            nx, ny = x + DX[d], y + DY[d]
-            if 0 <= nx < w and 0 <= ny < h:
-                n = nx + ny * w
-                if dist[n] < 0 and not blocked[n]:
-                    dist[n] = dist[c] + 1
-                    q.append(n)
-    return dist
-
-
-def _shortest_paths(
-    blocked: list[bool], w: int, h: int, a: int, b: int, dist_a: list[int], limit: int
-) -> list[list[int]]:
-    """Up to ``limit`` shortest paths from ``a`` to ``b`` (cells, both ends included)."""
-    out: list[list[int]] = []
-
-    def walk(c: int, path: list[int]) -> None:
-        if len(out) >= limit:
-            return
-        if c == a:
-            out.append(path[::-1])
-            return
-        x, y = c % w, c // w
-        for d in range(4):
-            nx, ny = x + DX[d], y + DY[d]
-            if 0 <= nx < w and 0 <= ny < h:
-                n = nx + ny * w
-                if dist_a[n] == dist_a[c] - 1 and not blocked[n]:
-                    walk(n, path + [n])
-
-    walk(b, [b])
-    return out
-
-
-def _best_disjoint(cands: list[list[tuple]], taken: set[int]) -> list[tuple | None]:
-    """One candidate per worker, loops pairwise disjoint, maximising the total score.
-
-    Exhaustive for two workers (the benchmark), greedy after the first two.
-    """
-    if not cands:
-        return []
-    if len(cands) == 1:
-        ok = [c for c in cands[0] if not (c[2] & taken)]
-        return [ok[0] if ok else (cands[0][0] if cands[0] else None)]
-    best, best_key = None, None
-    for c0 in cands[0]:
-        if c0[2] & taken:
-            continue
-        for c1 in cands[1]:
-            if c1[2] & (taken | c0[2]):
-                continue
-            key = (c0[0] + c1[0], c0[1] + c1[1])
-            if best_key is None or key > best_key:
-                best, best_key = [c0, c1], key
-            break  # candidates are sorted: the first disjoint one is the best partner
-    if best is None:
-        best = [cands[0][0] if cands[0] else None, cands[1][0] if cands[1] else None]
-    used = set(taken)
-    for c in best:
-        if c is not None:
-            used |= c[2]
-    for rest in cands[2:]:
-        ok = [c for c in rest if not (c[2] & used)]
-        pick = ok[0] if ok else None
-        best.append(pick)
-        if pick is not None:
-            used |= pick[2]
-    return best
-
-
-class CeilingHarvester(Policy):
-    """A scripted harvester that plays the benchmark as well as the rules allow on these maps.
-
-    Each worker gets its own pair of cells (one next to a pile, one next to an own
-    base) chosen to make its loop shortest while the two loops share no cell where
-    possible; it then walks shortest paths between them, harvesting and returning.
-    Other own units wait. It is also available as an expert for demonstrations
-    (``beclone.learn.evaluate:CeilingHarvester``).
-    """
-
-    name = "CeilingHarvester"
-    acts_only_when_idle = True
-
-    def __init__(self, seed: int | None = None, horizon: int = 2000):
-        super().__init__(seed)
-        self.horizon = horizon
-
-    def reset(self, player: int, view: View) -> None:
-        super().reset(player, view)
-        self._plan: dict[int, tuple[int, int]] = {}
-        self._corridor: dict[int, frozenset[int]] = {}
-        self._cells: set[int] = set()
-
-    def _assign(self, view: View) -> None:
-        w, h = view.width, view.height
-        blocked = [view.is_wall(c % w, c // w) for c in range(w * h)]
-        for u in view.units:
-            if not u.type.can_move:
-                blocked[u.x + u.y * w] = True
-        res_cells = [c for c in range(w * h) if not blocked[c] and self._near(view, c, lambda o: o.type.is_resource)]
-        base_cells = [
-            c
-            for c in range(w * h)
-            if not blocked[c] and self._near(view, c, lambda o: o.type.is_stockpile and o.player == self.player)
-        ]
-        ut = None
-        workers = sorted(
-            (u for u in view.my_units() if u.type.can_harvest and u.id not in self._plan), key=lambda u: u.id
-        )
-        taken: set[int] = set(self._cells)
-        # candidates per worker: (estimated score, -first, cells of the loop, r, b)
-        cands: list[list[tuple[int, int, frozenset[int], int, int]]] = []
-        for u in workers:
-            ut = u.type
-            here = u.x + u.y * w
-            dist_here = _bfs(blocked, w, h, {here})
-            mine = []
-            for r in res_cells:
-                dr = _bfs(blocked, w, h, {r})
-                for b in base_cells:
-                    if dr[b] < 0 or dist_here[r] < 0:
-                        continue
-                    loop = 2 * dr[b] * ut.move_time + ut.harvest_time + ut.return_time
-                    first = (dist_here[r] if u.resources == 0 else 0) * ut.move_time + loop - dr[b] * ut.move_time
-                    horizon = self.horizon - view.time
-                    score = 0 if first > horizon else 1 + (horizon - first) // loop
-                    for path in _shortest_paths(blocked, w, h, r, b, dr, limit=24):
-                        mine.append((score, -first, frozenset(path), r, b))
-            mine.sort(key=lambda c: (-c[0], -c[1]))
-            cands.append(mine[:64])
-        chosen = _best_disjoint(cands, taken)
-        for u, c in zip(workers, chosen):
-            if c is None:
-                continue
-            self._plan[u.id] = (c[3], c[4])
-            self._corridor[u.id] = c[2]
-            self._cells |= c[2]
-
-    @staticmethod
-    def _near(view: View, cell: int, pred) -> bool:
-        w, h = view.width, view.height
-        x, y = cell % w, cell // w
-        for d in range(4):
-            nx, ny = x + DX[d], y + DY[d]
-            if 0 <= nx < w and 0 <= ny < h:
-                o = view.unit_at(nx, ny)
-                if o is not None and pred(o):
-                    return True
-        return False
-
-    def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        if any(u.type.can_harvest and u.id not in self._plan for u in view.my_units()):
-            self._assign(view)
-        w, h = view.width, view.height
-        out = []
-        for u in view.my_units():
-            if not view.is_idle(u):
-                continue
-            if u.id not in self._plan:
-                out.append((u.id, UnitAction(NONE, 10)))
-                continue
-            out.append((u.id, self._step(view, u, w, h)))
-        return out
-
-    def _step(self, view: View, u, w: int, h: int) -> UnitAction:
-        r_cell, b_cell = self._plan[u.id]
-        legal = view.legal_actions(u)
-        for a in legal:
-            if u.resources == 0 and a.type == HARVEST:
-                return a
-            if u.resources > 0 and a.type == RETURN:
-                return a
-        goal = b_cell if u.resources > 0 else r_cell
-        blocked = [view.is_wall(c % w, c // w) for c in range(w * h)]
-        for o in view.units:
-            if o.id != u.id:
-                blocked[o.x + o.y * w] = True
-        others = set()
-        for uid, cells in self._corridor.items():
-            if uid != u.id:
-                others |= cells
-        soft = [b or (c in others) for c, b in enumerate(blocked)]
-        dist = _bfs(soft, w, h, {goal})
-        if dist[u.x + u.y * w] < 0:
-            dist = _bfs(blocked, w, h, {goal})
-        best = None
-        for a in legal:
-            if a.type != MOVE:
-                continue
-            n = u.x + DX[a.parameter] + (u.y + DY[a.parameter]) * w
-            if dist[n] >= 0 and view.free(n % w, n // w) and (best is None or dist[n] < best[0]):
-                best = (dist[n], a)
-        return best[1] if best is not None else UnitAction(NONE, 1)
-
-
 @dataclass(frozen=True)
 class Ceiling:
     """The most two workers can score on a map in ``max_cycles`` cycles."""
@@ -379,7 +163,7 @@ def ceiling(map_name: str, max_cycles: int = 2000, utt: int = 2) -> Ceiling:
 
 
 def play_scripted(map_name: str, policy, opponent=None, *, max_cycles: int = 2000, utt: int = 2, seed: int = 0) -> dict:
-    """One game of a scripted policy as player 0 with the benchmark's metrics.
+    """One game of a scripted policy as player 0 with the benchmark's metrics (a :class:`beclone.match.Match`).
 
     Returns ``{"returned", "harvested", "r", "first_harvest", "first_return", "winner", "cycles"}``,
     where ``r`` counts +1 per harvest and +1 per return issued and accepted by the
@@ -387,21 +171,16 @@ def play_scripted(map_name: str, policy, opponent=None, *, max_cycles: int = 200
     """
     from beclone.policy import make_policy
 
-    gs = load_map(map_path(map_name)).new_game(utt, "cancel-both", seed)
     opponent = opponent if opponent is not None else make_policy("Idle")
-    gs.events = []
-    views = (View(gs, 0, False, seed * 2 + 1), View(gs, 1, False, seed * 2 + 2))
-    policy.reset(0, views[0])
-    opponent.reset(1, views[1])
+    match = Match(
+        load_map(map_path(map_name)), (policy, opponent), max_cycles=max_cycles, utt=utt, seed=seed, events=True
+    )
     first = {"harvest": None, "return": None}
     harvests = returned = gathers = 0
     while True:
-        a0 = policy.act(views[0])
-        a1 = opponent.act(views[1])
-        gs.issue(0, a0)
-        gs.issue(1, a1)
-        over = gs.cycle()
-        for ev in gs.events:
+        ended = match.cycle_step()
+        gs = match.gs
+        for ev in match.events:
             if ev[1] != 0:
                 continue
             kind = ev[0]
@@ -414,9 +193,13 @@ def play_scripted(map_name: str, policy, opponent=None, *, max_cycles: int = 200
                     harvests += 1
                 else:
                     returned += ev[3]
-        gs.events.clear()
-        if over or gs.time >= max_cycles:
+        if ended:
             break
+    if match.fault is not None:
+        f = match.fault
+        raise RuntimeError(
+            f"play_scripted: player {f.player} ({match.names[f.player]}) failed ({f.reason}): {f.message}"
+        )
     return {
         "returned": returned,
         "harvested": harvests,

@@ -98,7 +98,7 @@ def test_interrupted_recording_leaves_nothing(tmp_path, monkeypatch):
     monkeypatch.setattr(
         beclone.policy, "make_policy", lambda spec, **kw: _Crash() if spec == "crash" else real(spec, **kw)
     )
-    with pytest.raises(RuntimeError, match="interrupted"):
+    with pytest.raises(DatasetError, match=r"expert's seat .*\(crash\).*interrupted"):
         record(DemoConfig(out=str(tmp_path / "d"), experts=("crash",), games=2))
     assert list(tmp_path.iterdir()) == []
 
