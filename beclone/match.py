@@ -175,6 +175,8 @@ class Match:
         self._events = events
         self.reports: list[IssueReport | None] = [None, None]
         self.quiet = False
+        #: whether the last cycle ended the game by game over (``gs.gameover()`` after it)
+        self.finished = False
         self.fault: _Fault | None = None
         self.over = False
         self._dec_n = [0, 0]
@@ -266,7 +268,7 @@ class Match:
             reports[p] = gs.issue(p, cmds) if cmds else None
         nxt = gs.next_completion()
         self.quiet = reports[0] is None and reports[1] is None and (nxt is None or nxt > gs.time + 1)
-        over = gs.cycle()
+        self.finished = over = gs.cycle()
         if self._events:
             gs.events = None
         if self._writer:

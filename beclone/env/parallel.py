@@ -202,6 +202,7 @@ class MicroRTSParallelEnv(ParallelEnv):
         )
         self._state_repr = GridnetRepresentation(self.map.width, self.map.height, egocentric=False)
         self.weights = R.weight_vector(opts["reward_weights"])
+        self._zero_reward = float(np.zeros(R.N_COMPONENTS, dtype=np.float32) @ self.weights)
         self.opponent = None if opponent is None else as_policy(opponent)
         self.opponent_seat = opponent_seat if opponent is not None else -1
         self.possible_agents = [a for i, a in enumerate(AGENTS) if i != self.opponent_seat]
@@ -329,15 +330,24 @@ class MicroRTSParallelEnv(ParallelEnv):
         events = m.events
         if ended or not m.quiet:
             self._rows.write([(gs, self._live)])
-        over = gs.gameover()
+        over = m.finished
         fault = m.fault
         truncated = ended and not over and fault is None
         obs, rewards, terms, truncs, infos = {}, {}, {}, {}, {}
+        mine: tuple[list, list] = ([], [])
+        for ev in events:
+            if 0 <= ev[1] <= 1:
+                mine[ev[1]].append(ev)
         for agent in self.agents:
             seat = self._seat[agent]
-            comp = R.compute(events, seat, gs)
+            if mine[seat] or over:
+                comp = R.compute(mine[seat], seat, gs)
+                reward = float(comp @ self.weights)
+            else:  # nothing happened to this player: every component is 0
+                comp = np.zeros(R.N_COMPONENTS, dtype=np.float32)
+                reward = self._zero_reward
             report = m.reports[seat]
-            rewards[agent] = float(comp @ self.weights)
+            rewards[agent] = reward
             terms[agent] = bool(ended and not truncated)
             truncs[agent] = bool(truncated)
             info = {

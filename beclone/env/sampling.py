@@ -138,6 +138,10 @@ class MaskedMultiDiscrete(spaces.MultiDiscrete):
     is gymnasium's ``MultiDiscrete.sample``.
     """
 
+    def __init__(self, nvec, dtype=np.int64, seed=None, start=None):
+        super().__init__(nvec, dtype=dtype, seed=seed, start=start)
+        self.nvec.flags.writeable = False  # (the sampler then knows its layout without hashing nvec each call)
+
     def sample(self, mask: Any = None, probability: Any = None) -> np.ndarray:
         if mask is None or probability is not None:
             return super().sample(mask=mask, probability=probability)

@@ -341,7 +341,7 @@ class VecEnv:
                     g.invalid[seat] += b
             events = m.events
             t = gs.time
-            over = gs.gameover()
+            over = m.finished
             mine: tuple[list, list] = ([], [])
             for ev in events:
                 if 0 <= ev[1] <= 1:
