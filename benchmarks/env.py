@@ -29,8 +29,10 @@ install it) for the GridNet rows, once with ``MicroRTSGridModeVecEnv`` and
 once with ``MicroRTSGridModeSharedMemVecEnv``, and prints the faster one's
 figures: ``gm rows/s`` (its own sampling included, the same sampler) and
 ``gm env rows/s`` (the time inside its ``step`` and ``get_action_mask``
-only). ``ratio`` divides our ``rows/s`` (sampling included) by ``gm env
-rows/s``: the comparison least favourable to us.
+only). ``ratio`` divides our ``rows/s`` by ``gm rows/s``, both with the same
+sampling (the issue's measure: random masked actions, observations and masks
+read every step); ``strict`` divides our ``rows/s`` (sampling included) by
+``gm env rows/s`` (sampling left out): the comparison least favourable to us.
 
 Usage::
 
@@ -255,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"load average at start: {load:.2f} on {os.cpu_count()} cores; steps {args.steps}, seed {args.seed}")
     print(
         f"{'config':<12} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
-        f"{'episodes':>8} {'gm rows/s':>10} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6}"
+        f"{'episodes':>8} {'gm rows/s':>10} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} {'strict':>6}"
     )
     for name in args.only:
         kind = CONFIGS[name][0]
@@ -275,10 +277,10 @@ def main(argv: list[str] | None = None) -> int:
             r = max(runs, key=lambda x: x["rows/cpu-s"])
             gm = ref if rep == "gridnet" else None
             cols = "" if gm is None else f"{gm['rows/s']:>10.0f} {gm['env rows/s']:>13.0f} {gm['env']:>23}"
-            ratio = "" if gm is None else f"{r['rows/s'] / gm['env rows/s']:>6.2f}"
+            ratio = "" if gm is None else f"{r['rows/s'] / gm['rows/s']:>6.2f} {r['rows/s'] / gm['env rows/s']:>6.2f}"
             print(
                 f"{r['config']:<12} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
-                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>48} {ratio:>6}",
+                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>48} {ratio:>13}",
                 flush=True,
             )
             if "profile" in r:
