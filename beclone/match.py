@@ -244,32 +244,39 @@ class Match:
         if self.over:
             return True
         gs = self.gs
-        policies = self.policies
+        p0, p1 = self.policies
+        c0, c1 = orders
         try:
             if self._jump and gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
                 gs.skip_quiet_cycles(self.max_cycles - 1)
-            chosen: list = [orders[0], orders[1]]
-            for p in (0, 1):
-                if policies[p] is not None and not isinstance(chosen[p], list):
-                    chosen[p] = self.decide(p)
+            if p0 is not None and not isinstance(c0, list):
+                c0 = self.decide(0)
+            if p1 is not None and not isinstance(c1, list):
+                c1 = self.decide(1)
         except _Fault as f:
             self._end(f)
             return True
-        if self._events:
+        events = self._events
+        if events:
             gs.events = self.events = []
         reports = self.reports
-        for p in (0, 1):
-            cmds = chosen[p]
-            if cmds is not None and not isinstance(cmds, list):
-                cmds = cmds(p)
-            if cmds is None:
-                cmds = []
-            self.record(p, cmds)
-            reports[p] = gs.issue(p, cmds) if cmds else None
+        # seat 0 is issued before seat 1 is asked for its commands (a caller's function sees seat 0's orders)
+        if c0 is None:
+            c0 = []
+        elif not isinstance(c0, list):
+            c0 = c0(0) or []
+        self.record(0, c0)
+        reports[0] = gs.issue(0, c0) if c0 else None
+        if c1 is None:
+            c1 = []
+        elif not isinstance(c1, list):
+            c1 = c1(1) or []
+        self.record(1, c1)
+        reports[1] = gs.issue(1, c1) if c1 else None
         nxt = gs.next_completion()
         self.quiet = reports[0] is None and reports[1] is None and (nxt is None or nxt > gs.time + 1)
         self.finished = over = gs.cycle()
-        if self._events:
+        if events:
             gs.events = None
         if self._writer:
             self._writer.after_cycle(gs)

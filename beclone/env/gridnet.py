@@ -142,6 +142,7 @@ class GridnetRepresentation(BaseRepresentation):
     version = 1
     per_cell = True
     action_type_names = CELL_TYPE_NAMES
+    wants_idle_units = True
 
     def __init__(
         self,

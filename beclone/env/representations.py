@@ -16,6 +16,7 @@ representation through the same methods, :class:`Representation`:
  ``per_cell``                            True when an action vector holds a block of entries per
                                          board cell (GridNet); False when it commands one unit
  ``action_type_names``                   the names of the action types a command can have
+ ``wants_idle_units``                    whether ``write_masks`` reads the players' idle units
  ``describe()``                          a JSON-able description (name, version, sizes, options)
  ``observe(gs, player, out=None)``       one observation
  ``flat_mask(gs, player, out=None)``     one flat bool mask (every component's entries, joined)
@@ -75,6 +76,7 @@ MEMBERS = (
     "mask_size",
     "per_cell",
     "action_type_names",
+    "wants_idle_units",
     "describe",
     "observe",
     "flat_mask",
@@ -108,6 +110,7 @@ class Representation(Protocol):
     mask_size: int
     per_cell: bool
     action_type_names: tuple[str, ...]
+    wants_idle_units: bool
 
     def describe(self) -> dict: ...
 
@@ -150,6 +153,8 @@ class BaseRepresentation:
     per_cell = False
     #: the names of the action types a command can have
     action_type_names: tuple[str, ...] = ()
+    #: whether :meth:`write_masks` reads each player's idle units from the jobs (else they are ``None``)
+    wants_idle_units = False
     #: the seat whose egocentric view shows resource piles as "self" (gym-microrts 0.6.0's GridNet), or -1
     pile_self_seat = -1
 

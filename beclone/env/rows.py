@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from beclone.engine.game import GameState
-from beclone.env.features import table_and_idle
+from beclone.env.features import table_and_idle, unit_table
 
 
 class SeatRow:
@@ -87,15 +87,18 @@ class Rows:
             return
         rep = self.representation
         partial = rep.partial
+        idle_too = rep.wants_idle_units
         jobs = []
         for gs, seats in games:
             if not seats:
                 continue
             if partial:
                 jobs.append((gs, seats, None, None))
-            else:
+            elif idle_too:
                 table, idle = table_and_idle(gs)
                 jobs.append((gs, seats, table, idle))
+            else:
+                jobs.append((gs, seats, unit_table(gs), None))
         if jobs:
             rep.write_observations(self.obs, jobs)
             rep.write_masks(self.masks, jobs)

@@ -79,8 +79,24 @@ from beclone.match import Match
 from beclone.policy import PolicyLike
 
 
+class _Learner:
+    """A learner seat's orders for one cycle: its prepared action, decoded at the seat's turn to issue."""
+
+    __slots__ = ("decode", "gs", "rec", "prepared", "bad")
+
+    def __init__(self, decode, gs: GameState, rec: SeatRow):
+        self.decode, self.gs, self.rec = decode, gs, rec
+        self.prepared = None
+        self.bad = 0
+
+    def __call__(self, seat: int) -> list:
+        cmds, self.bad = self.decode(self.gs, seat, self.prepared, self.rec)
+        return cmds
+
+
 class _Game:
     __slots__ = (
+        "learners",
         "index",
         "map",
         "match",
@@ -257,6 +273,11 @@ class VecEnv:
         )
         for s in g.live_rows:
             s.new_game()
+        decode = self.representation.decode_prepared
+        g.learners = [
+            _Learner(decode, g.match.gs, g.seat_rows[seat]) if g.controllers[seat] is None else None
+            for seat in (0, 1)
+        ]
         g.ret = [0.0, 0.0]
         g.invalid = [0, 0]
         g.first_harvest = [-1, -1]
@@ -311,27 +332,19 @@ class VecEnv:
             self._dots_weights = wkey
             self._zero_reward = float(np.zeros(R.N_COMPONENTS, dtype=np.float32) @ weights)
         zero_reward = self._zero_reward
-        decode = rep.decode_prepared
         for g in self.games:
             m = g.match
             gs = m.gs
             ctl = g.controllers
-            bad = [0, 0]
-            orders: list = [None, None]
+            learners = g.learners
+            for lr in learners:
+                if lr is not None:
+                    lr.prepared = prepared[lr.rec.row]
+                    lr.bad = 0
+            ended = m.cycle_step(learners)
             for seat in (0, 1):
                 if ctl[seat] is None:
-                    rec = g.seat_rows[seat]
-
-                    def learner(seat: int, rec=rec, prep=prepared[rec.row], bad=bad, gs=gs) -> list:
-                        cmds, b = decode(gs, seat, prep, rec)
-                        bad[seat] = b
-                        return cmds
-
-                    orders[seat] = learner
-            ended = m.cycle_step(orders)
-            for seat in (0, 1):
-                if ctl[seat] is None:
-                    b = bad[seat]
+                    b = learners[seat].bad
                     report = m.reports[seat]
                     if report is not None:
                         b += report.invalid
