@@ -275,8 +275,7 @@ class VecEnv:
             s.new_game()
         decode = self.representation.decode_prepared
         g.learners = [
-            _Learner(decode, g.match.gs, g.seat_rows[seat]) if g.controllers[seat] is None else None
-            for seat in (0, 1)
+            _Learner(decode, g.match.gs, g.seat_rows[seat]) if g.controllers[seat] is None else None for seat in (0, 1)
         ]
         g.ret = [0.0, 0.0]
         g.invalid = [0, 0]
