@@ -102,10 +102,10 @@ class Frame:
     ``path_blocked`` adds the cells claimed by actions wanted earlier in the
     same frame, and is what the pathfinder reads.
 
-    ``memo`` (a dict the policy keeps for a game, or None) remembers the first
-    steps the pathfinder found: a step depends only on the board size, the
-    blocked cells, the start and the goal, so a repeated search is answered
-    from it (exact; the policy empties it when it grows large).
+    ``memo`` (a :class:`StepMemo` the policy keeps for a game, or None)
+    remembers the first steps the pathfinder found: a step depends only on the
+    board size, the blocked cells, the start and the goal, so a repeated
+    search is answered from it (exact).
     """
 
     __slots__ = (
@@ -130,7 +130,7 @@ class Frame:
         "_occupied",
     )
 
-    def __init__(self, view: View, search, memo: dict | None = None):
+    def __init__(self, view: View, search, memo: StepMemo | None = None):
         self.view = view
         self.player = view.player
         self.width = view.width
@@ -141,10 +141,20 @@ class Frame:
         self.utt = view.utt
         self.search = search
         self.memo = memo
-        self.own = view.my_units()
+        me = self.player
+        own: list[Unit] = []
+        enemies: list[Unit] = []
+        resources: list[Unit] = []
+        for u in self.units:
+            p = u.player
+            if p == me:
+                own.append(u)
+            elif p >= 0:
+                enemies.append(u)
+            elif u.type.is_resource:
+                resources.append(u)
+        self.own, self.enemies, self.resources = own, enemies, resources
         self.idle = {u.id for u in view.idle_units()}
-        self.enemies = view.enemy_units()
-        self.resources = view.resource_units()
         self._geo = None
         self._ledger = None
         self._state_blocked = None
@@ -244,14 +254,42 @@ class Frame:
         if memo is None:
             return self.search(self.geo, blocked, start, tx, ty, rng * rng)
         key = (bytes(blocked), start, tx, ty, rng)
-        d = memo.get(key)
+        table = memo.table
+        d = table.get(key)
+        memo.asked += 1
         if d is None:
-            d = memo[key] = self.search(self.geo, blocked, start, tx, ty, rng * rng)
+            d = table[key] = self.search(self.geo, blocked, start, tx, ty, rng * rng)
+        else:
+            memo.hits += 1
         return d
 
     def move_if_allowed(self, u: Unit, d: int) -> UnitAction | None:
         a = _MOVES[d]
         return a if self.allowed(u, a) else None
+
+
+class StepMemo:
+    """The pathfinding first steps a policy found in one game (see :class:`Frame`).
+
+    It is consulted only while it pays: after ``trial`` searches with fewer
+    than ``min_hit_rate`` of them answered from it, the policy stops using it
+    for the rest of the game. The table starts afresh past ``size`` entries.
+    """
+
+    __slots__ = ("table", "asked", "hits")
+    size = 4096
+    trial = 400
+    min_hit_rate = 0.1
+
+    def __init__(self) -> None:
+        self.table: dict = {}
+        self.asked = 0
+        self.hits = 0
+
+    def useful(self) -> bool:
+        if len(self.table) > self.size:
+            self.table = {}
+        return self.asked < self.trial or self.hits >= self.min_hit_rate * self.asked
 
 
 # ------------------------------------------------------------------ orders
@@ -454,12 +492,12 @@ class AbstractionLayerAI(Policy):
             raise PolicyError(f"{type(self).__name__}: argument pathfinding: {e}") from None
         self.pathfinding = pathfinding
         self.orders: dict[int, Order] = {}
-        self._memo: dict = {}
+        self._memo = StepMemo()
 
     def reset(self, player: int, view: View) -> None:
         super().reset(player, view)
         self.orders = {}
-        self._memo = {}
+        self._memo = StepMemo()
 
     # ---------------------------------------------------------- order helpers
     def move(self, u: Unit, x: int, y: int) -> None:
@@ -524,13 +562,9 @@ class AbstractionLayerAI(Policy):
         """Give orders for this cycle (subclasses)."""
         raise NotImplementedError
 
-    #: how many first steps the pathfinding memo keeps before it starts afresh
-    memo_size = 4096
-
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        if len(self._memo) > self.memo_size:
-            self._memo = {}
-        fr = Frame(view, self._search, self._memo)
+        memo = self._memo
+        fr = Frame(view, self._search, memo if memo.useful() else None)
         self.decide(fr)
         return self.translate(fr)
 
