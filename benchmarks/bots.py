@@ -26,7 +26,7 @@ distinct game, repeated for timing.
 
 CoacAI and Mayari rows run when those bots are registered (``--slow-games``
 games per round, they think longer) and print "not registered" otherwise.
-``--profile`` adds the top functions by own time for each pairing (cProfile).
+``--profile`` adds the top functions by own CPU time for each pairing (cProfile).
 """
 
 from __future__ import annotations
@@ -95,7 +95,7 @@ def play(map_name: str, a: str, b: str, games: int, max_cycles: int, skip: bool,
 
 
 def profile(map_name: str, a: str, b: str, max_cycles: int, top: int = 14) -> str:
-    prof = cProfile.Profile()
+    prof = cProfile.Profile(time.process_time)  # CPU time: steadier on a shared machine
     prof.enable()
     for g in range(3):
         play_match(map_name, make_policy(a), make_policy(b), max_cycles=max_cycles, seed=g)

@@ -188,7 +188,7 @@ def main(argv: list[str] | None = None) -> int:
         import cProfile
         import pstats
 
-        prof = cProfile.Profile()
+        prof = cProfile.Profile(time.process_time)  # CPU time: steadier on a shared machine
         prof.runcall(play, args.maps[0], args.games, args.seed)
         pstats.Stats(prof).sort_stats("tottime").print_stats(20)
         return 0
