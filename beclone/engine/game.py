@@ -860,8 +860,7 @@ class GameState:
         return f"GameState({self.name or 'map'} {self.width}x{self.height}, t={self.time}, units={len(self.units)})"
 
 
-def _seq_key(a: Assignment) -> int:
-    return a.seq
+_seq_key = attrgetter("seq")  # issue order
 
 
 def _canonical(a: UnitAction) -> UnitAction:
