@@ -28,6 +28,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "reproduce": ("reproduce", "reproduce the paper's Table 3"),
     "pipeline": ("pipeline", "demos, BC, A2C and evaluation on the default map"),
     "league": ("league", "run a league of self-play against a growing pool"),
+    "serve": ("serve", "serve a bot over microRTS's socket protocol (for Java's SocketAI)"),
 }
 
 

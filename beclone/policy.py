@@ -18,6 +18,8 @@ Specs the registry understands (:func:`make_policy`):
  ``pkg.module:Class``   a class in an importable module
  ``path/to/bot.py:Cls`` a class in a Python file
  ``checkpoint:PATH``    a trained network checkpoint as a policy
+ ``socket:HOST:PORT``   a bot served over microRTS's socket protocol
+                        (:mod:`beclone.socket.client`)
 =====================  =====================================================
 
 Keyword arguments are passed to the class. Nothing is ``eval``ed; modules are
@@ -162,6 +164,8 @@ def resolve(spec: str) -> Any:
     spec = spec.strip()
     if spec.startswith("checkpoint:"):
         return _load_attr("beclone.learn.policy", "CheckpointPolicy", spec)
+    if spec.startswith("socket:"):
+        return _load_attr("beclone.socket.client", "SocketPolicy", spec)
     if ":" in spec:
         left, attr = spec.rsplit(":", 1)
         if left.endswith(".py") or "/" in left or "\\" in left:
@@ -193,6 +197,8 @@ def make_policy(spec: str, **kwargs: Any) -> PolicyLike:
     target = resolve(spec)
     if spec.strip().startswith("checkpoint:"):
         kwargs = {"path": spec.strip()[len("checkpoint:") :], **kwargs}
+    if spec.strip().startswith("socket:"):
+        kwargs = {"address": spec.strip()[len("socket:") :], **kwargs}
     if inspect.isclass(target) or callable(target):
         try:
             obj = target(**kwargs)
