@@ -25,6 +25,7 @@ message).
 from __future__ import annotations
 
 import argparse
+import hashlib
 import statistics
 import sys
 import tempfile
@@ -88,13 +89,21 @@ def latency(args: argparse.Namespace) -> int:
             with javasocket.beclone_server(spec, "json", "--quiet") as port:
                 ms: list[float] = []
                 results = []
+                digests = set()
                 for g in range(args.games):
                     client = _Timed(make_policy(f"socket:127.0.0.1:{port}"))
-                    r = play_match(gmap, client, make_policy("WorkerRush"), max_cycles=args.max_cycles, seed=g)
+                    trace = Path(tmp) / f"{g}.jsonl"
+                    r = play_match(
+                        gmap, client, make_policy("WorkerRush"), max_cycles=args.max_cycles, seed=g, trace=str(trace)
+                    )
                     client.inner.close()
+                    digests.add(hashlib.sha256(trace.read_bytes()).hexdigest())
                     ms += client.ms
                     results.append(f"winner {r.winner} at {r.cycles} ({r.reason})")
-            print(f"beclone serve {label}, socket: client: {_figures(ms)}; games: {'; '.join(results)}")
+            print(
+                f"beclone serve {label}, socket: client: {_figures(ms)}; "
+                f"{len(digests)} distinct game(s): {'; '.join(results)}"
+            )
         if args.java:
             from benchmarks import javaref
 
