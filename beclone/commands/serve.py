@@ -65,11 +65,6 @@ def run(args: argparse.Namespace) -> int:
         raise PolicyError(f"bot {args.spec!r} could not be created: {type(e).__name__}: {e}") from None
     if "torch" in sys.modules and args.threads > 0:  # a network bot: predictable decision times, as tournaments do
         sys.modules["torch"].set_num_threads(args.threads)
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter("%(asctime)s beclone serve: %(message)s", "%H:%M:%S"))
-    logger = logging.getLogger("beclone.socket")
-    logger.addHandler(handler)
-    logger.setLevel(logging.WARNING if args.quiet else logging.INFO)
     try:
         server = PolicyServer(
             lambda: clone_policy(prototype), args.host, args.port, args.language, args.seed, args.spec
@@ -78,6 +73,12 @@ def run(args: argparse.Namespace) -> int:
         raise PlayError(f"cannot listen on {args.host}:{args.port} ({e.strerror or e})") from None
     host, port = server.address
     print(f"serving {args.spec} on {host}:{port} ({args.language}); Ctrl-C stops", flush=True)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(asctime)s beclone serve: %(message)s", "%H:%M:%S"))
+    logger = logging.getLogger("beclone.socket")
+    level = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.WARNING if args.quiet else logging.INFO)
     previous = signal.signal(signal.SIGTERM, _interrupt)  # a plain kill stops it as Ctrl-C does
     try:
         server.serve_forever()
@@ -87,5 +88,6 @@ def run(args: argparse.Namespace) -> int:
         signal.signal(signal.SIGTERM, previous)
         server.close()
         logger.removeHandler(handler)
+        logger.setLevel(level)
     print(f"stopped after {server.clients} connection(s)", flush=True)
     return 0

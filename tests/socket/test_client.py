@@ -214,7 +214,7 @@ def test_play_with_an_unreachable_socket_exits_2_with_one_sentence(capsys):
 
 
 def _tournament(tmp_path, participants):
-    lines = ['name = "sock"', "games = 2", 'maps = ["8x8/basesWorkers8x8.xml"]', "participants = ["]
+    lines = ['name = "sock"', "games = 2", "max_cycles = 400", 'maps = ["8x8/basesWorkers8x8.xml"]', "participants = ["]
     lines += [f'  "{p}",' for p in participants] + ["]"]
     path = tmp_path / "t.toml"
     path.write_text("\n".join(lines) + "\n")
@@ -239,7 +239,9 @@ def test_a_tournament_plays_a_served_participant(tmp_path, beclone_server, capsy
     assert main(["tournament", "run", str(cfg), "--out", str(out), "--workers", "0", "--quiet"]) == 0
     capsys.readouterr()
     rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
-    assert sorted((r["winner"], r["cycles"], r["reason"]) for r in rows) == [(0, 1365, "elimination")] * 2
+    local = play_match(MAP8, make_policy("WorkerRush"), make_policy("WorkerRush"), max_cycles=400)
+    games = sorted((r["winner"], r["cycles"], r["reason"], r["players"][0]["produced"]) for r in rows)
+    assert games == [(local.winner, 400, "time_limit", local.players[0].produced)] * 2
 
 
 def test_a_vector_env_plays_against_a_served_opponent(beclone_server):

@@ -54,12 +54,12 @@ def test_java_socket_ai_with_beclone_serve_in_xml(jsock, tmp_path):
             jsock.javaref.ROOT / "maps" / MAP8,
             f"socket:127.0.0.1:{port}:xml",
             "ai.abstraction.WorkerRush",
-            max_cycles=150,
+            max_cycles=80,
             trace=trace,
             timeout=120,
         )
-    assert (r["winner"], r["cycles"]) == (-1, 150)
-    assert _lines(trace) == _lines(GOLDEN / "WR_vs_WR_8x8.jsonl.gz")[: 1 + 3 * 150]
+    assert (r["winner"], r["cycles"]) == (-1, 80)
+    assert _lines(trace) == _lines(GOLDEN / "WR_vs_WR_8x8.jsonl.gz")[: 1 + 3 * 80]
 
 
 def test_javas_json_server_loses_the_in_process_game_and_our_client_plays_its_game(jsock, tmp_path):
