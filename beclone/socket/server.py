@@ -16,7 +16,7 @@ server answers each message with one line:
 ========================================  =====================================
 
 Each connection gets its own policy, cloned from the one the server was
-started with, and its own :class:`~beclone.engine.serialize.GameMirror`: the
+started with (one per player, for a client that asks for both), and its own :class:`~beclone.engine.serialize.GameMirror`: the
 states of one game update one game state, so units, their pending actions and
 issue times keep their identity from cycle to cycle and the policy plays as
 it does in-process. The policy is reset at the first ``getAction`` of every
@@ -169,20 +169,20 @@ class _Session(threading.Thread):
         self.who = f"client #{number} ({peer[0]}:{peer[1]})"
         self.number = number
         self.language = server.language
-        self.policy: PolicyLike | None = None
+        self.policies: dict[int, PolicyLike] = {}  # per player asked for (one, with microRTS's SocketAI)
         self.mirror: GameMirror | None = None
         self.budget_ms = 100
-        self.player = -1
-        self.fresh = True  # the next getAction starts a game
+        self.started: set[int] = set()  # players whose policy was reset for the current game
         self.in_game = False
 
     # ------------------------------------------------------------ the loop
     def run(self) -> None:
         try:
             log.info("%s connected", self.who)
-            self.policy = self.server.make()
+            first = self.server.make()
+            self.policies[-1] = first  # given to the first player asked for
             self.channel.send(
-                f"BeClone serving {self.server.name or policy_name(self.policy)}: you are client #{self.number}"
+                f"BeClone serving {self.server.name or policy_name(first)}: you are client #{self.number}"
             )
             while True:
                 line = self.channel.readline()
@@ -224,15 +224,13 @@ class _Session(threading.Thread):
         if cmd == "budget":
             t, i = self._ints(words, 2, "budget TIME_MS ITERATIONS", line)
             self.budget_ms = t
-            self.fresh = True
-            self.in_game = False
+            self._new_game()
             self.channel.send("ack")
         elif cmd == "utt":
             text = self._read("the unit-type table after 'utt'")
             utt, policy = self._parse(read_utt, text)
             self.mirror = GameMirror(utt, policy, self.server.seed)
-            self.fresh = True
-            self.in_game = False
+            self._new_game()
             self.channel.send("ack")
         elif cmd == "preGameAnalysis":
             self._ints(words[:2], 1, 'preGameAnalysis MILLISECONDS ["FOLDER"]', line)
@@ -245,8 +243,7 @@ class _Session(threading.Thread):
             self.channel.send(self._act(player, text))
         elif cmd == "gameOver":
             self._ints(words, 1, "gameOver WINNER", line)
-            self.fresh = True
-            self.in_game = False
+            self._new_game()
             self.channel.send("ack")
         elif cmd == "end":
             raise _End()
@@ -254,6 +251,18 @@ class _Session(threading.Thread):
             raise _Failure(
                 f"unknown message {line[:60]!r} (expected budget, utt, preGameAnalysis, getAction, gameOver or end)"
             )
+
+    def _new_game(self) -> None:
+        """The next getAction starts a game: every player's policy is reset then."""
+        self.started.clear()
+        self.in_game = False
+
+    def _policy(self, player: int) -> PolicyLike:
+        p = self.policies.get(player)
+        if p is None:
+            p = self.policies.pop(-1, None) or self.server.make()
+            self.policies[player] = p
+        return p
 
     # --------------------------------------------------------- messages
     def _ints(self, words: list[str], n: int, form: str, line: str) -> list[int]:
@@ -291,14 +300,15 @@ class _Session(threading.Thread):
             raise _Failure(str(e)) from None
         seed = self.server.seed
         view = mirror.view(player, seed * 2 + 1 + player)
-        policy = self.policy
-        if new_game or self.fresh or player != self.player:
+        if new_game:
+            self.started.clear()
+        policy = self._policy(player)
+        if player not in self.started:
             try:
                 policy.reset(player, view)
             except Exception as e:
                 raise _Failure(f"the policy's reset() raised {type(e).__name__}: {e}") from None
-            self.player = player
-            self.fresh = False
+            self.started.add(player)
             self.in_game = True
         t0 = time.perf_counter()
         try:

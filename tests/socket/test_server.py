@@ -154,6 +154,21 @@ def test_each_game_resets_the_policy_and_the_seed_gives_the_view_seed(serve):
     assert policy.player == 1 and policy.rng.random() == __import__("random").Random(7 * 2 + 2).random()
 
 
+def test_a_client_that_asks_for_both_players_gets_a_policy_for_each(serve):
+    server = serve("tests.socket.bots:Counter")
+    ch = connect(server)
+    assert ask(ch, "utt", UTT) == "ack"
+
+    def waits(player, t):
+        answer = ask(ch, f"getAction {player}", STATE0.replace('"time":0', f'"time":{t}'))
+        return {str(a) for _, a in read_actions(answer)}
+
+    assert [waits(p, t) for t in (0, 1) for p in (0, 1)] == [{"wait(101)"}, {"wait(101)"}, {"wait(102)"}, {"wait(102)"}]
+    assert ask(ch, "gameOver 0") == "ack"
+    assert waits(1, 0) == {"wait(203)"}
+    assert len(server.made) == 2 and [(q.player, q.resets) for q in server.made] == [(0, 1), (1, 2)]
+
+
 @pytest.mark.parametrize(
     ("lines", "logged"),
     [
