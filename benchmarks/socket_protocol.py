@@ -6,9 +6,10 @@
 ``latency`` serves WorkerRush and a checkpoint policy with ``beclone serve`` and plays them, through
 our ``socket:`` client, against WorkerRush on the map; it prints the round trip of one ``getAction``
 (client side: the state written and sent, the answer read and parsed) over every cycle: mean,
-median, 99th percentile and maximum, in milliseconds. The checkpoint is a GridNet network with the
-fully convolutional encoder (``--hidden`` channels), as the shipped league plans train, saved with
-its initial weights: its cost per decision is that of a trained one. With ``--java`` (and Java
+median, 99th percentile and maximum, in milliseconds. The checkpoint is a GridNet network
+(``--encoder``, default ``fcn``, the encoder that reads boards of any size, with ``--hidden``
+channels) saved with its initial weights: its cost per decision is that of a trained one. Torch
+runs on one thread in the server, as ``beclone serve`` sets by default. With ``--java`` (and Java
 here) it also plays the same game with microRTS's own ``SocketAI`` as the client, against
 ``beclone serve`` and against microRTS's ``JSONSocketWrapperAI`` serving its WorkerRush, side by
 side, and prints the mean ``getAction`` time Java measures around ``SocketAI.getAction``.
@@ -64,13 +65,13 @@ def _figures(ms: list[float]) -> str:
     )
 
 
-def _checkpoint(path: Path, width: int, height: int, hidden: int) -> Path:
+def _checkpoint(path: Path, width: int, height: int, hidden: int, encoder: str = "fcn") -> Path:
     from beclone.learn.checkpoint import save_checkpoint
     from beclone.learn.common import make_representation
     from beclone.learn.model import build_network
 
     rep = make_representation("gridnet", width, height, {})
-    net = build_network(rep.observation_shape, rep.action_nvec, "fcn", (hidden,))
+    net = build_network(rep.observation_shape, rep.action_nvec, encoder, (hidden,))
     return save_checkpoint(path, net, rep.describe())
 
 
@@ -83,8 +84,9 @@ def latency(args: argparse.Namespace) -> int:
     gmap = load_map(args.map)
     print(f"map {args.map}, {args.games} game(s) per row, opponent WorkerRush, cycle limit {args.max_cycles}")
     with tempfile.TemporaryDirectory() as tmp:
-        ckpt = _checkpoint(Path(tmp) / "gridnet-fcn.pt", gmap.width, gmap.height, args.hidden)
-        rows = [("WorkerRush", "WorkerRush"), (f"checkpoint (GridNet, fcn {args.hidden})", f"checkpoint:{ckpt}")]
+        ckpt = _checkpoint(Path(tmp) / "gridnet.pt", gmap.width, gmap.height, args.hidden, args.encoder)
+        label = f"checkpoint (GridNet, {args.encoder} {args.hidden})"
+        rows = [("WorkerRush", "WorkerRush"), (label, f"checkpoint:{ckpt}")]
         for label, spec in rows:
             with javasocket.beclone_server(spec, "json", "--quiet") as port:
                 ms: list[float] = []
@@ -180,7 +182,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--map", default="16x16/basesWorkers16x16.xml")
     p.add_argument("--games", type=int, default=3)
     p.add_argument("--max-cycles", type=int, default=3000)
-    p.add_argument("--hidden", type=int, default=64, help="channels of the checkpoint's fcn encoder (64)")
+    p.add_argument("--encoder", choices=("fcn", "conv", "mlp"), default="fcn", help="the checkpoint's encoder (fcn)")
+    p.add_argument("--hidden", type=int, default=64, help="width of the checkpoint's encoder (64)")
     p.add_argument("--java", action="store_true", help="also time microRTS's SocketAI client, both servers")
     p.set_defaults(run=latency)
     p = sub.add_parser("record", help="record the test transcripts (needs Java)")

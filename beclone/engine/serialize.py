@@ -50,7 +50,7 @@ from typing import Any
 
 from beclone.engine.actions import ATTACK, DX, DY, MOVE, NONE, PRODUCE, UnitAction
 from beclone.engine.game import CANCEL_BOTH, GameState, conflict_policy_id
-from beclone.engine.maps import MapError, _compress, _terrain
+from beclone.engine.maps import MapError, UnitSpec, _compress, _terrain
 from beclone.engine.state import Assignment, Unit
 from beclone.engine.units import VERSIONS, UnitType, UnitTypeTable, unit_type_table
 from beclone.engine.view import View
@@ -328,19 +328,6 @@ def read_actions(text: str, language: str = "json", utt: UnitTypeTable | None = 
 
 # --------------------------------------------------------------------- states
 @dataclass(frozen=True)
-class UnitRecord:
-    """One unit of a state message."""
-
-    type: str
-    id: int
-    player: int
-    x: int
-    y: int
-    resources: int
-    hitpoints: int
-
-
-@dataclass(frozen=True)
 class PendingRecord:
     """One pending action of a state message: the unit, the cycle it was issued in, the action."""
 
@@ -351,14 +338,17 @@ class PendingRecord:
 
 @dataclass(frozen=True)
 class StateMessage:
-    """A game state as a message carries it; ``width``, ``height`` and ``terrain`` are None when left out."""
+    """A game state as a message carries it; ``width``, ``height`` and ``terrain`` are None when left out.
+
+    Units are :class:`~beclone.engine.maps.UnitSpec` rows, as a map file holds them.
+    """
 
     time: int
     width: int | None
     height: int | None
     terrain: bytes | None
     resources: tuple[int, ...]
-    units: tuple[UnitRecord, ...]
+    units: tuple[UnitSpec, ...]
     actions: tuple[PendingRecord, ...]
 
 
@@ -441,7 +431,7 @@ def _terrain_bytes(text: str, width: int, height: int, where: str) -> bytes:
 def read_state(text: str, language: str = "json", utt: UnitTypeTable | None = None) -> StateMessage:
     """A state message's contents; ``utt`` (when given) checks unit types and produce actions."""
     part = "state message"
-    units: list[UnitRecord] = []
+    units: list[UnitSpec] = []
     actions: list[PendingRecord] = []
     width = height = None
     terrain = None
@@ -467,7 +457,7 @@ def read_state(text: str, language: str = "json", utt: UnitTypeTable | None = No
             if not isinstance(u, dict):
                 raise MessageError(f"{uw}: expected a unit object, got {u!r}")
             units.append(
-                UnitRecord(
+                UnitSpec(
                     _req(u, "type", str, uw),
                     _req(u, "ID", int, uw),
                     _req(u, "player", int, uw),
@@ -505,7 +495,7 @@ def read_state(text: str, language: str = "json", utt: UnitTypeTable | None = No
         for i, u in enumerate(_xml_child(pgs, "units", where)):
             uw = f"{where} unit #{i}"
             units.append(
-                UnitRecord(
+                UnitSpec(
                     _xml_attr(u, "type", uw),
                     _xml_int(u, "ID", uw),
                     _xml_int(u, "player", uw),
@@ -586,22 +576,10 @@ class GameMirror:
             or (width, height, terrain) != (old.width, old.height, old.terrain)
             or len(msg.resources) != len(old.res)
         )
+        _check_state(msg, self.utt, width, height, part)  # before anything changes: a bad message changes nothing
         known = {} if new_game else old._by_id
-        n_players = len(msg.resources)
         units: list[Unit] = []
-        cells: dict[int, int] = {}
-        for i, r in enumerate(msg.units):
-            where = f"{part}: unit #{i} (ID {r.id})"
-            if r.type not in self.utt:
-                raise MessageError(f"{where}: type must be one of {', '.join(t.name for t in self.utt.types)}")
-            if not (0 <= r.x < width and 0 <= r.y < height):
-                raise MessageError(f"{where}: position ({r.x},{r.y}) is off the {width}x{height} map")
-            if not (r.player == -1 or 0 <= r.player < n_players):
-                raise MessageError(f"{where}: player must be -1 or a player ID 0..{n_players - 1}, got {r.player}")
-            c = r.x + r.y * width
-            if c in cells:
-                raise MessageError(f"{where}: cell ({r.x},{r.y}) already holds unit ID {cells[c]}")
-            cells[c] = r.id
+        for r in msg.units:
             t = self.utt[r.type]
             u = known.get(r.id)
             if u is not None and u._type is t and u._player == r.player:
@@ -609,8 +587,6 @@ class GameMirror:
             else:
                 u = Unit(r.id, t, r.player, r.x, r.y, r.hitpoints, r.resources)
             units.append(u)
-        if len({u._id for u in units}) != len(units):
-            raise MessageError(f"{part}: unit IDs must be unique")
         next_id = max((u._id for u in units), default=-1) + 1
         if not new_game:
             next_id = max(next_id, old.next_id)
@@ -628,7 +604,7 @@ class GameMirror:
         )
         fresh.time = msg.time
         for seq, rec in enumerate(msg.actions):
-            _restore(fresh, rec, seq, f"{part}: actions[{seq}] (unit ID {rec.unit_id})")
+            _restore(fresh, rec, seq)
         fresh._seq = len(msg.actions)
         if new_game:
             self.gs = fresh
@@ -645,22 +621,52 @@ class GameMirror:
         return False
 
 
-def _restore(gs: GameState, rec: PendingRecord, seq: int, where: str) -> None:
-    """Put a pending action back into a state: its assignment, reservations and finishing cycle."""
+def _check_state(msg: StateMessage, utt: UnitTypeTable, width: int, height: int, part: str) -> None:
+    """Everything that makes a message's units and pending actions a state the engine can hold."""
+    n_players = len(msg.resources)
+    cells: dict[int, int] = {}
+    by_id: dict[int, UnitSpec] = {}
+    for i, r in enumerate(msg.units):
+        where = f"{part}: unit #{i} (ID {r.id})"
+        if r.type not in utt:
+            raise MessageError(f"{where}: type must be one of {', '.join(t.name for t in utt.types)}")
+        if not (0 <= r.x < width and 0 <= r.y < height):
+            raise MessageError(f"{where}: position ({r.x},{r.y}) is off the {width}x{height} map")
+        if not (r.player == -1 or 0 <= r.player < n_players):
+            raise MessageError(f"{where}: player must be -1 or a player ID 0..{n_players - 1}, got {r.player}")
+        c = r.x + r.y * width
+        if c in cells:
+            raise MessageError(f"{where}: cell ({r.x},{r.y}) already holds unit ID {cells[c]}")
+        if r.id in by_id:
+            raise MessageError(f"{where}: unit IDs must be unique")
+        cells[c] = r.id
+        by_id[r.id] = r
+    pending: set[int] = set()
+    for i, rec in enumerate(msg.actions):
+        where = f"{part}: actions[{i}] (unit ID {rec.unit_id})"
+        u = by_id.get(rec.unit_id)
+        if u is None:
+            raise MessageError(f"{where}: no unit with that ID in the state's units")
+        if rec.unit_id in pending:
+            raise MessageError(f"{where}: the unit has two pending actions")
+        if u.player < 0:
+            raise MessageError(f"{where}: a {u.type} (player -1) has no actions")
+        pending.add(rec.unit_id)
+        if rec.time > msg.time:
+            raise MessageError(f"{where}: issued at time {rec.time}, after the state's time {msg.time}")
+        action = rec.action
+        if MOVE <= action.type <= PRODUCE:
+            d = action.parameter
+            if not (0 <= d < 4 and 0 <= u.x + DX[d] < width and 0 <= u.y + DY[d] < height):
+                raise MessageError(f"{where}: {action} points off the map from ({u.x},{u.y})")
+        if action.type == PRODUCE and action.unit_type not in utt:
+            raise MessageError(f"{where}: {action} names a unit type that is not in the table")
+
+
+def _restore(gs: GameState, rec: PendingRecord, seq: int) -> None:
+    """Put a (checked) pending action back into a state: its assignment, reservations and finishing cycle."""
     u = gs.unit(rec.unit_id)
-    if u is None:
-        raise MessageError(f"{where}: no unit with that ID in the state's units")
-    if rec.unit_id in gs.pending:
-        raise MessageError(f"{where}: the unit has two pending actions")
-    if rec.time > gs.time:
-        raise MessageError(f"{where}: issued at time {rec.time}, after the state's time {gs.time}")
     action = rec.action
-    if MOVE <= action.type <= PRODUCE:
-        d = action.parameter
-        if not (0 <= d < 4 and gs.in_bounds(u.x + DX[d], u.y + DY[d])):
-            raise MessageError(f"{where}: {action} points off the map from ({u.x},{u.y})")
-    if action.type == PRODUCE and action.unit_type not in gs.utt:
-        raise MessageError(f"{where}: {action} names a unit type that is not in the table")
     a = Assignment(u, action, rec.time, seq)
     cell, cost = gs.usage(u, action)
     if cell >= 0:

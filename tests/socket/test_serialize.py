@@ -201,6 +201,11 @@ def test_bad_states_name_the_field(text, fragment):
             '{"ID":1, "time":2, "action":{"type":0, "parameter":9}},{"ID":1, "time":3, "action":{"type":0}}',
             "the unit has two pending actions",
         ),
+        (
+            '{"type":"Resource", "ID":1, "player":-1, "x":1, "y":1, "resources":9}',
+            '{"ID":1, "time":2, "action":{"type":0, "parameter":9}}',
+            "a Resource (player -1) has no actions",
+        ),
     ],
 )
 def test_inconsistent_states_are_refused_by_the_mirror(units, actions, fragment):
@@ -208,6 +213,19 @@ def test_inconsistent_states_are_refused_by_the_mirror(units, actions, fragment)
     with pytest.raises(MessageError) as e:
         mirror.update(read_state(_state(units, actions), "json", unit_type_table(2)))
     assert fragment in str(e.value)
+
+
+def test_a_bad_message_leaves_the_mirror_as_it_was():
+    utt = unit_type_table(2)
+    mirror = GameMirror(utt)
+    mirror.update(read_state(_state(actions='{"ID":1, "time":4, "action":{"type":1, "parameter":1}}')))
+    before = (state_record(mirror.gs, "s"), mirror.gs.reserved_cells() - set(), mirror.gs.units[0].x)
+    moved = _state(
+        '{"type":"Worker", "ID":1, "player":0, "x":2, "y":1}', '{"ID":5, "time":6, "action":{"type":0}}', time=6
+    )
+    with pytest.raises(MessageError, match="no unit with that ID"):
+        mirror.update(read_state(moved))
+    assert (state_record(mirror.gs, "s"), mirror.gs.reserved_cells() - set(), mirror.gs.units[0].x) == before
 
 
 def test_states_without_constants_take_them_from_the_game_so_far():
