@@ -63,14 +63,21 @@ def _stop(proc: subprocess.Popen) -> None:
 def java_server(language: str = "json", ai: str = "ai.abstraction.WorkerRush") -> Iterator[int]:
     """microRTS's reference server for ``language`` serving ``ai``; yields its port."""
     cmd_base = javaref.java_command("SocketServer", harness=HARNESS)
-    port = free_port()
-    proc = subprocess.Popen(
-        [*cmd_base, "--port", str(port), "--language", language, "--ai", ai],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    for attempt in range(3):  # the free port may be taken before Java binds it: try another
+        port = free_port()
+        proc = subprocess.Popen(
+            [*cmd_base, "--port", str(port), "--language", language, "--ai", ai],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        try:
+            wait_listening(port, proc)
+            break
+        except BaseException as e:
+            _stop(proc)
+            if not isinstance(e, RuntimeError) or attempt == 2:
+                raise
     try:
-        wait_listening(port, proc)
         yield port
     finally:
         _stop(proc)
