@@ -583,7 +583,7 @@ class GameMirror:
             t = self.utt[r.type]
             u = known.get(r.id)
             if u is not None and u._type is t and u._player == r.player:
-                u._x, u._y, u._hp, u._res = r.x, r.y, r.hitpoints, r.resources
+                _write_unit(u, _x=r.x, _y=r.y, _hp=r.hitpoints, _res=r.resources)
             else:
                 u = Unit(r.id, t, r.player, r.x, r.y, r.hitpoints, r.resources)
             units.append(u)
@@ -613,11 +613,13 @@ class GameMirror:
         alive = {id(u) for u in units}
         for u in old.units:
             if id(u) not in alive:
-                u._alive = False
-        keep = ("rng", "stats", "events", "_cancel_counter")
+                _write_unit(u, _alive=False)
+        # the state object stays; its board and pending actions become the fresh ones, its generator,
+        # statistics and event list stay its own
+        keep = ("rng", "_rng", "_rng_shared", "stats", "events", "_cancel_counter")
         vars(old).update({k: v for k, v in vars(fresh).items() if k not in keep})
         for v in self._views.values():
-            v._cache_t = -1
+            View.__init__(v, old, v.player, v.partial, v.seed)  # the same view, its caches emptied
         return False
 
 
@@ -663,18 +665,26 @@ def _check_state(msg: StateMessage, utt: UnitTypeTable, width: int, height: int,
             raise MessageError(f"{where}: {action} names a unit type that is not in the table")
 
 
+def _write_unit(u: Unit, **slots: object) -> None:
+    """Set a unit's storage slots (``_x``, ``_alive``, ...), which units refuse to have set the ordinary way."""
+    for name, value in slots.items():
+        object.__setattr__(u, name, value)
+
+
 def _restore(gs: GameState, rec: PendingRecord, seq: int) -> None:
     """Put a (checked) pending action back into a state: its assignment, reservations and finishing cycle."""
     u = gs.unit(rec.unit_id)
     action = rec.action
     a = Assignment(u, action, rec.time, seq)
-    cell, cost = gs.usage(u, action)
-    if cell >= 0:
-        a.cell = cell
-        gs._reserved[cell] = a
-    if cost:
-        a.cost = cost
-        gs._producing[u._player][seq] = a
+    t = action.type
+    if t == MOVE or t == PRODUCE:  # the target cell is reserved, and a produce's cost
+        d = action.parameter
+        a.cell = u.x + DX[d] + (u.y + DY[d]) * gs.width
+        gs._reserved[a.cell] = a
+        cost = gs.utt[action.unit_type].cost if t == PRODUCE else 0
+        if cost:
+            a.cost = cost
+            gs._producing[u._player][seq] = a
     gs.pending[u._id] = a
     if u._player >= 0:
         gs._busy[u._player] += 1
