@@ -247,17 +247,17 @@ def test_a_tournament_plays_a_served_participant(tmp_path, beclone_server, capsy
 def test_a_vector_env_plays_against_a_served_opponent(beclone_server):
     import numpy as np
 
-    from beclone.env.vector import VecEnv, sample_masked
+    from beclone.env.vector import VecEnv
 
     port = beclone_server("WorkerRush")
-    env = VecEnv(MAP8, num_envs=2, opponent=f"socket:127.0.0.1:{port}", max_cycles=100)
-    obs, masks = env.reset()
-    rng = np.random.default_rng(0)
+    env = VecEnv(MAP8, num_envs=2, opponent=f"socket:127.0.0.1:{port}", max_cycles=300)
+    env.reset()
+    idle = np.zeros((2, len(env.representation.action_nvec)), dtype=np.int64)  # the learner does nothing
     done = 0
-    for _ in range(120):
-        obs, masks, rewards, dones, infos = env.step(sample_masked(rng, masks, env.representation.action_nvec))
+    for _ in range(250):
+        _, _, _, dones, _ = env.step(idle)
         done += int(dones.sum())
-    assert done >= 2
+    assert done == 2  # both games ended before the cycle limit: the served WorkerRush eliminated the learner
 
 
 def test_nothing_socket_is_imported_unless_a_socket_spec_is_used():
