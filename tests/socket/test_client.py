@@ -267,3 +267,42 @@ def test_nothing_socket_is_imported_unless_a_socket_spec_is_used():
         "assert not [m for m in sys.modules if m.startswith('beclone.socket')], sorted(sys.modules)"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+class _FillWithWaits:
+    """A policy as microRTS's SocketAI plays it: every own idle unit its answer leaves out waits 10 cycles."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.name = "filled"
+
+    def reset(self, player, view):
+        self.player = player
+        self.inner.reset(player, view)
+
+    def act(self, view):
+        from beclone.engine.actions import wait
+
+        out = list(self.inner.act(view))
+        given = {uid for uid, _ in out}
+        return out + [(u.id, wait(10)) for u in view.my_units() if u.id not in given and view.is_idle(u)]
+
+
+def test_a_served_checkpoint_plays_as_in_process_with_socket_ais_waits(tmp_path, beclone_server):
+    from beclone.env.global_repr import GlobalRepresentation
+    from beclone.learn.checkpoint import save_checkpoint
+    from beclone.learn.model import build_network
+
+    rep = GlobalRepresentation(8, 8)
+    ckpt = save_checkpoint(
+        tmp_path / "c.pt", build_network(rep.observation_shape, rep.action_nvec, "mlp", (16,)), rep.describe()
+    )
+    port = beclone_server(f"checkpoint:{ckpt}")
+    served, local = tmp_path / "served.jsonl", tmp_path / "local.jsonl"
+    r = play_match(
+        MAP8, make_policy(f"socket:127.0.0.1:{port}"), make_policy("WorkerRush"), max_cycles=500, trace=str(served)
+    )
+    same = _FillWithWaits(make_policy(f"checkpoint:{ckpt}"))
+    play_match(MAP8, same, make_policy("WorkerRush"), max_cycles=500, trace=str(local))
+    assert r.fault == "" and r.players[0].decisions == r.cycles
+    assert _trace(served) == _trace(local)
