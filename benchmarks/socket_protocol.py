@@ -171,7 +171,11 @@ def record(args: argparse.Namespace) -> int:
                     note = ", trace identical to the golden WR_vs_WR_8x8" if same else ", trace DIFFERS from the golden"
             (conversation,) = proxy.conversations
             write_transcript(out / f"{name}.jsonl.gz", conversation)
-            print(f"{name}: winner {r['winner']} at cycle {r['cycles']}, {len(conversation)} lines{note}")
+            mean = r["decision_ns"][0] / r["decisions"][0] / 1e6
+            print(
+                f"{name}: winner {r['winner']} at cycle {r['cycles']}, {len(conversation)} lines, "
+                f"SocketAI's getAction {mean:.2f} ms on average{note}"
+            )
     return 0
 
 
