@@ -39,12 +39,25 @@ actions, actions for dead or busy units are not faults: the engine handles
 them as the reference does and they are counted per player.
 
 **The game's digest.** Every command that enters the game passes through one
-method, :meth:`Match.record`, with the cycle and the seat; a per-game digest
-of both players' actions belongs there, so that every face gets the same one.
+method, :meth:`Match.record`, with the cycle and the seat, and is folded there
+into an incremental hash (BLAKE2b, 128 bits): the map, the unit-type version
+and the conflict policy, then per cycle in which a seat issued anything the
+cycle, the seat and its ``(unit_id, action)`` list in order, and at the end
+the final cycle, the winner, the reason, the faulty seat and each player's
+money and totals (harvested, returned, produced, lost, killed, damage dealt),
+so that a game whose random rolls differ under the same commands differs too.
+:attr:`MatchResult.digest` is its hex form. The seed is left out on purpose:
+two games whose players issued the same commands at the same cycles are one
+game whatever their seeds (deterministic bots give the same game for every
+seed), and counting distinct games means counting distinct digests. Cycles in
+which nobody issued anything add nothing, so a game skipped through its quiet
+cycles has the digest of the same game played cycle by cycle, and every face
+(``beclone play``, tournaments, the envs, demonstrations) gets the same one.
 """
 
 from __future__ import annotations
 
+import hashlib
 import time as _time
 import traceback
 from collections.abc import Callable
@@ -94,6 +107,8 @@ class MatchResult:
     players: list[PlayerSummary]
     fault_player: int = -1
     fault: str = ""
+    #: the game's digest (see the module docstring): equal digests, the same game
+    digest: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -183,6 +198,8 @@ class Match:
         self._dec_sum = [0.0, 0.0]
         self._dec_max = [0.0, 0.0]
         self._writer = TraceWriter(trace) if trace else None
+        self._hash = hashlib.blake2b(digest_size=16)
+        self._hash.update(f"{self.map.name}|utt {utt}|conflicts {conflicts}\n".encode())
         watched = self._writer is not None or on_cycle is not None
         self._jump = not watched and all(
             p is not None and bool(getattr(p, "acts_only_when_idle", False)) for p in self.policies
@@ -225,6 +242,14 @@ class Match:
 
     def record(self, seat: int, commands: list) -> None:
         """Every command entering the game passes here, once, before it is issued (see the module doc)."""
+        if commands:
+            self._hash.update(
+                (
+                    f"{self.gs.time} {seat}:"
+                    + ";".join(f"{u},{a.type},{a.parameter},{a.x},{a.y},{a.unit_type}" for u, a in commands)
+                    + "\n"
+                ).encode()
+            )
         if self._writer:
             self._writer.actions(self.gs.time, seat, commands)
 
@@ -306,6 +331,21 @@ class Match:
             self._end(None)
 
     # ---------------------------------------------------------------- result
+    def digest(self) -> str:
+        """The game's digest so far, closed by how it stands now (see the module docstring)."""
+        gs = self.gs
+        fault = self.fault
+        if fault is not None:
+            end = f"end {gs.time} winner {1 - fault.player} {fault.reason} fault {fault.player}"
+        else:
+            end = f"end {gs.time} winner {gs.winner()} {'elimination' if gs.gameover() else 'time_limit'} fault -1"
+        for p in (0, 1):
+            st = gs.stats[p]
+            end += f" | {gs.res[p]} {st.harvested} {st.returned} {st.produced} {st.lost} {st.killed} {st.damage_dealt}"
+        h = self._hash.copy()
+        h.update(end.encode())
+        return h.hexdigest()
+
     def result(self) -> MatchResult:
         """The game's result (a game not over yet reads as at the cycle limit)."""
         gs = self.gs
@@ -344,6 +384,7 @@ class Match:
             players=players,
             fault_player=fault.player if fault else -1,
             fault=fault.message if fault else "",
+            digest=self.digest(),
         )
 
 

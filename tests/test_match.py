@@ -217,6 +217,7 @@ def test_the_same_seed_plays_the_same_game_through_every_face(monkeypatch, tmp_p
     while env.agents:
         env.step({})
     assert _first(streams) == played
+    assert env.match.digest() == r.digest  # the same game, the same digest, whichever face played it
     st = env.gs.stats[0]
     finals["parallel_env"] = (env.gs.time, st.harvested, st.produced, st.illegal)
 
@@ -256,3 +257,36 @@ def test_per_player_seeds_follow_one_rule():
 
     m = Match(MAP8, (Nothing(), Nothing()), seed=11)
     assert [v.seed for v in m.views] == [player_seed(11, 0), player_seed(11, 1)] == [23, 24]
+
+
+def test_the_digest_names_the_game_not_the_seed():
+    """Deterministic bots play one game whatever the seed; a seeded random bot plays one per seed."""
+    rush = {play_match(MAP8, make_policy("WorkerRush"), make_policy("LightRush"), seed=s).digest for s in (0, 1, 2)}
+    assert len(rush) == 1 and len(next(iter(rush))) == 32
+    swapped = play_match(MAP8, make_policy("LightRush"), make_policy("WorkerRush")).digest
+    assert swapped not in rush  # the seats swapped: another game
+    rnd = {play_match(MAP8, make_policy("Random"), make_policy("Idle"), seed=s, max_cycles=300).digest for s in (0, 1)}
+    assert len(rnd) == 2
+
+
+def test_the_digest_does_not_depend_on_skipping_quiet_cycles(tmp_path):
+    """Skipped cycles (nobody idle) add nothing, so a watched game (no skipping) has the same digest."""
+    a = play_match(MAP8, make_policy("WorkerRush"), make_policy("WorkerDefense"), max_cycles=800)
+    b = play_match(
+        MAP8, make_policy("WorkerRush"), make_policy("WorkerDefense"), max_cycles=800, on_cycle=lambda gs: None
+    )
+    c = play_match(
+        MAP8, make_policy("WorkerRush"), make_policy("WorkerDefense"), max_cycles=800, trace=str(tmp_path / "t.jsonl")
+    )
+    assert a.digest == b.digest == c.digest
+    shorter = play_match(MAP8, make_policy("WorkerRush"), make_policy("WorkerDefense"), max_cycles=700)
+    assert shorter.digest != a.digest  # the same moves cut at another cycle: another game
+
+
+def test_a_faulty_game_has_a_digest_of_its_own():
+    def boom(view):
+        raise RuntimeError("x")
+
+    crash = play_match(MAP8, Scripted(boom), make_policy("Idle"))
+    assert crash.reason == "crash" and crash.digest
+    assert crash.digest != play_match(MAP8, make_policy("Idle"), make_policy("Idle"), max_cycles=1).digest

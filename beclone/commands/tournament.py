@@ -117,8 +117,13 @@ def run(args: argparse.Namespace) -> int:
             anchor=args.anchor,
             command=command,
         )
+        from beclone.tournament.results import distinct
+
+        n_distinct, n_unknown = distinct(res.records)
+        unknown = f" (+ {n_unknown} without a digest)" if n_unknown else ""
         print(
-            f"{res.played} games played, {res.skipped} already done; {len(res.records)} results in {out / 'results.jsonl'}"
+            f"{res.played} games played, {res.skipped} already done; {len(res.records)} results "
+            f"({n_distinct} distinct games{unknown}) in {out / 'results.jsonl'}"
         )
         for p in res.reports:
             print(f"wrote {p}")

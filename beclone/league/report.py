@@ -35,6 +35,7 @@ from beclone.league.pool import Pool
 from beclone.league.run import best_start, stored_plan
 from beclone.league.sampling import exploiter_mix, main_mix
 from beclone.league.state import load_state, write_atomic, write_json_atomic
+from beclone.tournament.results import distinct, game_key
 
 
 def _score(rec: dict[str, Any], seat: int) -> float:
@@ -60,11 +61,20 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
         returned_vs_scripted: list[float] = []
         by_seat: list[list[float]] = [[], []]  # returned per game against scripted members, by seat
         vs: dict[str, list[int]] = {b: [0, 0, 0] for b in scripted if b != m.name}
+        keys: set[tuple[str, str, str]] = set()
+        unknown = 0
+        vs_keys: dict[str, set[tuple[str, str, str]]] = {b: set() for b in vs}
+        vs_unknown: dict[str, int] = dict.fromkeys(vs, 0)
         for r in records:
             for seat in (0, 1):
                 if r[f"p{seat}"] != m.name or r[f"p{1 - seat}"] == m.name:
                     continue
                 s = _score(r, seat)
+                key = game_key(r)
+                if key is None:
+                    unknown += 1
+                else:
+                    keys.add(key)
                 games += 1
                 points += s
                 wins += s == 1.0
@@ -75,6 +85,10 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                 other = r[f"p{1 - seat}"]
                 if other in vs:
                     vs[other][0 if s == 1.0 else (1 if s == 0.5 else 2)] += 1
+                    if key is None:
+                        vs_unknown[other] += 1
+                    else:
+                        vs_keys[other].add(key)
                     if len(players) == 2:
                         returned_vs_scripted.append(float(players[seat].get("returned", 0)))
                         by_seat[seat].append(float(players[seat].get("returned", 0)))
@@ -90,6 +104,8 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                 "rating": rt.get("rating"),
                 "ci95": rt.get("ci95"),
                 "games": games,
+                "distinct": len(keys),  # distinct games among those with a digest
+                "unknown": unknown,  # games without a digest (an older folder): not told apart
                 "score": points / games if games else None,
                 "wins": wins,
                 "draws": draws,
@@ -99,6 +115,7 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                 else None,
                 "returned_vs_scripted_seat": [sum(x) / len(x) if x else None for x in by_seat],
                 "vs_scripted": {b: {"w": c[0], "d": c[1], "l": c[2]} for b, c in vs.items()},
+                "vs_scripted_distinct": {b: [len(vs_keys[b]), vs_unknown[b]] for b in vs},
             }
         )
     return rows, records
@@ -174,6 +191,19 @@ def current_mixes(folder: Path) -> dict[str, dict[str, Any]]:
     return out
 
 
+def _distinct_text(n: int, unknown: int) -> str:
+    """``"3 distinct"``, ``"3 distinct + 2 unknown"`` or ``"distinct unknown"`` (records without digests)."""
+    if unknown and not n:
+        return "distinct unknown"
+    return f"{n} distinct" + (f" + {unknown} unknown" if unknown else "")
+
+
+def _distinct_cell(n: int, unknown: int) -> str:
+    if unknown and not n:
+        return "?"
+    return str(n) + (f" + {unknown}?" if unknown else "")
+
+
 def _fmt(x: Any, spec: str = ".0f", empty: str = "-") -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return empty
@@ -211,6 +241,7 @@ def status_text(folder: Path) -> str:
         "rating",
         "95%",
         "games",
+        "distinct",
         "score",
         "returned",
         "train games",
@@ -228,6 +259,7 @@ def status_text(folder: Path) -> str:
                 _fmt(r["rating"]),
                 "±" + _fmt(r["ci95"]) if r["ci95"] is not None else "-",
                 str(r["games"]),
+                _distinct_cell(r["distinct"], r["unknown"]),
                 _fmt(None if r["score"] is None else 100 * r["score"], ".0f") + ("%" if r["score"] is not None else ""),
                 _fmt(r["returned"], ".1f"),
                 _fmt(tg, ".1f") if tg else "0",
@@ -235,7 +267,10 @@ def status_text(folder: Path) -> str:
             ]
         )
     lines += _table(header, table)
-    lines.append("(rating: Elo scale, anchored at the first scripted member; train: decayed counts of the main agent)")
+    lines.append(
+        "(rating: Elo scale over the distinct games, anchored at the first scripted member; distinct: games "
+        "not repeating another move for move, ?: without a digest; train: decayed counts of the main agent)"
+    )
     lines.append(_champion_line(rows))
     for role, mix in current_mixes(folder).items():
         lines.append("")
@@ -386,28 +421,31 @@ def write_report(folder: Path) -> list[Path]:
         f"Stage `{state.stage}`, generation {state.generation} of {plan.league.generations}; "
         f"{state.elapsed_s:.0f} s of running; maps {', '.join(plan.league.maps)}; "
         f"representation `{plan.a2c.representation}`; {len(records)} evaluation games "
-        f"({plan.evaluation.games} per pairing and map, seats swapped)."
+        f"({plan.evaluation.games} per pairing and map, seats swapped), {_distinct_text(*distinct(records))}."
     )
     for role, ls in state.learners.items():
         md.append(f"- learner `{role}`: {ls.steps} steps in {ls.chunk} chunks")
     md += _start_lines(state, "- ")
     md += ["", "## Members", ""]
     md.append(
-        "| member | kind | gen | step | rating | 95% | games | W-D-L | score | returned/game "
+        "| member | kind | gen | step | rating | 95% | games | distinct | W-D-L | score | returned/game "
         "| vs scripted: seat 0 | seat 1 |"
     )
-    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         md.append(
             f"| {r['name']} | {r['kind'] if r['kind'] != 'snapshot' else r['role']} "
             f"| {r['generation'] if r['kind'] == 'snapshot' else '-'} | {r['step'] if r['kind'] == 'snapshot' else '-'} "
-            f"| {_fmt(r['rating'])} | ±{_fmt(r['ci95'])} | {r['games']} "
+            f"| {_fmt(r['rating'])} | ±{_fmt(r['ci95'])} | {r['games']} | {_distinct_cell(r['distinct'], r['unknown'])} "
             f"| {r['wins']}-{r['draws']}-{r['games'] - r['wins'] - r['draws']} "
             f"| {_fmt(None if r['score'] is None else 100 * r['score'])}% | {_fmt(r['returned'], '.1f')} "
             f"| {_fmt(r['returned_vs_scripted_seat'][0], '.1f')} | {_fmt(r['returned_vs_scripted_seat'][1], '.1f')} |"
         )
-    md += ["", "Ratings: Bradley-Terry on the Elo scale over all evaluation games, anchored at "]
-    md[-1] += f"`{plan.pool.scripted[0]}` = 0."
+    md += [
+        "",
+        "Ratings: Bradley-Terry on the Elo scale over the distinct evaluation games (a game repeated move for "
+        f"move counts once), anchored at `{plan.pool.scripted[0]}` = 0.",
+    ]
     if scripted:
         md += ["", "## Against the scripted bots", ""]
         md.append("| member | " + " | ".join(scripted) + " |")
@@ -419,9 +457,16 @@ def write_report(folder: Path) -> list[Path]:
             for b in scripted:
                 c = r["vs_scripted"].get(b)
                 n = sum(c.values()) if c else 0
-                cells.append(f"{100 * (c['w'] + 0.5 * c['d']) / n:.0f}% ({c['w']}-{c['d']}-{c['l']})" if n else "-")
+                dn = _distinct_text(*r["vs_scripted_distinct"][b]) if n else ""
+                cells.append(
+                    f"{100 * (c['w'] + 0.5 * c['d']) / n:.0f}% ({c['w']}-{c['d']}-{c['l']}, {dn})" if n else "-"
+                )
             md.append(f"| {r['name']} | " + " | ".join(cells) + " |")
-        md += ["", "Score (wins + half the draws) and W-D-L. The " + _champion_line(rows) + "."]
+        md += [
+            "",
+            "Score (wins + half the draws), W-D-L and how many distinct games they are (games repeated move for "
+            "move count once there). The " + _champion_line(rows) + ".",
+        ]
     md += ["", "## Ratings after each gauntlet", ""]
     for entry in state.ratings:
         top = sorted(entry["ratings"].items(), key=lambda kv: -kv[1]["rating"])

@@ -11,7 +11,9 @@ Sections, in order:
    version, or sha256 of a checkpoint/file), maps with cycle limits, games per
    pairing per map, seeds, rules and limits.
 2. Standings: games, wins, draws, losses, score %, and the Bradley-Terry/Elo
-   rating with its 95% interval from one batch fit over all games (see ratings.py).
+   rating with its 95% interval from one batch fit over the distinct games
+   (see ratings.py): a game played again move for move (the same digest, see
+   results.py) carries the weight of one.
 3. Crosstables of score % with W-D-L: overall, row participant in seat 0,
    row participant in seat 1, then per map.
 4. Reliability: average game length, crashes, timeouts, games lost to invalid
@@ -35,20 +37,46 @@ from pathlib import Path
 from typing import Any
 
 from beclone.tournament.ratings import Ratings, fit_ratings
-from beclone.tournament.results import ResultsError, games_for_rating, read_results, score, write_text_atomic
+from beclone.tournament.results import (
+    ResultsError,
+    distinct,
+    game_key,
+    games_for_rating,
+    read_results,
+    score,
+    write_text_atomic,
+)
 
 
 @dataclass
 class Line:
-    """Wins, draws and losses of one participant in some set of games."""
+    """Wins, draws and losses of one participant in some set of games, and how many distinct games they are."""
 
     w: int = 0
     d: int = 0
     l: int = 0  # noqa: E741
+    keys: set = field(default_factory=set)  # game keys (results.game_key) of the games with a digest
+    unknown: int = 0  # games without a digest
 
     @property
     def n(self) -> int:
         return self.w + self.d + self.l
+
+    @property
+    def distinct(self) -> int:
+        """Distinct games among those with a digest (add :attr:`unknown` for an upper bound)."""
+        return len(self.keys)
+
+    def count(self, key: tuple | None) -> None:
+        if key is None:
+            self.unknown += 1
+        else:
+            self.keys.add(key)
+
+    def merge(self, other: Line) -> None:
+        self.w, self.d, self.l = self.w + other.w, self.d + other.d, self.l + other.l
+        self.keys |= other.keys
+        self.unknown += other.unknown
 
     @property
     def score(self) -> float:
@@ -64,6 +92,12 @@ class Line:
 
     def wdl(self) -> str:
         return f"{self.w}-{self.d}-{self.l}"
+
+    def distinct_text(self) -> str:
+        """``"3 distinct"``, ``"3 distinct + 2 unknown"`` or ``"distinct unknown"`` (no digests)."""
+        if self.unknown and not self.keys:
+            return "distinct unknown"
+        return f"{self.distinct} distinct" + (f" + {self.unknown} unknown" if self.unknown else "")
 
 
 @dataclass
@@ -101,6 +135,37 @@ class Summary:
     cross: dict[tuple[str | None, int | None], dict[tuple[str, str], Line]]
     ratings: Ratings
     order: list[str]
+    distinct: int = 0  # distinct games among the records with a digest
+    unknown: int = 0  # records without a digest
+
+    @property
+    def all_repeats(self) -> bool:
+        """Every game repeats another: each pairing, map and seat order played one game, however many times."""
+        groups = {(r["p0"], r["p1"], r["map"]) for r in self.records if game_key(r) is not None}
+        return bool(groups) and not self.unknown and self.distinct == len(groups) < len(self.records)
+
+    def distinct_note(self) -> str:
+        """One sentence on how many distinct games stand behind the figures (empty without games)."""
+        n = len(self.records)
+        if not n:
+            return ""
+        if self.unknown == n:
+            return (
+                f"Distinct games: unknown: none of the {n} records has a game digest (results of an older "
+                "version); every record is counted as a game of its own."
+            )
+        text = f"Distinct games: {self.distinct} of {n - self.unknown}"
+        if self.unknown:
+            text += f", and {self.unknown} records without a digest, each counted as a game of its own"
+        text += "."
+        if self.all_repeats:
+            text += (
+                " **Every game of this tournament is a repeat**: each pairing played one game per map and seat, "
+                f"again and again, so its scores stand on {self.distinct} games, not {n}."
+            )
+        elif self.distinct < n - self.unknown:
+            text += f" {n - self.unknown - self.distinct} games repeat an earlier game move for move."
+        return text
 
 
 def summarize(
@@ -126,6 +191,7 @@ def summarize(
         return cross.setdefault((mp, seat), {}).setdefault((a, b), Line())
 
     for r in records:
+        key = game_key(r)
         for seat in (0, 1):
             me, other = r[f"p{seat}"], r[f"p{1 - seat}"]
             if me not in stats:
@@ -153,15 +219,21 @@ def summarize(
             if me == other:
                 if seat == 0:  # a self-play game counts once on the diagonal
                     for mp in (None, r["map"]):
-                        cell(mp, None, me, me).add(s)
+                        c = cell(mp, None, me, me)
+                        c.add(s)
+                        c.count(key)
                 continue
             st.line.add(s)
+            st.line.count(key)
             for mp in (None, r["map"]):
                 for sf in (None, seat):
-                    cell(mp, sf, me, other).add(s)
+                    c = cell(mp, sf, me, other)
+                    c.add(s)
+                    c.count(key)
     ratings = fit_ratings(games_for_rating(records), names, anchor=anchor)
     order = sorted(names, key=lambda n: (-ratings.rating[n], -_nz(stats[n].line.score), n))
-    return Summary(names, list(records), maps, stats, cross, ratings, order)
+    n_distinct, n_unknown = distinct(records)
+    return Summary(names, list(records), maps, stats, cross, ratings, order, n_distinct, n_unknown)
 
 
 def _nz(x: float) -> float:
@@ -304,10 +376,10 @@ def _cross_rows(summary: Summary, mp: str | None, seat: int | None) -> list[list
             if line is None or not line.n:
                 row.append("·" if a != b else "")
                 continue
-            row.append(f"{_pct(line.score)} {line.wdl()}")
+            row.append(f"{_pct(line.score)} {line.wdl()} ({line.distinct_text()})")
             if a != b:
-                total.w, total.d, total.l = total.w + line.w, total.d + line.d, total.l + line.l
-        row.append(f"{_pct(total.score)} {total.wdl()}" if total.n else "")
+                total.merge(line)
+        row.append(f"{_pct(total.score)} {total.wdl()} ({total.distinct_text()})" if total.n else "")
         rows.append(row)
     return rows
 
@@ -329,6 +401,7 @@ def _standing_rows(summary: Summary) -> list[list[str]]:
                 str(rank),
                 n,
                 str(st.line.n),
+                _distinct_cell(st.line),
                 str(st.line.w),
                 str(st.line.d),
                 str(st.line.l),
@@ -358,7 +431,7 @@ def _reliability_rows(summary: Summary) -> list[list[str]]:
     return rows
 
 
-_STANDING_HEAD = ["#", "participant", "games", "W", "D", "L", "score", "Elo ± 95%"]
+_STANDING_HEAD = ["#", "participant", "games", "distinct", "W", "D", "L", "score", "Elo ± 95%"]
 _RELIABILITY_HEAD = [
     "participant",
     "avg length",
@@ -369,7 +442,14 @@ _RELIABILITY_HEAD = [
     "mean ms",
     "max ms",
 ]
-_PAIR_HEAD = ["A", "B", "games", "A: W-D-L", "A score", "P(A beats B) [95%]"]
+_PAIR_HEAD = ["A", "B", "games", "distinct", "A: W-D-L", "A score", "P(A beats B) [95%]"]
+
+
+def _distinct_cell(line: Line) -> str:
+    """The distinct games of a line for a table column: ``3``, ``3 + 2?`` or ``?`` (no digests)."""
+    if line.unknown and not line.keys:
+        return "?"
+    return str(line.distinct) + (f" + {line.unknown}?" if line.unknown else "")
 
 
 def render_markdown(meta: dict[str, Any], summary: Summary, left_out: int, png_name: str | None) -> str:
@@ -383,7 +463,10 @@ def render_markdown(meta: dict[str, Any], summary: Summary, left_out: int, png_n
     parts += [
         "## Standings",
         "",
-        f"Ratings: Bradley-Terry/Elo, one batch fit over all games ({anchor_note}); draws count half.",
+        f"Ratings: Bradley-Terry/Elo, one batch fit over the distinct games ({anchor_note}): a game repeated "
+        "move for move counts once; draws count half. Scores and W-D-L count every game played.",
+        "",
+        summary.distinct_note(),
         "",
         _md_table(_STANDING_HEAD, _standing_rows(summary)),
         "",
@@ -392,7 +475,8 @@ def render_markdown(meta: dict[str, Any], summary: Summary, left_out: int, png_n
     parts += [
         "## Crosstable",
         "",
-        "Cells: the row participant's score % against the column, then its wins-draws-losses.",
+        "Cells: the row participant's score % against the column, then its wins-draws-losses and how many "
+        "distinct games they are (unknown: records without a game digest).",
         "",
     ]
     for seat in (None, 0, 1):
@@ -412,7 +496,15 @@ def render_markdown(meta: dict[str, Any], summary: Summary, left_out: int, png_n
     pr = _pairings(summary)
     if pr:
         rows = [
-            [a, b, str(line.n), line.wdl(), _pct(line.score), f"{_pct(p)} [{_pct(lo)}, {_pct(hi)}]"]
+            [
+                a,
+                b,
+                str(line.n),
+                _distinct_cell(line),
+                line.wdl(),
+                _pct(line.score),
+                f"{_pct(p)} [{_pct(lo)}, {_pct(hi)}]",
+            ]
             for a, b, line, (p, lo, hi) in pr
         ]
         parts += ["## Pairings", "", _md_table(_PAIR_HEAD, rows), ""]
@@ -520,13 +612,15 @@ def _html_cross(summary: Summary, mp: str | None, seat: int | None) -> str:
                 cells.append('<td style="background:#f4f4f4"></td>')
                 continue
             if a != b:
-                total.w, total.d, total.l = total.w + line.w, total.d + line.d, total.l + line.l
+                total.merge(line)
             cells.append(
-                f'<td style="background:{_color(line.score)}">{_pct(line.score)}<span class="sub">{line.wdl()}</span></td>'
+                f'<td style="background:{_color(line.score)}">{_pct(line.score)}<span class="sub">{line.wdl()}</span>'
+                f'<span class="sub">{_h(line.distinct_text())}</span></td>'
             )
         if total.n:
             cells.append(
-                f'<td style="background:{_color(total.score)}">{_pct(total.score)}<span class="sub">{total.wdl()}</span></td>'
+                f'<td style="background:{_color(total.score)}">{_pct(total.score)}<span class="sub">{total.wdl()}</span>'
+                f'<span class="sub">{_h(total.distinct_text())}</span></td>'
             )
         else:
             cells.append("<td></td>")
@@ -550,7 +644,10 @@ def render_html(meta: dict[str, Any], summary: Summary, left_out: int, png: byte
         _html_table(["participant", "spec", "kwargs", "version"], _participant_rows(meta, summary)),
         _html_table(["map", "path", "cycle limit"], _map_rows(meta, summary)),
         "<h2>Standings</h2>",
-        f'<p class="note">Ratings: Bradley-Terry/Elo from one batch fit over all games ({_h(anchor_note)}), with 95% intervals; draws count half.</p>',
+        f'<p class="note">Ratings: Bradley-Terry/Elo from one batch fit over the distinct games ({_h(anchor_note)}), '
+        "with 95% intervals: a game repeated move for move counts once; draws count half. "
+        "Scores and W-D-L count every game played.</p>",
+        f'<p class="note">{_h(summary.distinct_note()).replace("**", "")}</p>',
     ]
     rows = []
     for row in _standing_rows(summary):
@@ -558,13 +655,14 @@ def render_html(meta: dict[str, Any], summary: Summary, left_out: int, png: byte
     out = ["<table>", "<tr>" + "".join(f"<th>{_h(c)}</th>" for c in _STANDING_HEAD) + "</tr>"]
     for row, n in zip(rows, summary.order):
         sc = summary.stats[n].line.score
-        tds = "".join(f"<td>{_h(c)}</td>" for c in row[:6])
-        out.append(f'<tr>{tds}<td style="background:{_color(sc)}">{_h(row[6])}</td><td>{_h(row[7])}</td></tr>')
+        tds = "".join(f"<td>{_h(c)}</td>" for c in row[:7])
+        out.append(f'<tr>{tds}<td style="background:{_color(sc)}">{_h(row[7])}</td><td>{_h(row[8])}</td></tr>')
     out.append("</table>")
     b.append("\n".join(out))
     b.append("<h2>Crosstable</h2>")
     b.append(
-        '<p class="note">Each cell: the row participant\'s score % against the column, with wins-draws-losses.</p>'
+        '<p class="note">Each cell: the row participant\'s score % against the column, with wins-draws-losses '
+        "and how many distinct games they are.</p>"
     )
     if png:
         b.append(f'<img alt="crosstable heatmap" src="data:image/png;base64,{base64.b64encode(png).decode("ascii")}">')
@@ -594,7 +692,15 @@ def render_html(meta: dict[str, Any], summary: Summary, left_out: int, png: byte
             _html_table(
                 _PAIR_HEAD,
                 [
-                    [a, bb, str(line.n), line.wdl(), _pct(line.score), f"{_pct(p)} [{_pct(lo)}, {_pct(hi)}]"]
+                    [
+                        a,
+                        bb,
+                        str(line.n),
+                        _distinct_cell(line),
+                        line.wdl(),
+                        _pct(line.score),
+                        f"{_pct(p)} [{_pct(lo)}, {_pct(hi)}]",
+                    ]
                     for a, bb, line, (p, lo, hi) in pr
                 ],
             )

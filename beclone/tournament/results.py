@@ -18,6 +18,11 @@ A record (one line of ``results.jsonl``) holds:
  players           per seat: harvested, returned, produced, lost, killed, illegal,
                    invalid, decisions, mean_decision_ms, max_decision_ms, ...
  trace             path of the game's trace, or ""
+ digest            the game's digest (:attr:`beclone.match.MatchResult.digest`):
+                   equal digests, the same game whatever the seed; ``null`` for a
+                   game that ended outside the game loop (a hang, a dead worker, a
+                   policy that could not be built), and absent from the records of
+                   older versions: both count as *unknown* (see :func:`distinct`)
 ================  =============================================================
 
 A line is only complete once it ends in a newline; a run killed in the middle of
@@ -55,6 +60,9 @@ def _check(rec: Any, path: Path, lineno: int) -> dict[str, Any]:
         )
     if rec["winner"] not in (0, 1, -1):
         raise ResultsError(f"{path}: line {lineno}: field 'winner': expected 0, 1 or -1, got {rec['winner']!r}")
+    d = rec.get("digest")
+    if d is not None and not isinstance(d, str):
+        raise ResultsError(f"{path}: line {lineno}: field 'digest': expected a hex string or null, got {d!r}")
     if rec["reason"] not in REASONS:
         raise ResultsError(
             f"{path}: line {lineno}: field 'reason': expected one of {', '.join(REASONS)}, got {rec['reason']!r}"
@@ -140,9 +148,51 @@ def score(record: dict[str, Any], seat: int) -> float:
     return 0.5 if w == -1 else (1.0 if w == seat else 0.0)
 
 
-def games_for_rating(records: Iterable[dict[str, Any]]) -> Iterator[tuple[str, str, float]]:
-    """``(p0, p1, score of p0)`` per game, self-play games left out (they say nothing of strength)."""
+def digest_of(record: dict[str, Any]) -> str | None:
+    """The record's game digest, or None when unknown (an older results file, a game ended outside the loop)."""
+    d = record.get("digest")
+    return d if isinstance(d, str) and d else None
+
+
+def game_key(record: dict[str, Any]) -> tuple[str, str, str] | None:
+    """What makes a game the same game: the two seats' participants and the digest (None: unknown)."""
+    d = digest_of(record)
+    return None if d is None else (record["p0"], record["p1"], d)
+
+
+def distinct(records: Iterable[dict[str, Any]]) -> tuple[int, int]:
+    """``(distinct games among the records with a digest, records without one)``."""
+    keys: set[tuple[str, str, str]] = set()
+    unknown = 0
     for r in records:
+        k = game_key(r)
+        if k is None:
+            unknown += 1
+        else:
+            keys.add(k)
+    return len(keys), unknown
+
+
+def distinct_records(records: Iterable[dict[str, Any]]) -> Iterator[dict[str, Any]]:
+    """The first record of every distinct game, in order; records without a digest are all kept (unknown)."""
+    seen: set[tuple[str, str, str]] = set()
+    for r in records:
+        k = game_key(r)
+        if k is not None:
+            if k in seen:
+                continue
+            seen.add(k)
+        yield r
+
+
+def games_for_rating(records: Iterable[dict[str, Any]], repeats: bool = False) -> Iterator[tuple[str, str, float]]:
+    """``(p0, p1, score of p0)`` per distinct game, self-play games left out (they say nothing of strength).
+
+    A game played again (same seats, same digest) carries the weight of one; with
+    ``repeats`` every record counts. Records without a digest cannot be told apart
+    and each counts as a game of its own.
+    """
+    for r in records if repeats else distinct_records(records):
         if r["p0"] != r["p1"]:
             yield r["p0"], r["p1"], score(r, 0)
 

@@ -117,6 +117,7 @@ def fault_record(
         fault=message,
         wall_s=round(wall_s, 3),
         players=_empty_players(spec),
+        digest=None,  # the game ended outside the game loop: which game it was is unknown
     )
     return rec
 
@@ -209,6 +210,7 @@ def _play(spec: GameSpec, flag: Any, clock: list[int], t0: float) -> dict[str, A
         fault=d["fault"],
         wall_s=round(time.perf_counter() - t0, 3),
         players=d["players"],
+        digest=d["digest"],
     )
     return rec
 

@@ -78,6 +78,18 @@ def test_cli_run_status_report(plan_file, tmp_path, capsys):
         assert (report / f).is_file() and (report / f).stat().st_size > 0, f
     md = (report / "report.md").read_text()
     assert "| main-g2 | main | 2 | 960 |" in md and "## Against the scripted bots" in md
+    # every figure says how many distinct games stand behind it
+    from beclone.league.stages import league_records
+    from beclone.tournament.results import distinct
+
+    records = league_records(folder / "games")
+    n, unknown = distinct(records)
+    assert unknown == 0 and 0 < n <= len(records)
+    assert f"{len(records)} evaluation games" in md and f"{n} distinct." in md
+    summary = json.loads((report / "summary.json").read_text())
+    row = next(r for r in summary["members"] if r["name"] == "main-g2")
+    assert 0 < row["distinct"] <= row["games"] and set(row["vs_scripted_distinct"]) == {"Idle", "WorkerRush"}
+    assert "distinct" in out
 
 
 def test_resume_after_a_kill_in_training(plan_file, tmp_path, monkeypatch):

@@ -61,7 +61,8 @@ def test_reports_from_the_results_file_alone(tmp_path):
     md = (tmp_path / "report.md").read_text()
     for section in ("## Configuration", "## Standings", "## Crosstable", "## Reliability", "## Pairings", "### Map m2"):
         assert section in md
-    assert "| 1 | A | 4 | 3 | 1 | 0 | 88% |" in md
+    assert "| 1 | A | 4 | ? | 3 | 1 | 0 | 88% |" in md  # records of an older version: no digests, distinct "?"
+    assert "Distinct games: unknown: none of the 6 records has a game digest" in md
     html = (tmp_path / "report.html").read_text()
     assert "data:image/png;base64," in html
     assert not re.search(r"(src|href)=\"(https?:)?//", html)  # self-contained
@@ -92,3 +93,47 @@ def test_anchor_and_left_over_results(tmp_path):
 def test_missing_results_file(tmp_path):
     with pytest.raises(ResultsError, match="no results file"):
         write_reports(tmp_path)
+
+
+def _with_digest(rec: dict, digest) -> dict:
+    return dict(rec, digest=digest)
+
+
+def test_repeated_games_are_counted_once_and_weigh_once_in_the_ratings(tmp_path):
+    # A beats B five times from seat 0 and five times from seat 1, but these are two games, repeated
+    repeated = [_with_digest(_rec(f"a{i}", "A", "B", 0), "g-seat0") for i in range(5)]
+    repeated += [_with_digest(_rec(f"b{i}", "B", "A", 1), "g-seat1") for i in range(5)]
+    repeated += [_with_digest(_rec("c0", "A", "C", 1), "g-ac"), _with_digest(_rec("c1", "C", "A", 0), "g-ca")]
+    s = summarize(repeated)
+    ab = s.cross[(None, None)][("A", "B")]
+    assert (ab.n, ab.distinct, ab.unknown, ab.wdl()) == (10, 2, 0, "10-0-0")
+    assert s.cross[(None, 0)][("A", "B")].distinct == 1
+    assert s.stats["A"].line.distinct == 4 and (s.distinct, s.unknown) == (4, 0)
+    once = summarize([repeated[0], repeated[5], *repeated[10:]])
+    assert s.ratings.rating == pytest.approx(once.ratings.rating)  # ten records of two games weigh two games
+    assert s.ratings.ci95 == pytest.approx(once.ratings.ci95)
+    assert s.all_repeats and "Every game of this tournament is a repeat" in s.distinct_note()
+    assert not once.all_repeats and "Distinct games: 4 of 4." == once.distinct_note()
+    with ResultStore(tmp_path / "results.jsonl") as st:
+        for r in repeated:
+            st.append(r)
+    write_reports(tmp_path)
+    md = (tmp_path / "report.md").read_text()
+    assert "**Every game of this tournament is a repeat**" in md and "stand on 4 games, not 12" in md
+    assert "| A | B | 10 | 2 | 10-0-0 | 100% |" in md  # pairings: games and distinct games
+    assert "100% 10-0-0 (2 distinct)" in md
+    assert "2 distinct" in (tmp_path / "report.html").read_text()
+
+
+def test_records_with_and_without_digests_mix(tmp_path):
+    mixed = [
+        _with_digest(_rec("1", "A", "B", 0), "x"),
+        _with_digest(_rec("2", "A", "B", 0), "x"),
+        _rec("3", "A", "B", 0),
+    ]
+    mixed.append(_with_digest(_rec("4", "A", "B", 0), None))  # a game that ended outside the game loop
+    s = summarize(mixed)
+    ab = s.cross[(None, None)][("A", "B")]
+    assert (ab.n, ab.distinct, ab.unknown, ab.distinct_text()) == (4, 1, 2, "1 distinct + 2 unknown")
+    assert "Distinct games: 1 of 2, and 2 records without a digest" in s.distinct_note()
+    assert not s.all_repeats  # unknown games may differ: no claim that everything repeats

@@ -65,6 +65,7 @@ def test_faulty_policies_lose_and_the_tournament_goes_on(tmp_path):
                 assert r["reason"] == expected[name] and r["fault_player"] == seat and r["winner"] == 1 - seat, r
     raiser = [r for r in res.records if "Raiser" in (r["p0"], r["p1"]) and "Idle" in (r["p0"], r["p1"])]
     assert all("boom" in r["fault"] for r in raiser)
+    assert all(isinstance(r["digest"], str) and len(r["digest"]) == 32 for r in res.records)
     stats = summarize(res.records).stats
     assert (stats["Raiser"].crashes, stats["Sleeper"].timeouts, stats["Garbage"].invalid) == (
         4,
@@ -113,6 +114,8 @@ def test_hung_games_are_stopped_and_dead_workers_replaced(tmp_path):
     assert "killed" in recs[("Stubborn", "Idle")]["fault"]
     assert "stopped" in recs[("Hanger", "Idle")]["fault"]
     assert "exit code 3" in recs[("Exiter", "Idle")]["fault"]
+    # games that ended outside the game loop: which game they were is unknown, not made up
+    assert all(recs[k]["digest"] is None for k in (("Stubborn", "Idle"), ("Hanger", "Idle"), ("Exiter", "Idle")))
 
 
 def test_results_do_not_depend_on_workers(tmp_path):
@@ -213,6 +216,15 @@ def test_scripted_tournament_reproduces_microrts_on_basesworkers8x8(tmp_path):
     for pair, expected in EXPECTED_8X8.items():
         assert got[pair] == expected, pair
     assert "WorkerRush" in (tmp_path / "report.md").read_text()
+
+
+def test_a_tournament_of_deterministic_bots_says_its_games_repeat(tmp_path):
+    cfg = cfg_of(["WorkerRush", "LightRush", "Idle"], games=4, max_cycles=400)
+    res = run_tournament(cfg, tmp_path, workers=0, progress=False)
+    assert len(res.records) == 12 and len({r["seed"] for r in res.records}) == 6  # two seeds per pairing
+    assert len({(r["p0"], r["p1"], r["digest"]) for r in res.records}) == 6  # one game per pairing and seat
+    md = (tmp_path / "report.md").read_text()
+    assert "Distinct games: 6 of 12." in md and "**Every game of this tournament is a repeat**" in md
 
 
 def test_backend_selection():
