@@ -42,7 +42,8 @@ them as the reference does and they are counted per player.
 method, :meth:`Match.record`, with the cycle and the seat, and is folded there
 into an incremental hash (BLAKE2b, 128 bits): the map, the unit-type version
 and the conflict policy, then per cycle in which a seat issued anything the
-cycle, the seat and its ``(unit_id, action)`` list in order, and at the end
+cycle, the seat and its ``(unit_id, action)`` list in order (as fixed-width
+integers: cheap enough for the envs' hot path), and at the end
 the final cycle, the winner, the reason, the faulty seat and each player's
 money and totals (harvested, returned, produced, lost, killed, damage dealt),
 so that a game whose random rolls differ under the same commands differs too.
@@ -58,6 +59,7 @@ cycles has the digest of the same game played cycle by cycle, and every face
 from __future__ import annotations
 
 import hashlib
+import struct
 import time as _time
 import traceback
 from collections.abc import Callable
@@ -142,6 +144,22 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
                 raise _Fault(player, "invalid", f"act() commands unit {uid}, which belongs to player {u.player}")
         out.append((uid, action))
     return out
+
+
+_HEAD = struct.Struct("<qqq").pack
+_COMMAND = struct.Struct("<qqqqqq").pack
+#: unit types as numbers in the digest (other names are written out)
+_TYPE_CODE = {None: 0, "Resource": 1, "Base": 2, "Barracks": 3, "Worker": 4, "Light": 5, "Heavy": 6, "Ranged": 7}
+
+
+def _encode(time: int, seat: int, commands: list) -> bytes:
+    """One seat's commands of one cycle as digest bytes: fixed-width integers, or their text when they are not."""
+    try:
+        return _HEAD(time, seat, len(commands)) + b"".join(
+            [_COMMAND(u, a[0], a[1], a[2], a[3], _TYPE_CODE[a[4]]) for u, a in commands]
+        )
+    except (struct.error, KeyError, TypeError):
+        return f"{time} {seat}:{[(u, *a) for u, a in commands]!r}\n".encode()
 
 
 def player_seed(game_seed: int, player: int) -> int:
@@ -243,13 +261,7 @@ class Match:
     def record(self, seat: int, commands: list) -> None:
         """Every command entering the game passes here, once, before it is issued (see the module doc)."""
         if commands:
-            self._hash.update(
-                (
-                    f"{self.gs.time} {seat}:"
-                    + ";".join(f"{u},{a.type},{a.parameter},{a.x},{a.y},{a.unit_type}" for u, a in commands)
-                    + "\n"
-                ).encode()
-            )
+            self._hash.update(_encode(self.gs.time, seat, commands))
         if self._writer:
             self._writer.actions(self.gs.time, seat, commands)
 
