@@ -30,6 +30,15 @@ then ends at cycle 525 instead of 545. The env's runners did that before they
 played through this loop, so their bots could play other games than
 ``beclone play``.)
 
+**Openings.** With ``opening=N`` the first ``N`` cycles of the game are played
+by seeded uniformly random players (:class:`agents.random_ai.RandomAI`) in
+place of the seats' policies, which are asked from cycle ``N`` on. Their seeds
+derive from the game seed (:func:`opening_seed`), so every seed opens its own
+game: deterministic players, who play one game whatever the seed, play one game
+per opening, and the game does not start where games without an opening start
+(evaluation games apart from training games). Seats played by the caller are
+left alone.
+
 **Faults** end the game against the faulty player, as in microRTS's
 tournaments: a policy that raises (``crash``), returns something that is not
 a list of ``(unit_id, UnitAction)`` pairs or, with ``strict``, commands units
@@ -167,6 +176,12 @@ def player_seed(game_seed: int, player: int) -> int:
     return game_seed * 2 + 1 + player
 
 
+def opening_seed(game_seed: int, player: int) -> int:
+    """The seed of ``player``'s random opening in the game seeded ``game_seed`` (apart from the views' seeds)."""
+    h = hashlib.sha256(f"opening {game_seed} {player}".encode()).digest()
+    return int.from_bytes(h[:8], "little") & 0x7FFFFFFFFFFFFFFF
+
+
 class Match:
     """One game between two seats on the engine (see the module docstring).
 
@@ -193,6 +208,7 @@ class Match:
         on_cycle: Callable[[GameState], None] | None = None,
         names: tuple[str, str] | None = None,
         events: bool = False,
+        opening: int = 0,
     ):
         self.map = load_map(game_map) if isinstance(game_map, str) else game_map
         self.seed = int(seed)
@@ -204,6 +220,22 @@ class Match:
         self.names = names or tuple(policy_name(p) if p is not None else "learner" for p in self.policies)
         self.gs = gs = self.map.new_game(utt, conflicts, self.seed)
         self.views = tuple(View(gs, p, partial, player_seed(self.seed, p)) for p in (0, 1))
+        if isinstance(opening, bool) or not isinstance(opening, int) or opening < 0:
+            raise ValueError(f"opening: expected 0 or more cycles of random play, got {opening!r}")
+        self.opening = opening
+        self._openers: tuple[Any, Any] = (None, None)
+        if opening:
+            from agents.random_ai import RandomAI
+
+            openers = []
+            for p in (0, 1):
+                if self.policies[p] is None:
+                    openers.append(None)
+                    continue
+                opener = RandomAI(seed=opening_seed(self.seed, p))
+                opener.reset(p, self.views[p])
+                openers.append(opener)
+            self._openers = tuple(openers)
         self.events: list | None = [] if events else None
         self._events = events
         self.reports: list[IssueReport | None] = [None, None]
@@ -286,6 +318,12 @@ class Match:
         try:
             if self._jump and gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
                 gs.skip_quiet_cycles(self.max_cycles - 1)
+            if gs.time < self.opening:
+                o0, o1 = self._openers
+                if o0 is not None and not isinstance(c0, list):
+                    c0 = o0.act(self.views[0])
+                if o1 is not None and not isinstance(c1, list):
+                    c1 = o1.act(self.views[1])
             if p0 is not None and not isinstance(c0, list):
                 c0 = self.decide(0)
             if p1 is not None and not isinstance(c1, list):
@@ -415,6 +453,7 @@ def play_match(
     trace: str | None = None,
     on_cycle: Callable[[GameState], None] | None = None,
     names: tuple[str, str] | None = None,
+    opening: int = 0,
 ) -> MatchResult:
     """Play one game between two policies and return its result (a :class:`Match` played to its end)."""
     names = names or (policy_name(p0), policy_name(p1))
@@ -431,6 +470,7 @@ def play_match(
         trace=trace,
         on_cycle=on_cycle,
         names=names,
+        opening=opening,
     )
     try:
         return match.play()

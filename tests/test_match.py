@@ -290,3 +290,36 @@ def test_a_faulty_game_has_a_digest_of_its_own():
     crash = play_match(MAP8, Scripted(boom), make_policy("Idle"))
     assert crash.reason == "crash" and crash.digest
     assert crash.digest != play_match(MAP8, make_policy("Idle"), make_policy("Idle"), max_cycles=1).digest
+
+
+class Counting:
+    """Idle, and notes the first cycle it was asked at."""
+
+    acts_only_when_idle = True
+
+    def reset(self, player, view):
+        self.first = None
+
+    def act(self, view):
+        if self.first is None:
+            self.first = view.time
+        return []
+
+
+def test_a_random_opening_gives_deterministic_players_a_game_per_seed(tmp_path):
+    def game(seed, opening, **kw):
+        return play_match(
+            MAP8, make_policy("WorkerRush"), make_policy("LightRush"), seed=seed, opening=opening, max_cycles=600, **kw
+        )
+
+    assert len({game(s, 0).digest for s in range(3)}) == 1
+    opened = [game(s, 30) for s in range(4)]
+    assert len({r.digest for r in opened}) == 4  # each seed opens its own game
+    assert game(0, 0).digest not in {r.digest for r in opened}  # and none starts where unopened games start
+    assert game(2, 30).digest == opened[2].digest  # the same seed, the same opening
+    assert game(2, 30, on_cycle=lambda gs: None).digest == opened[2].digest  # skipping stays exact
+    seen = Counting(), Counting()
+    play_match(MAP8, seen[0], seen[1], opening=25, max_cycles=100)
+    assert seen[0].first >= 25 and seen[1].first >= 25  # the policies are asked only after the opening
+    with pytest.raises(ValueError, match="opening"):
+        play_match(MAP8, make_policy("Idle"), make_policy("Idle"), opening=-1)

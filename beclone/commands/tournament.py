@@ -77,12 +77,25 @@ def _add_overrides(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=None, help="base seed")
     p.add_argument("--time-budget-ms", type=float, default=None, help="per-cycle decision budget in ms (0: none)")
     p.add_argument("--game-timeout", type=float, default=None, help="wall-clock limit of one game in seconds")
+    p.add_argument(
+        "--opening",
+        type=int,
+        default=None,
+        help="cycles of seeded random play that open every game (0: none): deterministic bots then play "
+        "one game per seed instead of one game whatever the seed",
+    )
 
 
 def _config(args: argparse.Namespace):
-    from beclone.tournament.config import load_config, with_overrides
+    import dataclasses
+
+    from beclone.tournament.config import ConfigError, load_config, with_overrides
 
     cfg = load_config(args.file)
+    if args.opening is not None:
+        if args.opening < 0:
+            raise ConfigError(f"--opening: expected 0 or more cycles of random play, got {args.opening}")
+        cfg = dataclasses.replace(cfg, opening=args.opening)
     return with_overrides(
         cfg,
         maps=args.maps,

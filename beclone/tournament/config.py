@@ -14,6 +14,7 @@ All keys but ``participants`` and ``maps`` are optional::
     max_cycles = 3000              # default cycle limit of a map; a draw when it is reached
     time_budget_ms = 100           # per-cycle decision budget of a policy (absent or 0: none); over it = loss
     game_timeout_s = 600           # wall-clock limit of one game; a game that runs longer is stopped
+    opening = 0                    # cycles of seeded random play that open every game (see beclone/match.py)
     traces = false                 # true: keep a trace of every game in <out>/traces/<match_id>.jsonl.gz
     self_play = false              # true: a round robin also pits every participant against itself
 
@@ -61,6 +62,7 @@ _TOP_KEYS = {
     "max_cycles",
     "time_budget_ms",
     "game_timeout_s",
+    "opening",
     "traces",
     "self_play",
     "participants",
@@ -118,6 +120,7 @@ class TournamentConfig:
     traces: bool = False
     self_play: bool = False
     source: str = ""
+    opening: int = 0
 
     @property
     def rounds(self) -> int:
@@ -309,6 +312,7 @@ def parse_config(raw: dict[str, Any], source: str = "", base: Path | None = None
         traces=_bool(raw, "traces", False, source),
         self_play=_bool(raw, "self_play", False, source),
         source=source,
+        opening=_int(raw, "opening", 0, source, minimum=0),
     )
     validate(cfg)
     return cfg

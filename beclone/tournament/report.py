@@ -301,6 +301,8 @@ def _config_rows(meta: dict[str, Any], summary: Summary, left_out: int) -> list[
         tb = cfg.get("time_budget_ms", 0) or 0
         rows.append(("decision budget", f"{tb:g} ms per cycle (+20 ms tolerance); over it loses" if tb else "none"))
         rows.append(("game wall-clock limit", f"{cfg.get('game_timeout_s', 0):g} s"))
+        op = cfg.get("opening", 0) or 0
+        rows.append(("opening", f"{op} cycles of seeded random play, then the participants" if op else "none"))
         n_sched = len(meta.get("match_ids", []))
         rows.append(("games", f"{len(summary.records)} finished of {n_sched} scheduled"))
     else:

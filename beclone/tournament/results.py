@@ -18,6 +18,7 @@ A record (one line of ``results.jsonl``) holds:
  players           per seat: harvested, returned, produced, lost, killed, illegal,
                    invalid, decisions, mean_decision_ms, max_decision_ms, ...
  trace             path of the game's trace, or ""
+ opening           cycles of random play that opened the game (0: none)
  digest            the game's digest (:attr:`beclone.match.MatchResult.digest`):
                    equal digests, the same game whatever the seed; ``null`` for a
                    game that ended outside the game loop (a hang, a dead worker, a

@@ -134,6 +134,7 @@ def base_record(spec: GameSpec) -> dict[str, Any]:
         "p1": spec.p1.name,
         "max_cycles": spec.max_cycles,
         "trace": spec.trace,
+        "opening": spec.opening,
     }
 
 
@@ -199,6 +200,7 @@ def _play(spec: GameSpec, flag: Any, clock: list[int], t0: float) -> dict[str, A
         time_budget=spec.time_budget,
         trace=spec.trace or None,
         names=(spec.p0.name, spec.p1.name),
+        opening=spec.opening,
     )
     rec = base_record(spec)
     d = result.to_dict()

@@ -18,7 +18,7 @@ gives the same results:
                  game: both seats' participants (name, spec, kwargs, and the
                  sha256 of the file a ``checkpoint:`` or ``file.py:`` spec
                  names), map, cycle limit, seed, round, unit-type version,
-                 conflict policy, observability and time budget
+                 conflict policy, observability, time budget and random opening
 ==============  ==================================================================
 
 A participant's spec may name the map, for networks that are trained per map:
@@ -61,6 +61,7 @@ class GameSpec:
     time_budget_ms: float = 0.0
     timeout_s: float = 600.0
     trace: str = ""
+    opening: int = 0
 
     @property
     def time_budget(self) -> float | None:
@@ -166,6 +167,8 @@ def _game(cfg: TournamentConfig, m: MapEntry, r: int, seed: int, p0: Participant
         "partial": cfg.partial,
         "time_budget_ms": cfg.time_budget_ms,
     }
+    if cfg.opening:  # (absent when 0, so that the ids of games without an opening stay what they were)
+        fields["opening"] = cfg.opening
     return GameSpec(
         match_id=match_id(fields),
         tournament=cfg.name,
@@ -181,4 +184,5 @@ def _game(cfg: TournamentConfig, m: MapEntry, r: int, seed: int, p0: Participant
         partial=cfg.partial,
         time_budget_ms=cfg.time_budget_ms,
         timeout_s=cfg.game_timeout_s,
+        opening=cfg.opening,
     )

@@ -60,6 +60,21 @@ def test_run_report_games_and_game(tmp_path, capsys):
     assert main(["tournament", "game", str(f), first["match_id"], "--maps", "basesWorkers8x8"]) == 0
     again = json.loads(capsys.readouterr().out)
     assert (again["winner"], again["cycles"], again["reason"]) == (first["winner"], first["cycles"], first["reason"])
+    assert again["digest"] == first["digest"]  # the same game, replayed alone
+
+
+def test_an_opening_gives_deterministic_bots_distinct_games(tmp_path, capsys):
+    f = _toml(tmp_path)
+    args = ["tournament", "run", str(f), "--workers", "0", "--maps", "basesWorkers8x8", "--quiet"]
+    args += ["--participants", "WorkerRush,LightRush", "--games", "6", "--max-cycles", "500"]
+    assert main([*args, "--out", str(tmp_path / "plain")]) == 0
+    assert "6 results (2 distinct games)" in capsys.readouterr().out
+    assert main([*args, "--out", str(tmp_path / "opened"), "--opening", "30"]) == 0
+    assert "6 results (6 distinct games)" in capsys.readouterr().out
+    md = (tmp_path / "opened" / "report.md").read_text()
+    assert "30 cycles of seeded random play" in md and "Distinct games: 6 of 6." in md
+    assert main([*args, "--out", str(tmp_path / "bad"), "--opening", "-1"]) == 2
+    assert "--opening" in capsys.readouterr().err
 
 
 def test_bad_input_exits_2_with_one_sentence(tmp_path, capsys, monkeypatch):

@@ -47,6 +47,8 @@ def test_ids_change_with_what_decides_the_game():
     )
     # more games only add rounds
     assert base < {g.match_id for g in build_schedule(_cfg(games=6))}
+    opened = build_schedule(_cfg(opening=20))
+    assert base.isdisjoint(g.match_id for g in opened) and {g.opening for g in opened} == {20}
 
 
 def test_seed_function():
