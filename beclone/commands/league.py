@@ -3,6 +3,8 @@
     beclone league run PLAN [--dir DIR]     run or resume (default DIR: runs/league/<league.name>)
     beclone league status DIR               members, ratings with intervals, games, the opponent mix
     beclone league report DIR               DIR/report/: report.md, ratings.png, payoff.png, training.png
+    beclone league evaluate DIR [--member M] the evaluation protocol: greedy and sampled, both seats,
+                                            trained and unseen maps, distinct games (DIR/evaluation/)
 
 League plans are TOML files; tournaments/league-8x8.toml and
 tournaments/league-harvest-4x4.toml ship with BeClone (the tournaments/ folder
@@ -27,6 +29,93 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("dir", help="league folder")
     p = sub.add_parser("report", help="write a league's report into DIR/report/")
     p.add_argument("dir", help="league folder")
+    p = sub.add_parser(
+        "evaluate",
+        help="play the evaluation protocol of a member against the scripted bots (see beclone/league/evaluation.py)",
+    )
+    p.add_argument("dir", help="league folder")
+    add_protocol_arguments(p)
+
+
+def _csv(text: str) -> list[str]:
+    return [x.strip() for x in text.split(",") if x.strip()]
+
+
+def add_protocol_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of the evaluation protocol (shared with benchmarks/league.py)."""
+    p.add_argument(
+        "--member",
+        default="",
+        help="member to evaluate (default: the newest main snapshot; 'champion': the one `league status` names)",
+    )
+    p.add_argument("--games", type=int, default=20, help="games per bot, mode and map, even (seats swapped)")
+    p.add_argument("--workers", type=int, default=1, help="game processes (0: this process)")
+    p.add_argument("--modes", type=_csv, default=["greedy", "sampled"], help="greedy, sampled or both (default)")
+    p.add_argument(
+        "--unseen-maps",
+        type=_csv,
+        default=None,
+        help="maps never trained on (default: the plan's evaluation.unseen_maps)",
+    )
+    p.add_argument(
+        "--opening", type=int, default=None, help="cycles of random opening (default: the plan's evaluation.opening)"
+    )
+
+
+def pick_member(folder: Path, name: str) -> str:
+    """The member a protocol evaluation is about: a name, 'champion', or by default the newest main snapshot."""
+    from beclone.errors import BecloneError
+    from beclone.league.pool import Pool
+    from beclone.league.state import load_state
+
+    pool = Pool.from_list(load_state(folder).members)
+    if name == "champion":
+        from beclone.league.report import champion, member_rows
+
+        best = champion(member_rows(folder)[0])
+        if best is None:
+            raise BecloneError(f"{folder}: --member champion: no learned member has played the scripted bots yet")
+        return best["name"]
+    if not name:
+        latest = pool.latest("main")
+        name = latest.name if latest else "bc"
+    if name not in pool:
+        raise BecloneError(f"{folder}: --member: expected one of {', '.join(m.name for m in pool)}, got {name!r}")
+    return name
+
+
+def evaluate(args: argparse.Namespace, progress: bool = True) -> tuple[str, dict]:
+    """Play the protocol for ``args`` (see :func:`add_protocol_arguments`); the member and its records by mode."""
+    from beclone.errors import BecloneError
+    from beclone.league.evaluation import play_protocol
+    from beclone.league.pool import Pool
+    from beclone.league.run import derive_seed
+    from beclone.league.state import load_state, stored_plan
+
+    folder = Path(args.dir)
+    plan = stored_plan(folder)
+    pool = Pool.from_list(load_state(folder).members)
+    member = pick_member(folder, args.member)
+    if args.games < 2 or args.games % 2:
+        raise BecloneError(f"--games: expected an even number of at least 2 (seats swapped), got {args.games}")
+    if args.opening is not None and args.opening < 0:
+        raise BecloneError(f"--opening: expected 0 or more cycles of random play, got {args.opening}")
+    bots = [(b.name, b.policy_spec(folder)) for b in pool.scripted()]
+    records = play_protocol(
+        folder,
+        plan,
+        member,
+        pool[member].policy_spec(folder),
+        bots,
+        games=args.games,
+        workers=args.workers,
+        seed=derive_seed(plan.league.seed, "protocol", member),
+        modes=args.modes,
+        unseen_maps=args.unseen_maps,
+        opening=args.opening,
+        progress=progress,
+    )
+    return member, records
 
 
 def run(args: argparse.Namespace) -> int:
@@ -42,6 +131,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.league_command == "status":
         print(status_text(Path(args.dir)))
+        return 0
+    if args.league_command == "evaluate":
+        from beclone.league.evaluation import protocol_lines
+        from beclone.league.state import stored_plan
+
+        member, records = evaluate(args)
+        print("\n".join(protocol_lines(member, records, stored_plan(Path(args.dir)))))
         return 0
     for path in write_report(Path(args.dir)):
         print(path)

@@ -37,7 +37,13 @@ file, the field and what was expected.
                            (0 = the league's), ``opponents`` ([] = the whole pool), ``bc`` (true:
                            rate the BC start as a member), ``workers`` (1 game
                            process; 0 = in this process), ``greedy`` (false: learned
-                           members sample their actions; true: they play the most likely one)
+                           members sample their actions; true: they play the most likely one),
+                           ``opening`` (0: cycles of seeded random play that open every
+                           evaluation game, so that evaluation games start apart from the
+                           training games and deterministic players play one game per seed;
+                           needed with greedy evaluation and DAgger's greedy games),
+                           ``unseen_maps`` ([]: maps of the league's board size the agents never
+                           train on; the evaluation protocol reports them apart)
  ``[exploiter]``           ``enabled`` (false), ``steps`` (per generation), ``vs_main`` (0.5),
                            ``weighting`` ("var")
 ========================  ==========================================================================
@@ -144,6 +150,8 @@ class EvaluationSettings:
     bc: bool = True
     workers: int = 1
     greedy: bool = False
+    opening: int = 0
+    unseen_maps: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -328,6 +336,12 @@ def _check(plan: Plan) -> None:
     if sn.max_steps and sn.max_steps < sn.min_steps:
         raise PlanError(f"{s}: snapshots.max_steps ({sn.max_steps}) is below snapshots.min_steps ({sn.min_steps})")
     ev = plan.evaluation
+    if ev.opening < 0:
+        raise PlanError(f"{s}: evaluation.opening must be 0 or more cycles of random play, got {ev.opening}")
+    trained = set(lg.maps)
+    for i, m in enumerate(ev.unseen_maps):
+        if m in trained:
+            raise PlanError(f"{s}: evaluation.unseen_maps[{i}]: {m!r} is one of league.maps, which the agents train on")
     if ev.games < 0 or ev.games % 2:
         raise PlanError(f"{s}: evaluation.games must be an even number (seats are swapped), got {ev.games}")
     if ev.workers < 0:

@@ -1,9 +1,11 @@
 """What a league folder shows: ``beclone league status`` text and ``beclone league report`` files.
 
 Everything is rebuilt from the folder: the state (members, payoff, history,
-ratings after each gauntlet) and the stored evaluation games. Ratings are the
-tournament code's batch Bradley-Terry fit over all games (the last entry of
-the state's rating list; the report refits them from the games).
+ratings after each gauntlet) and the stored evaluation games (``DIR/games/``,
+and ``DIR/evaluation/`` for the protocol); it reads the league's state, never
+the scheduler. Ratings are the tournament code's batch Bradley-Terry fit over
+the distinct games (the last entry of the state's rating list; the report
+refits them from the games).
 
 ``beclone league report DIR`` writes ``DIR/report/``:
 
@@ -13,13 +15,16 @@ the state's rating list; the report refits them from the games).
  ``report.md``      members (kind, generation, step, rating with 95% interval, games,
                     score, resources returned per game), each member's W-D-L and score
                     against every scripted bot, the ratings after each gauntlet, the
-                    main agent's training curve by chunk, the current opponent mix
+                    main agent's training curve by chunk, the current opponent mix,
+                    and the evaluation protocol of every member ``league evaluate``
+                    played (greedy and sampled, per seat, trained and unseen maps,
+                    distinct games; :mod:`beclone.league.evaluation`)
  ``ratings.png``    the rating (with its interval) of the BC start and every main
                     snapshot by generation, scripted bots as dashed lines; beside it
                     the resources returned per game against scripted members
  ``payoff.png``     the payoff matrix of all evaluation games: row's score against column
  ``training.png``   the main agent's training games by chunk: score and returned resources
- ``summary.json``   the tables above as data
+ ``summary.json``   the tables above as data, with the evaluation protocol's
 =================  ====================================================================
 """
 
@@ -30,11 +35,19 @@ import math
 from pathlib import Path
 from typing import Any
 
+from beclone.league.evaluation import (
+    best_start,
+    league_ratings,
+    league_records,
+    opening_problem,
+    protocol_lines,
+    protocol_summary,
+    stored_protocol,
+)
 from beclone.league.payoff import Payoff
 from beclone.league.pool import Pool
-from beclone.league.run import best_start, stored_plan
 from beclone.league.sampling import exploiter_mix, main_mix
-from beclone.league.state import load_state, write_atomic, write_json_atomic
+from beclone.league.state import load_state, stored_plan, write_atomic, write_json_atomic
 from beclone.tournament.results import distinct, game_key
 
 
@@ -45,8 +58,6 @@ def _score(rec: dict[str, Any], seat: int) -> float:
 
 def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     """One row per member (with evaluation figures), and the evaluation game records."""
-    from beclone.league.stages import league_ratings, league_records
-
     state = load_state(folder)
     plan = stored_plan(folder)
     records = league_records(Path(folder) / "games")
@@ -467,6 +478,24 @@ def write_report(folder: Path) -> list[Path]:
             "Score (wins + half the draws), W-D-L and how many distinct games they are (games repeated move for "
             "move count once there). The " + _champion_line(rows) + ".",
         ]
+    ev = plan.evaluation
+    md += [
+        "",
+        f"Gauntlets: learned members {'greedy' if ev.greedy else 'sampled'} on the maps they trained on, "
+        + (f"games opened by {ev.opening} cycles of random play." if ev.opening else "games from the map's start.")
+        + (f" {opening_problem(plan).split(': ', 1)[1]}." if opening_problem(plan) else ""),
+    ]
+    md += ["", "## Evaluation protocol", ""]
+    protocol = stored_protocol(folder)
+    if protocol:
+        md.append(
+            "Each learned member evaluated by `beclone league evaluate`: greedy and sampled play, each seat apart, "
+            "the maps it trained on apart from maps it never saw, and the distinct games behind every figure."
+        )
+        for member, by_mode in protocol.items():
+            md += ["", *protocol_lines(member, by_mode, plan)]
+    else:
+        md.append("None played yet: `beclone league evaluate DIR --member champion` plays it (see the README).")
     md += ["", "## Ratings after each gauntlet", ""]
     for entry in state.ratings:
         top = sorted(entry["ratings"].items(), key=lambda kv: -kv[1]["rating"])
@@ -498,6 +527,11 @@ def write_report(folder: Path) -> list[Path]:
         write_atomic(out / "payoff.png", heatmap_png(summarize(records, order, anchor=None)))
         written.append(out / "payoff.png")
     write_atomic(out / "report.md", "\n".join(md) + "\n")
-    write_json_atomic(out / "summary.json", json.loads(json.dumps({"members": rows, "mix": current_mixes(folder)})))
+    summary = {
+        "members": rows,
+        "mix": current_mixes(folder),
+        "protocol": {m: protocol_summary(m, by_mode, plan) for m, by_mode in protocol.items()},
+    }
+    write_json_atomic(out / "summary.json", json.loads(json.dumps(summary)))
     written += [out / "report.md", out / "summary.json"]
     return written

@@ -40,15 +40,16 @@ uninterrupted one would have drawn.
 from __future__ import annotations
 
 import hashlib
-import math
 import random
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
+from beclone.league.backend import SELF, Backend, GameOutcome, TrainRequest, TrainResult
+from beclone.league.evaluation import best_start
 from beclone.league.payoff import Payoff
 from beclone.league.plan import Plan, PlanError, load_plan, plan_from_dict
 from beclone.league.pool import Member, Pool
@@ -62,70 +63,13 @@ from beclone.league.state import (
     copy_atomic,
     load_state,
     state_path,
+    stored_plan,
     write_atomic,
     write_json_atomic,
 )
 
-SELF = "self"  # the self-play candidate: a frozen copy of the learner's current weights
 ROLES = ("main", "exploiter")
 KEEP_CHUNKS = 2
-
-
-# ------------------------------------------------------------------ what a backend does
-
-
-@dataclass(frozen=True)
-class GameOutcome:
-    """One finished training game, from the learner's side."""
-
-    opponent: str  # member name, or SELF
-    score: float  # 1 win, 0.5 draw, 0 loss
-    seat: int = 0
-    length: int = 0
-    ret: float = 0.0
-
-
-@dataclass(frozen=True)
-class TrainResult:
-    steps: int
-    games: list[GameOutcome]
-    stats: dict[str, float] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class TrainRequest:
-    role: str
-    init: Path  # checkpoint to start from
-    out: Path  # checkpoint to write
-    opponents: list[str]  # member name (or SELF) per env
-    specs: dict[str, str]  # member name -> policy spec
-    steps: int
-    seed: int
-    reference: Path | None = None  # the learners' start (the BC member): the KL reference of a2c kl_coef
-
-
-class Backend(Protocol):
-    """The work a league schedules. :class:`beclone.league.stages.LocalBackend` does it for real.
-
-    A backend may also define ``check_plan(plan)``, called before any work, to refuse
-    settings it cannot use with a :class:`~beclone.league.plan.PlanError`.
-    """
-
-    def dataset_matches(self, plan: Plan, path: Path) -> bool: ...
-
-    def collect_demos(self, plan: Plan, out: Path) -> None: ...
-
-    def train_bc(self, plan: Plan, dataset: Path, out: Path) -> Path: ...  # returns the checkpoint written
-
-    def train(self, plan: Plan, request: TrainRequest) -> TrainResult: ...
-
-    def train_dagger(self, plan: Plan, dataset: Path, round: int, driver: Path, out: Path) -> Path: ...
-
-    def evaluate(
-        self, plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]], games_dir: Path, seed: int
-    ) -> dict[str, float]: ...  # the challenger's score (wins + half the draws) per opponent
-
-    def ratings(self, plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]: ...
 
 
 # ------------------------------------------------------------------ configuration
@@ -513,29 +457,6 @@ class League:
         self.state.ratings.append({"generation": generation, "after": name, "ratings": ratings})
 
 
-def best_start(
-    candidates: list[str],
-    scores: dict[str, dict[str, float]],
-    scripted: list[str],
-    ratings: dict[str, float] | None = None,
-) -> str:
-    """The candidate with the highest lowest score against a scripted bot, then the higher rating, then the later.
-
-    The rule of the league's champion (:func:`beclone.league.report.champion`).
-    Candidates without gauntlet scores against the scripted bots rank below those
-    with them; when none has any, the last candidate wins.
-    """
-    ratings = ratings or {}
-    best, key = candidates[-1], None
-    for i, name in enumerate(candidates):
-        vs = [v for k, v in scores.get(name, {}).items() if k in scripted]
-        r = ratings.get(name)
-        k = (min(vs) if vs else -1.0, r if r is not None else -math.inf, i)
-        if key is None or k > key:
-            best, key = name, k
-    return best
-
-
 def open_league(config: LeagueConfig, backend: Backend | None = None) -> League:
     plan = load_plan(config.plan)
     folder = Path(config.dir) if config.dir else default_dir(plan)
@@ -551,7 +472,17 @@ def run(config: LeagueConfig, backend: Backend | None = None) -> LeagueState:
     return open_league(config, backend).run()
 
 
-def stored_plan(folder: Path) -> Plan:
-    """The resolved plan a league folder was run with."""
-    state = load_state(folder)
-    return plan_from_dict(state.plan, str(state_path(folder)))
+__all__ = [
+    "SELF",
+    "Backend",
+    "GameOutcome",
+    "League",
+    "LeagueConfig",
+    "TrainRequest",
+    "TrainResult",
+    "best_start",
+    "derive_seed",
+    "open_league",
+    "run",
+    "stored_plan",
+]

@@ -53,8 +53,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from beclone.errors import BecloneError
+from beclone.league.backend import GameOutcome, TrainRequest, TrainResult
+from beclone.league.evaluation import (
+    check_unseen_maps,
+    gauntlet_participants,
+    gauntlet_scores,
+    league_ratings,
+    opening_problem,
+)
 from beclone.league.plan import Plan, PlanError
-from beclone.league.run import GameOutcome, TrainRequest, TrainResult
 from beclone.league.state import LeagueStateError
 
 if TYPE_CHECKING:
@@ -223,6 +230,10 @@ class LocalBackend:
             sizes.add((gm.width, gm.height))
         if len(sizes) > 1:
             raise PlanError(f"{plan.source}: league.maps mixes board sizes {sorted(sizes)}; one network plays one size")
+        check_unseen_maps(plan, plan.evaluation.unseen_maps)
+        problem = opening_problem(plan)
+        if problem:
+            raise PlanError(problem)
         for where, specs in (
             ("demos.experts", plan.demos.experts),
             ("demos.opponents", plan.demos.opponents),
@@ -361,6 +372,7 @@ class LocalBackend:
             utt=plan.league.utt,
             conflicts=plan.league.conflicts,
             source=plan.source,
+            opening=plan.evaluation.opening,
         )
         validate(cfg)
         folder = Path(games_dir) / name
@@ -380,17 +392,6 @@ class LocalBackend:
         return league_ratings(plan, games_dir)
 
 
-def gauntlet_participants(plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]]) -> tuple:
-    """The tournament entrants of a gauntlet; with ``evaluation.greedy`` learned members play their likeliest action."""
-    from beclone.tournament.config import Participant
-
-    def entrant(name: str, spec: str) -> Participant:
-        learned = spec.startswith("checkpoint:") and plan.evaluation.greedy
-        return Participant(name, spec, {"greedy": True} if learned else {})
-
-    return (entrant(*challenger), *(entrant(n, s) for n, s in opponents))
-
-
 def _bc_once(cfg) -> Path:
     """Run behaviour cloning unless ``cfg.out`` holds a finished run; the checkpoint either way."""
     from beclone.learn.bc import run as run_bc
@@ -399,39 +400,3 @@ def _bc_once(cfg) -> Path:
     if done.is_file():  # named inside cfg.out, so that a league folder can move
         return Path(cfg.out) / Path(json.loads(done.read_text())["checkpoint"]).name
     return Path(run_bc(cfg)["checkpoint"])
-
-
-def gauntlet_scores(records: list[dict[str, Any]], name: str) -> dict[str, float]:
-    """``name``'s score (wins + half the draws) against each opponent over evaluation records."""
-    tally: dict[str, list[float]] = {}
-    for r in records:
-        for seat in (0, 1):
-            if r[f"p{seat}"] == name and r[f"p{1 - seat}"] != name:
-                w = r["winner"]
-                tally.setdefault(r[f"p{1 - seat}"], []).append(0.5 if w == -1 else float(w == seat))
-    return {k: sum(v) / len(v) for k, v in sorted(tally.items())}
-
-
-def league_records(games_dir: Path) -> list[dict[str, Any]]:
-    """Every evaluation game of a league, gauntlet by gauntlet."""
-    from beclone.tournament.results import read_results
-
-    out: list[dict[str, Any]] = []
-    for f in sorted(Path(games_dir).glob("*/results.jsonl")):
-        out.extend(read_results(f))
-    return out
-
-
-def league_ratings(plan: Plan, games_dir: Path) -> dict[str, dict[str, float]]:
-    """Ratings with 95% intervals of every member that played, from the tournament code."""
-    from beclone.tournament.ratings import fit_ratings
-    from beclone.tournament.results import games_for_rating
-
-    records = league_records(games_dir)
-    games = list(games_for_rating(records))
-    if not games:
-        return {}
-    names = sorted({n for a, b, _ in games for n in (a, b)})
-    anchor = plan.pool.scripted[0] if plan.pool.scripted[0] in names else None
-    r = fit_ratings(games, names, anchor=anchor)
-    return {n: {"rating": r.rating[n], "ci95": r.ci95[n], "games": r.games[n]} for n in names}

@@ -41,10 +41,13 @@ import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from beclone.errors import BecloneError
 from beclone.fsutil import write_atomic
+
+if TYPE_CHECKING:
+    from beclone.league.plan import Plan
 
 FORMAT = 1
 STATE_FILE = "league.json"
@@ -197,3 +200,11 @@ def _alive(pid: int) -> bool:
     except PermissionError:
         return True
     return True
+
+
+def stored_plan(folder: Path) -> Plan:
+    """The resolved plan a league folder was run with."""
+    from beclone.league.plan import plan_from_dict
+
+    state = load_state(folder)
+    return plan_from_dict(state.plan, str(state_path(folder)))

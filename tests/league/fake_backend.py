@@ -6,7 +6,7 @@ import json
 import random
 from pathlib import Path
 
-from beclone.league.run import SELF, GameOutcome, TrainRequest, TrainResult
+from beclone.league.backend import SELF, GameOutcome, TrainRequest, TrainResult
 
 
 class Killed(BaseException):

@@ -79,7 +79,7 @@ def test_cli_run_status_report(plan_file, tmp_path, capsys):
     md = (report / "report.md").read_text()
     assert "| main-g2 | main | 2 | 960 |" in md and "## Against the scripted bots" in md
     # every figure says how many distinct games stand behind it
-    from beclone.league.stages import league_records
+    from beclone.league.evaluation import league_records
     from beclone.tournament.results import distinct
 
     records = league_records(folder / "games")
@@ -90,6 +90,27 @@ def test_cli_run_status_report(plan_file, tmp_path, capsys):
     row = next(r for r in summary["members"] if r["name"] == "main-g2")
     assert 0 < row["distinct"] <= row["games"] and set(row["vs_scripted_distinct"]) == {"Idle", "WorkerRush"}
     assert "distinct" in out
+    # the evaluation protocol: greedy and sampled, both seats, trained and unseen maps, distinct games
+    capsys.readouterr()
+    args = ["league", "evaluate", str(folder), "--member", "main-g2", "--games", "2", "--workers", "0"]
+    assert main([*args, "--unseen-maps", "4x4/baseTwoWorkers4x4.xml", "--opening", "5"]) == 0
+    out = capsys.readouterr().out
+    for mode in ("greedy", "sampled"):
+        recs = [json.loads(x) for x in (folder / "evaluation" / mode / "main-g2" / "results.jsonl").open()]
+        assert len(recs) == 2 * 2 * 2 and {r["opening"] for r in recs} == {5}  # bots x maps x seats
+        assert {r["map"] for r in recs} == {"baseTwoWorkersMaxResources4x4", "baseTwoWorkers4x4"}
+    assert "| WorkerRush | greedy | unseen |" in out and "| Idle | sampled | trained |" in out
+    assert "distinct" in out and "unseen baseTwoWorkers4x4" in out
+    assert main(["league", "report", str(folder)]) == 0
+    md = (report / "report.md").read_text()
+    assert "## Evaluation protocol" in md and "| Idle | greedy | trained |" in md
+    summary = json.loads((report / "summary.json").read_text())
+    assert {(r["bot"], r["mode"], r["maps"]) for r in summary["protocol"]["main-g2"]} == {
+        (b, m, k) for b in ("Idle", "WorkerRush") for m in ("greedy", "sampled") for k in ("trained", "unseen")
+    }
+    assert main([*args, "--unseen-maps", "8x8/basesWorkers8x8.xml"]) == 2  # another board size
+    assert "8x8" in capsys.readouterr().err
+    assert main([*args[:3], "--member", "nobody"]) == 2
 
 
 def test_resume_after_a_kill_in_training(plan_file, tmp_path, monkeypatch):
@@ -268,7 +289,7 @@ def test_a_gridnet_learner_goes_through_demos_bc_and_a2c(tmp_path):
 
 
 def test_greedy_evaluation_applies_to_learned_members_only(plan_file, tmp_path):
-    from beclone.league.stages import gauntlet_participants
+    from beclone.league.evaluation import gauntlet_participants
 
     plan = load_plan(plan_file)
     opponents = [("Idle", "Idle"), ("main-g1", "checkpoint:/x/main-g1.pt")]
