@@ -4,8 +4,9 @@
                                      [--participants A,B,...] [--games 2] [--workers 1,2]
 
 Each run plays the whole tournament into a fresh temporary folder (start-up of the
-worker processes included), checks that every worker count gave identical results,
-and prints one row per worker count.
+worker processes included), checks that every worker count gave identical results
+(game digests included), and prints one row per worker count with the number of
+distinct games among the games played.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from beclone.tournament.config import load_config, with_overrides  # noqa: E402
+from beclone.tournament.results import distinct  # noqa: E402
 from beclone.tournament.runner import run_tournament  # noqa: E402
 
 TIMING = ("wall_s", "mean_decision_ms", "max_decision_ms")
@@ -31,6 +33,7 @@ def _key(records: list[dict]) -> dict:
             r["winner"],
             r["reason"],
             r["cycles"],
+            r.get("digest"),
             [{k: v for k, v in p.items() if k not in TIMING} for p in r["players"]],
         )
     return out
@@ -52,7 +55,7 @@ def main() -> int:
         games=args.games,
     )
     print(f"tournament {cfg.name}: {len(cfg.participants)} participants, maps {', '.join(m.label for m in cfg.maps)}")
-    print(f"{'workers':>8} {'games':>6} {'seconds':>9} {'games/min':>10} {'cycles/s':>10}")
+    print(f"{'workers':>8} {'games':>6} {'distinct':>9} {'seconds':>9} {'games/min':>10} {'cycles/s':>10}")
     reference = None
     for w in [int(x) for x in args.workers.split(",")]:
         with tempfile.TemporaryDirectory() as tmp:
@@ -60,7 +63,11 @@ def main() -> int:
             res = run_tournament(cfg, tmp, workers=w, progress=False, report=False)
             dt = time.perf_counter() - t0
         cycles = sum(r["cycles"] for r in res.records)
-        print(f"{w:>8} {len(res.records):>6} {dt:>9.2f} {60 * len(res.records) / dt:>10.1f} {cycles / dt:>10.0f}")
+        n_distinct, _ = distinct(res.records)
+        print(
+            f"{w:>8} {len(res.records):>6} {n_distinct:>9} {dt:>9.2f} {60 * len(res.records) / dt:>10.1f} "
+            f"{cycles / dt:>10.0f}"
+        )
         key = _key(res.records)
         if reference is None:
             reference = key

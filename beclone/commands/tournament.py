@@ -154,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"{g.match_id}  {g.map_label}  round {g.round}  {g.p0.name} vs {g.p1.name}  seed {g.seed}")
         return 0
     if args.action == "game":
-        from beclone.tournament.runner import play_game
+        from beclone.tournament.game import play_game
         from beclone.tournament.schedule import build_schedule
 
         cfg = _config(args)

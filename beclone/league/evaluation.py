@@ -30,7 +30,8 @@ a member plays every scripted bot of the pool
 ==================  ==========================================================================
 
 The games of one mode are one gauntlet tournament in
-``DIR/evaluation/<mode>/<member>/results.jsonl`` (resumable game by game).
+``DIR/evaluation/<mode>/<member>/results.jsonl`` (resumable game by game); the
+report shows the games of the last evaluation's settings (its ``config.json``).
 """
 
 from __future__ import annotations
@@ -214,8 +215,10 @@ def play_protocol(
         )
         validate(cfg)
         where = protocol_folder(folder, mode, member)
-        run_tournament(cfg, where, workers=workers, progress=progress, report=False, command="beclone league evaluate")
-        out[mode] = read_results(where / "results.jsonl")
+        res = run_tournament(
+            cfg, where, workers=workers, progress=progress, report=False, command="beclone league evaluate"
+        )
+        out[mode] = res.records  # the games of this schedule (a folder may hold games of other settings too)
     return out
 
 
@@ -296,11 +299,13 @@ def _label(path: str) -> str:
 
 def stored_protocol(folder: Path) -> dict[str, dict[str, list[dict[str, Any]]]]:
     """``member -> mode -> records`` of every protocol evaluation stored in the league folder."""
+    from beclone.tournament.summary import load_run
+
     out: dict[str, dict[str, list[dict[str, Any]]]] = {}
     root = Path(folder) / PROTOCOL_DIR
     for mode in MODES:
         for f in sorted(root.glob(f"{mode}/*/results.jsonl")):
-            out.setdefault(f.parent.name, {})[mode] = read_results(f)
+            out.setdefault(f.parent.name, {})[mode] = load_run(f.parent)[1]  # the last evaluation's schedule
     return out
 
 

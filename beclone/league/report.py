@@ -417,7 +417,8 @@ def _training_png(history: list[dict[str, Any]]) -> bytes:
 
 def write_report(folder: Path) -> list[Path]:
     """Write ``DIR/report/`` (see the module docstring) and return the files written."""
-    from beclone.tournament.report import heatmap_png, summarize
+    from beclone.tournament.report import heatmap_png
+    from beclone.tournament.summary import summarize
 
     folder = Path(folder)
     state = load_state(folder)

@@ -3,11 +3,13 @@
 ==============  ===============================================================
  config.py       tournament TOML files -> frozen :class:`TournamentConfig`
  schedule.py     pairings, seats, seeds and deterministic match ids
- runner.py       one game (:func:`play_game`), executors (local processes, Ray),
-                 the whole phase (:func:`run_tournament`)
+ game.py         one game to its record (:func:`play_game`)
+ executors.py    where games run: this process, worker processes, Ray
+ runner.py       the whole phase (:func:`run_tournament`)
  results.py      the append-only ``results.jsonl`` store
  ratings.py      batch Bradley-Terry/Elo ratings with 95% intervals
- report.py       ``report.md``, ``report.html`` and the crosstable heatmap
+ summary.py      standings, crosstables, distinct games and ratings from the records
+ report.py       their rendering: ``report.md``, ``report.html``, the crosstable heatmap
 ==============  ===============================================================
 
 The names below are importable from this package; each is loaded on first use,
@@ -29,9 +31,9 @@ _EXPORTS = {
     "with_overrides": "config",
     "GameSpec": "schedule",
     "build_schedule": "schedule",
-    "play_game": "runner",
+    "play_game": "game",
     "run_tournament": "runner",
-    "make_executor": "runner",
+    "make_executor": "executors",
     "TournamentRun": "runner",
     "ResultStore": "results",
     "read_results": "results",
@@ -41,7 +43,7 @@ _EXPORTS = {
     "fit_ratings": "ratings",
     "win_probability": "ratings",
     "expected_score": "ratings",
-    "summarize": "report",
+    "summarize": "summary",
     "write_reports": "report",
 }
 

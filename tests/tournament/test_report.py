@@ -3,8 +3,9 @@ import re
 
 import pytest
 
-from beclone.tournament.report import load_run, summarize, write_reports
+from beclone.tournament.report import write_reports
 from beclone.tournament.results import ResultsError, ResultStore
+from beclone.tournament.summary import load_run, summarize
 
 
 def _rec(mid, p0, p1, winner, mp="m1", cycles=100, reason=None, fault_player=-1, illegal=(0, 0)):
@@ -34,22 +35,6 @@ RECORDS = [
     _rec("5", "B", "C", 1, reason="crash", fault_player=0, illegal=(4, 1)),
     _rec("6", "C", "B", 0),
 ]
-
-
-def test_summary_counts_from_each_seat_and_map():
-    s = summarize(RECORDS)
-    assert s.order[0] == "A"
-    a = s.stats["A"]
-    assert (a.line.w, a.line.d, a.line.l, a.line.score) == (3, 1, 0, 0.875)
-    assert s.cross[(None, None)][("A", "C")].wdl() == "1-1-0"
-    assert s.cross[(None, 0)][("A", "C")].wdl() == "1-0-0"
-    assert s.cross[(None, 1)][("A", "C")].wdl() == "0-1-0"
-    assert s.cross[("m2", None)][("C", "A")].wdl() == "0-1-1"
-    assert ("m2", None) in s.cross and s.cross[("m1", None)].get(("A", "C")) is None
-    b = s.stats["B"]
-    assert b.crashes == 1 and b.illegal == 4 and s.stats["C"].illegal == 1
-    assert b.mean_decision_ms == pytest.approx((10 * 1.0 + 30 * 2.0 + 10 * 1.0 + 30 * 2.0) / 80)
-    assert b.decision_ms_max == 5.0 and a.mean_cycles == pytest.approx(150.0)
 
 
 def test_reports_from_the_results_file_alone(tmp_path):
@@ -123,17 +108,3 @@ def test_repeated_games_are_counted_once_and_weigh_once_in_the_ratings(tmp_path)
     assert "| A | B | 10 | 2 | 10-0-0 | 100% |" in md  # pairings: games and distinct games
     assert "100% 10-0-0 (2 distinct)" in md
     assert "2 distinct" in (tmp_path / "report.html").read_text()
-
-
-def test_records_with_and_without_digests_mix(tmp_path):
-    mixed = [
-        _with_digest(_rec("1", "A", "B", 0), "x"),
-        _with_digest(_rec("2", "A", "B", 0), "x"),
-        _rec("3", "A", "B", 0),
-    ]
-    mixed.append(_with_digest(_rec("4", "A", "B", 0), None))  # a game that ended outside the game loop
-    s = summarize(mixed)
-    ab = s.cross[(None, None)][("A", "B")]
-    assert (ab.n, ab.distinct, ab.unknown, ab.distinct_text()) == (4, 1, 2, "1 distinct + 2 unknown")
-    assert "Distinct games: 1 of 2, and 2 records without a digest" in s.distinct_note()
-    assert not s.all_repeats  # unknown games may differ: no claim that everything repeats
