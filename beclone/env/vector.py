@@ -413,6 +413,7 @@ class VecEnv:
                         "map": g.map.name,
                         "seed": g.seed,
                         "learner": g.controllers[seat] is None,
+                        "digest": m.digest(),  # the game's digest (beclone/match.py): equal digests, the same game
                     }
                     if fault is not None:
                         ep["fault"] = f"player {fault.player} {fault.reason}: {fault.message}"

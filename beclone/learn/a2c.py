@@ -339,6 +339,7 @@ def evaluate_model(
     eps = [done_env[i] for i in sorted(done_env)]
     summary = summarise(_episode_metrics(eps))
     summary["greedy"] = greedy
+    summary["distinct_episodes"] = len({e.get("digest") for e in eps})  # a seed is not a game (beclone/match.py)
     summary["masking"] = masking
     summary["unit_masks"] = unit_masks
     summary["seed"] = seed

@@ -351,6 +351,14 @@ def build_reports(
                 f"{_cell([e.get('t_first_harvest') for e in ev])} | {_cell([e.get('t_first_return') for e in ev])} | "
                 f"{_cell([e['r'] for e in ev])} | {_cell([e['returned'] for e in ev])} | {pct:.0f}% |"
             )
+    distinct = [r["eval"]["distinct_episodes"] for r in results if "distinct_episodes" in r["eval"]]
+    if distinct:
+        lines += [
+            "",
+            f"Distinct evaluation episodes per run (a seed is not a game): {min(distinct)} to {max(distinct)} "
+            f"of {'/'.join(sorted({str(r['eval'].get('episodes')) for r in results}))}, "
+            f"{'/'.join(sorted({'greedy' if r['eval'].get('greedy') else 'sampled' for r in results}))} play.",
+        ]
     sps = [r["steps_per_second"] for r in results if r.get("steps_per_second")]
     timing = read_json(out / "timing.json", "timing") if (out / "timing.json").is_file() else {}
     lines += [

@@ -120,3 +120,11 @@ def test_kl_to_the_reference_keeps_a_fine_tuned_policy_near_it(tmp_path):
         tr.train(600)
         kls[coef] = float(_kl_to(tr, start, tr._obs))
     assert kls[5.0] < 0.5 * kls[0.0]
+
+
+def test_evaluation_counts_distinct_episodes():
+    """Greedy play against Idle is one game whatever the seed; sampled play is one per seed."""
+    cfg = A2CConfig(**{**TINY, "max_cycles": 150})
+    model = A2CTrainer(cfg).model
+    assert evaluate_model(model, cfg, episodes=3, greedy=True)["distinct_episodes"] == 1
+    assert evaluate_model(model, cfg, episodes=3, greedy=False)["distinct_episodes"] == 3

@@ -32,6 +32,7 @@ def test_reproduce_grid_tables_plots_and_resume(tmp_path):
     ]
     md = (out / "table3.md").read_text()
     assert "ceiling" in md and "paper BeClone" in md and "25.98" in md and "expert WorkerDefense" in md
+    assert "Distinct evaluation episodes per run" in md
     assert (out / "curve-4x4.png").stat().st_size > 1000 and res["ran_now"] == 4
     assert (out / "bc" / "4x4-nomask" / "final.pt").is_file()
     # a second invocation keeps the finished runs
