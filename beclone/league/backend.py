@@ -26,6 +26,7 @@ class GameOutcome:
     seat: int = 0
     length: int = 0
     ret: float = 0.0
+    digest: str = ""  # the game's digest (beclone/match.py); "" when the backend does not know it
 
 
 @dataclass(frozen=True)

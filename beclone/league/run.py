@@ -413,6 +413,8 @@ class League:
             "chunk": chunk + 1,
             "steps": learner.steps,
             "games": len(result.games),
+            # distinct training games (None when the backend gives no digests)
+            "distinct_games": len({g.digest for g in result.games}) if all(g.digest for g in result.games) else None,
             "win_rate": {k: sum(v) / len(v) for k, v in sorted(scores.items())},
             "opponents": {k: opponents.count(k) for k in sorted(set(opponents))},
             "trigger_win_rate": trig.win_rate,

@@ -331,7 +331,14 @@ class LocalBackend:
         for ep in trainer.episodes[seen:]:
             env = int(ep["env"])
             games.append(
-                GameOutcome(live.current[env], outcome_of(ep), int(ep["seat"]), int(ep["length"]), float(ep["return"]))
+                GameOutcome(
+                    live.current[env],
+                    outcome_of(ep),
+                    int(ep["seat"]),
+                    int(ep["length"]),
+                    float(ep["return"]),
+                    str(ep.get("digest", "")),
+                )
             )
             live.current[env] = request.opponents[env]
         del trainer.episodes[:seen]  # keep memory flat over a long league

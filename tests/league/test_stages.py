@@ -68,6 +68,7 @@ def test_cli_run_status_report(plan_file, tmp_path, capsys):
     # training games were drawn from the mix, from both seats
     chunks = [h for h in state.history if h["role"] == "main"]
     assert sum(h["games"] for h in chunks) > 0
+    assert all(0 <= h["distinct_games"] <= h["games"] for h in chunks)  # the env's games carry digests
     capsys.readouterr()
     assert main(["league", "status", str(folder)]) == 0
     out = capsys.readouterr().out
