@@ -261,7 +261,7 @@ class Match:
                     continue
                 try:
                     pol.reset(p, self.views[p])
-                except Exception as e:
+                except (Exception, SystemExit) as e:  # a policy's sys.exit() is its crash, not the caller's exit
                     raise _Fault(p, "crash", f"reset() raised {type(e).__name__}: {e}") from e
             if self._writer:
                 self._writer.init(gs)
@@ -275,7 +275,7 @@ class Match:
         t0 = _time.perf_counter()
         try:
             raw = self.policies[seat].act(self.views[seat])
-        except Exception as e:
+        except (Exception, SystemExit) as e:  # a policy's sys.exit() is its crash, not the caller's exit
             tb = traceback.format_exception_only(type(e), e)[-1].strip()
             raise _Fault(seat, "crash", f"act() raised at t={gs.time}: {tb}") from e
         dt = _time.perf_counter() - t0

@@ -16,6 +16,15 @@ class Raiser(Policy):
         raise RuntimeError("boom")
 
 
+class Quitter(Policy):
+    """Calls sys.exit() in the middle of a game (in the tournament's own process with --workers 0)."""
+
+    def act(self, view):
+        if view.time >= 3:
+            raise SystemExit(3)
+        return []
+
+
 class Sleeper(Policy):
     """Takes longer than any small per-cycle budget."""
 

@@ -68,6 +68,17 @@ def test_faulty_policies_lose_and_the_tournament_goes_on(tmp_path):
     assert "Sleeper" in (tmp_path / "report.md").read_text() and (tmp_path / "report.html").exists()
 
 
+def test_a_bot_that_exits_loses_and_the_tournament_goes_on_in_process(tmp_path):
+    cfg = cfg_of(["Idle", bot("Quitter"), "WorkerRush"], max_cycles=60)
+    res = run_tournament(cfg, tmp_path, workers=0, progress=False)
+    assert res.played == len(build_schedule(cfg)) == 6
+    quits = [r for r in res.records if "Quitter" in (r["p0"], r["p1"])]
+    assert len(quits) == 4
+    for r in quits:
+        seat = 0 if r["p0"] == "Quitter" else 1
+        assert (r["reason"], r["fault_player"], r["winner"]) == ("crash", seat, 1 - seat) and "SystemExit" in r["fault"]
+
+
 def test_user_policy_from_a_file_path(tmp_path):
     src = tmp_path / "mybot.py"
     src.write_text(
