@@ -21,6 +21,7 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
+ CoacAI                   ``agents.coac:CoacAI``                      exact (golden traces)
 =======================  ==========================================  ======================
 
 The scripted bots take ``pathfinding="astar"`` (default) or ``"bfs"``; the
@@ -49,6 +50,7 @@ _BUILTIN = {
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
+    "CoacAI": "agents.coac:CoacAI",
 }
 
 for _name, _target in _BUILTIN.items():
