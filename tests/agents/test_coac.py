@@ -1,0 +1,260 @@
+"""CoacAI reproduces the Java bot's games: exactly where Java is deterministic, up to its first random choice elsewhere.
+
+The reference bot draws from an unseeded generator in one place (an attacker
+with no path moves in a random direction), so of its golden games only
+CoacAI_vs_HR_16x16 replays identically in Java. In the others the port must
+agree with every recorded line until its first random draw; and when the
+draws are taken from the trace (the direction Java moved that unit in), the
+whole game must be Java's, move for move. Mayari, the opponent in two of the
+games, is played by replaying its recorded actions.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import zlib
+
+import pytest
+
+from agents.coac import HASH_16X16A, CoacAI, java_string_hash, state_text
+from beclone.engine.actions import MOVE, NONE, parse_action
+from beclone.engine.maps import load_map
+from beclone.engine.view import View
+from beclone.match import play_match
+from beclone.policy import Policy, make_policy
+from tests.conftest import GOLDEN
+
+# trace -> (map, player 0, player 1, cycle limit, winner, final cycle)
+GAMES = {
+    "CoacAI_vs_HR_16x16": ("16x16/basesWorkers16x16.xml", "CoacAI", "HeavyRush", 4000, 0, 1130),
+    "CoacAI_vs_WR_8x8": ("8x8/basesWorkers8x8.xml", "CoacAI", "WorkerRush", 3000, 0, 846),
+    "CoacAI_vs_Mayari_10x10": ("10x10/basesWorkers10x10.xml", "CoacAI", "Mayari", 4000, 0, 1100),
+    "Mayari_vs_CoacAI_12x12": ("12x12/basesWorkers12x12.xml", "Mayari", "CoacAI", 4000, 1, 1266),
+}
+
+
+def _lines(path) -> list[dict]:
+    opener = gzip.open if str(path).endswith(".gz") else open
+    with opener(path, "rt", encoding="utf-8") as fh:
+        return [json.loads(line) for line in fh]
+
+
+class TraceBook:
+    """A golden trace indexed by cycle, with its units paired to the engine's by creation (type, owner, cell)."""
+
+    def __init__(self, name: str):
+        self.records = _lines(GOLDEN / f"{name}.jsonl.gz")
+        self.states = {r["t"]: r for r in self.records if "tag" in r}
+        self.actions = {(r["t"], r["issue_player"]): r["actions"] for r in self.records if "issue_player" in r}
+        self.to_engine: dict[int, int] = {}
+        self.to_trace: dict[int, int] = {}
+
+    def sync(self, view: View) -> None:
+        """Pair the units the trace's state at the view's time lists with the engine's units, where not yet paired."""
+        rec = self.states.get(view.time)
+        if rec is None:
+            return
+        fresh = [u for u in view.units if u.id not in self.to_trace]
+        for tid, tname, player, x, y, *_ in rec["units"]:
+            if tid in self.to_engine:
+                continue
+            for u in fresh:
+                if (u.type.name, u.player, u.x, u.y) == (tname, player, x, y):
+                    self.to_engine[tid], self.to_trace[u.id] = u.id, tid
+                    fresh.remove(u)
+                    break
+
+    def recorded(self, time: int, player: int) -> list:
+        return self.actions.get((time, player), [])
+
+
+class TraceSeat(Policy):
+    """Plays one seat of a golden game by giving back the actions the trace records for it."""
+
+    name = "TraceSeat"
+
+    def __init__(self, book: TraceBook):
+        super().__init__()
+        self.book = book
+
+    def act(self, view: View):
+        self.book.sync(view)
+        eng = self.book.to_engine
+        return [
+            (eng.get(tid, -1 - tid), parse_action(text)) for tid, text in self.book.recorded(view.time, self.player)
+        ]
+
+
+class JavaDraws(CoacAI):
+    """CoacAI whose random draws are the directions Java's bot moved in (the trace's action for that unit)."""
+
+    def __init__(self, book: TraceBook):
+        super().__init__()
+        self.book = book
+        self.draws: list[tuple[int, int]] = []
+
+    def act(self, view: View):
+        self.book.sync(view)
+        self.now = view.time
+        return super().act(view)
+
+    def random_direction(self, unit) -> int:
+        self.draws.append((self.now, unit.id))
+        tid = self.book.to_trace.get(unit.id)
+        for uid, text in self.book.recorded(self.now, self.player):
+            a = parse_action(text)
+            if uid == tid and a.type == MOVE:
+                return a.parameter
+        return 0  # Java waited: no move was possible from any start
+
+
+class CountingDraws(CoacAI):
+    """CoacAI (seeded as usual) that notes when it draws (and keeps a trace's pairing up to date)."""
+
+    def __init__(self, book: TraceBook | None = None, **kw):
+        super().__init__(**kw)
+        self.book = book
+        self.draws: list[tuple[int, int]] = []
+
+    def act(self, view: View):
+        if self.book is not None:
+            self.book.sync(view)
+        self.now = view.time
+        return super().act(view)
+
+    def random_direction(self, unit) -> int:
+        self.draws.append((self.now, unit.id))
+        return super().random_direction(unit)
+
+
+def first_difference(gold: list[dict], mine: list[dict]) -> int | None:
+    """Index of the first line that differs, units compared by creation; None when the traces are the same."""
+    to_trace: dict[int, int] = {}
+    for i, (g, m) in enumerate(zip(gold, mine)):
+        if "units" in g:
+            if "units" not in m:
+                return i
+            paired = set(to_trace.values())
+            for tid, *key in g["units"]:
+                if tid in paired:
+                    continue
+                for eid, *mkey in m["units"]:
+                    if eid not in to_trace and mkey[:4] == key[:4]:
+                        to_trace[eid] = tid
+                        paired.add(tid)
+                        break
+            m = {**m, "units": [[to_trace.get(u[0], -1), *u[1:]] for u in m["units"]]}
+        elif "actions" in m:
+            m = {**m, "actions": [[to_trace.get(uid, -1), a] for uid, a in m["actions"]]}
+        if g != m:
+            return i
+    return None if len(gold) == len(mine) else min(len(gold), len(mine))
+
+
+def _seats(name: str, coac: CoacAI, book: TraceBook):
+    _, a, b, *_ = GAMES[name]
+    out = []
+    for spec in (a, b):
+        out.append(coac if spec == "CoacAI" else TraceSeat(book) if spec == "Mayari" else make_policy(spec))
+    return out
+
+
+def _play(name: str, coac: CoacAI, book: TraceBook, tmp_path):
+    map_name, _, _, limit, _, _ = GAMES[name]
+    out = tmp_path / f"{name}.jsonl"
+    r = play_match(map_name, *_seats(name, coac, book), max_cycles=limit, trace=str(out))
+    return r, _lines(out)
+
+
+def test_deterministic_golden_game_is_identical_line_for_line(tmp_path):
+    name = "CoacAI_vs_HR_16x16"
+    book = TraceBook(name)
+    coac = CountingDraws()
+    r, mine = _play(name, coac, book, tmp_path)
+    assert mine == book.records  # every action and every state, IDs included
+    assert (r.winner, r.cycles, r.reason) == (0, 1130, "elimination")
+    assert coac.draws == []  # nothing random happened: that is why Java replays this game
+
+
+# the cycle and unit (trace ID) of the first random draw in each game Java does not repeat; None: CoacAI never
+# draws there (that game's randomness is Mayari's, whose recorded actions are replayed)
+FIRST_DRAW = {
+    "CoacAI_vs_WR_8x8": (201, 17),
+    "Mayari_vs_CoacAI_12x12": (915, 1968),
+    "CoacAI_vs_Mayari_10x10": None,
+}
+
+
+@pytest.mark.parametrize("name", sorted(FIRST_DRAW))
+def test_follows_java_up_to_the_first_random_choice(name, tmp_path):
+    book = TraceBook(name)
+    coac = CountingDraws(book, seed=3)
+    r, mine = _play(name, coac, book, tmp_path)
+    i = first_difference(book.records, mine)
+    if FIRST_DRAW[name] is None:
+        assert coac.draws == [] and i is None
+        assert (r.winner, r.cycles) == GAMES[name][4:]
+        return
+    t, tid = FIRST_DRAW[name]
+    assert coac.draws[0][0] == t and book.to_trace[coac.draws[0][1]] == tid
+    seat = GAMES[name][1:3].index("CoacAI")
+    # every line before CoacAI's actions of that cycle is Java's
+    issued = next(k for k, rec in enumerate(book.records) if rec.get("t") == t and rec.get("issue_player") == seat)
+    assert i is not None and i >= issued  # seed 3 does not draw Java's direction there: the games part
+
+
+@pytest.mark.parametrize("name", sorted(GAMES))
+def test_with_java_draws_fed_back_the_whole_game_is_java(name, tmp_path):
+    book = TraceBook(name)
+    coac = JavaDraws(book)
+    r, mine = _play(name, coac, book, tmp_path)
+    assert first_difference(book.records, mine) is None
+    _, _, _, _, winner, final = GAMES[name]
+    assert (r.winner, r.cycles) == (winner, final)
+
+
+def _digest(seed: int | None, game_seed: int = 0) -> tuple:
+    acc = [0]
+
+    def on_cycle(gs):
+        acc[0] = zlib.crc32(repr([(u.id, u.x, u.y, u.hp, u.resources) for u in gs.units]).encode(), acc[0])
+
+    r = play_match(
+        "8x8/basesWorkers8x8.xml", CoacAI(seed=seed), make_policy("WorkerRush"), seed=game_seed, on_cycle=on_cycle
+    )
+    return r.winner, r.cycles, acc[0]
+
+
+def test_random_choices_come_from_the_seeded_generator():
+    assert _digest(5) == _digest(5)  # same seed, same game
+    assert len({_digest(s) for s in (1, 2, 3)}) > 1  # the draws matter, and they follow the seed
+    # without a seed of its own the bot takes the game's per-player seed (player 0 of game 0: 1)
+    assert _digest(None, game_seed=0) == _digest(1, game_seed=0)
+
+
+def test_java_string_hash_and_the_map_switch():
+    assert java_string_hash("") == 0 and java_string_hash("hello") == 99162322
+    for map_name, expected in [
+        ("16x16/basesWorkers16x16A.xml", HASH_16X16A),
+        ("16x16/basesWorkers16x16.xml", HASH_16X16A),  # same contents
+        ("8x8/basesWorkers8x8.xml", -74437068),  # Java's value for this map
+    ]:
+        gs = load_map(map_name).new_game()
+        assert java_string_hash(state_text(View(gs, 0))) == expected
+        bot = CoacAI()
+        bot.reset(0, View(gs, 0))
+        bot.act(View(gs, 0))
+        assert bot.map_16x16a == (expected == HASH_16X16A)
+
+
+def test_idle_units_without_an_action_wait_one_cycle():
+    gs = load_map("8x8/basesWorkers8x8.xml").new_game()
+    bot = make_policy("CoacAI")
+    assert isinstance(bot, CoacAI)
+    view = View(gs, 0)
+    bot.reset(0, view)
+    acts = dict(bot.act(view))
+    assert set(acts) == {u.id for u in view.idle_units()}
+    # the base trains, the worker heads for the resource; nothing waits 10 cycles
+    assert all(not (a.type == NONE and a.parameter != 1) for a in acts.values())
