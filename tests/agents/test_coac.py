@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import subprocess
 import zlib
 
 import pytest
@@ -258,3 +259,96 @@ def test_idle_units_without_an_action_wait_one_cycle():
     assert set(acts) == {u.id for u in view.idle_units()}
     # the base trains, the worker heads for the resource; nothing waits 10 cycles
     assert all(not (a.type == NONE and a.parameter != 1) for a in acts.values())
+
+
+_MAP = """<rts.PhysicalGameState width="8" height="8">
+  <terrain>{terrain}</terrain>
+  <players>
+    <rts.Player ID="0" resources="5"></rts.Player>
+    <rts.Player ID="1" resources="5"></rts.Player>
+  </players>
+  <units>
+{units}
+  </units>
+</rts.PhysicalGameState>
+"""
+
+
+def _odd_map(path, units: list[tuple], walls: tuple[int, ...] = ()) -> str:
+    """An 8x8 map file with the given units (type, player, x, y, resources) and wall cells."""
+    rows = [
+        f'    <rts.units.Unit type="{t}" ID="{i}" player="{p}" x="{x}" y="{y}" resources="{r}" hitpoints="{hp}"></rts.units.Unit>'
+        for i, (t, p, x, y, r) in enumerate(units)
+        for hp in [{"Resource": 1, "Base": 10, "Worker": 1, "Light": 4, "Heavy": 8, "Ranged": 1}[t]]
+    ]
+    terrain = "".join("1" if c in walls else "0" for c in range(64))
+    path.write_text(_MAP.format(terrain=terrain, units="\n".join(rows)))
+    return str(path)
+
+
+NO_ENEMY = [("Resource", -1, 0, 0, 20), ("Base", 0, 2, 1, 0), ("Worker", 0, 1, 1, 0)]
+NO_BASE = [("Resource", -1, 0, 0, 20), ("Resource", -1, 7, 7, 20), ("Worker", 0, 1, 1, 0), ("Worker", 0, 2, 1, 0)]
+NO_BASE += [("Base", 1, 5, 6, 0), ("Worker", 1, 6, 6, 0)]
+
+
+@pytest.mark.parametrize(
+    "map_name,opponent,partial",
+    [
+        ("8x8/melee8x8Mixed4.xml", "WorkerRush", False),  # no base, no resources, no money: all-out attack
+        ("16x16/basesWorkers16x16noResources.xml", "LightRush", False),  # no resources
+        ("NoWhereToRun9x8.xml", "HeavyRush", False),  # walls between the bases
+        ("letMeOut.xml", "WorkerRush", False),  # walled in
+        ("16x16/basesWorkers16x16.xml", "LightRush", True),  # no enemy in sight for hundreds of cycles
+    ],
+)
+def test_plays_odd_maps_to_the_end_in_both_seats(map_name, opponent, partial):
+    for seat in (0, 1):
+        bots = [CoacAI(), make_policy(opponent)]
+        if seat:
+            bots.reverse()
+        r = play_match(map_name, *bots, max_cycles=1500, partial=partial, seed=1)
+        assert r.fault == "" and r.players[seat].decisions == r.cycles
+
+
+def test_no_enemy_and_no_base_maps(tmp_path):
+    # the enemy has no unit: the game is over after one cycle, and the bot still trains (Java raises there)
+    r = play_match(_odd_map(tmp_path / "noenemy.xml", NO_ENEMY), CoacAI(), make_policy("Idle"))
+    assert (r.winner, r.cycles, r.fault) == (0, 1, "") and r.players[0].produced == 0
+    gs = load_map(_odd_map(tmp_path / "noenemy.xml", NO_ENEMY)).new_game()
+    bot = CoacAI()
+    bot.reset(0, View(gs, 0))
+    acts = dict(bot.act(View(gs, 0)))
+    assert str(acts[1]) == "produce(up,Worker)"  # the first free cell in the order up, down, left, right
+    # no base: nobody harvests, the workers fight
+    r = play_match(_odd_map(tmp_path / "nobase.xml", NO_BASE), CoacAI(), make_policy("WorkerRush"))
+    assert r.fault == "" and r.players[0].harvested == 0 and (r.winner, r.cycles) == (1, 115)
+    # walls all round the worker: no path, no move in any direction; it waits a cycle at a time
+    walled = [("Worker", 0, 4, 4, 0), ("Worker", 1, 7, 7, 0)]
+    bot = CountingDraws()
+    r = play_match(
+        _odd_map(tmp_path / "walled.xml", walled, walls=(28, 35, 37, 44)), bot, make_policy("Idle"), max_cycles=300
+    )
+    assert r.fault == "" and r.reason == "time_limit" and len(bot.draws) == 300
+
+
+def test_agrees_with_the_java_bot_beyond_the_golden_games(java, tmp_path):
+    """Two more games in which nothing random happens: the jar's traces, line for line; and the jar's failure."""
+    for map_path, seat, opponent, java_opponent in [
+        (str(java.ROOT / "maps" / "8x8" / "melee8x8Mixed4.xml"), 1, "WorkerRush", "ai.abstraction.WorkerRush"),
+        (_odd_map(tmp_path / "nobase.xml", NO_BASE), 0, "WorkerRush", "ai.abstraction.WorkerRush"),
+    ]:
+        names = ["ai.coac.CoacAI", java_opponent]
+        bots = [CountingDraws(), make_policy(opponent)]
+        if seat:
+            names.reverse()
+            bots.reverse()
+        java.run_games(map_path, *names, max_cycles=3000, trace=tmp_path / "java.jsonl", timeout=120)
+        r = play_match(map_path, *bots, trace=str(tmp_path / "ours.jsonl"))
+        assert first_difference(_lines(tmp_path / "java.jsonl"), _lines(tmp_path / "ours.jsonl")) is None
+        assert bots[seat].draws == [] and r.fault == ""
+    # with no enemy unit the jar fails at its first decision (NullPointerException in train); ours plays on
+    with pytest.raises(subprocess.CalledProcessError) as failed:
+        java.run_games(
+            _odd_map(tmp_path / "noenemy.xml", NO_ENEMY), "ai.coac.CoacAI", "ai.abstraction.WorkerRush", timeout=120
+        )
+    assert "NullPointerException" in failed.value.stderr and "CoacAI.train" in failed.value.stderr
