@@ -18,6 +18,7 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  PassiveAI
  Random                   ``agents.random_ai:RandomAI``               seeded, same rules
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
+ Mayari                   ``agents.mayari:Mayari``                    exact (golden traces)
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
@@ -46,6 +47,7 @@ _BUILTIN = {
     "RandomAI": "agents.random_ai:RandomAI",
     "RandomBiased": "agents.random_ai:RandomBiasedAI",
     "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
+    "Mayari": "agents.mayari:Mayari",
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
