@@ -369,7 +369,10 @@ class _Turn:
     def nearest_enemy(self, xy: tuple[int, int]) -> Unit:
         e = self.nearest(xy, self.enemies)
         if e is None:
-            raise MayariError(f"player {self.me} has no enemy unit left to measure against at t={self.time}")
+            raise MayariError(
+                f"Mayari (player {self.me}, t={self.time}) rates a barracks site by its distance to the nearest "
+                "enemy unit, and there is no enemy unit"
+            )
         return e
 
     # ------------------------------------------------------------ paths
@@ -744,7 +747,10 @@ class _Turn:
                     best_d, best = d, score
             if not enemies:
                 # the reference never finds a direction here and loops forever
-                raise MayariError(f"player {self.me} has no enemy unit to train toward at t={self.time}")
+                raise MayariError(
+                    f"Mayari (player {self.me}, t={self.time}) trains toward the nearest enemy unit, "
+                    "and there is no enemy unit"
+                )
             if self.train(barrack, best_d, type_name):
                 return True
             left.remove(best_d)
@@ -914,7 +920,10 @@ class _Turn:
             if tried < len(targets) or u.type.name != "Ranged":
                 continue
             if not targets:
-                raise MayariError(f"player {self.me} has no enemy unit to advance on at t={self.time}")
+                raise MayariError(
+                    f"Mayari (player {self.me}, t={self.time}) moves its ranged units toward an enemy unit, "
+                    "and there is no enemy unit"
+                )
             if self.overpowering():
                 self.step_aside(u)  # make way; the step below may replace this one
             self.edge_toward(u, targets[0])

@@ -10,12 +10,15 @@ Mayari's side is checked.
 
 import gzip
 import json
+import zlib
 
 import pytest
 
-from agents.mayari import Mayari, i32
+from agents.mayari import Mayari, MayariError, i32
 from beclone.engine.actions import parse_action
+from beclone.engine.maps import load_map
 from beclone.engine.trace import unit_records
+from beclone.engine.view import View
 from beclone.match import Match, play_match
 from beclone.policy import make_policy
 from tests.conftest import GOLDEN
@@ -72,9 +75,16 @@ class _Recorder:
 
 
 def follow(name, bot=None):
-    """Play the trace's game with ``bot`` in Mayari's seat; (first cycle that differs or None, ids, match)."""
+    """Play the golden trace's game with ``bot`` in Mayari's seat (see :func:`follow_trace`)."""
     map_name, seat, opponent, limit, _, _ = GAMES[name]
-    gold = _lines(name)
+    return follow_trace(_lines(name), map_name, seat, opponent, limit, bot)
+
+
+def follow_trace(gold, map_name, seat, opponent, limit, bot=None):
+    """Play a trace's game with ``bot`` in Mayari's seat: (first cycle that differs or None, ids, match).
+
+    ``opponent`` names the policy of the other seat, or is None to replay the trace's actions for it.
+    """
     me = _Recorder(bot if bot is not None else Mayari(seed=0))
     seats = [None, None]
     seats[seat] = me
@@ -253,3 +263,137 @@ def test_java_int_arithmetic():
 def test_registered_name():
     bot = make_policy("Mayari", seed=5)
     assert isinstance(bot, Mayari) and bot.seed == 5
+
+
+# ------------------------------------------------------------------ maps Mayari was not written for
+def _map_xml(width, height, money, units, walls=()):
+    """A microRTS map file: ``units`` are (type, player, x, y, amount), IDs in order."""
+    terrain = "".join("1" if (x, y) in walls else "0" for y in range(height) for x in range(width))
+    rows = []
+    for i, (kind, player, x, y, amount) in enumerate(units):
+        hp = {"Base": 10, "Barracks": 4}.get(kind, 1)
+        rows.append(
+            f'<rts.units.Unit type="{kind}" ID="{i}" player="{player}" x="{x}" y="{y}" '
+            f'resources="{amount}" hitpoints="{hp}"></rts.units.Unit>'
+        )
+    players = "".join(f'<rts.Player ID="{p}" resources="{m}"></rts.Player>' for p, m in enumerate(money))
+    return (
+        f'<rts.PhysicalGameState width="{width}" height="{height}"><terrain>{terrain}</terrain>'
+        f"<players>{players}</players><units>{''.join(rows)}</units></rts.PhysicalGameState>"
+    )
+
+
+BAD_MAPS = {
+    # Mayari has workers and money but no base (the enemy has one)
+    "nobase8x8": _map_xml(
+        8,
+        8,
+        (5, 5),
+        [
+            ("Resource", -1, 0, 0, 20),
+            ("Resource", -1, 7, 7, 20),
+            ("Worker", 0, 1, 1, 0),
+            ("Worker", 0, 2, 1, 0),
+            ("Worker", 1, 6, 6, 0),
+            ("Base", 1, 5, 6, 0),
+        ],
+    ),
+    # no enemy unit at all: the game is over after one cycle
+    "noenemy8x8": _map_xml(8, 8, (5, 5), [("Resource", -1, 0, 0, 20), ("Base", 0, 2, 1, 0), ("Worker", 0, 1, 1, 0)]),
+    # a wall splits the map: nobody can reach the other side
+    "walled8x8": _map_xml(
+        8,
+        8,
+        (5, 5),
+        [
+            ("Resource", -1, 0, 0, 20),
+            ("Resource", -1, 7, 7, 20),
+            ("Base", 0, 2, 1, 0),
+            ("Base", 1, 5, 6, 0),
+            ("Worker", 0, 1, 1, 0),
+            ("Worker", 1, 6, 6, 0),
+        ],
+        walls={(4, y) for y in range(8)},
+    ),
+    # only a barracks and money, no base, worker or resource
+    "barracksonly10x10": _map_xml(
+        10, 10, (20, 5), [("Barracks", 0, 2, 2, 0), ("Base", 1, 7, 7, 0), ("Worker", 1, 6, 7, 0)]
+    ),
+}
+
+# (map, opponent, cycles compared, CRC-32 of those states without unit IDs, what ends the comparison) from the
+# jar's games (GameRunner, 1500 cycles): "w@c", the whole game (winner@cycle), Mayari drawing nothing at random;
+# "draw", the states before Mayari's first random draw; "cut", the first cycles only (to keep the test short)
+JAVA_GAMES = [
+    ("nobase8x8", "WorkerRush", 130, 0x7BC559BD, "1@130"),
+    ("nobase8x8", "PassiveAI", 125, 0x1DA326C1, "0@125"),
+    ("noenemy8x8", "WorkerRush", 1, 0x6F3F2983, "0@1"),
+    ("walled8x8", "WorkerRush", 500, 0xCDE431BC, "cut"),
+    ("walled8x8", "PassiveAI", 1500, 0x8488C4E7, "-1@1500"),
+    ("barracksonly10x10", "WorkerRush", 100, 0x5BF83476, "1@100"),
+    ("barracksonly10x10", "PassiveAI", 220, 0x9D4AD684, "0@220"),
+    ("16x16/basesWorkers16x16noResources.xml", "WorkerRush", 50, 0x898AEE28, "draw"),
+    ("16x16/basesWorkers16x16noResources.xml", "PassiveAI", 50, 0x796DC793, "draw"),
+    ("letMeOut.xml", "WorkerRush", 410, 0xA3C96B98, "draw"),
+    ("letMeOut.xml", "PassiveAI", 290, 0x6CD37140, "draw"),
+]
+
+
+def _map_path(tmp_path, name):
+    if name not in BAD_MAPS:
+        return name
+    path = tmp_path / f"{name}.xml"
+    path.write_text(BAD_MAPS[name])
+    return str(path)
+
+
+def _state_line(gs):
+    units = "".join(f"{u.type.name},{u.player},{u.x},{u.y},{u.hp},{u.resources};" for u in gs.units)
+    return f"{gs.time};{list(gs.res)};{units}"
+
+
+@pytest.mark.parametrize("map_name,opponent,cycles,crc,end", JAVA_GAMES)
+def test_maps_without_base_resources_enemy_or_way_play_as_the_jar(tmp_path, map_name, opponent, cycles, crc, end):
+    acc = [0]
+
+    def on_cycle(gs):
+        if gs.time <= cycles:
+            acc[0] = zlib.crc32(_state_line(gs).encode(), acc[0])
+
+    bot = Mayari(seed=0)
+    path = _map_path(tmp_path, map_name)
+    limit = cycles + 1 if end in ("draw", "cut") else 1500
+    r = play_match(path, bot, make_policy(opponent), max_cycles=limit, on_cycle=on_cycle)
+    assert r.reason in ("elimination", "time_limit")
+    assert acc[0] == crc
+    if end == "draw":
+        assert bot.random_cycles[0] == cycles
+    else:
+        assert bot.random_cycles == []
+        if end != "cut":
+            assert f"{r.winner}@{r.cycles}" == end
+
+
+def test_where_the_jar_throws_the_policy_raises_a_clear_error(tmp_path):
+    """Money for barracks and no enemy to measure the site against: the jar dies of a NullPointerException."""
+    path = tmp_path / "alone.xml"
+    path.write_text(BAD_MAPS["noenemy8x8"].replace('resources="5"', 'resources="20"'))
+    view = View(load_map(str(path)).new_game(), 0)
+    bot = Mayari(seed=0)
+    bot.reset(0, view)
+    with pytest.raises(MayariError, match="no enemy unit"):
+        bot.act(view)
+    r = play_match(str(path), Mayari(seed=0), make_policy("PassiveAI"), max_cycles=100)
+    assert (r.winner, r.reason, r.fault_player) == (1, "crash", 0)
+    assert "MayariError" in r.fault
+
+
+def test_live_against_the_jar(java, tmp_path):
+    """The jar's own game on a map without a base for Mayari, replayed by this port line for line."""
+    path = _map_path(tmp_path, "nobase8x8")
+    trace = tmp_path / "java.jsonl"
+    rows, _ = java.run_games(path, "mayariBot.mayari", "ai.abstraction.WorkerRush", max_cycles=500, trace=trace)
+    gold = [json.loads(line) for line in trace.read_text().splitlines()]
+    t, _, m = follow_trace(gold, path, 0, "WorkerRush", 500)
+    assert t is None
+    assert (m.gs.winner(), m.gs.time) == (rows[0]["winner"], rows[0]["cycles"])
