@@ -117,6 +117,7 @@ def fault_record(
         fault=message,
         wall_s=round(wall_s, 3),
         players=_empty_players(spec),
+        digest=None,  # the game ended outside the game loop: which game it was is unknown
     )
     return rec
 
@@ -133,6 +134,7 @@ def base_record(spec: GameSpec) -> dict[str, Any]:
         "p1": spec.p1.name,
         "max_cycles": spec.max_cycles,
         "trace": spec.trace,
+        "opening": spec.opening,
     }
 
 
@@ -198,6 +200,7 @@ def _play(spec: GameSpec, flag: Any, clock: list[int], t0: float) -> dict[str, A
         time_budget=spec.time_budget,
         trace=spec.trace or None,
         names=(spec.p0.name, spec.p1.name),
+        opening=spec.opening,
     )
     rec = base_record(spec)
     d = result.to_dict()
@@ -209,6 +212,7 @@ def _play(spec: GameSpec, flag: Any, clock: list[int], t0: float) -> dict[str, A
         fault=d["fault"],
         wall_s=round(time.perf_counter() - t0, 3),
         players=d["players"],
+        digest=d["digest"],
     )
     return rec
 
