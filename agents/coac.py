@@ -367,27 +367,40 @@ class CoacAI(AbstractionLayerAI):
                 b = _closest(u, self.bases)
                 if b is not None:
                     self.building_for.add(b.id)
+        self._fill: bytearray | None = None
         self.cut_off = {b.id: self._cut_off(fr, b) for b in self.bases}
 
     def _cut_off(self, fr: Frame, base: Unit) -> bool:
         """Flood fill from the base (maps narrower than 10): True when no enemy unit is reached."""
         if fr.width >= 10:
             return False
-        me, w, h = self.player, fr.width, fr.height
-        seen = {(base.x, base.y)}
-        todo = [(base.x, base.y)]
-        terrain = fr.view.terrain
+        w = fr.width
+        if self._fill is None:  # per cell: 2 enemy unit, 1 wall or resource pile (entered, not left), 0 else
+            me = self.player
+            fill = bytearray(fr.view.terrain)
+            for u in fr.units:
+                if u.player >= 0 and u.player != me:
+                    fill[u.x + u.y * w] = 2
+                elif u.type.is_resource:
+                    fill[u.x + u.y * w] = 1
+            self._fill = fill
+        fill = self._fill
+        nbrs = fr.geo.nbrs
+        start = base.x + base.y * w
+        seen = bytearray(len(fill))
+        seen[start] = 1
+        todo = [start]
         while todo:
-            x, y = todo.pop()
-            o = fr.unit_at(x, y)
-            if o is not None and o.player >= 0 and o.player != me:
+            c = todo.pop()
+            k = fill[c]
+            if k == 2:
                 return False
-            if terrain[x + y * w] or (o is not None and o.type.is_resource):
+            if k:
                 continue
-            for nx, ny in ((x, y + 1), (x, y - 1), (x + 1, y), (x - 1, y)):
-                if 0 <= nx < w and 0 <= ny < h and (nx, ny) not in seen:
-                    seen.add((nx, ny))
-                    todo.append((nx, ny))
+            for nb in nbrs[c]:
+                if not seen[nb]:
+                    seen[nb] = 1
+                    todo.append(nb)
         self.was_separated = True
         return True
 

@@ -346,9 +346,41 @@ def test_agrees_with_the_java_bot_beyond_the_golden_games(java, tmp_path):
         r = play_match(map_path, *bots, trace=str(tmp_path / "ours.jsonl"))
         assert first_difference(_lines(tmp_path / "java.jsonl"), _lines(tmp_path / "ours.jsonl")) is None
         assert bots[seat].draws == [] and r.fault == ""
+    # NoWhereToRun9x8: walls and resources cut the bases apart, so CoacAI trains ranged units (from cycle 390);
+    # the jar's game is ours up to our first random draw (cycle 465)
+    map_path = str(java.ROOT / "maps" / "NoWhereToRun9x8.xml")
+    java.run_games(map_path, "ai.coac.CoacAI", "ai.abstraction.LightRush", trace=tmp_path / "java.jsonl", timeout=120)
+    coac = CountingDraws()
+    play_match(map_path, coac, make_policy("LightRush"), trace=str(tmp_path / "ours.jsonl"))
+    theirs = _lines(tmp_path / "java.jsonl")
+    t = coac.draws[0][0]
+    assert coac.was_separated and t == 465
+    issued = next(k for k, rec in enumerate(theirs) if rec.get("t") == t and rec.get("issue_player") == 0)
+    assert any(u[1] == "Ranged" for u in theirs[issued - 1]["units"])
+    i = first_difference(theirs, _lines(tmp_path / "ours.jsonl"))
+    assert i is None or i >= issued
     # with no enemy unit the jar fails at its first decision (NullPointerException in train); ours plays on
     with pytest.raises(subprocess.CalledProcessError) as failed:
         java.run_games(
             _odd_map(tmp_path / "noenemy.xml", NO_ENEMY), "ai.coac.CoacAI", "ai.abstraction.WorkerRush", timeout=120
         )
     assert "NullPointerException" in failed.value.stderr and "CoacAI.train" in failed.value.stderr
+
+
+def test_benchmark_digests_agree_with_the_java_harness(java):
+    """benchmarks/coac.py tells games apart by a digest of every state; Java's harness computes the same one."""
+    from benchmarks import coac as bench
+
+    harness = bench.Harness("CoacGames")
+    try:
+        (theirs,) = bench.play_java(harness, "16x16/basesWorkers16x16.xml", 0, "HeavyRush", 1, 4000)
+    finally:
+        harness.close()
+    ours = bench.play_ours("16x16/basesWorkers16x16.xml", 0, "HeavyRush", 0, 4000)
+    assert ours["draws"] == 0 and ours["fault"] == ""
+    assert (
+        (theirs["outcome"], theirs["cycles"], theirs["crc"])
+        == (ours["outcome"], ours["cycles"], ours["crc"])
+        == ("W", 1130, ours["crc"])
+    )
+    assert 0 < ours["mean_ms"] <= ours["max_ms"] and theirs["max_ms"] > 0
