@@ -294,6 +294,9 @@ class CoacAI(AbstractionLayerAI):
     def decide(self, fr: Frame) -> None:
         if self.map_16x16a is None:
             self.map_16x16a = java_string_hash(state_text(fr.view)) == HASH_16X16A
+        if not fr.idle:
+            self._busy_cycle(fr)
+            return
         self._survey(fr)
         me = self.player
         if fr.money[me] == 0 and not self.piles:
@@ -306,6 +309,20 @@ class CoacAI(AbstractionLayerAI):
         self._bases(fr)
         for u in self.fighters:
             self._fight(fr, u)
+
+    def _busy_cycle(self, fr: Frame) -> None:
+        """A cycle in which none of our units is idle: no order can change, only the two lasting flags.
+
+        (The harvesters of dead workers or bases are forgotten at the next
+        cycle with an idle unit instead: nothing reads them in between.)
+        """
+        if fr.money[self.player] == 0 and not fr.resources:
+            self.attack_all = True
+        if not self.was_separated and fr.width < 10:
+            self._fill = None
+            for b in fr.own:
+                if b.type.is_stockpile and self._cut_off(fr, b):
+                    break
 
     def _survey(self, fr: Frame) -> None:
         """This cycle's unit lists, bookings and base facts."""
