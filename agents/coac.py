@@ -53,7 +53,9 @@ piles (it enters them).
 ``16x16/basesWorkers16x16A.xml``, recognised from Java's ``String.hashCode``
 of microRTS's text of the initial state (players' money, every unit with
 its ID), as the reference bot does; ``16x16/basesWorkers16x16.xml`` has the
-same contents and the same hash.
+same contents and the same hash. The reference decides it at the first
+decision of its instance's life (its ``reset()`` keeps it); here it is
+decided at the first decision of every game.
 
 **Randomness**: an attacker with no path to its target tries the four moves
 starting from a random direction (:meth:`CoacAI.random_direction`, drawn

@@ -1,6 +1,6 @@
 """CoacAI beside the reference jar: results per pairing, distinct games, decision times and speed, in one run.
 
-    python benchmarks/coac.py [--seeds 3] [--java] [--speed-rounds 3] [--speed-games 2] [--warmup 3]
+    python benchmarks/coac.py [--seeds 3] [--java] [--speed-rounds 3] [--speed-games 3] [--warmup 20]
 
 **Agreement.** Our CoacAI plays the classic bots (WorkerRush, LightRush,
 HeavyRush, RangedRush, WorkerDefense, LightDefense) on three maps, in both
@@ -16,9 +16,11 @@ ours never draws, its games are one game, and Java, which plays the same
 decisions until its first draw, must play exactly that game every time: the
 total line counts those pairings and how many of them hold.
 
-**Decision time** of our CoacAI (wall clock per ``act`` call, as the match
-loop times it) over every game on the 16x16 map, mean and worst, beside the
-jar's ``getAction`` time in its games of the same pairings.
+**Decision time** of our CoacAI over every game on the 16x16 map, mean and
+worst, in wall-clock time per ``act`` call (as the match loop times it for
+its time budget: on a loaded machine it includes time the process was not
+running) and in CPU time of the thread; beside the same two figures for the
+jar's ``getAction`` in its games of the same pairings.
 
 **Speed.** CoacAI against WorkerRush (8x8) and LightRush (16x16): game cycles
 per CPU second of this process, beside Java's per CPU second of its main
@@ -63,13 +65,22 @@ def state_text(gs) -> str:
 
 
 class _Counting(CoacAI):
-    """CoacAI that counts its random draws."""
+    """CoacAI that counts its random draws and the CPU time of its decisions (this thread's)."""
 
     draws = 0
+    cpu_sum = cpu_max = 0.0
 
     def random_direction(self, unit) -> int:
         self.draws += 1
         return super().random_direction(unit)
+
+    def act(self, view):
+        c0 = time.thread_time()
+        out = super().act(view)
+        dt = time.thread_time() - c0
+        self.cpu_sum += dt
+        self.cpu_max = max(self.cpu_max, dt)
+        return out
 
 
 def play_ours(map_name: str, seat: int, opponent: str, seed: int, limit: int) -> dict:
@@ -94,6 +105,8 @@ def play_ours(map_name: str, seat: int, opponent: str, seed: int, limit: int) ->
         "decisions": me.decisions,
         "mean_ms": me.mean_decision_ms,
         "max_ms": me.max_decision_ms,
+        "cpu_sum_ms": coac.cpu_sum * 1e3,
+        "cpu_max_ms": coac.cpu_max * 1e3,
     }
 
 
@@ -137,10 +150,18 @@ def play_java(harness: Harness, map_name: str, seat: int, opponent: str, games: 
     path = str(load_map(map_name).path)
     rows = harness.request("games", path, *names, games, limit)["results"]
     out = []
-    for winner, cycles, crc, max0, sum0, max1, sum1 in rows:
-        mx, total = (max0, sum0) if seat == 0 else (max1, sum1)
+    for winner, cycles, crc, *times in rows:
+        mx, total, cmx, ctotal = times[seat * 2 : seat * 2 + 2] + times[4 + seat * 2 : 6 + seat * 2]
         out.append(
-            {"outcome": _outcome(winner, seat), "cycles": cycles, "crc": crc, "max_ms": mx / 1e6, "sum_ms": total / 1e6}
+            {
+                "outcome": _outcome(winner, seat),
+                "cycles": cycles,
+                "crc": crc,
+                "max_ms": mx / 1e6,
+                "sum_ms": total / 1e6,
+                "cpu_max_ms": cmx / 1e6,
+                "cpu_sum_ms": ctotal / 1e6,
+            }
         )
     return out
 
@@ -210,15 +231,19 @@ def decision_times(ours: list[dict], java: list[dict]) -> None:
     n = sum(g["decisions"] for g in ours)
     mean = sum(g["mean_ms"] * g["decisions"] for g in ours) / n
     worst = max(g["max_ms"] for g in ours)
+    cpu_mean = sum(g["cpu_sum_ms"] for g in ours) / n
+    cpu_worst = max(g["cpu_max_ms"] for g in ours)
     print(
-        f"ours: {len(ours)} games on {TIMED_MAP}, {n} decisions: mean {mean:.2f} ms, worst {worst:.1f} ms "
-        f"({'within' if worst < 100 else 'OVER'} the 100 ms budget)"
+        f"ours: {len(ours)} games on {TIMED_MAP}, {n} decisions: wall clock mean {mean:.2f} ms, worst {worst:.1f} ms "
+        f"({'within' if worst < 100 else 'OVER'} the 100 ms budget); CPU time mean {cpu_mean:.2f} ms, "
+        f"worst {cpu_worst:.2f} ms"
     )
     if java:
         cycles = sum(g["cycles"] for g in java)
         print(
-            f"Java: {len(java)} games, {cycles} decisions: mean {sum(g['sum_ms'] for g in java) / cycles:.3f} ms, "
-            f"worst {max(g['max_ms'] for g in java):.1f} ms"
+            f"Java: {len(java)} games, {cycles} decisions: wall clock mean {sum(g['sum_ms'] for g in java) / cycles:.3f} ms, "
+            f"worst {max(g['max_ms'] for g in java):.1f} ms; CPU time mean "
+            f"{sum(g['cpu_sum_ms'] for g in java) / cycles:.3f} ms, worst {max(g['cpu_max_ms'] for g in java):.2f} ms"
         )
 
 
@@ -263,8 +288,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=3, help="games per pairing and seat on each side (default 3)")
     ap.add_argument("--java", action="store_true", help="play the jar's CoacAI beside ours")
     ap.add_argument("--speed-rounds", type=int, default=3, help="alternating speed rounds (default 3; 0: none)")
-    ap.add_argument("--speed-games", type=int, default=2, help="games per side and speed round (default 2)")
-    ap.add_argument("--warmup", type=int, default=3, help="Java games per speed pairing before timing (default 3)")
+    ap.add_argument("--speed-games", type=int, default=3, help="games per side and speed round (default 3)")
+    ap.add_argument("--warmup", type=int, default=20, help="Java games per speed pairing before timing (default 20)")
     args = ap.parse_args(argv)
     print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}")
     harness = Harness("CoacGames") if args.java else None

@@ -384,3 +384,25 @@ def test_benchmark_digests_agree_with_the_java_harness(java):
         == ("W", 1130, ours["crc"])
     )
     assert 0 < ours["mean_ms"] <= ours["max_ms"] and theirs["max_ms"] > 0
+
+
+def test_one_instance_plays_game_after_game_and_clones_play_alike():
+    bot = CoacAI(seed=7)
+    first = _digest_with(bot)
+    assert _digest_with(bot) == first  # reset() starts every game afresh
+    assert _digest_with(bot.clone()) == first
+    # the map switch is decided per game: a 16x16A game after an 8x8 one uses the 16x16A barracks rule
+    play_match("16x16/basesWorkers16x16A.xml", bot, make_policy("LightRush"), max_cycles=10)
+    assert bot.map_16x16a is True
+    play_match("8x8/basesWorkers8x8.xml", bot, make_policy("LightRush"), max_cycles=10)
+    assert bot.map_16x16a is False
+
+
+def _digest_with(bot: CoacAI) -> tuple:
+    acc = [0]
+
+    def on_cycle(gs):
+        acc[0] = zlib.crc32(repr([(u.id, u.x, u.y, u.hp) for u in gs.units]).encode(), acc[0])
+
+    r = play_match("8x8/basesWorkers8x8.xml", bot, make_policy("WorkerRush"), on_cycle=on_cycle)
+    return r.winner, r.cycles, acc[0]
