@@ -333,61 +333,74 @@ class CoacAI(AbstractionLayerAI):
         idle = fr.idle
         barracks_type = self.barracks_type
         self.spent = 0
-        self.piles: list[Unit] = []
+        self.piles = piles = []
         all_bases: list[Unit] = []
-        self.bases: list[Unit] = []
-        self.workers: list[Unit] = []
-        self.busy_workers: list[Unit] = []
-        self.fighters: list[Unit] = []
-        self.busy_fighters: list[Unit] = []
-        self.enemy_army: list[Unit] = []
-        self.my_barracks: list[Unit] = []
-        self.enemies: list[Unit] = []
-        self.targets: list[Unit] = []  # enemies not yet booked to die
-        self.worker_fighters: list[Unit] = []
+        self.bases = bases = []
+        self.workers = workers = []
+        self.busy_workers = busy_workers = []
+        self.fighters = fighters = []
+        self.busy_fighters = busy_fighters = []
+        self.enemy_army = enemy_army = []
+        self.my_barracks = my_barracks = []
+        self.enemies = enemies = []
+        self.worker_fighters = []
         for u in fr.units:
             t = u.type
-            mine = u.player == me
-            enemy = u.player >= 0 and not mine
+            p = u.player
+            mine = p == me
             if t.is_resource:
-                self.piles.append(u)
+                piles.append(u)
             elif t.is_stockpile:
-                if not enemy:
-                    self.bases.append(u)
+                if mine or p < 0:
+                    bases.append(u)
                 all_bases.append(u)
             elif t.can_harvest and mine:
-                (self.workers if u.id in idle else self.busy_workers).append(u)
+                (workers if u.id in idle else busy_workers).append(u)
             elif not t.can_harvest and t.can_attack:
                 if mine:
-                    (self.fighters if u.id in idle else self.busy_fighters).append(u)
+                    (fighters if u.id in idle else busy_fighters).append(u)
                 else:
-                    self.enemy_army.append(u)
-            elif t is barracks_type and mine:
-                self.my_barracks.append(u)
-            if enemy:
-                self.enemies.append(u)
-                self.targets.append(u)
-        self.near_piles = [r for r in self.piles if (b := _closest(r, all_bases)) is not None and b.player == me]
+                    enemy_army.append(u)
+            elif mine and t is barracks_type:
+                my_barracks.append(u)
+            if p >= 0 and not mine:
+                enemies.append(u)
+        self.targets = list(enemies)  # enemies not yet booked to die
+        if len(all_bases) == 1:
+            self.near_piles = piles if all_bases[0].player == me else []
+        else:
+            self.near_piles = [r for r in piles if (b := _closest(r, all_bases)) is not None and b.player == me]
+        # blows under way (busy fighters first, then busy workers) and barracks under construction
         self.booked: dict[int, int] = {}  # enemy ID -> damage of blows under way or ordered
-        for u in self.busy_fighters + self.busy_workers:
-            a = view.action_of(u)
+        self.building_for: set[int] = set()  # base IDs with a barracks under construction
+        action_of = view.action_of
+        for u in busy_fighters:
+            a = action_of(u)
             if a is not None and a[0].type == ATTACK:
                 victim = view.unit_at(a[0].x, a[0].y)
                 if victim is not None:
                     self._book(u, victim)
-        alive = {u.id for u in self.workers} | {u.id for u in self.busy_workers}
-        base_ids = {b.id for b in self.bases}
-        for wid in [w for w, b in self.harvesting.items() if w not in alive or b not in base_ids]:
-            del self.harvesting[wid]
-        self.building_for: set[int] = set()  # base IDs with a barracks under construction
-        for u in self.busy_workers:
-            a = view.action_of(u)
-            if a is not None and a[0].type == PRODUCE and a[0].unit_type == barracks_type.name:
-                b = _closest(u, self.bases)
+        for u in busy_workers:
+            a = action_of(u)
+            if a is None:
+                continue
+            a = a[0]
+            if a.type == ATTACK:
+                victim = view.unit_at(a.x, a.y)
+                if victim is not None:
+                    self._book(u, victim)
+            elif a.type == PRODUCE and a.unit_type == barracks_type.name:
+                b = _closest(u, bases)
                 if b is not None:
                     self.building_for.add(b.id)
+        if self.harvesting:
+            alive = {u.id for u in workers}
+            alive.update(u.id for u in busy_workers)
+            base_ids = {b.id for b in bases}
+            for wid in [w for w, b in self.harvesting.items() if w not in alive or b not in base_ids]:
+                del self.harvesting[wid]
         self._fill: bytearray | None = None
-        self.cut_off = {b.id: self._cut_off(fr, b) for b in self.bases}
+        self.cut_off = {b.id: self._cut_off(fr, b) for b in bases} if fr.width < 10 else {}
 
     def _cut_off(self, fr: Frame, base: Unit) -> bool:
         """Flood fill from the base (maps narrower than 10): True when no enemy unit is reached."""
