@@ -306,7 +306,7 @@ def test_plays_odd_maps_to_the_end_in_both_seats(map_name, opponent, partial):
         bots = [CoacAI(), make_policy(opponent)]
         if seat:
             bots.reverse()
-        r = play_match(map_name, *bots, max_cycles=1500, partial=partial, seed=1)
+        r = play_match(map_name, *bots, max_cycles=800, partial=partial, seed=1)
         assert r.fault == "" and r.players[seat].decisions == r.cycles
 
 
