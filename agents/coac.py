@@ -287,6 +287,8 @@ class CoacAI(AbstractionLayerAI):
         self.attack_all = False
         self.was_separated = False
         self.map_16x16a: bool | None = None  # decided at the first decision of the game
+        self._near_key: tuple | None = None
+        self._near: list[Unit] = []
 
     def random_direction(self, unit: Unit) -> int:
         """The direction (0-3) an attacker without a path starts trying moves from."""
@@ -366,10 +368,12 @@ class CoacAI(AbstractionLayerAI):
             if p >= 0 and not mine:
                 enemies.append(u)
         self.targets = list(enemies)  # enemies not yet booked to die
-        if len(all_bases) == 1:
-            self.near_piles = piles if all_bases[0].player == me else []
-        else:
-            self.near_piles = [r for r in piles if (b := _closest(r, all_bases)) is not None and b.player == me]
+        # piles and bases never move: which piles are nearest to one of our bases changes only with the sets
+        key = (tuple(r.id for r in piles), tuple(b.id for b in all_bases))
+        if self._near_key != key:
+            self._near_key = key
+            self._near = [r for r in piles if (b := _closest(r, all_bases)) is not None and b.player == me]
+        self.near_piles = self._near
         # blows under way (busy fighters first, then busy workers) and barracks under construction
         self.booked: dict[int, int] = {}  # enemy ID -> damage of blows under way or ordered
         self.building_for: set[int] = set()  # base IDs with a barracks under construction
