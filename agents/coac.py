@@ -18,8 +18,9 @@ and whether it has switched to all-out attack. What it decides, in order:
                  ``basesWorkers16x16A`` more than 0) or once a base was found
                  cut off
  bases           on maps up to 8 wide every base trains workers whenever it
-                 can (twice booked); then bases train workers while there are
-                 fewer than 2 per base or 15 spare money
+                 can (booking the cost twice); then bases train workers
+                 while there are fewer than 2 workers per base (those in
+                 training counted) or at least 15 money to spare
  combat units    see "fighting" below
 ==============  ============================================================
 
@@ -27,8 +28,8 @@ and whether it has switched to all-out attack. What it decides, in order:
 left to hit, stand (``wait(1)``). Enemies in range that will not have moved
 away before the blow lands are hit, the one the blow would kill first (the
 least overkill), else the closest. If every enemy in range is about to move,
-wait for it (a ranged unit steps away first when the enemy would stay out of
-its own reach, or when the enemy's move ends before our unit could step).
+wait for it (a ranged unit steps away instead when the enemy, after its
+move, would still be out of its own reach).
 Otherwise chase the enemy closest to where it will be after its move, when
 we outnumber the enemy's army by more than 4 in cost or it is within 5;
 else gather at the centroid of our fighters, and chase from within 3 of it
