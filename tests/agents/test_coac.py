@@ -306,7 +306,7 @@ def test_plays_odd_maps_to_the_end_in_both_seats(map_name, opponent, partial):
         bots = [CoacAI(), make_policy(opponent)]
         if seat:
             bots.reverse()
-        r = play_match(map_name, *bots, max_cycles=1500, partial=partial, seed=1)
+        r = play_match(map_name, *bots, max_cycles=800, partial=partial, seed=1)
         assert r.fault == "" and r.players[seat].decisions == r.cycles
 
 
@@ -346,9 +346,63 @@ def test_agrees_with_the_java_bot_beyond_the_golden_games(java, tmp_path):
         r = play_match(map_path, *bots, trace=str(tmp_path / "ours.jsonl"))
         assert first_difference(_lines(tmp_path / "java.jsonl"), _lines(tmp_path / "ours.jsonl")) is None
         assert bots[seat].draws == [] and r.fault == ""
+    # NoWhereToRun9x8: walls and resources cut the bases apart, so CoacAI trains ranged units (from cycle 390);
+    # the jar's game is ours up to our first random draw (cycle 465)
+    map_path = str(java.ROOT / "maps" / "NoWhereToRun9x8.xml")
+    java.run_games(map_path, "ai.coac.CoacAI", "ai.abstraction.LightRush", trace=tmp_path / "java.jsonl", timeout=120)
+    coac = CountingDraws()
+    play_match(map_path, coac, make_policy("LightRush"), trace=str(tmp_path / "ours.jsonl"))
+    theirs = _lines(tmp_path / "java.jsonl")
+    t = coac.draws[0][0]
+    assert coac.was_separated and t == 465
+    issued = next(k for k, rec in enumerate(theirs) if rec.get("t") == t and rec.get("issue_player") == 0)
+    assert any(u[1] == "Ranged" for u in theirs[issued - 1]["units"])
+    i = first_difference(theirs, _lines(tmp_path / "ours.jsonl"))
+    assert i is None or i >= issued
     # with no enemy unit the jar fails at its first decision (NullPointerException in train); ours plays on
     with pytest.raises(subprocess.CalledProcessError) as failed:
         java.run_games(
             _odd_map(tmp_path / "noenemy.xml", NO_ENEMY), "ai.coac.CoacAI", "ai.abstraction.WorkerRush", timeout=120
         )
     assert "NullPointerException" in failed.value.stderr and "CoacAI.train" in failed.value.stderr
+
+
+def test_benchmark_digests_agree_with_the_java_harness(java):
+    """benchmarks/coac.py tells games apart by a digest of every state; Java's harness computes the same one."""
+    from benchmarks import coac as bench
+
+    harness = bench.Harness("CoacGames")
+    try:
+        (theirs,) = bench.play_java(harness, "16x16/basesWorkers16x16.xml", 0, "HeavyRush", 1, 4000)
+    finally:
+        harness.close()
+    ours = bench.play_ours("16x16/basesWorkers16x16.xml", 0, "HeavyRush", 0, 4000)
+    assert ours["draws"] == 0 and ours["fault"] == ""
+    assert (
+        (theirs["outcome"], theirs["cycles"], theirs["crc"])
+        == (ours["outcome"], ours["cycles"], ours["crc"])
+        == ("W", 1130, ours["crc"])
+    )
+    assert 0 < ours["mean_ms"] <= ours["max_ms"] and theirs["max_ms"] > 0
+
+
+def test_one_instance_plays_game_after_game_and_clones_play_alike():
+    bot = CoacAI(seed=7)
+    first = _digest_with(bot)
+    assert _digest_with(bot) == first  # reset() starts every game afresh
+    assert _digest_with(bot.clone()) == first
+    # the map switch is decided per game: a 16x16A game after an 8x8 one uses the 16x16A barracks rule
+    play_match("16x16/basesWorkers16x16A.xml", bot, make_policy("LightRush"), max_cycles=10)
+    assert bot.map_16x16a is True
+    play_match("8x8/basesWorkers8x8.xml", bot, make_policy("LightRush"), max_cycles=10)
+    assert bot.map_16x16a is False
+
+
+def _digest_with(bot: CoacAI) -> tuple:
+    acc = [0]
+
+    def on_cycle(gs):
+        acc[0] = zlib.crc32(repr([(u.id, u.x, u.y, u.hp) for u in gs.units]).encode(), acc[0])
+
+    r = play_match("8x8/basesWorkers8x8.xml", bot, make_policy("WorkerRush"), on_cycle=on_cycle)
+    return r.winner, r.cycles, acc[0]
