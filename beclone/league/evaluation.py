@@ -320,7 +320,7 @@ def protocol_lines(
     openings = sorted({int(r.get("opening", 0) or 0) for r in all_records})
     lines = [
         f"`{member}`: maps trained on {', '.join(m for m in maps if m in trained) or '-'}; "
-        f"unseen {', '.join(m for m in maps if m not in trained) or '- (the plan names no evaluation.unseen_maps)'}; "
+        f"unseen {', '.join(m for m in maps if m not in trained) or '- (none played)'}; "
         f"opening {', '.join(str(o) for o in openings)} cycles of random play; modes played "
         f"{', '.join(m for m in MODES if m in records_by_mode)}.",
         "",
