@@ -80,6 +80,8 @@ def rollout_digest(kwargs: dict, steps: int, seed: int = 3) -> str:
         for arr in (obs, masks, rewards, dones, infos["reward_components"], infos["invalid"], infos["truncated"]):
             h.update(np.ascontiguousarray(arr).tobytes())
         for ep in infos["episodes"]:
+            # the game's digest (added to episode records after these were recorded) is checked apart
+            assert len(ep.pop("digest")) == 32
             h.update(repr(sorted(ep.items())).encode())
     venv.close()
     return h.hexdigest()
