@@ -24,7 +24,8 @@ state; a killed league resumes at the stage it was in.
                  payoff and the snapshot trigger; ends the generation when the trigger fires
                  or the league's time or step budget is spent
  ``snapshot``    freezes the main agent as ``main-g<N>``
- ``evaluate``    a gauntlet of the new snapshot against the pool, then ratings over all games
+ ``evaluate``    a gauntlet of the new snapshot against the pool, then ratings over all
+                 distinct games
  ``exploiter``   (``exploiter.enabled``) trains the main exploiter for ``exploiter.steps``
                  against main snapshots, freezes it as ``exploiter-g<N>``, plays its gauntlet
                  and resets it to the BC weights

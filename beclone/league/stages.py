@@ -23,10 +23,11 @@ config of the phase it calls:
                     ``a2c.seat_swap`` the learner plays seat 1 in half of the envs
  evaluate           :func:`beclone.tournament.runner.run_tournament`: a gauntlet of the
                     challenger against the opponents, ``evaluation.games`` per opponent
-                    and map, seats swapped, into ``DIR/games/<challenger>/results.jsonl``
+                    and map, seats swapped, every game opened by ``evaluation.opening``
+                    cycles of random play, into ``DIR/games/<challenger>/results.jsonl``
                     (resumable game by game); returns the challenger's score per opponent
- ratings            :func:`beclone.tournament.ratings.fit_ratings` over every stored
-                    game, anchored at the first scripted member (rating 0)
+ ratings            :func:`beclone.tournament.ratings.fit_ratings` over every distinct
+                    stored game, anchored at the first scripted member (rating 0)
 =================  =====================================================================
 
 Between chunks of one role the trainer (network, optimizer, vector env) stays
