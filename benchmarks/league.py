@@ -32,8 +32,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("dir", help="league folder")
     add_protocol_arguments(ap)
     args = ap.parse_args(argv)
+    from beclone.errors import BecloneError
+
     t0 = time.perf_counter()
-    member, records = evaluate(args, progress=False)
+    try:
+        member, records = evaluate(args, progress=False)
+    except BecloneError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     wall = time.perf_counter() - t0
     print("\n".join(protocol_lines(member, records, stored_plan(Path(args.dir)))))
     every = [r for recs in records.values() for r in recs]
