@@ -61,6 +61,7 @@ reference would dereference one raises :class:`MayariError`.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from math import isqrt
 
 from agents.pathfinding import Geometry, astar, geometry
@@ -113,6 +114,16 @@ def heading(src: tuple[int, int], dst: tuple[int, int]) -> int:
     if abs(dx) > abs(dy):
         return RIGHT if dx > 0 else LEFT
     return DOWN if dy > 0 else UP
+
+
+@lru_cache(maxsize=64)
+def masks(width: int, height: int) -> tuple[int, int, int]:
+    """Byte-per-cell masks of a board: every cell, every cell but the first column, every cell but the last."""
+    n = width * height
+    one = int.from_bytes(b"\x01" * n, "little")
+    not_first = int.from_bytes(bytes(0 if c % width == 0 else 1 for c in range(n)), "little")
+    not_last = int.from_bytes(bytes(0 if c % width == width - 1 else 1 for c in range(n)), "little")
+    return one, not_first, not_last
 
 
 def at(u: Unit) -> tuple[int, int]:
@@ -170,7 +181,17 @@ class Mayari(Policy):
         return directions[self.rng.randrange(len(directions))]
 
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
+        if not view.idle_units():
+            # every decision starts from an idle own unit: with none, only the memory is kept up to date
+            self.forget(view)
+            return []
         return _Turn(self, view).decide()
+
+    def forget(self, view: View) -> None:
+        """Drop the harvesters that are gone, and all of them while no own base stands."""
+        if not any(u.type.name == "Base" for u in view.my_units()):
+            self.harvesters.clear()
+        self.harvesters[:] = [i for i in self.harvesters if view.unit(i) is not None]
 
 
 class _Turn:
@@ -193,9 +214,10 @@ class _Turn:
         self.grid: dict[int, Unit] = {u.x + u.y * w: u for u in units}
         self.pending: dict[int, tuple[UnitAction, int]] = {}
         for u in units:
-            a = view.action_of(u)
-            if a is not None:
-                self.pending[u.id] = a
+            if not u.type.is_resource:
+                a = view.action_of(u)
+                if a is not None:
+                    self.pending[u.id] = a
         self.actions: list[tuple[Unit, UnitAction]] = []
         self.chosen: set[int] = set()  # units with an action this cycle
         self.taken: set[int] = set()  # cells claimed this cycle (and by pending productions)
@@ -203,6 +225,7 @@ class _Turn:
         self.spent = 0
         self.damage: dict[int, int] = {}  # unit ID -> damage expected from attacks
         self._astar_cache: dict[tuple, int] = {}
+        self._cut_cache: dict[tuple, bool] = {}
         self._blocked_base: bytearray | None = None
         self._blocked: tuple[int, bytearray] | None = None
         self._geo: Geometry | None = None
@@ -263,9 +286,7 @@ class _Turn:
             if t is not None:
                 self.damage[t.id] = self.damage.get(t.id, 0) + u.type.max_damage
 
-        if not self.bases:
-            bot.harvesters.clear()
-        bot.harvesters[:] = [i for i in bot.harvesters if view.unit(i) is not None]
+        bot.forget(view)
 
     # ------------------------------------------------------------ the cycle
     def decide(self) -> list[tuple[int, UnitAction]]:
@@ -474,8 +495,49 @@ class _Turn:
         return f if f >= 0 else d
 
     def is_cut_off(self, u: Unit, targets: list[Unit]) -> bool:
-        """Whether A* finds no step from ``u`` toward any target (a target already adjacent counts as none)."""
-        return all(self.astar_next_to(u, t.x, t.y) < 0 for t in targets)
+        """Whether A* finds no step from ``u`` toward any target (a target already adjacent counts as none).
+
+        A* finds a step exactly when the unit does not stand next to (or on)
+        the target and some cell it can reach through unclaimed cells is the
+        target's or next to it; one flood from the unit answers for every target.
+        """
+        key = (u.id, self._taken_version)
+        got = self._cut_cache.get(key)
+        if got is not None:
+            return got
+        w = self.w
+        nbrs = self.geo.nbrs
+        goals = set()
+        for t in targets:
+            if abs(t.x - u.x) + abs(t.y - u.y) > 1:
+                c = t.x + t.y * w
+                goals.add(c)
+                goals.update(nbrs[c])
+        cut = True
+        if goals:
+            # flood on byte-per-cell bit masks: one big-integer step grows the reached set by one cell each way
+            n = w * self.h
+            one, not_first, not_last = masks(w, self.h)
+            free = one & ~int.from_bytes(self.blocked(), "little")
+            marks = bytearray(n)
+            for c in goals:
+                marks[c] = 1
+            goal = int.from_bytes(marks, "little") & free
+            reached = 1 << (8 * (u.x + u.y * w))
+            row = 8 * w
+            while True:
+                grown = reached | (
+                    (((reached << 8) & not_first) | ((reached >> 8) & not_last) | (reached << row) | (reached >> row))
+                    & free
+                )
+                if grown & goal:
+                    cut = False
+                    break
+                if grown == reached:
+                    break
+                reached = grown
+        self._cut_cache[key] = cut
+        return cut
 
     # ------------------------------------------------------------ unit actions
     def step_toward(self, u: Unit, xy: tuple[int, int]) -> bool:
@@ -775,7 +837,7 @@ class _Turn:
             return 15
         if self.w > 16:
             return 2
-        if self.is_cut_off(base, self.enemies) or self.time > 1000:
+        if self.time > 1000 or self.is_cut_off(base, self.enemies):
             return 2
         return max(len(self.enemy_workers) // max(len(self.enemy_bases), 1), 2)
 
@@ -805,11 +867,10 @@ class _Turn:
         for base in self.bases:
             if self.busy(base):
                 continue
-            wanted = self.workers_wanted(base)
             if not self.resources and self.money - self.spent == 1:
                 self.train_anywhere(base, "Worker")
                 continue
-            if self.w >= 9 and len(self.workers) + trained + producing >= wanted * len(self.bases):
+            if self.w >= 9 and len(self.workers) + trained + producing >= self.workers_wanted(base) * len(self.bases):
                 continue
             ok = self.train(base, self.worker_exit(base), "Worker") or self.train_anywhere(base, "Worker")
             trained += ok
