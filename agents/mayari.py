@@ -226,6 +226,8 @@ class _Turn:
         self.damage: dict[int, int] = {}  # unit ID -> damage expected from attacks
         self._astar_cache: dict[tuple, int] = {}
         self._cut_cache: dict[tuple, bool] = {}
+        self._occupied: bytearray | None = None
+        self._closed: tuple[int, bytearray] | None = None
         self._blocked_base: bytearray | None = None
         self._blocked: tuple[int, bytearray] | None = None
         self._geo: Geometry | None = None
@@ -408,7 +410,9 @@ class _Turn:
         if self._blocked is not None and self._blocked[0] == self._taken_version:
             return self._blocked[1]
         if self._blocked_base is None:
-            base = self.view.occupancy()
+            if self._occupied is None:
+                self._occupied = self.view.occupancy()
+            base = bytearray(self._occupied)
             n = len(base)
             for c in self.view.reserved_cells():
                 if 0 <= c < n:
@@ -430,6 +434,19 @@ class _Turn:
             d = self._astar_cache[key] = astar(self.geo, self.blocked(), key[0], tx, ty, 1)
         return d
 
+    def closed(self) -> bytearray:
+        """Walls, units and the cells taken this cycle (pending moves of others do not count here)."""
+        if self._closed is not None and self._closed[0] == self._taken_version:
+            return self._closed[1]
+        if self._occupied is None:
+            self._occupied = self.view.occupancy()
+        grid = bytearray(self._occupied)
+        for c in self.taken:
+            if 0 <= c < len(grid):
+                grid[c] = 1
+        self._closed = (self._taken_version, grid)
+        return grid
+
     def flood_step(self, u: Unit, dst: tuple[int, int], radius: int) -> int:
         """The step of a flood fill from ``dst`` (through cells with no unit, wall or claim): -1 if none.
 
@@ -438,14 +455,9 @@ class _Turn:
         then left, down, up, right.
         """
         w, h = self.w, self.h
-        taken, grid, terrain = self.taken, self.grid, self.terrain
-
-        def closed(x: int, y: int) -> bool:
-            if not (0 <= x < w and 0 <= y < h):
-                return True
-            c = x + y * w
-            return terrain[c] != 0 or c in taken or c in grid
-
+        closed = self.closed()
+        terrain, grid = self.terrain, self.grid
+        nbrs = self.geo.nbrs
         # candidate steps: in the map, no wall, no unit (a claimed cell only when it is ``dst`` itself)
         options = [
             (x, y)
@@ -454,31 +466,30 @@ class _Turn:
         ]
         start = u.x + u.y * w
         goal = dst[0] + dst[1] * w
-        dist: dict[int, int] = {goal: 0}
-        want = {x + y * w for x, y in options if not closed(x, y)} - {goal}
-        frontier = [dst]
+        dist = [-1] * (w * h)
+        dist[goal] = 0
+        want = {x + y * w for x, y in options if not closed[x + y * w]} - {goal}
+        frontier = [goal]
         d = 0
         while frontier and want and d < radius:
             d += 1
             nxt = []
-            for fx, fy in frontier:
-                for x, y in ring(fx, fy, 1):
-                    c = x + y * w
-                    if c in dist or closed(x, y):
-                        continue
-                    dist[c] = d
-                    want.discard(c)
-                    nxt.append((x, y))
+            for c in frontier:
+                for nb in nbrs[c]:
+                    if dist[nb] < 0 and not closed[nb]:
+                        dist[nb] = d
+                        want.discard(nb)
+                        nxt.append(nb)
             frontier = nxt
-            if start in dist:  # only when the unit stands on ``dst``: the reference stops after one ring
+            if dist[start] >= 0:  # only when the unit stands on ``dst``: the reference stops after one ring
                 break
         best, best_fit = None, None
         for x, y in options:
-            c = x + y * w
-            if c not in dist:
+            dc = dist[x + y * w]
+            if dc < 0:
                 continue
             dx, dy = x - dst[0], y - dst[1]
-            fit = -1000 * dist[c] - isqrt(dx * dx + dy * dy)
+            fit = -1000 * dc - isqrt(dx * dx + dy * dy)
             if best_fit is None or fit > best_fit:
                 best, best_fit = (x, y), fit
         if best is None:
@@ -998,5 +1009,6 @@ class _Turn:
         for u in units:
             if self.busy(u):
                 continue
-            if any(self.unit_at(x, y) is not None for x, y in ring(u.x, u.y, 1)):
+            grid = self.grid
+            if any(c in grid for c in self.geo.nbrs[u.x + u.y * self.w]):
                 self.step_aside(u)
