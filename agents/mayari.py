@@ -213,11 +213,6 @@ class _Turn:
         self.n_units = len(units)
         self.grid: dict[int, Unit] = {u.x + u.y * w: u for u in units}
         self.pending: dict[int, tuple[UnitAction, int]] = {}
-        for u in units:
-            if not u.type.is_resource:
-                a = view.action_of(u)
-                if a is not None:
-                    self.pending[u.id] = a
         self.actions: list[tuple[Unit, UnitAction]] = []
         self.chosen: set[int] = set()  # units with an action this cycle
         self.taken: set[int] = set()  # cells claimed this cycle (and by pending productions)
@@ -238,16 +233,45 @@ class _Turn:
         self.enemies: list[Unit] = []
         self.own_fighters: list[Unit] = []
         self.enemy_fighters: list[Unit] = []
+        # what pending actions already commit: production sites, money, future units, damage
+        self.future_barracks: list[tuple[int, int]] = []
+        self.future_heavies = 0
+        self.enemy_future_heavies = 0
+        pending = self.pending
+        action_of = view.action_of
         for u in units:
             t = u.type
             if t.is_resource:
                 self.resources.append(u)
                 continue
             enemy = u.player >= 0 and u.player != me
-            by_role.setdefault((enemy, t.name), []).append(u)
+            role = by_role.get((enemy, t.name))
+            if role is None:
+                by_role[enemy, t.name] = [u]
+            else:
+                role.append(u)
             (self.enemies if enemy else self.own).append(u)
             if t.can_attack:
                 (self.enemy_fighters if enemy else self.own_fighters).append(u)
+            a = action_of(u)
+            if a is None:
+                continue
+            pending[u.id] = a
+            act = a[0]
+            if act.type == PRODUCE:
+                self.lock(u.x, u.y, act.parameter)
+                if not enemy:
+                    self.spent += utt[act.unit_type].cost
+                    if act.unit_type == "Barracks":
+                        self.future_barracks.append(self.step_of(u.x, u.y, act.parameter))
+                    elif act.unit_type == "Heavy":
+                        self.future_heavies += 1
+                elif act.unit_type == "Heavy":
+                    self.enemy_future_heavies += 1
+            elif act.type == ATTACK:
+                target = self.unit_at(act.x, act.y)
+                if target is not None:
+                    self.damage[target.id] = self.damage.get(target.id, 0) + t.max_damage
         self.bases = by_role.get((False, "Base"), [])
         self.barracks = by_role.get((False, "Barracks"), [])
         self.workers = by_role.get((False, "Worker"), [])
@@ -259,35 +283,6 @@ class _Turn:
         self.enemy_workers = by_role.get((True, "Worker"), [])
         self.enemy_heavies = by_role.get((True, "Heavy"), [])
         self.enemy_archers = by_role.get((True, "Ranged"), [])
-
-        # what pending actions already commit: production sites, money, future units, damage
-        self.future_barracks: list[tuple[int, int]] = []
-        self.future_heavies = 0
-        self.enemy_future_heavies = 0
-        non_resources = [u for u in units if not u.type.is_resource]
-        for u in non_resources:
-            a = self.pending.get(u.id)
-            if a is None or a[0].type != PRODUCE:
-                continue
-            act = a[0]
-            self.lock(u.x, u.y, act.parameter)
-            enemy = u.player != me
-            if not enemy:
-                self.spent += utt[act.unit_type].cost
-                if act.unit_type == "Barracks":
-                    self.future_barracks.append(self.step_of(u.x, u.y, act.parameter))
-                elif act.unit_type == "Heavy":
-                    self.future_heavies += 1
-            elif act.unit_type == "Heavy":
-                self.enemy_future_heavies += 1
-        for u in non_resources:
-            a = self.pending.get(u.id)
-            if a is None or a[0].type != ATTACK:
-                continue
-            t = self.unit_at(a[0].x, a[0].y)
-            if t is not None:
-                self.damage[t.id] = self.damage.get(t.id, 0) + u.type.max_damage
-
         bot.forget(view)
 
     # ------------------------------------------------------------ the cycle
