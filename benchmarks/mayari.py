@@ -12,9 +12,11 @@ games among its games (a game is told apart by a CRC-32 of every state after
 every cycle, unit IDs left out, computed the same way on both sides); ``both``
 counts the distinct games that both sides played, state for state.
 
-**Decision time.** Mean and worst wall-clock time of one Mayari decision over
-every game on the 16x16 map, ours (the match loop's timing of ``act``) and the
-jar's (``getAction``, in the same games).
+**Decision time.** Mean and worst time of one Mayari decision over every game
+on the 16x16 map, ours (``act``: wall clock as the match loop times it, and
+CPU time of this process) and the jar's (``getAction``: wall clock, and CPU
+time of the main thread). On a loaded machine the wall-clock worst case
+includes waits for a core; the CPU time does not.
 
 **Speed.** Mayari against a classic bot, whole games: game cycles per CPU second
 of this process against the jar's per CPU second of its main thread in one warm
@@ -38,7 +40,7 @@ if __package__ in (None, ""):
 
 from beclone.engine.maps import load_map
 from beclone.match import play_match
-from beclone.policy import make_policy
+from beclone.policy import make_policy, policy_name
 from benchmarks import javaref
 
 JAVA_CLASSES = {
@@ -87,6 +89,27 @@ def state_line(gs) -> str:
     return f"{gs.time};{list(gs.res)};{units}"
 
 
+class CpuTimed:
+    """A policy whose ``act`` calls are timed in CPU time of this process (total and worst, seconds)."""
+
+    def __init__(self, policy) -> None:
+        self.policy = policy
+        self.name = policy_name(policy)
+        self.total = 0.0
+        self.worst = 0.0
+
+    def reset(self, player, view) -> None:
+        self.policy.reset(player, view)
+
+    def act(self, view):
+        c0 = time.process_time()
+        out = self.policy.act(view)
+        dt = time.process_time() - c0
+        self.total += dt
+        self.worst = max(self.worst, dt)
+        return out
+
+
 def our_games(map_name: str, opponent: str, seat: int, seeds: int, limit: int) -> list[dict]:
     """Our Mayari in ``seat`` against ``opponent``, one game per seed."""
     out = []
@@ -96,7 +119,8 @@ def our_games(map_name: str, opponent: str, seat: int, seeds: int, limit: int) -
         def on_cycle(gs, acc=acc):
             acc[0] = zlib.crc32(state_line(gs).encode(), acc[0])
 
-        bots = [make_policy("Mayari", seed=s), make_policy(opponent)]
+        timer = CpuTimed(make_policy("Mayari", seed=s))
+        bots = [timer, make_policy(opponent)]
         if seat == 1:
             bots.reverse()
         r = play_match(map_name, *bots, max_cycles=limit, seed=s, on_cycle=on_cycle)
@@ -109,6 +133,8 @@ def our_games(map_name: str, opponent: str, seat: int, seeds: int, limit: int) -
                 "dec_n": me.decisions,
                 "dec_ns": me.mean_decision_ms * me.decisions * 1e6,
                 "dec_max_ns": me.max_decision_ms * 1e6,
+                "dec_cpu_ns": timer.total * 1e9,
+                "dec_cpu_max_ns": timer.worst * 1e9,
                 "reason": r.reason,
             }
         )
@@ -162,7 +188,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: --opponents: no Java class known for {', '.join(unknown)}", file=sys.stderr)
         return 2
     digest = DigestSession()
-    timed = {"ours": [0, 0.0, 0.0], "java": [0, 0.0, 0.0]}  # decisions, total ns, worst ns
+    timed = {
+        "ours": [0, 0.0, 0.0, 0.0, 0.0],
+        "java": [0, 0.0, 0.0, 0.0, 0.0],
+    }  # decisions, wall ns, worst, CPU ns, worst
     totals = {"ours": 0, "java": 0, "both": 0, "games": 0}
     try:
         head = f"{'map':28} {'opponent':14} {'seat':>4} {'ours W-D-L':>11} {'Java W-D-L':>11}"
@@ -190,6 +219,8 @@ def main(argv: list[str] | None = None) -> int:
                                 timed[side][0] += g["dec_n"]
                                 timed[side][1] += g["dec_ns"]
                                 timed[side][2] = max(timed[side][2], g["dec_max_ns"])
+                                timed[side][3] += g["dec_cpu_ns"]
+                                timed[side][4] = max(timed[side][4], g["dec_cpu_max_ns"])
                     row = f"{map_name.split('/')[-1]:28} {opp:14} {seat:>4} {wdl(ours, seat):>11} {wdl(java, seat):>11}"
                     print(f"{row} {len(mine):>9} {len(theirs):>9} {both:>5}", flush=True)
                     crashed = [g for g in ours if g["reason"] not in ("elimination", "time_limit")]
@@ -201,10 +232,11 @@ def main(argv: list[str] | None = None) -> int:
         )
         if TIMED_MAP in args.maps:
             for side in ("ours", "java"):
-                n, total, worst = timed[side]
+                n, total, worst, cpu, cpu_worst = timed[side]
                 print(
-                    f"decision time on {TIMED_MAP.split('/')[-1]} ({side}, wall clock): mean "
-                    f"{total / max(n, 1) / 1e6:.2f} ms, worst {worst / 1e6:.1f} ms over {n} decisions"
+                    f"decision time on {TIMED_MAP.split('/')[-1]} ({side}, {n} decisions): wall clock mean "
+                    f"{total / max(n, 1) / 1e6:.2f} ms, worst {worst / 1e6:.1f} ms; CPU mean "
+                    f"{cpu / max(n, 1) / 1e6:.2f} ms, worst {cpu_worst / 1e6:.1f} ms"
                 )
     finally:
         digest.close()

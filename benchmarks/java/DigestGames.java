@@ -9,13 +9,16 @@
 //       unit IDs from 0 each game. For each game: the winner, the cycles, a CRC-32 of every state after every
 //       cycle written without unit IDs as "t;[r0, r1];Type,player,x,y,hp,carried;..." (units in list order;
 //       IDs left out because bots that simulate on copies advance Java's one ID counter), and the wall-clock
-//       time of SEAT's getAction calls (count, sum and maximum, in ns).
-//       -> {"games":[{"winner":w,"cycles":c,"crc":x,"dec_n":n,"dec_ns":s,"dec_max_ns":m},...]}
+//       time and the main thread's CPU time of SEAT's getAction calls (count, sums and maxima, in ns).
+//       -> {"games":[{"winner":w,"cycles":c,"crc":x,"dec_n":n,"dec_ns":s,"dec_max_ns":m,"dec_cpu_ns":s,
+//           "dec_cpu_max_ns":m},...]}
 //   quit
 // Errors are answered as {"error":"..."} and the server goes on.
 import ai.core.AI;
 import java.io.BufferedReader;
 import java.io.InputStreamReader;
+import java.lang.management.ManagementFactory;
+import java.lang.management.ThreadMXBean;
 import java.lang.reflect.Constructor;
 import java.nio.charset.StandardCharsets;
 import java.util.zip.CRC32;
@@ -26,6 +29,8 @@ import rts.units.Unit;
 import rts.units.UnitTypeTable;
 
 public class DigestGames {
+    static final ThreadMXBean THREADS = ManagementFactory.getThreadMXBean();
+
     static AI build(String cls, UnitTypeTable utt) throws Exception {
         Class<?> c = Class.forName(cls);
         try {
@@ -59,18 +64,20 @@ public class DigestGames {
             a0.reset();
             a1.reset();
             CRC32 crc = new CRC32();
-            long decN = 0, decNs = 0, decMax = 0;
+            long decN = 0, decNs = 0, decMax = 0, decCpu = 0, decCpuMax = 0;
             boolean over;
             do {
-                long t0 = System.nanoTime();
+                long c0 = THREADS.getCurrentThreadCpuTime(), t0 = System.nanoTime();
                 PlayerAction pa0 = a0.getAction(0, gs);
-                long t1 = System.nanoTime();
+                long c1 = THREADS.getCurrentThreadCpuTime(), t1 = System.nanoTime();
                 PlayerAction pa1 = a1.getAction(1, gs);
-                long t2 = System.nanoTime();
-                long dt = seat == 0 ? t1 - t0 : t2 - t1;
+                long c2 = THREADS.getCurrentThreadCpuTime(), t2 = System.nanoTime();
+                long dt = seat == 0 ? t1 - t0 : t2 - t1, dc = seat == 0 ? c1 - c0 : c2 - c1;
                 decN++;
                 decNs += dt;
                 decMax = Math.max(decMax, dt);
+                decCpu += dc;
+                decCpuMax = Math.max(decCpuMax, dc);
                 gs.issueSafe(pa0);
                 gs.issueSafe(pa1);
                 over = gs.cycle();
@@ -79,7 +86,8 @@ public class DigestGames {
             if (g > 0) out.append(',');
             out.append("{\"winner\":").append(gs.winner()).append(",\"cycles\":").append(gs.getTime())
                .append(",\"crc\":").append(crc.getValue()).append(",\"dec_n\":").append(decN)
-               .append(",\"dec_ns\":").append(decNs).append(",\"dec_max_ns\":").append(decMax).append('}');
+               .append(",\"dec_ns\":").append(decNs).append(",\"dec_max_ns\":").append(decMax)
+               .append(",\"dec_cpu_ns\":").append(decCpu).append(",\"dec_cpu_max_ns\":").append(decCpuMax).append('}');
         }
         return out.append("]}").toString();
     }
