@@ -55,8 +55,12 @@ What the reference does and this port keeps:
   refines, so that its games do not depend on the machine's speed.
 
 Where the reference itself fails, so does this port, with a clear message
-instead of Java's exception: a turn with no enemy unit left where the
-reference would dereference one raises :class:`MayariError`.
+instead of Java's exception (or, in one place, its endless loop): a decision
+that needs the nearest enemy unit when there is none raises
+:class:`MayariError` (the match loop records a crash of this player). That
+happens on a map without enemy units once there is money for barracks, and
+under partial observability as soon as no enemy is in sight: Mayari is a bot
+for fully observable games.
 """
 
 from __future__ import annotations

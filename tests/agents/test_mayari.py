@@ -397,3 +397,12 @@ def test_live_against_the_jar(java, tmp_path):
     t, _, m = follow_trace(gold, path, 0, "WorkerRush", 500)
     assert t is None
     assert (m.gs.winner(), m.gs.time) == (rows[0]["winner"], rows[0]["cycles"])
+
+
+def test_under_partial_observability_no_enemy_in_sight_is_the_same_clear_error():
+    """The reference is a full-observability bot: with no enemy in sight it fails as on a map without one."""
+    r = play_match(
+        "16x16/basesWorkers16x16.xml", Mayari(seed=1), make_policy("WorkerRush"), partial=True, max_cycles=200
+    )
+    assert (r.winner, r.reason, r.fault_player) == (1, "crash", 0)
+    assert "there is no enemy unit" in r.fault
