@@ -13,7 +13,7 @@ every cycle, unit IDs left out, computed the same way on both sides); ``both``
 counts the distinct games that both sides played, state for state.
 
 **Decision time.** Mean and worst time of one Mayari decision over every game
-on the 16x16 map, ours (``act``: wall clock as the match loop times it, and
+on each map, ours (``act``: wall clock as the match loop times it, and
 CPU time of this process) and the jar's (``getAction``: wall clock, and CPU
 time of the main thread). On a loaded machine the wall-clock worst case
 includes waits for a core; the CPU time does not.
@@ -53,9 +53,14 @@ JAVA_CLASSES = {
     "LightDefense": "ai.abstraction.LightDefense",
 }
 MAPS = {"8x8/basesWorkers8x8A.xml": 3000, "16x16/basesWorkers16x16A.xml": 4000, "NoWhereToRun9x8.xml": 4000}
+#: cycle limits of other maps, by width (microRTS's usual ones); others get 3000
+LIMITS = {24: 5000, 32: 6000, 64: 8000}
 OPPONENTS = ["WorkerRush", "LightRush", "HeavyRush", "RangedRush", "WorkerDefense", "LightDefense"]
-TIMED_MAP = "16x16/basesWorkers16x16A.xml"
 SPEED_OPPONENTS = ["WorkerRush", "LightRush"]
+
+
+def limit_of(map_name: str) -> int:
+    return MAPS.get(map_name) or LIMITS.get(load_map(map_name).width, 3000)
 
 
 class DigestSession:
@@ -149,7 +154,7 @@ def wdl(games: list[dict], seat: int) -> str:
 
 def speed(map_name: str, opponent: str, games: int, rounds: int, warmup: int, bench) -> tuple[float, float, int]:
     """(our cycles per CPU second, Java's, games per side) for Mayari (player 0) against ``opponent``."""
-    limit = MAPS.get(map_name, 3000)
+    limit = limit_of(map_name)
     path = str(load_map(map_name).path)
     ai0, ai1 = JAVA_CLASSES["Mayari"], JAVA_CLASSES[opponent]
     bench.request("games", path, ai0, ai1, warmup, limit, 2, 1)
@@ -188,16 +193,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: --opponents: no Java class known for {', '.join(unknown)}", file=sys.stderr)
         return 2
     digest = DigestSession()
-    timed = {
-        "ours": [0, 0.0, 0.0, 0.0, 0.0],
-        "java": [0, 0.0, 0.0, 0.0, 0.0],
-    }  # decisions, wall ns, worst, CPU ns, worst
+    # per map and side: decisions, wall ns, worst wall ns, CPU ns, worst CPU ns
+    timed = {m: {"ours": [0, 0.0, 0.0, 0.0, 0.0], "java": [0, 0.0, 0.0, 0.0, 0.0]} for m in args.maps}
     totals = {"ours": 0, "java": 0, "both": 0, "games": 0}
     try:
         head = f"{'map':28} {'opponent':14} {'seat':>4} {'ours W-D-L':>11} {'Java W-D-L':>11}"
         print(f"{head} {'ours dist':>9} {'Java dist':>9} {'both':>5}")
         for map_name in args.maps:
-            limit = MAPS.get(map_name, 3000)
+            limit = limit_of(map_name)
             path = str(load_map(map_name).path)
             for opp in args.opponents:
                 for seat in (0, 1):
@@ -213,14 +216,14 @@ def main(argv: list[str] | None = None) -> int:
                     totals["java"] += len(theirs)
                     totals["both"] += both
                     totals["games"] += len(ours)
-                    if map_name == TIMED_MAP:
-                        for side, games in (("ours", ours), ("java", java)):
-                            for g in games:
-                                timed[side][0] += g["dec_n"]
-                                timed[side][1] += g["dec_ns"]
-                                timed[side][2] = max(timed[side][2], g["dec_max_ns"])
-                                timed[side][3] += g["dec_cpu_ns"]
-                                timed[side][4] = max(timed[side][4], g["dec_cpu_max_ns"])
+                    for side, games in (("ours", ours), ("java", java)):
+                        acc = timed[map_name][side]
+                        for g in games:
+                            acc[0] += g["dec_n"]
+                            acc[1] += g["dec_ns"]
+                            acc[2] = max(acc[2], g["dec_max_ns"])
+                            acc[3] += g["dec_cpu_ns"]
+                            acc[4] = max(acc[4], g["dec_cpu_max_ns"])
                     row = f"{map_name.split('/')[-1]:28} {opp:14} {seat:>4} {wdl(ours, seat):>11} {wdl(java, seat):>11}"
                     print(f"{row} {len(mine):>9} {len(theirs):>9} {both:>5}", flush=True)
                     crashed = [g for g in ours if g["reason"] not in ("elimination", "time_limit")]
@@ -230,11 +233,11 @@ def main(argv: list[str] | None = None) -> int:
             f"games per side: {totals['games']}; distinct games: ours {totals['ours']}, Java {totals['java']}, "
             f"played by both {totals['both']}"
         )
-        if TIMED_MAP in args.maps:
+        for map_name in args.maps:
             for side in ("ours", "java"):
-                n, total, worst, cpu, cpu_worst = timed[side]
+                n, total, worst, cpu, cpu_worst = timed[map_name][side]
                 print(
-                    f"decision time on {TIMED_MAP.split('/')[-1]} ({side}, {n} decisions): wall clock mean "
+                    f"decision time on {map_name.split('/')[-1]} ({side}, {n} decisions): wall clock mean "
                     f"{total / max(n, 1) / 1e6:.2f} ms, worst {worst / 1e6:.1f} ms; CPU mean "
                     f"{cpu / max(n, 1) / 1e6:.2f} ms, worst {cpu_worst / 1e6:.1f} ms"
                 )
