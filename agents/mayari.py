@@ -672,18 +672,31 @@ class _Turn:
         return False
 
     def fight_nearby(self) -> None:
+        """Each idle fighter tries the enemies best score first (ties in list order), at most ``cutoff`` of them.
+
+        The reference picks the best remaining enemy again after each failed
+        try; the scores do not change until a try succeeds, so one stable sort
+        gives the same order. Enemies scored as out of reach cannot be engaged
+        (too far to hit, to come into range or to threaten): they count as
+        tries without being tried.
+        """
         cutoff = 12 if len(self.enemy_fighters) > 24 else 24
+        # beyond this (squared) distance a unit can neither hit, nor wait for, nor be threatened by an enemy
+        longest = max(t.attack_range for t in self.utt.types) + 1
+        reach = max(self.utt["Ranged"].attack_range + 3, longest)
+        reach2 = reach * reach
         for u in self.own:
             if self.busy(u) or not u.type.can_attack:
                 continue
-            candidates = list(self.enemies)
-            tries = 0
-            while candidates and tries < cutoff:
-                c = first_max(candidates, lambda e, u=u: self.nearby_score(u, e))
-                if self.engage(u, c):
+            scores = [self.nearby_score(u, e) for e in self.enemies]
+            order = sorted(range(len(scores)), key=lambda i: -scores[i])
+            for i in order[:cutoff]:
+                e = self.enemies[i]
+                dx, dy = u.x - e.x, u.y - e.y
+                if dx * dx + dy * dy > reach2:
+                    continue
+                if self.engage(u, e):
                     break
-                candidates.remove(c)
-                tries += 1
 
     # ------------------------------------------------------------ 2. barracks
     def barracks_missing(self) -> bool:
