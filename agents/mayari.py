@@ -50,9 +50,10 @@ What the reference does and this port keeps:
   when it steps aside or edges toward a target (the reference shuffles them
   with an unseeded generator); here they come from the policy's seeded
   ``rng``, so the same seed plays the same game;
-* the reference stops refining paths when a cycle has used 65 of its 100 ms,
-  but only on maps at least 24 wide with at least 24 units; this port always
-  refines, so that its games do not depend on the machine's speed.
+* the reference stops refining paths (and, for each kind of unit, trying
+  more targets) when a cycle has used most of its 100 ms, but only on maps
+  at least 24 wide with at least 24 units; this port never stops early, so
+  that its games do not depend on the machine's speed.
 
 Where the reference itself fails, so does this port, with a clear message
 instead of Java's exception (or, in one place, its endless loop): a decision
