@@ -227,7 +227,7 @@ def test_a_second_action_for_one_unit_replaces_the_first():
 
     bot.act = act
     t, ids, m = follow("Mayari_vs_LD_NoWhereToRun9x8", bot)
-    assert t is None
+    assert t is None  # every state matched the trace's, the one after cycle 440 included
     ranged = ids.to_engine[2011]
     assert [str(a) for uid, a in seen if uid == ranged] == ["move(up)", "move(down)"]
     gold = _lines("Mayari_vs_LD_NoWhereToRun9x8")
