@@ -19,6 +19,8 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  Random                   ``agents.random_ai:RandomAI``               seeded, same rules
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
+ NaiveMCTS                ``agents.search:NaiveMCTS``                 microRTS's defaults, seeded
+ MonteCarlo               ``agents.search:MonteCarlo``                microRTS's defaults, seeded
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
 =======================  ==========================================  ======================
@@ -49,6 +51,8 @@ _BUILTIN = {
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
+    "NaiveMCTS": "agents.search:NaiveMCTS",
+    "MonteCarlo": "agents.search:MonteCarlo",
 }
 
 for _name, _target in _BUILTIN.items():
