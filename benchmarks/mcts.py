@@ -1,0 +1,228 @@
+"""Playouts per second of NaiveMCTS and MonteCarlo, ours beside microRTS's, on the same game state, in one run.
+
+    python benchmarks/mcts.py [--iterations 100] [--calls 3] [--rounds 3] [--warmup 20]
+                              [--algo NaiveMCTS MonteCarlo] [--timed 3] [--no-java]
+
+Each state is reached on both engines the same way: the map with unit IDs from
+0, a deterministic bot (WorkerRush) for both players, until the first cycle at
+or after the given one at which player 0 has an idle unit. The two states are
+compared unit by unit and pending action by pending action (``same state``).
+
+Then, in rounds alternating between Java (one warm JVM running
+``benchmarks/java/SearchBench.java`` through ``benchmarks/javaref.py``, after
+``--warmup`` decisions for its JIT) and us, each side makes ``--calls``
+decisions for player 0 from that state with a fresh search of microRTS's
+default parameters (look-ahead 100, depth 10, epsilons 0.3 / 0.0 / 0.4,
+RandomBiased playouts, SimpleSqrtEvaluationFunction3) and an iteration budget
+of ``--iterations`` playouts instead of a time budget. ``playouts/s`` is
+playouts per CPU second: Java's main thread only (JIT and GC threads left out,
+the favourable figure for Java), this whole process for us; ``ratio`` is
+ours / Java; ``wall`` the same per wall-clock second. With ``--timed N`` each
+side also makes N decisions with the default 100 ms time budget and the
+playouts each fitted in are printed (MonteCarlo: ``max_actions`` 100 on both
+sides, the parameter microRTS lists; its one-argument constructor keeps every
+combination instead).
+
+Each decision draws its own random numbers (Java's generators are unseeded,
+ours seeded per call), so the playouts are different games of the same kind
+on the same state; they are timing samples, not distinct results.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from agents.search import MonteCarlo, NaiveMCTS
+from beclone.engine.actions import ATTACK, PRODUCE
+from beclone.engine.maps import load_map
+from beclone.engine.view import View
+from beclone.match import Match
+from beclone.policy import make_policy
+from benchmarks import javaref
+
+ROOT = Path(__file__).resolve().parents[1]
+MAPS = ROOT / "maps"
+# map, cycle, bot that plays both sides up to it
+STATES = [
+    ("8x8/basesWorkers8x8.xml", 100, "WorkerRush"),
+    ("16x16/basesWorkers16x16.xml", 200, "WorkerRush"),
+]
+JAVA_BOTS = {"WorkerRush": "ai.abstraction.WorkerRush", "LightRush": "ai.abstraction.LightRush"}
+SEARCHES = {"NaiveMCTS": NaiveMCTS, "MonteCarlo": MonteCarlo}
+
+
+def reach(map_name: str, cycle: int, bot: str):
+    """Our game at the first cycle >= ``cycle`` where player 0 has an idle unit, both sides played by ``bot``."""
+    m = Match(load_map(map_name), (make_policy(bot), make_policy(bot)), max_cycles=10 * cycle + 1000)
+    gs = m.gs
+    while not (gs.time >= cycle and gs.idle_count(0)):
+        if m.cycle_step():
+            raise RuntimeError(f"{map_name}: the game ended at cycle {gs.time} before cycle {cycle}")
+    return gs
+
+
+def _action_key(type_: int, parameter: int, x: int, y: int, unit_type: str | None) -> tuple:
+    if type_ == ATTACK:
+        return (type_, x, y)
+    return (type_, parameter, unit_type if type_ == PRODUCE else None)
+
+
+def describe(gs) -> dict:
+    """The state in the harness's terms, for comparing the two sides."""
+    units = sorted([u.id, u.type.name, u.player, u.x, u.y, u.hp, u.resources] for u in gs.units)
+    pending = sorted(
+        [uid, *_action_key(a.action.type, a.action.parameter, a.action.x, a.action.y, a.action.unit_type), a.time]
+        for uid, a in gs.pending.items()
+    )
+    return {"time": gs.time, "res": list(gs.res), "units": units, "pending": pending}
+
+
+def describe_java(answer: dict) -> dict:
+    pending = sorted([p[0], *_action_key(p[1], p[2], p[3], p[4], p[5]), p[6]] for p in answer["pending"])
+    return {"time": answer["time"], "res": answer["res"], "units": sorted(answer["units"]), "pending": pending}
+
+
+class SearchSession:
+    """One warm JVM running the ``SearchBench`` harness (see its header for the commands)."""
+
+    def __init__(self) -> None:
+        cmd = javaref.java_command("SearchBench", harness=("SearchBench",))
+        self._proc = subprocess.Popen(
+            cmd, cwd=ROOT, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
+        )
+
+    def request(self, *words: object) -> dict:
+        proc = self._proc
+        proc.stdin.write(" ".join(str(w) for w in words) + "\n")
+        proc.stdin.flush()
+        line = proc.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the Java search harness stopped answering (status {proc.poll()})")
+        answer = json.loads(line)
+        if "error" in answer:
+            raise RuntimeError(f"Java search harness: {answer['error']}")
+        return answer
+
+    def close(self) -> None:
+        if self._proc.poll() is None:
+            try:
+                self._proc.stdin.write("quit\n")
+                self._proc.stdin.flush()
+                self._proc.wait(timeout=10)
+            except (OSError, subprocess.TimeoutExpired):
+                self._proc.kill()
+                self._proc.wait()
+
+
+def ours(gs, algo: str, calls: int, iterations: int | None, seed0: int) -> dict:
+    """``calls`` decisions of a fresh search for player 0 on ``gs``: playouts, CPU and wall nanoseconds."""
+    playouts = cpu = wall = 0
+    for i in range(calls):
+        if iterations is None:
+            search = SEARCHES[algo](seed=seed0 + i)
+        else:
+            search = SEARCHES[algo](time_budget=None, iterations=iterations, seed=seed0 + i)
+        view = View(gs, 0)
+        search.reset(0, view)
+        c0, t0 = time.process_time_ns(), time.perf_counter_ns()
+        search.act(view)
+        cpu += time.process_time_ns() - c0
+        wall += time.perf_counter_ns() - t0
+        playouts += search.last.iterations
+    return {"calls": calls, "playouts": playouts, "cpu_ns": cpu, "ns": wall}
+
+
+def rate(r: dict, key: str) -> float:
+    return r["playouts"] / (r[key] / 1e9) if r[key] else float("nan")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--iterations", type=int, default=100, help="playouts per decision (default 100)")
+    ap.add_argument("--calls", type=int, default=3, help="decisions per side per round (default 3)")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3)")
+    ap.add_argument("--warmup", type=int, default=20, help="Java decisions before timing, per state (default 20)")
+    ap.add_argument("--algo", nargs="+", default=["NaiveMCTS", "MonteCarlo"], choices=sorted(SEARCHES))
+    ap.add_argument("--timed", type=int, default=3, help="decisions with the 100 ms budget per side (0: none)")
+    ap.add_argument("--no-java", action="store_true", help="our side only")
+    args = ap.parse_args(argv)
+    java = None
+    if not args.no_java:
+        reason = javaref.unavailable_reason()
+        if reason:
+            print(f"Java unavailable: {reason}", file=sys.stderr)
+            return 2
+        java = SearchSession()
+    print(
+        f"machine: {platform.machine()} {platform.system()}, {os.cpu_count()} CPUs, Python {platform.python_version()}"
+    )
+    print(f"load average at start: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    try:
+        for map_name, cycle, bot in STATES:
+            gs = reach(map_name, cycle, bot)
+            same = "-"
+            if java is not None:
+                answer = java.request("state", MAPS / map_name, cycle, JAVA_BOTS[bot])
+                same = "yes" if describe_java(answer) == describe(gs) else "NO"
+            idle = len(gs.idle_units(0))
+            print(
+                f"\nstate {map_name} cycle {gs.time} ({bot} both sides): {len(gs.units)} units, "
+                f"{idle} idle for player 0; same state on both sides: {same}"
+            )
+            for algo in args.algo:
+                if java is not None:
+                    java.request("search", algo, args.iterations, args.warmup)
+                mine = {"playouts": 0, "cpu_ns": 0, "ns": 0}
+                theirs = {"playouts": 0, "cpu_ns": 0, "ns": 0}
+                for r in range(args.rounds):
+                    if java is not None:
+                        a = java.request("search", algo, args.iterations, args.calls)
+                        for k in theirs:
+                            theirs[k] += a[k]
+                    b = ours(gs, algo, args.calls, args.iterations, 1000 * r)
+                    for k in mine:
+                        mine[k] += b[k]
+                decisions = args.rounds * args.calls
+                line = (
+                    f"  {algo:<10} {args.iterations} playouts x {decisions} decisions: "
+                    f"ours {rate(mine, 'cpu_ns'):8.1f} playouts/s (wall {rate(mine, 'ns'):8.1f})"
+                )
+                if java is not None:
+                    line += (
+                        f" | Java {rate(theirs, 'cpu_ns'):8.1f} playouts/s (wall {rate(theirs, 'ns'):8.1f})"
+                        f" | ratio {rate(mine, 'cpu_ns') / rate(theirs, 'cpu_ns'):.4f}"
+                        f" (wall {rate(mine, 'ns') / rate(theirs, 'ns'):.4f})"
+                    )
+                print(line, flush=True)
+                if args.timed:
+                    b = ours(gs, algo, args.timed, None, 7)
+                    line = (
+                        f"  {algo:<10} 100 ms per decision x {args.timed}: ours {b['playouts'] / args.timed:.1f} "
+                        f"playouts/decision ({b['ns'] / args.timed / 1e6:.1f} ms wall)"
+                    )
+                    if java is not None:
+                        a = java.request("timed", algo, args.timed)
+                        line += (
+                            f" | Java {a['playouts'] / args.timed:.1f} playouts/decision "
+                            f"({a['ns'] / args.timed / 1e6:.1f} ms wall)"
+                        )
+                    print(line, flush=True)
+    finally:
+        if java is not None:
+            java.close()
+    print(f"\nload average at end: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
