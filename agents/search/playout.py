@@ -27,11 +27,12 @@ policy spec (:func:`beclone.policy.make_policy`) into one of these.
 
 from __future__ import annotations
 
+import math
 import random
 from typing import Protocol, runtime_checkable
 
 from agents.random_ai import BIASED_WEIGHT, REGULAR_WEIGHT
-from beclone.engine.actions import ATTACK, HARVEST, RETURN, UnitAction
+from beclone.engine.actions import ATTACK, HARVEST, MOVE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
 from beclone.engine.legal import WAIT10
 from beclone.engine.view import View
@@ -43,6 +44,9 @@ class PlayoutPolicy(Protocol):
     def begin(self, gs: GameState, rng: random.Random) -> None: ...
 
     def actions(self, gs: GameState, player: int) -> list[tuple[int, UnitAction]]: ...
+
+
+_BIASED = tuple(t in (ATTACK, HARVEST, RETURN) for t in range(6))  # by action type
 
 
 class RandomBiasedPlayout:
@@ -72,21 +76,32 @@ class RandomBiasedPlayout:
         out = []
         for u in idle:
             choices = legal(u)
-            biased = 0
-            for a in choices:
-                t = a.type
-                if t == ATTACK or t == HARVEST or t == RETURN:
-                    biased += 1
-            x = draw() * (biased * BIASED_WEIGHT + (len(choices) - biased) * REGULAR_WEIGHT)
-            acc = 0.0
-            pick = choices[-1]
-            for a in choices:
-                t = a.type
-                acc += BIASED_WEIGHT if (t == ATTACK or t == HARVEST or t == RETURN) else REGULAR_WEIGHT
-                if acc >= x:
-                    pick = a
-                    break
-            cell, cost = usage(u, pick)
+            n = len(choices)
+            # the legal list puts attacks, harvests and returns (the biased ones) first
+            b = 0
+            while _BIASED[choices[b].type]:
+                b += 1
+            top = BIASED_WEIGHT * b
+            x = draw() * (top + REGULAR_WEIGHT * (n - b))
+            # the first index whose cumulative weight reaches x (RandomBiasedAI's scan, by arithmetic)
+            if x <= top:
+                i = max(math.ceil(x / BIASED_WEIGHT) - 1, 0)
+                while BIASED_WEIGHT * (i + 1) < x:
+                    i += 1
+                while i > 0 and BIASED_WEIGHT * i >= x:
+                    i -= 1
+            else:
+                i = min(b + max(math.ceil((x - top) / REGULAR_WEIGHT) - 1, 0), n - 1)
+                while i < n - 1 and top + REGULAR_WEIGHT * (i + 1 - b) < x:
+                    i += 1
+                while i > b and top + REGULAR_WEIGHT * (i - b) >= x:
+                    i -= 1
+            pick = choices[i]
+            t = pick.type
+            if t == MOVE or t == PRODUCE:
+                cell, cost = usage(u, pick)
+            else:
+                cell, cost = None, 0
             if ledger.try_admit(cell, cost, player, money):
                 out.append((u.id, pick))
             else:

@@ -17,13 +17,23 @@ from beclone.engine.maps import load_map
 from beclone.engine.serialize import state_json
 from beclone.engine.view import View
 from beclone.policy import make_policy
+from tests.engine.pictures import game
 
 MAP16 = "16x16/basesWorkers16x16.xml"
 
 
+# a melee: attacks, harvests and returns (weight 5) beside moves, productions and waits
+MELEE = """
+$9 W0 .  R1 .  .
+B0 L0 W1 .  H1 B1
+.  W0 .  L1 .  $9
+"""
+
+
+@pytest.mark.parametrize("board", ["map", "melee"])
 @pytest.mark.parametrize(("playout_cls", "bot_cls"), [(RandomBiasedPlayout, RandomBiasedAI), (RandomPlayout, RandomAI)])
-def test_same_draws_as_the_bot(playout_cls, bot_cls):
-    a = load_map(MAP16).new_game(seed=2)
+def test_same_draws_as_the_bot(playout_cls, bot_cls, board):
+    a = load_map(MAP16).new_game(seed=2) if board == "map" else game(MELEE, res=(6, 6))
     b = a.clone()
     playout = playout_cls()
     playout.begin(a, random.Random(9))
@@ -43,7 +53,7 @@ def test_same_draws_as_the_bot(playout_cls, bot_cls):
         if over:
             break
     assert state_json(a) == state_json(b)
-    assert commands > 100
+    assert commands > 30
 
 
 def test_any_policy_plays_out_deterministically():
