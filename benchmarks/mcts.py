@@ -2,6 +2,7 @@
 
     python benchmarks/mcts.py [--iterations 100] [--calls 3] [--rounds 3] [--warmup 20]
                               [--algo NaiveMCTS MonteCarlo] [--timed 3] [--no-java]
+                              [--games 0] [--game-iterations 20] [--opponents RandomBiased WorkerRush]
 
 Each state is reached on both engines the same way: the map with unit IDs from
 0, a deterministic bot (WorkerRush) for both players, until the first cycle at
@@ -22,6 +23,14 @@ side also makes N decisions with the default 100 ms time budget and the
 playouts each fitted in are printed (MonteCarlo: ``max_actions`` 100 on both
 sides, the parameter microRTS lists; its one-argument constructor keeps every
 combination instead).
+
+With ``--games N`` each side then plays N games of each search (player 0,
+``--game-iterations`` playouts per decision, no time budget, so that machine
+load cannot change the games) against each of ``--opponents`` (player 1) on
+``--game-map``, to compare the strength of the two implementations: wins,
+draws and losses, and how many distinct games they were (ours: distinct final
+states of seeds 0..N-1; Java, unseeded: distinct (winner, length) pairs, a
+lower bound).
 
 Each decision draws its own random numbers (Java's generators are unseeded,
 ours seeded per call), so the playouts are different games of the same kind
@@ -45,6 +54,7 @@ if __package__ in (None, ""):
 from agents.search import MonteCarlo, NaiveMCTS
 from beclone.engine.actions import ATTACK, PRODUCE
 from beclone.engine.maps import load_map
+from beclone.engine.serialize import state_json
 from beclone.engine.view import View
 from beclone.match import Match
 from beclone.policy import make_policy
@@ -57,7 +67,12 @@ STATES = [
     ("8x8/basesWorkers8x8.xml", 100, "WorkerRush"),
     ("16x16/basesWorkers16x16.xml", 200, "WorkerRush"),
 ]
-JAVA_BOTS = {"WorkerRush": "ai.abstraction.WorkerRush", "LightRush": "ai.abstraction.LightRush"}
+JAVA_BOTS = {
+    "WorkerRush": "ai.abstraction.WorkerRush",
+    "LightRush": "ai.abstraction.LightRush",
+    "RandomBiased": "ai.RandomBiasedAI",
+    "Random": "ai.RandomAI",
+}
 SEARCHES = {"NaiveMCTS": NaiveMCTS, "MonteCarlo": MonteCarlo}
 
 
@@ -146,6 +161,48 @@ def rate(r: dict, key: str) -> float:
     return r["playouts"] / (r[key] / 1e9) if r[key] else float("nan")
 
 
+def tally(results: list[tuple[int, int]]) -> str:
+    wins = sum(1 for w, _ in results if w == 0)
+    losses = sum(1 for w, _ in results if w == 1)
+    return f"{wins} won, {len(results) - wins - losses} drawn, {losses} lost"
+
+
+def strength(java, args) -> None:
+    """Games of each search against each opponent on both sides (see the module docstring)."""
+    print(
+        f"\ngames on {args.game_map}, {args.game_iterations} playouts per decision, no time budget, "
+        f"cycle limit {args.max_cycles}"
+    )
+    for algo in args.algo:
+        for opp in args.opponents:
+            results, finals = [], set()
+            t0 = time.perf_counter()
+            for seed in range(args.games):
+                search = SEARCHES[algo](time_budget=None, iterations=args.game_iterations, seed=seed)
+                m = Match(load_map(args.game_map), (search, make_policy(opp)), max_cycles=args.max_cycles, seed=seed)
+                r = m.play()
+                results.append((r.winner, r.cycles))
+                finals.add(state_json(m.gs))
+            line = (
+                f"  {algo:<10} vs {opp:<12} ours: {tally(results)} ({len(finals)} distinct games, "
+                f"{time.perf_counter() - t0:.0f} s)"
+            )
+            if java is not None:
+                t0 = time.perf_counter()
+                a = java.request(
+                    "games",
+                    algo,
+                    args.game_iterations,
+                    JAVA_BOTS[opp],
+                    MAPS / args.game_map,
+                    args.games,
+                    args.max_cycles,
+                )
+                jr = [tuple(x) for x in a["results"]]
+                line += f" | Java: {tally(jr)} ({len(set(jr))}+ distinct, {time.perf_counter() - t0:.0f} s)"
+            print(line, flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--iterations", type=int, default=100, help="playouts per decision (default 100)")
@@ -155,6 +212,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--algo", nargs="+", default=["NaiveMCTS", "MonteCarlo"], choices=sorted(SEARCHES))
     ap.add_argument("--timed", type=int, default=3, help="decisions with the 100 ms budget per side (0: none)")
     ap.add_argument("--no-java", action="store_true", help="our side only")
+    ap.add_argument("--games", type=int, default=0, help="games per search and opponent per side (default 0)")
+    ap.add_argument("--game-iterations", type=int, default=20, help="playouts per decision in the games")
+    ap.add_argument("--opponents", nargs="+", default=["RandomBiased", "WorkerRush"], choices=sorted(JAVA_BOTS))
+    ap.add_argument("--game-map", default="8x8/basesWorkers8x8.xml")
+    ap.add_argument("--max-cycles", type=int, default=3000, help="cycle limit of the games (default 3000)")
+    ap.add_argument("--no-playouts", action="store_true", help="skip the playout timing (games only)")
     args = ap.parse_args(argv)
     java = None
     if not args.no_java:
@@ -168,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(f"load average at start: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
     try:
-        for map_name, cycle, bot in STATES:
+        for map_name, cycle, bot in [] if args.no_playouts else STATES:
             gs = reach(map_name, cycle, bot)
             same = "-"
             if java is not None:
@@ -217,6 +280,8 @@ def main(argv: list[str] | None = None) -> int:
                             f"({a['ns'] / args.timed / 1e6:.1f} ms wall)"
                         )
                     print(line, flush=True)
+        if args.games:
+            strength(java, args)
     finally:
         if java is not None:
             java.close()

@@ -17,6 +17,10 @@
 //   timed ALGO CALLS
 //       CALLS decisions of ALGO with microRTS's defaults (100 ms, no iteration budget).
 //       -> {"calls":n,"playouts":total,"ns":wall,"cpu_ns":main-thread CPU}
+//   games ALGO ITERATIONS OPPONENT MAP GAMES MAX_CYCLES
+//       GAMES games of ALGO (as in search, ITERATIONS playouts per decision) as player 0 against OPPONENT (a
+//       class name, built with its UnitTypeTable constructor) as player 1 on MAP, with the loop of rts.Game,
+//       until game over or MAX_CYCLES. -> {"games":n,"results":[[winner,cycles],...]}
 //   quit
 // Errors are answered as {"error":"..."} and the server goes on.
 import ai.RandomBiasedAI;
@@ -110,6 +114,32 @@ public class SearchBench {
         return "{\"calls\":" + calls + ",\"playouts\":" + playouts + ",\"ns\":" + ns + ",\"cpu_ns\":" + cpu + "}";
     }
 
+    static String games(String[] w) throws Exception {
+        String algo = w[1], opponent = w[3], map = w[4];
+        int iterations = Integer.parseInt(w[2]), games = Integer.parseInt(w[5]), maxCycles = Integer.parseInt(w[6]);
+        Class<?> c = Class.forName(opponent);
+        StringBuilder results = new StringBuilder();
+        for (int g = 0; g < games; g++) {
+            Unit.next_ID = 0;
+            GameState gs = new GameState(PhysicalGameState.load(map, UTT), UTT);
+            AI a0 = build(algo, -1, iterations);
+            AI a1 = (AI) c.getConstructor(UnitTypeTable.class).newInstance(UTT);
+            a0.reset();
+            a1.reset();
+            boolean over;
+            do {
+                PlayerAction pa0 = a0.getAction(0, gs);
+                PlayerAction pa1 = a1.getAction(1, gs);
+                gs.issueSafe(pa0);
+                gs.issueSafe(pa1);
+                over = gs.cycle();
+            } while (!over && gs.getTime() < maxCycles);
+            if (g > 0) results.append(',');
+            results.append('[').append(gs.winner()).append(',').append(gs.getTime()).append(']');
+        }
+        return "{\"games\":" + games + ",\"results\":[" + results + "]}";
+    }
+
     public static void main(String[] args) throws Exception {
         BufferedReader in = new BufferedReader(new InputStreamReader(System.in));
         String line;
@@ -123,6 +153,7 @@ public class SearchBench {
                 else if (w[0].equals("search"))
                     out = decide(w[1], -1, Integer.parseInt(w[2]), Integer.parseInt(w[3]));
                 else if (w[0].equals("timed")) out = decide(w[1], 100, -1, Integer.parseInt(w[2]));
+                else if (w[0].equals("games")) out = games(w);
                 else out = "{\"error\":\"unknown command " + w[0] + "\"}";
             } catch (Exception e) {
                 out = "{\"error\":\"" + e.toString().replace("\\", "\\\\").replace("\"", "'") + "\"}";
