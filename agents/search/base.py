@@ -21,8 +21,10 @@ seed gives the same decisions, on any machine. A time budget makes the count
 depend on the machine's speed. The reference checks the clock after each
 iteration and stops once the budget is used up, so it may overrun it by up to
 one iteration; :meth:`Budget.spent` instead stops when the next iteration,
-at the mean iteration time so far, would end past the budget. At least one
-iteration always runs.
+at the mean iteration time so far, would end past the budget, and a playout
+still running when the budget ends is cut short there and left out of the
+statistics, so that one long iteration cannot overrun the budget either. At
+least one iteration is started.
 
 Fog
 ---
@@ -90,6 +92,11 @@ class Budget:
     def elapsed(self) -> float:
         return time.perf_counter() - self._start
 
+    @property
+    def deadline(self) -> float | None:
+        """The ``time.perf_counter()`` value at which the time budget ends; None without one."""
+        return self._deadline if self.seconds is not None else None
+
 
 @dataclass
 class SearchStats:
@@ -137,17 +144,22 @@ class SearchPolicy(Policy):
     def act(self, view: View) -> PlayerAction:
         if not view.idle_units():
             return []
+        self.budget.start()
         gs = search_state(view)
         if gs.gameover() and not view.gameover():
             # under fog with no enemy in sight: nothing to weigh, play the playout policy's move
             self.playout.begin(gs, self.rng)
             return list(self.playout.actions(gs, view.player))
-        self.budget.start()
         pa = self.search(gs, view.player)
         self.last = SearchStats(1, self.budget.count, self.budget.elapsed())
         self.total.add(self.last)
         return pa
 
     def search(self, gs: GameState, player: int) -> PlayerAction:
-        """The player action to play in ``gs``, a copy the search owns; ``self.budget`` is started."""
+        """The player action to play in ``gs``, a copy the search owns; ``self.budget`` is started.
+
+        A search that respects the time budget checks ``self.budget.spent()``
+        after each iteration and passes ``self.budget.deadline`` to
+        :func:`~agents.search.forward.play_out`, dropping a playout cut short.
+        """
         raise NotImplementedError

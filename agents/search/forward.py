@@ -17,6 +17,8 @@ cycling through them one by one.
 
 from __future__ import annotations
 
+import time
+
 from agents.search.playout import PlayoutPolicy
 from beclone.engine.game import GameState
 from beclone.engine.view import View
@@ -44,13 +46,17 @@ def advance_to_decision(gs: GameState) -> bool:
     return False
 
 
-def play_out(gs: GameState, playout: PlayoutPolicy, until: int) -> bool:
+def play_out(gs: GameState, playout: PlayoutPolicy, until: int, deadline: float | None = None) -> bool:
     """Play ``gs`` forward with ``playout`` for both players until cycle ``until`` or game over; whether it is over.
 
     Each cycle, a player with an idle unit is asked for its actions (player 0
     first, then player 1, who sees player 0's new reservations), they are
     issued, and the cycle runs. At least one cycle runs, as in the reference.
+    With ``deadline`` (a ``time.perf_counter()`` value) the playout also stops
+    after the first cycle that ends past it; the caller sees that it was cut
+    short by ``gs.time < until`` on a game that is not over.
     """
+    clock = time.perf_counter
     issue = gs.issue
     idle = gs.idle_count
     actions = playout.actions
@@ -66,5 +72,5 @@ def play_out(gs: GameState, playout: PlayoutPolicy, until: int) -> bool:
                 issue(1, pa)
         if not (idle(0) or idle(1)) and gs.time < stop:
             gs.skip_quiet_cycles(stop)
-        if gs.cycle() or gs.time >= until:
+        if gs.cycle() or gs.time >= until or (deadline is not None and clock() > deadline):
             return gs.gameover()

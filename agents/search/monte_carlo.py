@@ -89,6 +89,7 @@ class MonteCarlo(SearchPolicy):
         evaluate = self.evaluation.evaluate
         lookahead = self.lookahead
         budget = self.budget
+        deadline = budget.deadline
         run = 0
         while True:
             i = run % n
@@ -96,17 +97,18 @@ class MonteCarlo(SearchPolicy):
             g.issue(player, cands[i])
             t0 = g.time
             playout.begin(g, rng)
-            play_out(g, playout, t0 + lookahead)
+            if not play_out(g, playout, t0 + lookahead, deadline) and g.time < t0 + lookahead:
+                break  # cut short by the time budget
             values[i] += evaluate(player, 1 - player, g) * DISCOUNT ** ((g.time - t0) / 10.0)
             counts[i] += 1
             run += 1
             if budget.spent():
                 break
-        best = -1
-        bm = 0.0
+        best = 0  # with no playout finished, the first candidate
+        bm = None
         for i in range(n):
             if counts[i]:
                 m = values[i] / counts[i]
-                if best < 0 or m > bm:
+                if bm is None or m > bm:
                     best, bm = i, m
         return list(cands[best])

@@ -177,16 +177,27 @@ class NaiveMCTS(SearchPolicy):
         lookahead = self.lookahead
         opponent = 1 - player
         budget = self.budget
+        deadline = budget.deadline
         while True:
             leaf = self._select(root, player)
             g = leaf.gs.clone()
             playout.begin(g, rng)
-            play_out(g, playout, g.time + lookahead)
+            until = g.time + lookahead
+            if not play_out(g, playout, until, deadline) and g.time < until:
+                break  # cut short by the time budget
             value = evaluate(player, opponent, g) * DISCOUNT ** ((g.time - t0) / 10.0)
             self._backup(leaf, value)
             if budget.spent():
                 break
         return self.best(root)
+
+    def clone(self) -> NaiveMCTS:
+        """A fresh copy for another game (without the last decision's tree)."""
+        tree, self.tree = self.tree, None
+        try:
+            return super().clone()
+        finally:
+            self.tree = tree
 
     @staticmethod
     def best(root: Node) -> PlayerAction:

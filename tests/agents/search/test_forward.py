@@ -67,3 +67,17 @@ def test_play_out_ends_at_game_over():
     pol.begin(gs, random.Random(0))  # attacks weigh 5: someone dies soon
     assert play_out(gs, pol, 10_000)
     assert gs.gameover() and gs.time < 10_000
+
+
+def test_play_out_stops_after_the_deadline():
+    import time
+
+    gs = load_map("16x16/basesWorkers16x16.xml").new_game(seed=0)
+    pol = RandomBiasedPlayout()
+    pol.begin(gs, random.Random(0))
+    assert not play_out(gs, pol, 100_000, deadline=time.perf_counter() - 1)
+    assert gs.time == 10  # one step: the first moves finish at cycle 10 (the quiet cycles before are skipped)
+    t0 = time.perf_counter()
+    over = play_out(gs, pol, 100_000, deadline=t0 + 0.02)
+    assert not over and gs.time < 100_000
+    assert time.perf_counter() - t0 < 0.02 + 0.05
