@@ -118,8 +118,10 @@ def test_beats_idle_and_random_on_8x8_with_a_small_budget(opponent, seed):
 @pytest.mark.parametrize("opponent", ["Idle", "Random"])
 def test_beats_idle_and_random_on_8x8_over_seeds(opponent):
     results = [
-        play_match(MAP8, NaiveMCTS(time_budget=None, iterations=10, seed=s), make_policy(opponent), seed=s)
-        for s in range(5)
+        play_match(
+            MAP8, NaiveMCTS(time_budget=None, iterations=10, lookahead=30, seed=s), make_policy(opponent), seed=s
+        )
+        for s in range(6)
     ]
     assert all((r.winner, r.reason) == (0, "elimination") for r in results), results
 
