@@ -11,9 +11,11 @@ Budgets (microRTS's ``AIWithComputationBudget``)
 ------------------------------------------------
 
 ``time_budget``
-    seconds per decision (default 0.1, microRTS's 100 ms), or None for no limit;
+    seconds per decision (default 0.1, microRTS's 100 ms); None, 0 or less for
+    no limit (a configuration file without a null can write 0);
 ``iterations``
-    iterations (playouts) per decision, or None for no limit.
+    iterations (playouts) per decision; None, 0 or less (microRTS's -1) for no
+    limit.
 
 At least one must be set; the search stops at whichever comes first. With an
 iteration budget and no time budget the search is deterministic: the same
@@ -61,14 +63,17 @@ class Budget:
     __slots__ = ("seconds", "iterations", "count", "_start", "_deadline")
 
     def __init__(self, seconds: float | None, iterations: int | None):
-        if seconds is None and iterations is None:
-            raise ValueError("a search needs a time budget (seconds), an iteration budget, or both; both are None")
-        if seconds is not None and not (isinstance(seconds, int | float) and seconds > 0):
-            raise ValueError(f"time_budget must be a positive number of seconds or None, not {seconds!r}")
-        if iterations is not None and not (isinstance(iterations, int) and iterations >= 1):
-            raise ValueError(f"iterations must be a positive integer or None, not {iterations!r}")
-        self.seconds = seconds
-        self.iterations = iterations
+        if seconds is not None and (isinstance(seconds, bool) or not isinstance(seconds, int | float)):
+            raise ValueError(f"time_budget must be a number of seconds (0 or less, or None: no limit), not {seconds!r}")
+        if iterations is not None and (isinstance(iterations, bool) or not isinstance(iterations, int)):
+            raise ValueError(f"iterations must be an integer (0 or less, or None: no limit), not {iterations!r}")
+        self.seconds = seconds if seconds is not None and seconds > 0 else None
+        self.iterations = iterations if iterations is not None and iterations > 0 else None
+        if self.seconds is None and self.iterations is None:
+            raise ValueError(
+                f"a search needs a time budget or an iteration budget, or both; neither is set "
+                f"(time_budget={seconds!r}, iterations={iterations!r})"
+            )
         self.count = 0
         self._start = 0.0
         self._deadline = 0.0

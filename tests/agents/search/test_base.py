@@ -38,9 +38,23 @@ def test_both_budgets_whichever_first():
     assert not b.spent() and b.spent()
 
 
+def test_zero_or_less_is_no_limit():
+    assert Budget(0, 5).seconds is None and Budget(-1, 5).seconds is None
+    assert Budget(0.2, 0).iterations is None and Budget(0.2, -1).iterations is None
+    b = Budget(0, 2)
+    b.start()
+    assert b.deadline is None and not b.spent() and b.spent()
+
+
 @pytest.mark.parametrize(
     ("seconds", "iterations", "message"),
-    [(None, None, "both are None"), (0, None, "time_budget"), (-1.0, 5, "time_budget"), (None, 2.5, "iterations")],
+    [
+        (None, None, "neither is set"),
+        (0, None, "neither is set"),
+        (-1.0, 0, "neither is set"),
+        (None, 2.5, "iterations must be an integer"),
+        ("fast", 3, "time_budget must be a number"),
+    ],
 )
 def test_bad_budgets(seconds, iterations, message):
     with pytest.raises(ValueError, match=message):

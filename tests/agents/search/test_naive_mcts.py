@@ -189,12 +189,13 @@ def test_under_fog_with_no_enemy_in_sight_it_plays_its_playout_move():
 def test_bad_parameters():
     with pytest.raises(ValueError, match="time budget.*iteration budget"):
         NaiveMCTS(time_budget=None, iterations=None)
+    assert NaiveMCTS(time_budget=0, iterations=100).budget.seconds is None  # as a configuration file writes it
     with pytest.raises(ValueError, match="epsilon_0"):
         NaiveMCTS(epsilon_0=1.5)
     with pytest.raises(ValueError, match="max_depth"):
         NaiveMCTS(max_depth=-1)
     with pytest.raises(ValueError, match="iterations"):
-        NaiveMCTS(iterations=0)
+        NaiveMCTS(iterations=1.5)
 
 
 def test_a_playout_longer_than_the_budget_is_cut_short():
