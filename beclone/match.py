@@ -30,6 +30,15 @@ then ends at cycle 525 instead of 545. The env's runners did that before they
 played through this loop, so their bots could play other games than
 ``beclone play``.)
 
+**Openings.** With ``opening=N`` the first ``N`` cycles of the game are played
+by seeded uniformly random players (:class:`agents.random_ai.RandomAI`) in
+place of the seats' policies, which are asked from cycle ``N`` on. Their seeds
+derive from the game seed (:func:`opening_seed`), so every seed opens its own
+game: deterministic players, who play one game whatever the seed, play one game
+per opening, and the game does not start where games without an opening start
+(evaluation games apart from training games). Seats played by the caller are
+left alone.
+
 **Faults** end the game against the faulty player, as in microRTS's
 tournaments: a policy that raises (``crash``), returns something that is not
 a list of ``(unit_id, UnitAction)`` pairs or, with ``strict``, commands units
@@ -39,12 +48,27 @@ actions, actions for dead or busy units are not faults: the engine handles
 them as the reference does and they are counted per player.
 
 **The game's digest.** Every command that enters the game passes through one
-method, :meth:`Match.record`, with the cycle and the seat; a per-game digest
-of both players' actions belongs there, so that every face gets the same one.
+method, :meth:`Match.record`, with the cycle and the seat, and is folded there
+into an incremental hash (BLAKE2b, 128 bits): the map, the unit-type version
+and the conflict policy, then per cycle in which a seat issued anything the
+cycle, the seat and its ``(unit_id, action)`` list in order (as fixed-width
+integers: cheap enough for the envs' hot path), and at the end
+the final cycle, the winner, the reason, the faulty seat and each player's
+money and totals (harvested, returned, produced, lost, killed, damage dealt),
+so that a game whose random rolls differ under the same commands differs too.
+:attr:`MatchResult.digest` is its hex form. The seed is left out on purpose:
+two games whose players issued the same commands at the same cycles are one
+game whatever their seeds (deterministic bots give the same game for every
+seed), and counting distinct games means counting distinct digests. Cycles in
+which nobody issued anything add nothing, so a game skipped through its quiet
+cycles has the digest of the same game played cycle by cycle, and every face
+(``beclone play``, tournaments, the envs, demonstrations) gets the same one.
 """
 
 from __future__ import annotations
 
+import hashlib
+import struct
 import time as _time
 import traceback
 from collections.abc import Callable
@@ -94,6 +118,8 @@ class MatchResult:
     players: list[PlayerSummary]
     fault_player: int = -1
     fault: str = ""
+    #: the game's digest (see the module docstring): equal digests, the same game
+    digest: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -129,9 +155,31 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
     return out
 
 
+_HEAD = struct.Struct("<qqq").pack
+_COMMAND = struct.Struct("<qqqqqq").pack
+#: unit types as numbers in the digest (other names are written out)
+_TYPE_CODE = {None: 0, "Resource": 1, "Base": 2, "Barracks": 3, "Worker": 4, "Light": 5, "Heavy": 6, "Ranged": 7}
+
+
+def _encode(time: int, seat: int, commands: list) -> bytes:
+    """One seat's commands of one cycle as digest bytes: fixed-width integers, or their text when they are not."""
+    try:
+        return _HEAD(time, seat, len(commands)) + b"".join(
+            [_COMMAND(u, a[0], a[1], a[2], a[3], _TYPE_CODE[a[4]]) for u, a in commands]
+        )
+    except (struct.error, KeyError, TypeError):
+        return f"{time} {seat}:{[(u, *a) for u, a in commands]!r}\n".encode()
+
+
 def player_seed(game_seed: int, player: int) -> int:
     """The seed of ``player``'s view in the game seeded ``game_seed``: the one rule every face uses."""
     return game_seed * 2 + 1 + player
+
+
+def opening_seed(game_seed: int, player: int) -> int:
+    """The seed of ``player``'s random opening in the game seeded ``game_seed`` (apart from the views' seeds)."""
+    h = hashlib.sha256(f"opening {game_seed} {player}".encode()).digest()
+    return int.from_bytes(h[:8], "little") & 0x7FFFFFFFFFFFFFFF
 
 
 class Match:
@@ -160,6 +208,7 @@ class Match:
         on_cycle: Callable[[GameState], None] | None = None,
         names: tuple[str, str] | None = None,
         events: bool = False,
+        opening: int = 0,
     ):
         self.map = load_map(game_map) if isinstance(game_map, str) else game_map
         self.seed = int(seed)
@@ -171,6 +220,22 @@ class Match:
         self.names = names or tuple(policy_name(p) if p is not None else "learner" for p in self.policies)
         self.gs = gs = self.map.new_game(utt, conflicts, self.seed)
         self.views = tuple(View(gs, p, partial, player_seed(self.seed, p)) for p in (0, 1))
+        if isinstance(opening, bool) or not isinstance(opening, int) or opening < 0:
+            raise ValueError(f"opening: expected 0 or more cycles of random play, got {opening!r}")
+        self.opening = opening
+        self._openers: tuple[Any, Any] = (None, None)
+        if opening:
+            from agents.random_ai import RandomAI
+
+            openers = []
+            for p in (0, 1):
+                if self.policies[p] is None:
+                    openers.append(None)
+                    continue
+                opener = RandomAI(seed=opening_seed(self.seed, p))
+                opener.reset(p, self.views[p])
+                openers.append(opener)
+            self._openers = tuple(openers)
         self.events: list | None = [] if events else None
         self._events = events
         self.reports: list[IssueReport | None] = [None, None]
@@ -183,6 +248,8 @@ class Match:
         self._dec_sum = [0.0, 0.0]
         self._dec_max = [0.0, 0.0]
         self._writer = TraceWriter(trace) if trace else None
+        self._hash = hashlib.blake2b(digest_size=16)
+        self._hash.update(f"{self.map.name}|utt {utt}|conflicts {conflicts}\n".encode())
         watched = self._writer is not None or on_cycle is not None
         self._jump = not watched and all(
             p is not None and bool(getattr(p, "acts_only_when_idle", False)) for p in self.policies
@@ -225,6 +292,8 @@ class Match:
 
     def record(self, seat: int, commands: list) -> None:
         """Every command entering the game passes here, once, before it is issued (see the module doc)."""
+        if commands:
+            self._hash.update(_encode(self.gs.time, seat, commands))
         if self._writer:
             self._writer.actions(self.gs.time, seat, commands)
 
@@ -249,6 +318,12 @@ class Match:
         try:
             if self._jump and gs.idle_count(0) == 0 and gs.idle_count(1) == 0:
                 gs.skip_quiet_cycles(self.max_cycles - 1)
+            if gs.time < self.opening:
+                o0, o1 = self._openers
+                if o0 is not None and not isinstance(c0, list):
+                    c0 = o0.act(self.views[0])
+                if o1 is not None and not isinstance(c1, list):
+                    c1 = o1.act(self.views[1])
             if p0 is not None and not isinstance(c0, list):
                 c0 = self.decide(0)
             if p1 is not None and not isinstance(c1, list):
@@ -306,6 +381,21 @@ class Match:
             self._end(None)
 
     # ---------------------------------------------------------------- result
+    def digest(self) -> str:
+        """The game's digest so far, closed by how it stands now (see the module docstring)."""
+        gs = self.gs
+        fault = self.fault
+        if fault is not None:
+            end = f"end {gs.time} winner {1 - fault.player} {fault.reason} fault {fault.player}"
+        else:
+            end = f"end {gs.time} winner {gs.winner()} {'elimination' if gs.gameover() else 'time_limit'} fault -1"
+        for p in (0, 1):
+            st = gs.stats[p]
+            end += f" | {gs.res[p]} {st.harvested} {st.returned} {st.produced} {st.lost} {st.killed} {st.damage_dealt}"
+        h = self._hash.copy()
+        h.update(end.encode())
+        return h.hexdigest()
+
     def result(self) -> MatchResult:
         """The game's result (a game not over yet reads as at the cycle limit)."""
         gs = self.gs
@@ -344,6 +434,7 @@ class Match:
             players=players,
             fault_player=fault.player if fault else -1,
             fault=fault.message if fault else "",
+            digest=self.digest(),
         )
 
 
@@ -362,6 +453,7 @@ def play_match(
     trace: str | None = None,
     on_cycle: Callable[[GameState], None] | None = None,
     names: tuple[str, str] | None = None,
+    opening: int = 0,
 ) -> MatchResult:
     """Play one game between two policies and return its result (a :class:`Match` played to its end)."""
     names = names or (policy_name(p0), policy_name(p1))
@@ -378,6 +470,7 @@ def play_match(
         trace=trace,
         on_cycle=on_cycle,
         names=names,
+        opening=opening,
     )
     try:
         return match.play()
