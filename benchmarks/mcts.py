@@ -66,6 +66,7 @@ MAPS = ROOT / "maps"
 STATES = [
     ("8x8/basesWorkers8x8.xml", 100, "WorkerRush"),
     ("16x16/basesWorkers16x16.xml", 200, "WorkerRush"),
+    ("BWDistantResources32x32.xml", 400, "WorkerRush"),
 ]
 JAVA_BOTS = {
     "WorkerRush": "ai.abstraction.WorkerRush",
