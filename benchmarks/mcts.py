@@ -3,6 +3,7 @@
     python benchmarks/mcts.py [--iterations 100] [--calls 3] [--rounds 3] [--warmup 20]
                               [--algo NaiveMCTS MonteCarlo] [--timed 3] [--no-java]
                               [--games 0] [--game-iterations 20] [--opponents RandomBiased WorkerRush]
+                              [--decisions 0] [--no-playouts] [--states MAP ...]
 
 Each state is reached on both engines the same way: the map with unit IDs from
 0, a deterministic bot (WorkerRush) for both players, until the first cycle at
@@ -23,6 +24,13 @@ side also makes N decisions with the default 100 ms time budget and the
 playouts each fitted in are printed (MonteCarlo: ``max_actions`` 100 on both
 sides, the parameter microRTS lists; its one-argument constructor keeps every
 combination instead).
+
+With ``--decisions N`` each side also makes N decisions of ``--iterations``
+playouts on each state and compares the actions chosen, unit by unit: the
+total variation distance between the two sides' empirical distributions of a
+unit's action, averaged over the units, beside the same distance between the
+two halves of each side's own decisions and between half samples of the two
+sides (what sampling noise alone gives at half the sample size).
 
 With ``--games N`` each side then plays N games of each search (player 0,
 ``--game-iterations`` playouts per decision, no time budget, so that machine
@@ -162,6 +170,82 @@ def rate(r: dict, key: str) -> float:
     return r["playouts"] / (r[key] / 1e9) if r[key] else float("nan")
 
 
+def tv(a: list, b: list) -> float:
+    """Total variation distance between two samples' empirical distributions."""
+    keys = set(a) | set(b)
+    return 0.5 * sum(abs(a.count(k) / len(a) - b.count(k) / len(b)) for k in keys)
+
+
+def unit_tv(a: list[dict], b: list[dict]) -> float:
+    """The mean over units of the distance between the two samples of that unit's chosen action."""
+    units = sorted(set().union(*a, *b))
+    return sum(tv([d.get(u) for d in a], [d.get(u) for d in b]) for u in units) / len(units)
+
+
+def decisions(java, gs, algo: str, args) -> None:
+    """The unit actions each side chooses on ``gs`` (see the module docstring)."""
+    mine = []
+    for i in range(args.decisions):
+        search = SEARCHES[algo](time_budget=None, iterations=args.iterations, seed=10_000 + i)
+        view = View(gs, 0)
+        search.reset(0, view)
+        pa = search.act(view)
+        mine.append({uid: _action_key(a.type, a.parameter, a.x, a.y, a.unit_type) for uid, a in pa})
+    h = len(mine) // 2
+    line = f"  {algo:<10} {args.decisions} decisions of {args.iterations} playouts, per unit: "
+    if java is None:
+        print(line + f"halves of ours apart by {unit_tv(mine[:h], mine[h:]):.3f}")
+        return
+    answer = java.request("choose", algo, args.iterations, args.decisions)
+    theirs = [{u[0]: _action_key(u[1], u[2], u[3], u[4], u[5]) for u in pa} for pa in answer["actions"]]
+    print(
+        line + f"ours and Java apart by {unit_tv(mine, theirs):.3f}; sampling noise: halves of ours "
+        f"{unit_tv(mine[:h], mine[h:]):.3f}, halves of Java {unit_tv(theirs[:h], theirs[h:]):.3f}, "
+        f"ours vs Java at half the sample {unit_tv(mine[:h], theirs[h:]):.3f}",
+        flush=True,
+    )
+
+
+def timing(java, gs, algo: str, args) -> None:
+    """Playouts per second of both sides, rounds alternating (see the module docstring)."""
+    if java is not None:
+        java.request("search", algo, args.iterations, args.warmup)
+    mine = {"playouts": 0, "cpu_ns": 0, "ns": 0}
+    theirs = {"playouts": 0, "cpu_ns": 0, "ns": 0}
+    for r in range(args.rounds):
+        if java is not None:
+            a = java.request("search", algo, args.iterations, args.calls)
+            for k in theirs:
+                theirs[k] += a[k]
+        b = ours(gs, algo, args.calls, args.iterations, 1000 * r)
+        for k in mine:
+            mine[k] += b[k]
+    line = (
+        f"  {algo:<10} {args.iterations} playouts x {args.rounds * args.calls} decisions: "
+        f"ours {rate(mine, 'cpu_ns'):8.1f} playouts/s (wall {rate(mine, 'ns'):8.1f})"
+    )
+    if java is not None:
+        line += (
+            f" | Java {rate(theirs, 'cpu_ns'):8.1f} playouts/s (wall {rate(theirs, 'ns'):8.1f})"
+            f" | ratio {rate(mine, 'cpu_ns') / rate(theirs, 'cpu_ns'):.4f}"
+            f" (wall {rate(mine, 'ns') / rate(theirs, 'ns'):.4f})"
+        )
+    print(line, flush=True)
+
+
+def timed(java, gs, algo: str, args) -> None:
+    """Playouts that fit in microRTS's default 100 ms decision, both sides."""
+    b = ours(gs, algo, args.timed, None, 7)
+    line = (
+        f"  {algo:<10} 100 ms per decision x {args.timed}: ours {b['playouts'] / args.timed:.1f} "
+        f"playouts/decision ({b['ns'] / args.timed / 1e6:.1f} ms wall)"
+    )
+    if java is not None:
+        a = java.request("timed", algo, args.timed)
+        line += f" | Java {a['playouts'] / args.timed:.1f} playouts/decision ({a['ns'] / args.timed / 1e6:.1f} ms wall)"
+    print(line, flush=True)
+
+
 def tally(results: list[tuple[int, int]]) -> str:
     wins = sum(1 for w, _ in results if w == 0)
     losses = sum(1 for w, _ in results if w == 1)
@@ -208,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--iterations", type=int, default=100, help="playouts per decision (default 100)")
     ap.add_argument("--calls", type=int, default=3, help="decisions per side per round (default 3)")
-    ap.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3)")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3; 0: no playout timing)")
     ap.add_argument("--warmup", type=int, default=20, help="Java decisions before timing, per state (default 20)")
     ap.add_argument("--algo", nargs="+", default=["NaiveMCTS", "MonteCarlo"], choices=sorted(SEARCHES))
     ap.add_argument("--timed", type=int, default=3, help="decisions with the 100 ms budget per side (0: none)")
@@ -218,7 +302,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--opponents", nargs="+", default=["RandomBiased", "WorkerRush"], choices=sorted(JAVA_BOTS))
     ap.add_argument("--game-map", default="8x8/basesWorkers8x8.xml")
     ap.add_argument("--max-cycles", type=int, default=3000, help="cycle limit of the games (default 3000)")
-    ap.add_argument("--no-playouts", action="store_true", help="skip the playout timing (games only)")
+    ap.add_argument("--no-playouts", action="store_true", help="skip the states (playouts and decisions)")
+    ap.add_argument("--states", nargs="+", default=[m for m, _, _ in STATES], choices=[m for m, _, _ in STATES])
+    ap.add_argument("--decisions", type=int, default=0, help="decisions per side and state compared (default 0)")
     args = ap.parse_args(argv)
     java = None
     if not args.no_java:
@@ -232,7 +318,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(f"load average at start: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
     try:
-        for map_name, cycle, bot in [] if args.no_playouts else STATES:
+        for map_name, cycle, bot in [] if args.no_playouts else [st for st in STATES if st[0] in args.states]:
             gs = reach(map_name, cycle, bot)
             same = "-"
             if java is not None:
@@ -244,43 +330,12 @@ def main(argv: list[str] | None = None) -> int:
                 f"{idle} idle for player 0; same state on both sides: {same}"
             )
             for algo in args.algo:
-                if java is not None:
-                    java.request("search", algo, args.iterations, args.warmup)
-                mine = {"playouts": 0, "cpu_ns": 0, "ns": 0}
-                theirs = {"playouts": 0, "cpu_ns": 0, "ns": 0}
-                for r in range(args.rounds):
-                    if java is not None:
-                        a = java.request("search", algo, args.iterations, args.calls)
-                        for k in theirs:
-                            theirs[k] += a[k]
-                    b = ours(gs, algo, args.calls, args.iterations, 1000 * r)
-                    for k in mine:
-                        mine[k] += b[k]
-                decisions = args.rounds * args.calls
-                line = (
-                    f"  {algo:<10} {args.iterations} playouts x {decisions} decisions: "
-                    f"ours {rate(mine, 'cpu_ns'):8.1f} playouts/s (wall {rate(mine, 'ns'):8.1f})"
-                )
-                if java is not None:
-                    line += (
-                        f" | Java {rate(theirs, 'cpu_ns'):8.1f} playouts/s (wall {rate(theirs, 'ns'):8.1f})"
-                        f" | ratio {rate(mine, 'cpu_ns') / rate(theirs, 'cpu_ns'):.4f}"
-                        f" (wall {rate(mine, 'ns') / rate(theirs, 'ns'):.4f})"
-                    )
-                print(line, flush=True)
+                if args.rounds:
+                    timing(java, gs, algo, args)
                 if args.timed:
-                    b = ours(gs, algo, args.timed, None, 7)
-                    line = (
-                        f"  {algo:<10} 100 ms per decision x {args.timed}: ours {b['playouts'] / args.timed:.1f} "
-                        f"playouts/decision ({b['ns'] / args.timed / 1e6:.1f} ms wall)"
-                    )
-                    if java is not None:
-                        a = java.request("timed", algo, args.timed)
-                        line += (
-                            f" | Java {a['playouts'] / args.timed:.1f} playouts/decision "
-                            f"({a['ns'] / args.timed / 1e6:.1f} ms wall)"
-                        )
-                    print(line, flush=True)
+                    timed(java, gs, algo, args)
+                if args.decisions:
+                    decisions(java, gs, algo, args)
         if args.games:
             strength(java, args)
     finally:

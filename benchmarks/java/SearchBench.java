@@ -17,6 +17,8 @@
 //   timed ALGO CALLS
 //       CALLS decisions of ALGO with microRTS's defaults (100 ms, no iteration budget).
 //       -> {"calls":n,"playouts":total,"ns":wall,"cpu_ns":main-thread CPU}
+//   choose ALGO ITERATIONS CALLS
+//       as search, but answers the decisions: -> {"calls":n,"actions":[[[id,type,parameter,x,y,unitType],...],...]}
 //   games ALGO ITERATIONS OPPONENT MAP GAMES MAX_CYCLES
 //       GAMES games of ALGO (as in search, ITERATIONS playouts per decision) as player 0 against OPPONENT (a
 //       class name, built with its UnitTypeTable constructor) as player 1 on MAP, with the loop of rts.Game,
@@ -114,6 +116,28 @@ public class SearchBench {
         return "{\"calls\":" + calls + ",\"playouts\":" + playouts + ",\"ns\":" + ns + ",\"cpu_ns\":" + cpu + "}";
     }
 
+    static String choose(String algo, int iterations, int calls) throws Exception {
+        if (kept == null) throw new Exception("no state: send a state command first");
+        StringBuilder all = new StringBuilder();
+        for (int i = 0; i < calls; i++) {
+            AI ai = build(algo, -1, iterations);
+            ai.reset();
+            PlayerAction pa = ai.getAction(0, kept.clone());
+            StringBuilder one = new StringBuilder();
+            for (util.Pair<Unit, UnitAction> ua : pa.getActions()) {
+                UnitAction a = ua.m_b;
+                if (one.length() > 0) one.append(',');
+                one.append('[').append(ua.m_a.getID()).append(',').append(a.getType()).append(',')
+                        .append(a.getDirection()).append(',').append(a.getLocationX()).append(',')
+                        .append(a.getLocationY()).append(',')
+                        .append(a.getUnitType() == null ? "null" : "\"" + a.getUnitType().name + "\"").append(']');
+            }
+            if (i > 0) all.append(',');
+            all.append('[').append(one).append(']');
+        }
+        return "{\"calls\":" + calls + ",\"actions\":[" + all + "]}";
+    }
+
     static String games(String[] w) throws Exception {
         String algo = w[1], opponent = w[3], map = w[4];
         int iterations = Integer.parseInt(w[2]), games = Integer.parseInt(w[5]), maxCycles = Integer.parseInt(w[6]);
@@ -154,6 +178,8 @@ public class SearchBench {
                     out = decide(w[1], -1, Integer.parseInt(w[2]), Integer.parseInt(w[3]));
                 else if (w[0].equals("timed")) out = decide(w[1], 100, -1, Integer.parseInt(w[2]));
                 else if (w[0].equals("games")) out = games(w);
+                else if (w[0].equals("choose"))
+                    out = choose(w[1], Integer.parseInt(w[2]), Integer.parseInt(w[3]));
                 else out = "{\"error\":\"unknown command " + w[0] + "\"}";
             } catch (Exception e) {
                 out = "{\"error\":\"" + e.toString().replace("\\", "\\\\").replace("\"", "'") + "\"}";
