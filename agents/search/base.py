@@ -39,8 +39,9 @@ over (one player alone on the board), so every state would score alike: the
 policy then plays its playout policy's move on the copy for that cycle, which
 with the default RandomBiased playout explores and harvests.
 
-Statistics of the last decision are kept in :attr:`SearchPolicy.last`
-(:class:`SearchStats`), and summed over the game in :attr:`SearchPolicy.total`.
+Statistics of the last search are kept in :attr:`SearchPolicy.last`
+(:class:`SearchStats`; all zero after a move made without searching), and
+summed over the game in :attr:`SearchPolicy.total`.
 """
 
 from __future__ import annotations
@@ -153,6 +154,7 @@ class SearchPolicy(Policy):
         gs = search_state(view)
         if gs.gameover() and not view.gameover():
             # under fog with no enemy in sight: nothing to weigh, play the playout policy's move
+            self.last = SearchStats()
             self.playout.begin(gs, self.rng)
             return list(self.playout.actions(gs, view.player))
         pa = self.search(gs, view.player)
