@@ -2,7 +2,8 @@
 
     python benchmarks/mcts.py [--iterations 100] [--calls 3] [--rounds 3] [--warmup 20]
                               [--algo NaiveMCTS MonteCarlo] [--timed 3] [--no-java]
-                              [--games 0] [--game-iterations 20] [--opponents RandomBiased WorkerRush]
+                              [--games 0] [--java-games N] [--game-iterations 20]
+                              [--opponents RandomBiased WorkerRush]
                               [--decisions 0] [--no-playouts] [--states MAP ...]
 
 Each state is reached on both engines the same way: the map with unit IDs from
@@ -38,7 +39,8 @@ load cannot change the games) against each of ``--opponents`` (player 1) on
 ``--game-map``, to compare the strength of the two implementations: wins,
 draws and losses, and how many distinct games they were (ours: distinct final
 states of seeds 0..N-1; Java, unseeded: distinct (winner, length) pairs, a
-lower bound).
+lower bound). ``--java-games`` plays another number of games on the Java side
+(its games are fast; ours are not).
 
 Each decision draws its own random numbers (Java's generators are unseeded,
 ours seeded per call), so the playouts are different games of the same kind
@@ -268,9 +270,8 @@ def strength(java, args) -> None:
                 r = m.play()
                 results.append((r.winner, r.cycles))
                 finals.add(state_json(m.gs))
-            line = (
-                f"  {algo:<10} vs {opp:<12} ours: {tally(results)} ({len(finals)} distinct games, "
-                f"{time.perf_counter() - t0:.0f} s)"
+            line = f"  {algo:<10} vs {opp:<12} ours: " + (
+                f"{tally(results)} ({len(finals)} distinct games, {time.perf_counter() - t0:.0f} s)" if results else "-"
             )
             if java is not None:
                 t0 = time.perf_counter()
@@ -298,6 +299,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--timed", type=int, default=3, help="decisions with the 100 ms budget per side (0: none)")
     ap.add_argument("--no-java", action="store_true", help="our side only")
     ap.add_argument("--games", type=int, default=0, help="games per search and opponent per side (default 0)")
+    ap.add_argument("--java-games", type=int, default=None, help="games on the Java side (default: --games)")
     ap.add_argument("--game-iterations", type=int, default=20, help="playouts per decision in the games")
     ap.add_argument("--opponents", nargs="+", default=["RandomBiased", "WorkerRush"], choices=sorted(JAVA_BOTS))
     ap.add_argument("--game-map", default="8x8/basesWorkers8x8.xml")
@@ -336,7 +338,9 @@ def main(argv: list[str] | None = None) -> int:
                     timed(java, gs, algo, args)
                 if args.decisions:
                     decisions(java, gs, algo, args)
-        if args.games:
+        if args.java_games is None:
+            args.java_games = args.games
+        if args.games or (args.java_games and java is not None):
             strength(java, args)
     finally:
         if java is not None:
