@@ -281,7 +281,7 @@ def strength(java, args) -> None:
                     args.game_iterations,
                     JAVA_BOTS[opp],
                     MAPS / args.game_map,
-                    args.games,
+                    args.java_games,
                     args.max_cycles,
                 )
                 jr = [tuple(x) for x in a["results"]]
