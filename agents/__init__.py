@@ -20,6 +20,8 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
  Mayari                   ``agents.mayari:Mayari``                    exact (golden traces)
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
+ NaiveMCTS                ``agents.search:NaiveMCTS``                 microRTS's defaults, seeded
+ MonteCarlo               ``agents.search:MonteCarlo``                microRTS's defaults, seeded
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
  CoacAI                   ``agents.coac:CoacAI``                      exact (golden traces)
@@ -53,6 +55,8 @@ _BUILTIN = {
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
     "CoacAI": "agents.coac:CoacAI",
+    "NaiveMCTS": "agents.search:NaiveMCTS",
+    "MonteCarlo": "agents.search:MonteCarlo",
 }
 
 for _name, _target in _BUILTIN.items():
