@@ -12,43 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.learn.common import add_config_arguments, config_from_args
-
-HELP = {
-    "map": "map: 4x4, 6x6, 8x8 or a map file",
-    "out": "run folder",
-    "steps": "total env steps",
-    "num_envs": "parallel games",
-    "n_steps": "rollout horizon per update",
-    "lr": "Adam learning rate",
-    "gamma": "discount",
-    "value_coef": "value-loss weight (beta)",
-    "entropy_coef": "entropy weight (eta)",
-    "max_grad_norm": "gradient-norm clip",
-    "value_warmup": "first steps train only the value network",
-    "kl_coef": "weight of the KL to a frozen reference network (AlphaStar's KL to the supervised policy)",
-    "kl_ref": "reference checkpoint of kl_coef (empty: init)",
-    "seed": "seed",
-    "init": "BC checkpoint to start from (empty: from scratch)",
-    "masking": "mask the logits",
-    "opponent": "opponent: bot spec, checkpoint:PATH or self",
-    "reward": "reward preset: paper, completed or shaped",
-    "reward_weights": "override component weights, e.g. shaping_empty_move=0.5",
-    "max_cycles": "episode length in cycles",
-    "representation": "global or gridnet",
-    "repr_options": "representation options",
-    "encoder": "network: mlp, conv or fcn (fully convolutional, GridNet only)",
-    "hidden": "hidden layer widths",
-    "eval_episodes": "evaluation episodes of the final policy",
-    "eval_seed": "seed of the evaluation episodes",
-    "eval_greedy": "evaluate the most likely action",
-    "log_every": "steps between metric rows",
-    "checkpoint_every": "steps between checkpoints",
-    "resume": "continue from OUT/checkpoints/last.pt",
-    "threads": "torch threads",
-    "progress": "show a progress bar",
-    "tensorboard": "also write TensorBoard events",
-}
+from beclone.config import add_config_arguments, config_from_args
 
 
 def _cls():
@@ -58,7 +22,7 @@ def _cls():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_config_arguments(parser, _cls(), HELP)
+    add_config_arguments(parser, _cls())
 
 
 def run(args: argparse.Namespace) -> int:

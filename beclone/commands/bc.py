@@ -13,29 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from beclone.learn.common import add_config_arguments, config_from_args
-
-HELP = {
-    "data": "dataset folder (from beclone demos)",
-    "extra_data": "more dataset folders trained on together with --data (DAgger: recorded with demos --driver)",
-    "out": "run folder",
-    "epochs": "most epochs",
-    "batch_size": "mini-batch size",
-    "lr": "Adam learning rate",
-    "val_fraction": "fraction of games held out for validation",
-    "patience": "epochs without a better validation loss before stopping",
-    "seed": "seed",
-    "encoder": "network: mlp (the paper's) or conv",
-    "hidden": "hidden layer widths",
-    "mask_logits": "apply the recorded masks to the logits",
-    "init": "start from this checkpoint",
-    "inverse_dynamics": "label the data with an inverse-dynamics model",
-    "idm_data": "labelled dataset with next observations that trains the inverse-dynamics model",
-    "idm_epochs": "most epochs of the inverse-dynamics model",
-    "resume": "continue from OUT/checkpoints/last.pt",
-    "threads": "torch threads",
-    "progress": "show a progress bar",
-}
+from beclone.config import add_config_arguments, config_from_args
 
 
 def _cls():
@@ -45,7 +23,7 @@ def _cls():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_config_arguments(parser, _cls(), HELP)
+    add_config_arguments(parser, _cls())
 
 
 def run(args: argparse.Namespace) -> int:

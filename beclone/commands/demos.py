@@ -11,36 +11,11 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.learn.common import add_config_arguments, config_from_args
-
-HELP = {
-    "out": "dataset folder to write",
-    "maps": "maps: paper names 4x4,6x6,8x8 or map files, all of one size",
-    "experts": "expert policy specs",
-    "opponents": "opponent policy specs (each expert plays --games games against each)",
-    "seats": "seats the expert plays from: 0, 1 or 0,1",
-    "driver": "DAgger: a policy (e.g. checkpoint:runs/bc/final.pt) plays the expert's seat; the expert only labels",
-    "driver_greedy_games": "of the games per expert, opponent, seat and map, how many the driver plays with its likeliest actions",
-    "games": "games per expert, opponent and map",
-    "max_cycles": "cycle limit of a game",
-    "seed": "seed of game 0 (game i uses seed + i)",
-    "representation": "representation: global or gridnet",
-    "repr_options": "representation options, e.g. full_actions=true",
-    "keep_types": "action types to keep (empty keeps all)",
-    "units": "all units, or only harvesters",
-    "restrict": "play only the kept commands (the learner's own action set)",
-    "skip_prob": "withhold each expert command with this probability (noise injection)",
-    "next_obs": "also store the observation at which each command finished",
-    "state_only": "leave out the action labels (for --inverse-dynamics)",
-    "shard_size": "samples per shard",
-    "force": "replace an existing dataset",
-    "utt": "unit-type table version",
-    "conflicts": "conflict policy",
-}
+from beclone.config import add_config_arguments, config_from_args
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_config_arguments(parser, _config_class(), HELP)
+    add_config_arguments(parser, _config_class())
 
 
 def _config_class():

@@ -9,26 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.learn.common import add_config_arguments, config_from_args
-
-HELP = {
-    "map": "map: 4x4, 6x6, 8x8 or a map file",
-    "out": "output folder",
-    "experts": "demonstration experts",
-    "demo_games": "demonstration games per expert",
-    "bc_epochs": "BC epochs",
-    "restrict_demos": "experts play only the commands the learner can give",
-    "steps": "A2C env steps per method",
-    "masking": "masked A2C",
-    "reward": "reward preset: paper, completed or shaped",
-    "baseline": "also train A2C from scratch",
-    "seed": "seed",
-    "num_envs": "parallel games",
-    "hidden": "hidden layer widths",
-    "eval_episodes": "evaluation episodes",
-    "log_every": "steps between metric rows",
-    "progress": "show progress bars",
-}
+from beclone.config import add_config_arguments, config_from_args
 
 
 def _cls():
@@ -38,7 +19,7 @@ def _cls():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_config_arguments(parser, _cls(), HELP)
+    add_config_arguments(parser, _cls())
 
 
 def run(args: argparse.Namespace) -> int:

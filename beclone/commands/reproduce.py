@@ -8,87 +8,77 @@ run folders.
 
 ``--recipe paper`` (the default) is exactly the paper's setup; ``--recipe plus``
 is the improved recipe: the CeilingHarvester expert, noise-injected demos
-(``--skip-prob 0.3``), 20 demo games, masking on with unit-level masks, A2C
-``--lr 1e-5``, ``--entropy 0.01`` and ``--value-warmup 8000`` critic-only steps.
-Options given explicitly win over the recipe. The A2C settings forwarded to every
-run: ``--num-envs``, ``--n-steps``, ``--lr``, ``--entropy`` (``--entropy-coef``),
-``--value-coef``, ``--gamma``, ``--max-grad-norm``, ``--value-warmup``,
-``--reward``, ``--hidden``.
+(``--skip-prob 0.3``), 20 demo games, masking on with unit-level masks, and for
+BeClone fine-tuning settings (``--beclone-lr 1e-5``, ``--beclone-entropy-coef
+0.01``, ``--beclone-value-warmup 8000`` critic-only steps) while HA keeps the
+paper's from-scratch settings. Options given explicitly win over the recipe.
+
+Every A2C option (``--steps``, ``--lr``, ``--entropy-coef``...) sets that field for
+both methods; ``--ha-FIELD`` and ``--beclone-FIELD`` set it for one (and win over
+the shared one). The table lists the settings of every row. A folder that holds
+runs of other settings is refused unless ``--force``; ``--report-only`` rebuilds
+the reports of the grid the folder was made with.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from beclone.learn.common import add_config_arguments
+from beclone.config import add_config_arguments, explicit_args
 
-HELP = {
-    "maps": "maps",
-    "seeds": "seeds",
-    "steps": "A2C env steps per run",
-    "methods": "ha and/or beclone",
-    "masking": "masking variants, off and/or on",
-    "out": "output folder",
-    "workers": "parallel runs (local backend)",
-    "backend": "local or ray",
-    "ray_address": "Ray cluster address",
-    "experts": "demonstration experts",
-    "demo_games": "demonstration games per expert",
-    "keep_types": "demonstrated action types kept",
-    "bc_epochs": "BC epochs",
-    "skip_prob": "withhold each expert command with this probability while recording",
-    "unit_masks": "unit-level masks in A2C and evaluation",
-    "restrict_demos": "experts play only the commands the learner can give",
-    "num_envs": "parallel games per run",
-    "n_steps": "rollout horizon",
-    "lr": "A2C Adam learning rate",
-    "entropy_coef": "A2C entropy weight (also --entropy)",
-    "value_coef": "A2C value-loss weight",
-    "gamma": "discount",
-    "max_grad_norm": "gradient norm clip",
-    "value_warmup": "first steps of each run that train only the critic",
-    "reward": "reward preset: paper, completed or shaped",
-    "hidden": "hidden layer widths",
-    "eval_episodes": "evaluation episodes per run",
-    "log_every": "steps between metric rows",
-    "checkpoint_every": "steps between checkpoints",
-    "progress": "show a progress bar",
-}
+#: A2C fields the grid sets itself (no option of their own here).
+GRID_SET = ("map", "out", "seed", "init", "masking", "unit_masks", "progress", "force", "resume")
 
 
-def _cls():
+def _classes():
+    from beclone.learn.configs import A2CConfig
     from beclone.learn.reproduce import ReproduceConfig
 
-    return ReproduceConfig
+    return ReproduceConfig, A2CConfig
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from beclone.learn.reproduce import RECIPES
 
+    grid, a2c = _classes()
     parser.add_argument(
         "--recipe",
         choices=sorted(RECIPES),
         default="paper",
         help="paper: the paper's setup (default); plus: CeilingHarvester expert, --skip-prob 0.3, --demo-games 20, "
-        "--masking on, --unit-masks, --lr 1e-5, --entropy 0.01, --value-warmup 8000 (explicit options win)",
+        "--masking on, --unit-masks, and for BeClone --beclone-lr 1e-5, --beclone-entropy-coef 0.01, "
+        "--beclone-value-warmup 8000 (explicit options win)",
     )
-    add_config_arguments(parser, _cls(), HELP, skip=("extra",))
-    parser.add_argument("--entropy", dest="entropy_coef", type=float, default=None, help="same as --entropy-coef")
-    parser.add_argument("--report-only", action="store_true", help="only rebuild the reports from OUT/runs")
+    add_config_arguments(parser, grid)
+    parser.add_argument("--report-only", action="store_true", help="only rebuild the reports of the grid in OUT")
+    shared = parser.add_argument_group("A2C settings of both methods")
+    add_config_arguments(shared, a2c, skip=GRID_SET)
+    shared.add_argument("--entropy", dest="entropy_coef", type=float, default=None, help="same as --entropy-coef")
+    for method, title in (("ha", "HA (from scratch)"), ("beclone", "BeClone (from the BC weights)")):
+        g = parser.add_argument_group(f"A2C settings of {title} only (win over the shared ones)")
+        add_config_arguments(g, a2c, skip=GRID_SET, prefix=f"{method}-", dest_prefix=f"{method}.")
 
 
 def run(args: argparse.Namespace) -> int:
     from beclone.learn import reproduce
 
-    if args.progress is None:
-        args.progress = True
-    fields = _cls().__dataclass_fields__
-    explicit = {k: v for k, v in vars(args).items() if k in fields and v is not None}
-    cfg = reproduce.recipe_config(args.recipe, **explicit)
+    grid, a2c = _classes()
     if args.report_only:
-        out = reproduce.build_reports(cfg.out, cfg.maps)
+        out = reproduce.build_reports(args.out or grid.out, args.maps)
+        print(f"{out['results']} runs in the table")
     else:
+        if args.progress is None:
+            args.progress = True
+        explicit = explicit_args(grid, args) | explicit_args(a2c, args)
+        for method in ("ha", "beclone"):
+            explicit |= {f"{method}.{k}": v for k, v in explicit_args(a2c, args, f"{method}.").items()}
+        for k in GRID_SET:
+            if k not in {f for f in grid.__dataclass_fields__}:
+                explicit.pop(k, None)
+        cfg = reproduce.recipe_config(args.recipe, **explicit)
         out = reproduce.run(cfg)
         print(f"{out['runs']} runs ({out['ran_now']} run now) in {out['wall_seconds'] / 60:.1f} min")
+    if out["missing"] or out["stale"]:
+        print(f"not in the table: {len(out['missing'])} unfinished, {len(out['stale'])} made with other settings")
     print(f"wrote {out['table_md']}, {out['table_csv']} and {len(out['curves'])} curve(s)")
     return 0

@@ -56,8 +56,22 @@ import torch
 from torch import nn
 
 from beclone.learn import unitmask
-from beclone.learn.checkpoint import check_representation, load_model, read_checkpoint, save_checkpoint
-from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
+from beclone.learn.checkpoint import (
+    CheckpointError,
+    check_representation,
+    load_model,
+    read_checkpoint,
+    save_checkpoint,
+)
+from beclone.learn.common import (
+    ConfigError,
+    MetricsLog,
+    RunFolderError,
+    read_json,
+    start_run,
+    torch_threads,
+    write_json,
+)
 from beclone.learn.configs import A2CConfig
 from beclone.learn.evaluate import map_path, summarise
 from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
@@ -349,13 +363,47 @@ def _mean(values: list[float]) -> float | None:
     return sum(values) / len(values) if values else None
 
 
+#: What a run writes in its folder (removed when ``force`` redoes it with other settings).
+RUN_OUTPUTS = ("checkpoints", "final.pt", "result.json", "metrics.csv", "tb")
+
+
+def run_inputs(cfg: A2CConfig) -> dict[str, str]:
+    """The digests of the checkpoints a run starts from (part of its settings)."""
+    from beclone.learn.datasets import sha256
+
+    out = {}
+    for name in ("init", "kl_ref"):
+        path = getattr(cfg, name)
+        if path:
+            if not Path(path).is_file():
+                raise CheckpointError(f"checkpoint {path}: no such file (field {name!r})")
+            out[name] = sha256(path)
+    return out
+
+
+def read_result(path: str | Path) -> dict[str, Any]:
+    """A run's ``result.json``, checked for the fields the reports read."""
+    r = read_json(path, "run result")
+    if not isinstance(r, dict):
+        raise RunFolderError(f"run result {path}: expected a JSON object")
+    for key, kind in (("map", str), ("method", str), ("seed", int), ("steps", int), ("eval", dict)):
+        if not isinstance(r.get(key), kind):
+            raise RunFolderError(f"run result {path}: field {key!r} is missing or not a {kind.__name__}")
+    for key in ("r", "returned", "episodes"):
+        if not isinstance(r["eval"].get(key), (int, float)):
+            raise RunFolderError(f"run result {path}: field 'eval.{key}' is missing or not a number")
+    return r
+
+
 def run(cfg: A2CConfig) -> dict[str, Any]:
     """A whole A2C run in ``cfg.out``: resumable, logged, checkpointed, evaluated at the end."""
     torch_threads(cfg.threads)
-    folder = start_run(cfg.out, cfg, [cfg.seed])
+    folder, state = start_run(cfg.out, cfg, [cfg.seed], stage="a2c", inputs=run_inputs(cfg), outputs=RUN_OUTPUTS)
     last = folder / "checkpoints" / "last.pt"
     final = folder / "final.pt"
     result_path = folder / "result.json"
+    if state == "same" and result_path.is_file():
+        return read_result(result_path)
     trainer = A2CTrainer(cfg)
     resumed = False
     if cfg.resume and last.is_file():

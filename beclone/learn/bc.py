@@ -47,7 +47,15 @@ import numpy as np
 import torch
 
 from beclone.learn.checkpoint import load_model, read_checkpoint, save_checkpoint
-from beclone.learn.common import ConfigError, MetricsLog, start_run, torch_threads, write_json
+from beclone.learn.common import (
+    ConfigError,
+    MetricsLog,
+    read_json,
+    settings_hash,
+    start_run,
+    torch_threads,
+    write_json,
+)
 from beclone.learn.configs import BCConfig
 from beclone.learn.demos import (
     GRIDNET_COMPONENTS,
@@ -56,7 +64,9 @@ from beclone.learn.demos import (
     gridnet_loss_weights,
     load_dataset,
     merge_datasets,
+    read_manifest,
     representation_nvec,
+    sha256,
 )
 from beclone.learn.model import ActorCritic, InverseDynamics, MaskedCategorical, NetConfig, build_network
 
@@ -276,6 +286,15 @@ def train_inverse_dynamics(
     return idm, best
 
 
+#: What a run writes in its folder (removed when ``force`` redoes it with other settings).
+RUN_OUTPUTS = ("checkpoints", "final.pt", "summary.json", "metrics.csv")
+
+
+def dataset_digest(manifest: dict[str, Any]) -> str:
+    """A dataset's content digest: the sha256 of its shards' checksums (part of BC's settings)."""
+    return settings_hash({"shards": manifest.get("shards", []), "representation": manifest.get("representation")})
+
+
 def run(cfg: BCConfig) -> dict[str, Any]:
     """Train by behaviour cloning; returns a summary (also written to ``out/summary.json``)."""
     if cfg.epochs < 1 or cfg.batch_size < 1 or not (0 <= cfg.val_fraction < 1):
@@ -303,7 +322,16 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         names = [str(i) for i in range(len(nvec))]
     if rep.get("name") == "gridnet" and cfg.inverse_dynamics:
         raise ConfigError("bc: field 'inverse_dynamics' is not supported for gridnet datasets")
-    folder = start_run(cfg.out, cfg, [cfg.seed])
+    inputs = {"data": dataset_digest(ds.manifest)}
+    for i, d in enumerate(cfg.extra_data):
+        inputs[f"extra_data[{i}]"] = dataset_digest(read_manifest(d))
+    if cfg.init:
+        inputs["init"] = sha256(cfg.init)
+    if cfg.idm_data:
+        inputs["idm_data"] = dataset_digest(read_manifest(cfg.idm_data))
+    folder, state = start_run(cfg.out, cfg, [cfg.seed], stage="bc", inputs=inputs, outputs=RUN_OUTPUTS)
+    if state == "same" and (folder / "summary.json").is_file() and (folder / "final.pt").is_file():
+        return read_json(folder / "summary.json", "bc summary")
     last = folder / "checkpoints" / "last.pt"
     resume_state = read_checkpoint(last) if (cfg.resume and last.is_file()) else None
     log = MetricsLog(folder / "metrics.csv", resume=resume_state is not None)

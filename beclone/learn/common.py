@@ -21,21 +21,24 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import hashlib
 import io
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from beclone.config import (  # noqa: F401 - the command line's helpers, for this module's callers
+    ConfigError,
+    add_config_arguments,
+    config_from_args,
+)
 from beclone.errors import BecloneError
 from beclone.fsutil import write_atomic
-
-
-class ConfigError(BecloneError, ValueError):
-    """A config field with a value the phase cannot use."""
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
@@ -92,25 +95,169 @@ def config_dict(config: Any) -> dict[str, Any]:
     return json.loads(json.dumps(dataclasses.asdict(config), default=_jsonable))
 
 
-def start_run(out: str | os.PathLike, config: Any, seeds: list[int] | tuple[int, ...]) -> Path:
-    """Create (or reopen) a run folder and write its config.json and run.json."""
+#: Config fields that do not change what a stage writes (where it goes, how it is shown, how
+#: many processes share the work); every other field is one of the stage's settings.
+NOT_SETTINGS = frozenset(
+    {"out", "progress", "threads", "tensorboard", "resume", "force", "workers", "backend", "ray_address"}
+)
+SETTINGS_FILE = "settings.json"
+
+
+class RunFolderError(BecloneError, ValueError):
+    """A run folder that holds the output of other settings, or that cannot be read."""
+
+
+def settings_of(config: Any, inputs: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The settings that determine a stage's output: its config less :data:`NOT_SETTINGS`, plus
+    the digests of the files it reads (``inputs``: a BC checkpoint, a dataset)."""
+    d = config_dict(config) if dataclasses.is_dataclass(config) else dict(config)
+    out = {k: v for k, v in d.items() if k not in NOT_SETTINGS}
+    for k, v in (inputs or {}).items():
+        out[f"input:{k}"] = v
+    return out
+
+
+def settings_hash(settings: dict[str, Any]) -> str:
+    text = json.dumps(settings, sort_keys=True, separators=(",", ":"), default=_jsonable)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def read_settings(folder: str | os.PathLike) -> dict[str, Any] | None:
+    """The folder's settings record (``settings.json``), or None when it has none."""
+    path = Path(folder) / SETTINGS_FILE
+    if not path.is_file():
+        return None
+    try:
+        rec = read_json(path, "settings record")
+    except BecloneError as e:
+        raise RunFolderError(
+            f"{e}; the folder cannot be checked (delete {path} only if you know what made it)"
+        ) from None
+    if not isinstance(rec, dict) or not isinstance(rec.get("settings"), dict) or not isinstance(rec.get("stage"), str):
+        raise RunFolderError(f"settings record {path}: expected an object with fields 'stage' and 'settings'")
+    return rec
+
+
+def _shown_value(v: Any) -> str:
+    text = json.dumps(v, sort_keys=True, default=_jsonable)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def differences(old: dict[str, Any], new: dict[str, Any]) -> list[str]:
+    """``field=old -> new`` for every setting that differs (sorted by field)."""
+    out = []
+    for k in sorted(set(old) | set(new)):
+        a, b = old.get(k, "(unset)"), new.get(k, "(unset)")
+        if json.dumps(a, sort_keys=True, default=_jsonable) != json.dumps(b, sort_keys=True, default=_jsonable):
+            out.append(
+                f"{k.removeprefix('input:')}{' (file content)' if k.startswith('input:') else ''} "
+                f"{_shown_value(a)} there, {_shown_value(b)} asked"
+            )
+    return out
+
+
+def check_folder(
+    folder: str | os.PathLike,
+    stage: str,
+    settings: dict[str, Any],
+    *,
+    force: bool = False,
+    outputs: tuple[str, ...] = (),
+    remove: bool = True,
+) -> str:
+    """Whether a stage's folder can be used for ``settings``: ``"new"``, ``"same"`` or ``"redo"``.
+
+    ``"same"``: the folder holds this stage's output (finished or not) of exactly these
+    settings, so it is reused or resumed. A folder holding the output of other settings (or
+    of a stage without a settings record) is refused with a :class:`RunFolderError` naming
+    the settings that differ, unless ``force``: then the stage's ``outputs`` (paths relative
+    to the folder) are removed (unless ``remove`` is off: the caller replaces them) and it is
+    ``"redo"``ne. Nothing else in the folder is touched.
+    """
+    folder = Path(folder)
+    rec = read_settings(folder)
+    present = [o for o in outputs if (folder / o).exists()]
+    if rec is None:
+        if not present:
+            return "new"
+        why = f"holds {', '.join(present)} but no {SETTINGS_FILE}, so what made them is unknown"
+    elif rec["stage"] != stage:
+        why = f"holds a {rec['stage']!r} stage, not a {stage!r} one"
+        present = present or ["(another stage)"]
+    elif rec.get("sha256") == settings_hash(settings) and rec["settings"] == json.loads(
+        json.dumps(settings, default=_jsonable)
+    ):
+        return "same"
+    else:
+        diff = differences(rec["settings"], settings)
+        why = (
+            "was made with other settings: "
+            + "; ".join(diff[:4])
+            + (f" (and {len(diff) - 4} more)" if len(diff) > 4 else "")
+        )
+    if not force:
+        raise RunFolderError(
+            f"{stage} folder {folder} {why}; pass --force to redo this stage there, or choose another --out"
+        )
+    if rec is not None and rec["stage"] != stage:
+        raise RunFolderError(f"{stage} folder {folder} {why}; --force redoes a stage only in its own folder")
+    for o in present if remove else ():
+        p = folder / o
+        if p.is_dir() and not p.is_symlink():
+            shutil.rmtree(p)
+        else:
+            p.unlink()
+    (folder / SETTINGS_FILE).unlink(missing_ok=True)
+    return "redo"
+
+
+def write_settings(folder: str | os.PathLike, stage: str, settings: dict[str, Any]) -> None:
+    write_json(Path(folder) / SETTINGS_FILE, {"stage": stage, "sha256": settings_hash(settings), "settings": settings})
+
+
+def start_run(
+    out: str | os.PathLike,
+    config: Any,
+    seeds: list[int] | tuple[int, ...],
+    *,
+    stage: str,
+    inputs: dict[str, Any] | None = None,
+    outputs: tuple[str, ...] = (),
+) -> tuple[Path, str]:
+    """Create, reopen or (with the config's ``force``) redo a run folder; returns ``(folder, state)``.
+
+    ``state`` is :func:`check_folder`'s. A new or redone folder gets ``settings.json``
+    (the stage, the settings and their sha256), ``config.json`` (every field) and
+    ``run.json``; a reopened one keeps them (they describe what is in it) and its
+    ``run.json`` lists the later invocations.
+    """
     folder = Path(out)
+    settings = settings_of(config, inputs)
+    state = check_folder(folder, stage, settings, force=bool(getattr(config, "force", False)), outputs=outputs)
     (folder / "checkpoints").mkdir(parents=True, exist_ok=True)
+    invocation = {
+        "command": [
+            "beclone" if Path(sys.argv[0]).name == "__main__.py" else Path(sys.argv[0]).name,
+            *sys.argv[1:],
+        ],
+        "code_version": code_version(),
+        "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "python": sys.version.split()[0],
+    }
+    if state == "same" and (folder / "run.json").is_file():
+        try:
+            run = read_json(folder / "run.json", "run record")
+        except BecloneError as e:
+            raise RunFolderError(str(e)) from None
+        if not isinstance(run, dict):
+            raise RunFolderError(f"run record {folder / 'run.json'}: expected a JSON object")
+        run.setdefault("reopened", []).append(invocation)
+        write_json(folder / "run.json", run)
+        return folder, state
     write_json(folder / "config.json", config_dict(config))
-    write_json(
-        folder / "run.json",
-        {
-            "command": [
-                "beclone" if Path(sys.argv[0]).name == "__main__.py" else Path(sys.argv[0]).name,
-                *sys.argv[1:],
-            ],
-            "code_version": code_version(),
-            "seeds": list(seeds),
-            "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-            "python": sys.version.split()[0],
-        },
-    )
-    return folder
+    write_json(folder / "run.json", invocation | {"seeds": list(seeds)})
+    write_settings(folder, stage, settings)
+    return folder, state
 
 
 class MetricsLog:
@@ -193,106 +340,3 @@ def torch_threads(n: int = 1) -> None:
     import torch
 
     torch.set_num_threads(max(1, int(n)))
-
-
-# --------------------------------------------------------------- command line
-def _parse_list(kind: type):
-    def parse(text: str):
-        items = [t.strip() for t in text.split(",") if t.strip()]
-        try:
-            if kind is bool:
-                return tuple(_parse_bool(t) for t in items)
-            return tuple(kind(t) for t in items)
-        except ValueError:
-            raise argparse_error(f"expected a comma-separated list of {kind.__name__}, got {text!r}") from None
-
-    return parse
-
-
-def _parse_bool(text: str) -> bool:
-    t = text.lower()
-    if t in ("1", "true", "yes", "on", "mask", "masked"):
-        return True
-    if t in ("0", "false", "no", "off", "nomask", "unmasked"):
-        return False
-    raise ValueError(text)
-
-
-def argparse_error(message: str):
-    import argparse
-
-    return argparse.ArgumentTypeError(message)
-
-
-def _parse_weights(text: str) -> dict[str, float]:
-    out = {}
-    for part in text.split(","):
-        if not part.strip():
-            continue
-        name, sep, value = part.partition("=")
-        if not sep:
-            raise argparse_error(f"expected name=value pairs separated by commas, got {part!r}")
-        try:
-            out[name.strip()] = float(value)
-        except ValueError:
-            raise argparse_error(f"weight of {name.strip()!r} must be a number, got {value!r}") from None
-    return out
-
-
-def _parse_options(text: str) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for part in text.split(","):
-        if not part.strip():
-            continue
-        name, sep, value = part.partition("=")
-        if not sep:
-            raise argparse_error(f"expected name=value pairs separated by commas, got {part!r}")
-        v = value.strip()
-        try:
-            out[name.strip()] = _parse_bool(v)
-        except ValueError:
-            try:
-                out[name.strip()] = int(v)
-            except ValueError:
-                out[name.strip()] = v
-    return out
-
-
-def _shown(v: Any) -> str:
-    """How a default list item reads in ``--help`` (booleans as off/on, as they are typed)."""
-    return ("on" if v else "off") if isinstance(v, bool) else str(v)
-
-
-def add_config_arguments(parser, cls, helps: dict[str, str], skip: tuple[str, ...] = ()) -> None:
-    """One ``--field-name`` option per field of a config dataclass, typed from its default."""
-    import argparse
-
-    for f in dataclasses.fields(cls):
-        if f.name in skip:
-            continue
-        default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
-        flag = "--" + f.name.replace("_", "-")
-        help_ = helps.get(f.name, "")
-        shown = ",".join(map(_shown, default)) if isinstance(default, tuple) else default
-        help_ = f"{help_} (default: {shown})" if help_ else f"(default: {shown})"
-        if isinstance(default, bool):
-            parser.add_argument(flag, dest=f.name, action=argparse.BooleanOptionalAction, default=None, help=help_)
-        elif isinstance(default, tuple):
-            kind = type(default[0]) if default else str
-            parser.add_argument(flag, dest=f.name, type=_parse_list(kind), default=None, metavar="A,B", help=help_)
-        elif isinstance(default, dict):
-            parse = _parse_weights if "weight" in f.name else _parse_options
-            parser.add_argument(flag, dest=f.name, type=parse, default=None, metavar="K=V,...", help=help_)
-        else:
-            parser.add_argument(flag, dest=f.name, type=type(default), default=None, help=help_)
-
-
-def config_from_args(cls, args, **overrides):
-    """The config dataclass from parsed options (unset options keep their defaults)."""
-    values = {}
-    for f in dataclasses.fields(cls):
-        v = getattr(args, f.name, None)
-        if v is not None:
-            values[f.name] = v
-    values.update(overrides)
-    return cls(**values)

@@ -22,16 +22,21 @@ class BCConfig:
     extra_data: tuple[str, ...] = ()
     #: Run folder to write.
     out: str = "runs/bc"
+    #: Most epochs.
     epochs: int = 30
+    #: Mini-batch size.
     batch_size: int = 256
+    #: Adam learning rate.
     lr: float = 1e-3
     #: Fraction of the games held out for validation.
     val_fraction: float = 0.1
     #: Stop after this many epochs without a better validation loss.
     patience: int = 5
+    #: Seed of the initial weights, the validation split and the shuffling.
     seed: int = 0
-    #: Network: ``mlp`` (the paper's), ``conv`` or ``fcn`` (fully convolutional, GridNet only); hidden widths.
+    #: Network: ``mlp`` (the paper's), ``conv`` or ``fcn`` (fully convolutional, GridNet only).
     encoder: str = "mlp"
+    #: Hidden layer widths.
     hidden: tuple[int, ...] = (256, 256)
     #: Apply the recorded masks to the logits in the loss.
     mask_logits: bool = True
@@ -41,10 +46,15 @@ class BCConfig:
     inverse_dynamics: bool = False
     #: Labelled dataset (with next observations) that trains the inverse-dynamics model.
     idm_data: str = ""
+    #: Most epochs of the inverse-dynamics model.
     idm_epochs: int = 30
     #: Continue from ``out/checkpoints/last.pt`` when it exists.
     resume: bool = True
+    #: Redo the run when ``out`` holds one made with other settings (its outputs there are replaced).
+    force: bool = False
+    #: Torch threads.
     threads: int = 1
+    #: Show a progress bar.
     progress: bool = False
 
 
@@ -58,18 +68,24 @@ class A2CConfig:
     out: str = "runs/a2c"
     #: Total env steps (game cycles summed over envs).
     steps: int = 2_000_000
+    #: Parallel games.
     num_envs: int = 8
+    #: Rollout horizon per update.
     n_steps: int = 5
+    #: Adam learning rate.
     lr: float = 7e-4
+    #: Discount.
     gamma: float = 0.99
     #: Value-loss weight (the paper's beta).
     value_coef: float = 0.25
     #: Entropy weight (the paper's eta).
     entropy_coef: float = 0.1
+    #: Gradient-norm clip.
     max_grad_norm: float = 0.5
     #: Steps at the start during which only the value network learns (the policy, e.g. the
     #: BC weights, is left as it is until the critic's advantages mean something).
     value_warmup: int = 0
+    #: Seed of the initial weights, the games and the sampled actions.
     seed: int = 1
     #: BC checkpoint to start from (BeClone); empty = from scratch (HA).
     init: str = ""
@@ -87,24 +103,37 @@ class A2CConfig:
     opponent: str = "Idle"
     #: Reward preset (paper, completed, shaped); ``reward_weights`` overrides single weights.
     reward: str = "paper"
+    #: Override component weights, e.g. shaping_empty_move=0.5.
     reward_weights: dict[str, float] = field(default_factory=dict)
+    #: Episode length in cycles.
     max_cycles: int = 2000
+    #: Representation: global or gridnet.
     representation: str = "global"
+    #: Representation options.
     repr_options: dict[str, Any] = field(default_factory=dict)
+    #: Network: mlp, conv or fcn (fully convolutional, GridNet only).
     encoder: str = "mlp"
+    #: Hidden layer widths.
     hidden: tuple[int, ...] = (256, 256)
     #: Evaluation episodes of the final policy (fixed seeds from eval_seed).
     eval_episodes: int = 8
+    #: Seed of the evaluation episodes.
     eval_seed: int = 100_000
     #: Evaluate with the most likely action instead of sampling.
     eval_greedy: bool = False
-    #: Steps between metric rows and between checkpoints.
+    #: Steps between metric rows.
     log_every: int = 20_000
+    #: Steps between checkpoints.
     checkpoint_every: int = 100_000
     #: Continue from ``out/checkpoints/last.pt`` when it exists.
     resume: bool = True
+    #: Redo the run when ``out`` holds one made with other settings (its outputs there are replaced).
+    force: bool = False
+    #: Torch threads.
     threads: int = 1
+    #: Show a progress bar.
     progress: bool = False
+    #: Also write TensorBoard events.
     tensorboard: bool = False
 
     @property

@@ -53,7 +53,7 @@ import os
 import random
 import shutil
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -61,7 +61,14 @@ import numpy as np
 
 from beclone.engine.maps import load_map, map_path
 from beclone.env.gridnet import CELL_MASK, CELL_NVEC
-from beclone.learn.common import code_version, make_representation, write_json
+from beclone.learn.common import (
+    check_folder,
+    code_version,
+    make_representation,
+    settings_of,
+    write_json,
+    write_settings,
+)
 
 # the dataset format lives in beclone.learn.datasets; these names are re-exported for this module's callers
 from beclone.learn.datasets import (  # noqa: F401
@@ -113,6 +120,7 @@ class DemoConfig:
     seed: int = 0
     #: Representation name and its options.
     representation: str = "global"
+    #: Representation options, e.g. full_actions=true.
     repr_options: dict[str, Any] = field(default_factory=dict)
     #: Action types to keep (names from the representation, e.g. move, harvest, return); empty keeps all.
     keep_types: tuple[str, ...] = ()
@@ -135,7 +143,9 @@ class DemoConfig:
     shard_size: int = 20000
     #: Replace an existing dataset folder.
     force: bool = False
+    #: Unit-type table version.
     utt: int = 2
+    #: Conflict policy.
     conflicts: str = "cancel-both"
 
 
@@ -511,6 +521,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "code_version": code_version(),
         }
         write_json(tmp / "manifest.json", manifest)
+        write_settings(tmp, "demos", settings_of(cfg))
         if out.exists():
             old = out.with_name(f".{out.name}.old-{os.getpid()}")
             os.replace(out, old)
@@ -522,6 +533,18 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return out
+
+
+def ensure_dataset(cfg: DemoConfig, progress: bool = False) -> Path:
+    """The dataset of ``cfg``: reused when ``cfg.out`` holds one recorded with the same settings,
+    recorded when there is none; one of other settings is refused, or re-recorded with ``cfg.force``."""
+    out = Path(cfg.out)
+    outputs = tuple(p.name for p in out.iterdir()) if out.is_dir() else ()
+    state = check_folder(out, "demos", settings_of(cfg), force=cfg.force, outputs=outputs, remove=False)
+    if state == "same" and (out / "manifest.json").is_file():
+        read_manifest(out)
+        return out
+    return record(replace(cfg, force=True), progress=progress)
 
 
 def _bar(enabled: bool, total: int):

@@ -7,7 +7,8 @@ Metrics of one policy over a fixed set of evaluation episodes (fixed seeds):
 =====================  ===================================================================
  ``t_first_harvest``    mean cycle of the first completed harvest, over the episodes that
                         had one (``None``, shown ``-``, when no episode had one)
- ``t_first_return``     the same for the first completed return
+ ``harvest_episodes``   how many episodes had a completed harvest (the count behind the mean)
+ ``t_first_return``     the same for the first completed return (``return_episodes``)
  ``r``                  mean per episode of the ``resource_gather`` reward component
                         (+1 per harvest, +1 per return: the paper's r), whatever reward
                         the policy was trained with
@@ -237,7 +238,9 @@ def summarise(episodes: list[dict]) -> dict:
     return {
         "episodes": n,
         "t_first_harvest": _mean_or_none([e.get("first_harvest") for e in episodes]),
+        "harvest_episodes": sum(e.get("first_harvest") is not None for e in episodes),
         "t_first_return": _mean_or_none([e.get("first_return") for e in episodes]),
+        "return_episodes": sum(e.get("first_return") is not None for e in episodes),
         "r": sum(e["r"] for e in episodes) / n if n else 0.0,
         "returned": sum(e["returned"] for e in episodes) / n if n else 0.0,
     }

@@ -16,7 +16,10 @@
  ``report.json``     the same figures as data
 ==================  ===========================================================
 
-Every stage that finished is reused when the command is run again.
+Every stage records the settings that determine its output (``settings.json``): run
+again with the same settings, the finished stages are reused and an interrupted one
+resumes; with other settings the command refuses, naming the setting that differs,
+unless ``force`` asks to redo the stages whose settings changed.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from beclone.learn.common import atomic_write_text, read_json, start_run, write_json
+from beclone.learn.common import atomic_write_text, start_run, write_json
 from beclone.learn.evaluate import PAPER_TABLE3, ceiling, expert_scores, fmt
 
 
@@ -34,69 +37,83 @@ from beclone.learn.evaluate import PAPER_TABLE3, ceiling, expert_scores, fmt
 class PipelineConfig:
     """Pipeline settings (``beclone pipeline --help`` shows the same fields)."""
 
+    #: Map: 4x4, 6x6, 8x8 or a map file.
     map: str = "4x4"
+    #: Output folder.
     out: str = "runs/pipeline"
+    #: Demonstration experts.
     experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
+    #: Demonstration games per expert.
     demo_games: int = 100
     #: Experts play only the commands the learner can give (see DemoConfig.restrict).
     restrict_demos: bool = True
+    #: BC epochs.
     bc_epochs: int = 30
     #: A2C env steps of each trained method.
     steps: int = 150_000
     #: Masked A2C (the paper's is unmasked; masks reach the ceiling far sooner).
     masking: bool = True
+    #: Reward preset: paper, completed or shaped.
     reward: str = "paper"
     #: Also train the from-scratch baseline (HA) with the same budget.
     baseline: bool = True
+    #: Seed.
     seed: int = 1
+    #: Parallel games.
     num_envs: int = 8
+    #: Hidden layer widths.
     hidden: tuple[int, ...] = (256, 256)
+    #: Evaluation episodes.
     eval_episodes: int = 8
+    #: Steps between metric rows.
     log_every: int = 20_000
+    #: Show progress bars.
     progress: bool = False
+    #: Redo the stages whose folders hold the output of other settings (their outputs are replaced).
+    force: bool = False
 
 
 def run(cfg: PipelineConfig) -> dict[str, Any]:
-    """Run every stage (reusing finished ones) and write the report; returns its figures."""
+    """Run every stage (reusing finished ones of the same settings) and write the report; returns its figures."""
+    from dataclasses import replace
+
     from beclone.learn import a2c, bc, demos
     from beclone.learn.checkpoint import load_model
 
     t0 = time.perf_counter()
-    root = start_run(cfg.out, cfg, [cfg.seed])
+    root, _ = start_run(cfg.out, cfg, [cfg.seed], stage="pipeline", outputs=("report.md", "report.json"))
     timings: dict[str, float] = {}
     data = root / "demos"
     t = time.perf_counter()
-    if not (data / "manifest.json").is_file():
-        demos.record(
-            demos.DemoConfig(
-                out=str(data),
-                maps=(cfg.map,),
-                experts=cfg.experts,
-                games=cfg.demo_games,
-                keep_types=("move", "harvest", "return"),
-                units="harvesters",
-                restrict=cfg.restrict_demos,
-                force=True,
-            ),
-            progress=cfg.progress,
-        )
+    demos.ensure_dataset(
+        demos.DemoConfig(
+            out=str(data),
+            maps=(cfg.map,),
+            experts=cfg.experts,
+            games=cfg.demo_games,
+            keep_types=("move", "harvest", "return"),
+            units="harvesters",
+            restrict=cfg.restrict_demos,
+            force=cfg.force,
+        ),
+        progress=cfg.progress,
+    )
     timings["demos_s"] = time.perf_counter() - t
     manifest = demos.read_manifest(data)
     t = time.perf_counter()
     bc_final = root / "bc" / "final.pt"
-    if not bc_final.is_file():
-        bc.run(
-            bc.BCConfig(
-                data=str(data),
-                out=str(root / "bc"),
-                epochs=cfg.bc_epochs,
-                hidden=cfg.hidden,
-                mask_logits=cfg.masking,
-                seed=cfg.seed,
-                progress=cfg.progress,
-            )
+    bc_summary = bc.run(
+        bc.BCConfig(
+            data=str(data),
+            out=str(root / "bc"),
+            epochs=cfg.bc_epochs,
+            hidden=cfg.hidden,
+            mask_logits=cfg.masking,
+            seed=cfg.seed,
+            progress=cfg.progress,
+            force=cfg.force,
         )
-    bc_summary = read_json(root / "bc" / "summary.json", "bc summary")
+    )
     timings["bc_s"] = time.perf_counter() - t
     base = a2c.A2CConfig(
         map=cfg.map,
@@ -109,6 +126,7 @@ def run(cfg: PipelineConfig) -> dict[str, Any]:
         eval_episodes=cfg.eval_episodes,
         log_every=cfg.log_every,
         progress=cfg.progress,
+        force=cfg.force,
     )
     t = time.perf_counter()
     bc_model, _ = load_model(bc_final)
@@ -118,13 +136,7 @@ def run(cfg: PipelineConfig) -> dict[str, Any]:
     methods = [("beclone", str(bc_final))] + ([("ha", "")] if cfg.baseline else [])
     for name, init in methods:
         t = time.perf_counter()
-        out = root / name
-        if (out / "result.json").is_file():
-            results[name] = read_json(out / "result.json", "run result")
-        else:
-            from dataclasses import replace
-
-            results[name] = a2c.run(replace(base, out=str(out), init=init))
+        results[name] = a2c.run(replace(base, out=str(root / name), init=init))
         timings[f"{name}_s"] = time.perf_counter() - t
     c = ceiling(cfg.map)
     experts = expert_scores(cfg.map, cfg.experts, episodes=3)
@@ -162,7 +174,7 @@ def _markdown(cfg: PipelineConfig, rep: dict[str, Any]) -> str:
         "",
         f"Demonstrations: {rep['demos']['samples']} samples ({rep['demos']['by_type']}) from "
         f"{', '.join(cfg.experts)} against Idle, {cfg.demo_games} games each. "
-        f"A2C: {cfg.steps} steps per method, masking {'on' if cfg.masking else 'off'}, reward '{cfg.reward}'. "
+        f"A2C: {'/'.join(str(s) for s in sorted({e['steps'] for e in rep['a2c'].values()})) or 0} steps per method, masking {'on' if cfg.masking else 'off'}, reward '{cfg.reward}'. "
         f"Evaluation: {cfg.eval_episodes} episodes of 2000 cycles with fixed seeds.",
         "",
         "| policy | t_first_harvest | t_first_return | r | returned | % ceiling |",

@@ -1,0 +1,306 @@
+"""Config files and options, one way for every command: dataclasses, TOML, validation, ``--help``.
+
+A phase's settings are a frozen dataclass whose fields carry their documentation
+as ``#:`` comments right above them (the way Sphinx reads attribute docs):
+
+    @dataclass(frozen=True)
+    class A2CConfig:
+        #: Adam learning rate.
+        lr: float = 7e-4
+
+From such a class this module builds:
+
+* the command-line options (:func:`add_config_arguments`): one ``--field-name``
+  per field, typed from its default, its help the field's own doc, so ``--help``
+  and the code never disagree (as CleanRL's ``Args`` dataclass with tyro);
+  :func:`config_from_args` turns the parsed options back into the dataclass;
+* a checked config from a TOML table (:func:`load_toml`, :func:`from_table`):
+  unknown fields and values of the wrong kind are refused with one
+  :class:`ConfigError` naming the file, the field and what was expected.
+
+:class:`ConfigError` is the one error class for bad settings, whatever reads them.
+"""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import inspect
+import os
+import textwrap
+import tomllib
+import typing
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+from beclone.errors import BecloneError
+
+
+class ConfigError(BecloneError, ValueError):
+    """A setting (an option, a config file's field) with a value that cannot be used."""
+
+
+# ------------------------------------------------------------------ field docs
+@cache
+def field_docs(cls: type) -> dict[str, str]:
+    """``{field: doc}`` from the ``#:`` comment lines right above each field of a dataclass."""
+    docs: dict[str, str] = {}
+    for klass in reversed(cls.__mro__):
+        if not dataclasses.is_dataclass(klass):
+            continue
+        try:
+            source = textwrap.dedent(inspect.getsource(klass))
+        except (OSError, TypeError):
+            continue
+        lines = source.splitlines()
+        tree = ast.parse(source)
+        body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
+        for node in body:
+            if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+                comment: list[str] = []
+                i = node.lineno - 2
+                while i >= 0 and lines[i].strip().startswith("#:"):
+                    comment.insert(0, lines[i].strip()[2:].strip())
+                    i -= 1
+                if comment:
+                    docs[node.target.id] = " ".join(comment)
+    return docs
+
+
+def _plain(doc: str) -> str:
+    """A field doc as option help: reST literals unquoted, ``%`` escaped for argparse."""
+    return doc.replace("``", "'").replace("%", "%%")
+
+
+# ---------------------------------------------------------------- command line
+def _parse_bool(text: str) -> bool:
+    t = text.lower()
+    if t in ("1", "true", "yes", "on", "mask", "masked"):
+        return True
+    if t in ("0", "false", "no", "off", "nomask", "unmasked"):
+        return False
+    raise ValueError(text)
+
+
+def _arg_error(message: str):
+    import argparse
+
+    return argparse.ArgumentTypeError(message)
+
+
+def _parse_list(kind: type):
+    def parse(text: str):
+        items = [t.strip() for t in text.split(",") if t.strip()]
+        try:
+            if kind is bool:
+                return tuple(_parse_bool(t) for t in items)
+            return tuple(kind(t) for t in items)
+        except ValueError:
+            raise _arg_error(f"expected a comma-separated list of {kind.__name__}, got {text!r}") from None
+
+    return parse
+
+
+def _parse_weights(text: str) -> dict[str, float]:
+    out = {}
+    for part in text.split(","):
+        if not part.strip():
+            continue
+        name, sep, value = part.partition("=")
+        if not sep:
+            raise _arg_error(f"expected name=value pairs separated by commas, got {part!r}")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise _arg_error(f"weight of {name.strip()!r} must be a number, got {value!r}") from None
+    return out
+
+
+def _parse_options(text: str) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for part in text.split(","):
+        if not part.strip():
+            continue
+        name, sep, value = part.partition("=")
+        if not sep:
+            raise _arg_error(f"expected name=value pairs separated by commas, got {part!r}")
+        v = value.strip()
+        try:
+            out[name.strip()] = _parse_bool(v)
+        except ValueError:
+            try:
+                out[name.strip()] = int(v)
+            except ValueError:
+                out[name.strip()] = v
+    return out
+
+
+def _shown(v: Any) -> str:
+    """How a default reads in ``--help`` (booleans as off/on, as they are typed)."""
+    return ("on" if v else "off") if isinstance(v, bool) else str(v)
+
+
+def default_of(f: dataclasses.Field) -> Any:
+    return f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
+
+
+def add_config_arguments(
+    parser,
+    cls: type,
+    skip: tuple[str, ...] = (),
+    *,
+    prefix: str = "",
+    dest_prefix: str = "",
+    helps: dict[str, str] | None = None,
+    defaults: Any = None,
+) -> None:
+    """One ``--PREFIXfield-name`` option per field of a config dataclass, typed from its default.
+
+    The help is the field's ``#:`` doc (``helps`` may add to or replace one); the
+    default shown is the field's, or ``defaults``' (an instance) when given. Options
+    not given parse as None, so :func:`config_from_args` keeps the defaults.
+    Nested dataclass fields are skipped (the caller adds them with a prefix).
+    """
+    import argparse
+
+    docs = field_docs(cls)
+    for f in dataclasses.fields(cls):
+        if f.name in skip:
+            continue
+        default = getattr(defaults, f.name) if defaults is not None else default_of(f)
+        if dataclasses.is_dataclass(default):
+            continue
+        flag = "--" + prefix + f.name.replace("_", "-")
+        help_ = _plain((helps or {}).get(f.name) or docs.get(f.name, ""))
+        shown = ",".join(map(_shown, default)) if isinstance(default, tuple) else _shown(default)
+        help_ = f"{help_} (default: {shown})" if help_ else f"(default: {shown})"
+        dest = dest_prefix + f.name
+        if isinstance(default, bool):
+            parser.add_argument(flag, dest=dest, action=argparse.BooleanOptionalAction, default=None, help=help_)
+        elif isinstance(default, tuple):
+            kind = type(default[0]) if default else str
+            parser.add_argument(flag, dest=dest, type=_parse_list(kind), default=None, metavar="A,B", help=help_)
+        elif isinstance(default, dict):
+            parse = _parse_weights if "weight" in f.name else _parse_options
+            parser.add_argument(flag, dest=dest, type=parse, default=None, metavar="K=V,...", help=help_)
+        else:
+            parser.add_argument(flag, dest=dest, type=type(default), default=None, help=help_)
+
+
+def explicit_args(cls: type, args, dest_prefix: str = "") -> dict[str, Any]:
+    """The fields of ``cls`` given on the command line (options left out are absent)."""
+    out = {}
+    for f in dataclasses.fields(cls):
+        v = getattr(args, dest_prefix + f.name, None)
+        if v is not None:
+            out[f.name] = v
+    return out
+
+
+def config_from_args(cls: type, args, **overrides: Any):
+    """The config dataclass from parsed options (unset options keep their defaults)."""
+    values = explicit_args(cls, args)
+    values.update(overrides)
+    try:
+        return cls(**values)
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"{cls.__name__}: {e}") from None
+
+
+# ---------------------------------------------------------------- TOML files
+def load_toml(path: str | os.PathLike, what: str = "config") -> dict[str, Any]:
+    """A TOML file as a table; a missing, unreadable or malformed file is one :class:`ConfigError`."""
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such {what} file (expected a TOML file)") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder, expected a {what} file (TOML)") from None
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot be read ({e.strerror or e})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not a UTF-8 text file (expected TOML)") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{path}: not valid TOML: {e}") from None
+
+
+def _kind_name(t: Any) -> str:
+    origin = typing.get_origin(t)
+    if origin in (tuple, list):
+        args = [a for a in typing.get_args(t) if a is not Ellipsis]
+        return f"a list of {_kind_name(args[0]) if args else 'values'}"
+    if origin is dict:
+        return "a table"
+    if t is bool:
+        return "true or false"
+    if t is int:
+        return "an integer"
+    if t is float:
+        return "a number"
+    if t is str:
+        return "a string"
+    if typing.get_origin(t) is typing.Union:
+        return " or ".join(_kind_name(a) for a in typing.get_args(t))
+    return getattr(t, "__name__", str(t))
+
+
+def _fits(value: Any, t: Any) -> bool:
+    origin = typing.get_origin(t)
+    if t is Any:
+        return True
+    if origin is typing.Union or (origin is not None and str(origin) == "<class 'types.UnionType'>"):
+        return any(_fits(value, a) for a in typing.get_args(t))
+    if origin in (tuple, list):
+        args = [a for a in typing.get_args(t) if a is not Ellipsis]
+        return isinstance(value, (list, tuple)) and all(_fits(v, args[0]) for v in value) if args else True
+    if origin is dict:
+        return isinstance(value, dict)
+    if t is bool:
+        return isinstance(value, bool)
+    if t is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if t is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if t is str:
+        return isinstance(value, str)
+    if t is type(None):
+        return value is None
+    return True
+
+
+def from_table(cls: type, table: dict[str, Any], where: str):
+    """A config dataclass from a TOML table, each field checked against its type.
+
+    ``where`` names the file (and table) in errors: ``"plan.toml [league]: field
+    'games' is 'ten', expected an integer"``.
+    """
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: expected a table of settings, got {type(table).__name__}")
+    hints = typing.get_type_hints(cls)
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(table) - set(known))
+    if unknown:
+        raise ConfigError(f"{where}: field {unknown[0]!r} is unknown; expected one of {', '.join(sorted(known))}")
+    values = {}
+    for name, value in table.items():
+        t = hints.get(name, Any)
+        if dataclasses.is_dataclass(t):
+            values[name] = from_table(t, value, f"{where} [{name}]")
+            continue
+        if not _fits(value, t):
+            raise ConfigError(f"{where}: field {name!r} is {value!r}, expected {_kind_name(t)}")
+        if typing.get_origin(t) is tuple:
+            value = tuple(value)
+        elif t is float and isinstance(value, int):
+            value = float(value)
+        values[name] = value
+    try:
+        return cls(**values)
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"{where}: {e}") from None
