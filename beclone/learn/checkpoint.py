@@ -83,7 +83,7 @@ def read_checkpoint(path: str | os.PathLike) -> dict[str, Any]:
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:
-        raise CheckpointError(f"checkpoint {path}: cannot be read as a checkpoint ({type(e).__name__}: {e})") from None
+        raise CheckpointError(f"checkpoint {path}: {_why_unreadable(e)}") from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise CheckpointError(
             f"checkpoint {path}: field 'format' should be {FORMAT!r}; this is not a BeClone checkpoint"
@@ -96,6 +96,26 @@ def read_checkpoint(path: str | os.PathLike) -> dict[str, Any]:
         if not isinstance(payload.get(key), kind):
             raise CheckpointError(f"checkpoint {path}: field {key!r} is missing or not a {kind.__name__}")
     return payload
+
+
+def _why_unreadable(e: Exception) -> str:
+    """Why torch could not load a file, in our words (torch's advice to load untrusted pickles is not passed on)."""
+    import pickle
+    import re
+
+    text = str(e)
+    found = re.search(r"GLOBAL ([\w.]+)", text)
+    if found:
+        return (
+            f"holds Python objects that a BeClone checkpoint never contains (a {found.group(1)}); "
+            "this is not a BeClone checkpoint"
+        )
+    if isinstance(e, pickle.UnpicklingError) or "weights_only" in text or "Weights only" in text:
+        return "cannot be read as a checkpoint (not a torch file); this is not a BeClone checkpoint"
+    if "zip archive" in text or "central directory" in text or isinstance(e, EOFError):
+        return "is truncated or damaged (not a complete torch file)"
+    first = text.strip().splitlines()[0] if text.strip() else ""
+    return f"cannot be read as a checkpoint ({type(e).__name__}{': ' + first[:200] if first else ''})"
 
 
 def load_model(

@@ -41,6 +41,10 @@ from beclone.errors import BecloneError
 from beclone.fsutil import write_atomic
 
 
+class RunFolderError(BecloneError, ValueError):
+    """A run folder that holds the output of other settings, or that cannot be read."""
+
+
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
     write_atomic(path, text)
 
@@ -66,9 +70,9 @@ def read_json(path: str | os.PathLike, what: str) -> Any:
     try:
         return json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise BecloneError(f"{what} {path}: no such file") from None
+        raise RunFolderError(f"{what} {path}: no such file") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise BecloneError(f"{what} {path}: not valid JSON ({e})") from None
+        raise RunFolderError(f"{what} {path}: not valid JSON ({e})") from None
 
 
 def code_version() -> str:
@@ -101,10 +105,6 @@ NOT_SETTINGS = frozenset(
     {"out", "progress", "threads", "tensorboard", "resume", "force", "workers", "backend", "ray_address"}
 )
 SETTINGS_FILE = "settings.json"
-
-
-class RunFolderError(BecloneError, ValueError):
-    """A run folder that holds the output of other settings, or that cannot be read."""
 
 
 def settings_of(config: Any, inputs: dict[str, Any] | None = None) -> dict[str, Any]:
@@ -143,16 +143,25 @@ def _shown_value(v: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _flat(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        name = prefix + k.removeprefix("input:") + (" (file content)" if k.startswith("input:") else "")
+        if isinstance(v, dict) and v and all(isinstance(x, str) for x in v) and not k.endswith(("weights", "options")):
+            out.update(_flat(v, name + "."))
+        else:
+            out[name] = v
+    return out
+
+
 def differences(old: dict[str, Any], new: dict[str, Any]) -> list[str]:
-    """``field=old -> new`` for every setting that differs (sorted by field)."""
+    """``field: old there, new asked`` for every setting that differs (nested ones as ``a.b``)."""
+    a, b = _flat(old), _flat(new)
     out = []
-    for k in sorted(set(old) | set(new)):
-        a, b = old.get(k, "(unset)"), new.get(k, "(unset)")
-        if json.dumps(a, sort_keys=True, default=_jsonable) != json.dumps(b, sort_keys=True, default=_jsonable):
-            out.append(
-                f"{k.removeprefix('input:')}{' (file content)' if k.startswith('input:') else ''} "
-                f"{_shown_value(a)} there, {_shown_value(b)} asked"
-            )
+    for k in sorted(set(a) | set(b)):
+        x, y = a.get(k, "(unset)"), b.get(k, "(unset)")
+        if json.dumps(x, sort_keys=True, default=_jsonable) != json.dumps(y, sort_keys=True, default=_jsonable):
+            out.append(f"{k} {_shown_value(x)} there, {_shown_value(y)} asked")
     return out
 
 
@@ -260,6 +269,35 @@ def start_run(
     return folder, state
 
 
+def read_metrics(path: str | os.PathLike) -> tuple[list[dict[str, str]], str | None]:
+    """The rows of a metrics.csv, and a note when its last line was torn (cut: it is not returned).
+
+    A last line without its newline or with fewer cells than the header is torn (the file
+    was cut while being copied or written by something else); any other malformed line
+    is a :class:`RunFolderError`.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise RunFolderError(f"metrics file {path}: cannot be read ({e})") from None
+    lines = text.splitlines(keepends=True)
+    if not lines:
+        return [], None
+    header = next(csv.reader([lines[0]]))
+    torn = None
+    last = lines[-1]
+    if len(lines) > 1 and (not last.endswith("\n") or len(next(csv.reader([last]), [])) != len(header)):
+        torn = f"its last line was torn ({len(last.rstrip())} characters: {last.rstrip()[:40]!r}); cut it"
+        lines = lines[:-1]
+    rows = []
+    for n, row in enumerate(csv.reader(lines[1:]), start=2):
+        if len(row) != len(header):
+            raise RunFolderError(f"metrics file {path}: line {n} has {len(row)} cells, expected {len(header)}")
+        rows.append(dict(zip(header, row)))
+    return rows, torn
+
+
 class MetricsLog:
     """Append-only metrics.csv (rewritten atomically at every row, so a kill never truncates it)."""
 
@@ -267,8 +305,9 @@ class MetricsLog:
         self.path = Path(path)
         self.rows: list[dict[str, Any]] = []
         if resume and self.path.is_file():
-            with open(self.path, newline="", encoding="utf-8") as f:
-                self.rows = list(csv.DictReader(f))
+            self.rows, torn = read_metrics(self.path)
+            if torn:
+                print(f"{self.path}: {torn}", file=sys.stderr)
         self._tb = None
 
     def enable_tensorboard(self, folder: str | os.PathLike) -> bool:

@@ -34,6 +34,7 @@ import csv
 import io
 import math
 import os
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field, fields, replace
@@ -46,6 +47,7 @@ from beclone.learn.common import (
     RunFolderError,
     atomic_write_text,
     read_json,
+    read_metrics,
     read_settings,
     settings_hash,
     settings_of,
@@ -641,10 +643,12 @@ def _plot_curves(out: Path, results: list[dict], maps: tuple[str, ...]) -> list[
                 mpath = Path(r["folder"]) / "metrics.csv"
                 if not mpath.is_file():
                     continue
-                with open(mpath, newline="", encoding="utf-8") as f:
-                    for row in csv.DictReader(f):
-                        if row.get("r"):
-                            series.setdefault(int(float(row["step"])), []).append(float(row["r"]))
+                rows, torn = read_metrics(mpath)
+                if torn:
+                    print(f"{mpath}: {torn}", file=sys.stderr)
+                for row in rows:
+                    if row.get("r"):
+                        series.setdefault(int(float(row["step"])), []).append(float(row["r"]))
             if series:
                 xs = sorted(series)
                 ax.plot(xs, [sum(series[x]) / len(series[x]) for x in xs], label=lab)

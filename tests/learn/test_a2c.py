@@ -13,20 +13,43 @@ TINY = dict(
 )
 
 
-def test_run_writes_folder_and_resumes(tmp_path):
+def test_run_writes_folder_and_resumes(tmp_path, monkeypatch):
+    from beclone.learn import a2c
+    from beclone.learn.common import MetricsLog, RunFolderError
+
     out = tmp_path / "run"
     r = run(A2CConfig(out=str(out), steps=400, **TINY))
     assert r["steps"] == 400 and r["method"] == "ha"
-    for name in ("config.json", "run.json", "metrics.csv", "final.pt", "result.json", "checkpoints/last.pt"):
+    for name in ("config.json", "run.json", "settings.json", "metrics.csv", "final.pt", "result.json"):
         assert (out / name).is_file(), name
+    assert (out / "checkpoints" / "last.pt").is_file()
     rows = list(csv.DictReader(open(out / "metrics.csv")))
     assert [int(r["step"]) for r in rows] == [200, 400] and "losses/entropy" in rows[0]
-    assert set(r["eval"]) >= {"t_first_harvest", "t_first_return", "r", "returned"}
-    # asking for more steps continues from the last checkpoint
-    r2 = run(A2CConfig(out=str(out), steps=800, **TINY))
+    assert set(r["eval"]) >= {"t_first_harvest", "harvest_episodes", "t_first_return", "r", "returned"}
+    # the same settings again: the finished run is the answer, nothing is retrained
+    stamp = (out / "final.pt").stat().st_mtime_ns
+    assert run(A2CConfig(out=str(out), steps=400, **TINY)) == r and (out / "final.pt").stat().st_mtime_ns == stamp
+    # other settings: refused, naming the setting; nothing changed
+    with pytest.raises(RunFolderError, match="steps 400 there, 800 asked"):
+        run(A2CConfig(out=str(out), steps=800, **TINY))
+    assert (out / "final.pt").stat().st_mtime_ns == stamp
+    # an interrupted run of the same settings continues from its last checkpoint
+    cont = tmp_path / "cont"
+    real_log = MetricsLog.log
+
+    def killed_at_600(self, row, step_key="step"):
+        if row.get("step", 0) >= 600:
+            raise KeyboardInterrupt
+        real_log(self, row, step_key)
+
+    monkeypatch.setattr(a2c.MetricsLog, "log", killed_at_600)
+    with pytest.raises(KeyboardInterrupt):
+        run(A2CConfig(out=str(cont), steps=800, **TINY))
+    monkeypatch.setattr(a2c.MetricsLog, "log", real_log)
+    assert read_checkpoint(cont / "checkpoints" / "last.pt")["meta"]["global_step"] == 400
+    r2 = run(A2CConfig(out=str(cont), steps=800, **TINY))
     assert r2["resumed"] and r2["steps"] == 800
-    assert read_checkpoint(out / "checkpoints" / "last.pt")["meta"]["global_step"] == 800
-    assert [int(r["step"]) for r in csv.DictReader(open(out / "metrics.csv"))] == [200, 400, 600, 800]
+    assert [int(r["step"]) for r in csv.DictReader(open(cont / "metrics.csv"))] == [200, 400, 600, 800]
 
 
 def test_bc_weights_are_transferred_unchanged(tmp_path):
@@ -49,13 +72,44 @@ def test_bc_weights_are_transferred_unchanged(tmp_path):
         A2CTrainer(A2CConfig(init=str(tmp_path / "bc6.pt"), **TINY))
 
 
-def test_update_moves_towards_rewarded_actions():
+def _update_batch(tr, advantage_sign: float):
+    """A batch of one state and one action, its return far above (or below) the critic's value."""
+    venv = tr.venv
+    obs, masks = venv.reset(seed=3)
+    obs = torch.from_numpy(obs.copy())[:1].unsqueeze(0)
+    masks = torch.from_numpy(masks.copy())[:1].unsqueeze(0)
+    with torch.no_grad():
+        logits = tr.model.logits(obs[0])
+        action = tr._dist(logits, masks[0]).mode().unsqueeze(0)
+        value = tr.model.value(obs[0])
+    returns = value.reshape(1, 1) + advantage_sign * 10.0
+    return obs, masks, action, returns, torch.ones((1, 1), dtype=torch.bool)
+
+
+def _log_prob(tr, obs, masks, action) -> float:
+    with torch.no_grad():
+        return float(tr._dist(tr.model.logits(obs[0]), masks[0]).log_prob(action[0]))
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_update_moves_towards_rewarded_actions(sign):
+    # one state and one action whose return is above the critic's estimate (sign +1) or below
+    # it (-1): the policy-gradient step makes that action more (less) likely
+    tr = A2CTrainer(A2CConfig(masking=True, seed=5, entropy_coef=0.0, lr=1e-3, **TINY))
+    tr.global_step = 100  # past the (empty) critic warm-up
+    batch = _update_batch(tr, sign)
+    before = _log_prob(tr, *batch[:3])
+    for _ in range(5):
+        stats = tr._update(*batch)
+    after = _log_prob(tr, *batch[:3])
+    assert set(stats) >= {"pg_loss", "value_loss", "entropy", "grad_norm"}
+    assert (after - before) * sign > 0.05, (before, after)
+
+
+def test_training_steps_collect_and_update():
     tr = A2CTrainer(A2CConfig(masking=True, seed=5, **TINY))
-    before = [p.detach().clone() for p in tr.model.parameters()]
     stats = tr.train(20)
-    assert tr.global_step >= 20 and set(stats) >= {"pg_loss", "value_loss", "entropy", "grad_norm"}
-    assert any(not torch.equal(a, b) for a, b in zip(before, tr.model.parameters()))
-    assert stats["grad_norm"] >= 0
+    assert tr.global_step >= 20 and tr.updates >= 2 and stats["grad_norm"] >= 0
 
 
 def test_masked_a2c_learns_to_harvest_on_4x4():

@@ -36,8 +36,22 @@ def test_corrupt_and_foreign_files_are_refused(tmp_path):
         load_model(tmp_path / "missing.pt")
     p = save_checkpoint(tmp_path / "t.pt", _net(), REP)
     p.write_bytes(p.read_bytes()[:200])
-    with pytest.raises(CheckpointError):
+    with pytest.raises(CheckpointError, match="truncated or damaged"):
         load_model(p)
+
+
+class Pickled:
+    pass
+
+
+def test_torchs_advice_to_unpickle_untrusted_files_is_not_passed_on(tmp_path):
+    p = tmp_path / "pickle.pt"
+    torch.save({"format": "beclone-checkpoint", "obj": Pickled()}, p)
+    with pytest.raises(CheckpointError) as err:
+        load_model(p)
+    text = str(err.value)
+    assert "not a BeClone checkpoint" in text and "Pickled" in text
+    assert "weights_only" not in text and "trust" not in text and "\n" not in text
 
 
 def test_mismatched_weights_and_representation(tmp_path):

@@ -108,8 +108,29 @@ def test_reproduce_and_pipeline_commands(tmp_path, capsys):
         )
         == 0
     )
-    assert (r / "table3.csv").is_file()
-    assert main(["reproduce", "--report-only", "--maps", "4x4", "--out", str(r)]) == 0
+    assert "1 runs (1 run now)" in capsys.readouterr().out
+    rows = (r / "table3.csv").read_text().splitlines()
+    assert len(rows) == 2 and rows[1].startswith("4x4,ha,1,100,1,")
+    md = (r / "table3.md").read_text()
+    assert "| 4x4 | ours HA (ha) | 1 | 100 |" in md and "| 4x4 | expert WorkerDefense |" in md
+    assert "- 4x4 ha: steps 100, lr 0.0007, entropy 0.1" in md and "Runs: 1 of the grid's 1." in md
+    (r / "table3.md").unlink()
+    assert main(["reproduce", "--report-only", "--out", str(r)]) == 0
+    assert (
+        "1 runs in the table" in capsys.readouterr().out
+        and "| 4x4 | ours HA (ha) | 1 | 100 |" in (r / "table3.md").read_text()
+    )
+    # a folder that is no reproduce run is an error, not an empty table
+    assert main(["reproduce", "--report-only", "--out", str(tmp_path)]) == 2
+    assert "holds no reproduce run" in capsys.readouterr().err
+    assert main(["reproduce", "--report-only", "--out", str(tmp_path / "none")]) == 2
+    assert "no such folder" in capsys.readouterr().err
+    # the same folder with another budget: refused with the setting named, exit 2
+    again = ["reproduce", "--maps", "4x4", "--seeds", "1", "--steps", "120", "--methods", "ha", "--out", str(r)]
+    again += ["--workers", "1", "--num-envs", "2", "--hidden", "16", "--eval-episodes", "1", "--no-progress"]
+    assert main(again) == 2
+    err = capsys.readouterr().err
+    assert "ha.steps 100 there, 120 asked" in err and "--force" in err and len(err.strip().splitlines()) == 1
     p = tmp_path / "pipe"
     assert (
         main(
@@ -182,6 +203,7 @@ def test_reproduce_plus_recipe_sets_the_improved_settings(tmp_path, capsys):
     run = r / "runs" / "4x4-beclone+mask+unit-s1"
     cfg = json.loads((run / "config.json").read_text())
     assert cfg["lr"] == 1e-5 and cfg["entropy_coef"] == 0.01 and cfg["value_warmup"] == 32
+    assert not (r / "runs" / "4x4-ha+mask+unit-s1").exists()
     assert cfg["masking"] is True and cfg["unit_masks"] is True and cfg["init"].endswith("4x4-mask/final.pt")
     manifest = json.loads((r / "demos" / "4x4" / "manifest.json").read_text())
     assert manifest["experts"] == ["beclone.learn.evaluate:CeilingHarvester"] and manifest["skip_prob"] == 0.3
@@ -192,5 +214,22 @@ def test_reproduce_plus_recipe_sets_the_improved_settings(tmp_path, capsys):
     assert main(["reproduce", *tiny, "--lr", "3e-4", "--entropy", "0.05", "--no-progress"]) == 0
     cfg = json.loads((r2 / "runs" / "4x4-ha-s1" / "config.json").read_text())
     assert cfg["lr"] == 3e-4 and cfg["entropy_coef"] == 0.05 and cfg["value_warmup"] == 0 and cfg["masking"] is False
+    # per-method options win over the shared ones
+    r3 = tmp_path / "per"
+    tiny[tiny.index(str(r2))] = str(r3)
+    assert main(["reproduce", *tiny, "--lr", "3e-4", "--ha-lr", "2e-3", "--no-progress"]) == 0
+    assert json.loads((r3 / "runs" / "4x4-ha-s1" / "config.json").read_text())["lr"] == 2e-3
     with pytest.raises(SystemExit):
         main(["reproduce", "--recipe", "fancy", "--out", str(tmp_path / "x")])
+
+
+def test_help_comes_from_the_config_fields_docs(capsys):
+    with pytest.raises(SystemExit):
+        main(["bc", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "'mlp' (the paper's), 'conv' or 'fcn' (fully convolutional, GridNet only)" in text
+    assert "--force" in text and "Fraction of the games held out for validation" in text
+    with pytest.raises(SystemExit):
+        main(["reproduce", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--beclone-lr" in text and "--ha-entropy-coef" in text and "Adam learning rate" in text
