@@ -14,7 +14,8 @@ From such a class this module builds:
   per field, typed from its default, its help the field's own doc, so ``--help``
   and the code never disagree (as CleanRL's ``Args`` dataclass with tyro);
   :func:`config_from_args` turns the parsed options back into the dataclass;
-* a checked config from a TOML table (:func:`load_toml`, :func:`from_table`):
+* a checked config from a TOML table (:func:`load_toml`, :func:`from_table`;
+  ``--config FILE`` on the command line, :func:`add_config_file_argument`):
   unknown fields and values of the wrong kind are refused with one
   :class:`ConfigError` naming the file, the field and what was expected.
 
@@ -198,12 +199,25 @@ def explicit_args(cls: type, args, dest_prefix: str = "") -> dict[str, Any]:
     return out
 
 
+def add_config_file_argument(parser) -> None:
+    """``--config FILE``: a TOML file of the config's fields (the options given win over it)."""
+    parser.add_argument(
+        "--config",
+        metavar="FILE",
+        default=None,
+        help="TOML file of settings, one 'field = value' per line (options given on the command line win)",
+    )
+
+
 def config_from_args(cls: type, args, **overrides: Any):
-    """The config dataclass from parsed options (unset options keep their defaults)."""
+    """The config dataclass from parsed options (unset options keep the ``--config`` file's
+    values, or the defaults)."""
+    path = getattr(args, "config", None)
+    base = from_table(cls, load_toml(path), str(path)) if path else cls()
     values = explicit_args(cls, args)
     values.update(overrides)
     try:
-        return cls(**values)
+        return dataclasses.replace(base, **values)
     except (TypeError, ValueError) as e:
         raise ConfigError(f"{cls.__name__}: {e}") from None
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from beclone.config import add_config_arguments, config_from_args
+from beclone.config import add_config_arguments, add_config_file_argument, config_from_args
 
 
 def _cls():
@@ -23,6 +23,7 @@ def _cls():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_file_argument(parser)
     add_config_arguments(parser, _cls())
 
 

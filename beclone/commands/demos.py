@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.config import add_config_arguments, config_from_args
+from beclone.config import add_config_arguments, add_config_file_argument, config_from_args
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_file_argument(parser)
     add_config_arguments(parser, _config_class())
 
 

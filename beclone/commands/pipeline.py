@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.config import add_config_arguments, config_from_args
+from beclone.config import add_config_arguments, add_config_file_argument, config_from_args
 
 
 def _cls():
@@ -19,6 +19,7 @@ def _cls():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_config_file_argument(parser)
     add_config_arguments(parser, _cls())
 
 

@@ -52,19 +52,18 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from beclone.config import ConfigError, load_toml
 from beclone.engine.game import CONFLICT_POLICIES
-from beclone.errors import BecloneError
 
 WEIGHTINGS = ("hard", "var", "linear", "linear_capped")
 REPRESENTATIONS = ("global", "gridnet")
 
 
-class PlanError(BecloneError, ValueError):
+class PlanError(ConfigError):
     """A league plan that cannot be read or does not make sense."""
 
 
@@ -357,16 +356,11 @@ def parse_plan(data: dict[str, Any], source: str = "<plan>") -> Plan:
 
 def load_plan(path: str | Path) -> Plan:
     """Read and check a league plan file."""
-    p = Path(path)
-    if not p.is_file():
-        raise PlanError(f"{p}: no such league plan")
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as e:
-        raise PlanError(f"{p}: not valid TOML ({e})") from None
-    except UnicodeDecodeError:
-        raise PlanError(f"{p}: not a UTF-8 text file") from None
-    return parse_plan(data, str(p))
+        data = load_toml(path, "league plan")
+    except ConfigError as e:
+        raise PlanError(str(e)) from None
+    return parse_plan(data, str(path))
 
 
 def plan_from_dict(d: dict[str, Any], source: str) -> Plan:

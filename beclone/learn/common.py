@@ -243,7 +243,7 @@ def start_run(
     folder = Path(out)
     settings = settings_of(config, inputs)
     state = check_folder(folder, stage, settings, force=bool(getattr(config, "force", False)), outputs=outputs)
-    (folder / "checkpoints").mkdir(parents=True, exist_ok=True)
+    folder.mkdir(parents=True, exist_ok=True)
     invocation = {
         "command": [
             "beclone" if Path(sys.argv[0]).name == "__main__.py" else Path(sys.argv[0]).name,

@@ -38,13 +38,12 @@ Every error names the file, the field and what was expected (:class:`ConfigError
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from beclone.config import ConfigError, load_toml  # the one config error and TOML loader
 from beclone.engine.game import CONFLICT_POLICIES
-from beclone.errors import BecloneError
 
 FORMATS = ("round-robin", "gauntlet")
 UTT_VERSIONS = (1, 2, 3)
@@ -67,10 +66,6 @@ _TOP_KEYS = {
     "maps",
     "description",
 }
-
-
-class ConfigError(BecloneError, ValueError):
-    """A tournament file (or override) that does not describe a valid tournament."""
 
 
 @dataclass(frozen=True)
@@ -333,16 +328,8 @@ def validate(cfg: TournamentConfig) -> None:
 
 def load_config(path: str | Path) -> TournamentConfig:
     """Read and check a tournament file."""
-    p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f"{path}: no such tournament file (expected a TOML file, e.g. tournaments/scripted.toml)")
-    try:
-        raw = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: not valid TOML: {e}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"{path}: not a UTF-8 text file (expected TOML)") from None
-    return parse_config(raw, str(path), p.resolve().parent)
+    raw = load_toml(path, "tournament")
+    return parse_config(raw, str(path), Path(path).resolve().parent)
 
 
 def with_overrides(

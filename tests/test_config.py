@@ -1,0 +1,87 @@
+import argparse
+from dataclasses import dataclass, field
+
+import pytest
+
+from beclone.config import (
+    ConfigError,
+    add_config_arguments,
+    add_config_file_argument,
+    config_from_args,
+    field_docs,
+    from_table,
+    load_toml,
+)
+
+
+@dataclass(frozen=True)
+class Inner:
+    #: Learning rate.
+    lr: float = 0.1
+
+
+@dataclass(frozen=True)
+class Sample:
+    #: How many games
+    #: each player plays.
+    games: int = 3
+    #: Map names.
+    maps: tuple[str, ...] = ("4x4",)
+    fast: bool = False
+    inner: Inner = field(default_factory=Inner)
+
+
+def test_field_docs_are_the_comments_above_the_fields():
+    assert field_docs(Sample) == {"games": "How many games each player plays.", "maps": "Map names."}
+
+
+def test_options_carry_the_docs_and_parse_back():
+    p = argparse.ArgumentParser()
+    add_config_file_argument(p)
+    add_config_arguments(p, Sample)
+    assert "How many games each player plays. (default: 3)" in " ".join(p.format_help().split())
+    args = p.parse_args(["--games", "5", "--maps", "6x6,8x8", "--fast"])
+    assert config_from_args(Sample, args) == Sample(games=5, maps=("6x6", "8x8"), fast=True)
+
+
+def test_a_config_file_is_checked_field_by_field(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('games = 7\nmaps = ["8x8"]\n[inner]\nlr = 1\n')
+    cfg = from_table(Sample, load_toml(f), str(f))
+    assert cfg == Sample(games=7, maps=("8x8",), inner=Inner(lr=1.0))
+    p = argparse.ArgumentParser()
+    add_config_file_argument(p)
+    add_config_arguments(p, Sample)
+    # options given win over the file
+    assert config_from_args(Sample, p.parse_args(["--config", str(f), "--games", "2"])).games == 2
+    with pytest.raises(ConfigError, match=r"s.toml: field 'games' is 'ten', expected an integer"):
+        from_table(Sample, {"games": "ten"}, str(f))
+    with pytest.raises(ConfigError, match=r"field 'game' is unknown; expected one of fast, games, inner, maps"):
+        from_table(Sample, {"game": 1}, str(f))
+    with pytest.raises(ConfigError, match=r"s.toml \[inner\]: field 'lr' is 'x', expected a number"):
+        from_table(Sample, {"inner": {"lr": "x"}}, str(f))
+    with pytest.raises(ConfigError, match="expected a list of a string"):
+        from_table(Sample, {"maps": [1]}, str(f))
+
+
+def test_unreadable_toml_files(tmp_path):
+    with pytest.raises(ConfigError, match="no such plan file"):
+        load_toml(tmp_path / "none.toml", "plan")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("games = = 3")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_toml(bad)
+    bad.write_bytes(b"\xff\xfe")
+    with pytest.raises(ConfigError, match="not a UTF-8 text file"):
+        load_toml(bad)
+    with pytest.raises(ConfigError, match="is a folder"):
+        load_toml(tmp_path)
+
+
+def test_the_learning_commands_take_a_config_file(tmp_path, capsys):
+    from beclone.cli import main
+
+    f = tmp_path / "a2c.toml"
+    f.write_text('steps = "many"\n')
+    assert main(["a2c", "--config", str(f), "--out", str(tmp_path / "a")]) == 2
+    assert "a2c.toml: field 'steps' is 'many', expected an integer" in capsys.readouterr().err
