@@ -159,11 +159,17 @@ def run(cfg: PipelineConfig) -> dict[str, Any]:
     return report
 
 
+def _first(e: dict[str, Any], key: str, count: str) -> str:
+    """A mean over the episodes that had the event, with how many did."""
+    n = e.get("episodes")
+    return fmt(e.get(key)) + (f" ({e[count]}/{n})" if count in e and n else "")
+
+
 def _row(name: str, e: dict[str, Any], ceil: int) -> str:
     pct = 100 * e["returned"] / ceil if ceil else 0.0
     return (
-        f"| {name} | {fmt(e.get('t_first_harvest'))} | {fmt(e.get('t_first_return'))} | {e['r']:.2f} | "
-        f"{e['returned']:.2f} | {pct:.0f}% |"
+        f"| {name} | {_first(e, 't_first_harvest', 'harvest_episodes')} | "
+        f"{_first(e, 't_first_return', 'return_episodes')} | {e['r']:.2f} | {e['returned']:.2f} | {pct:.0f}% |"
     )
 
 
@@ -175,7 +181,8 @@ def _markdown(cfg: PipelineConfig, rep: dict[str, Any]) -> str:
         f"Demonstrations: {rep['demos']['samples']} samples ({rep['demos']['by_type']}) from "
         f"{', '.join(cfg.experts)} against Idle, {cfg.demo_games} games each. "
         f"A2C: {'/'.join(str(s) for s in sorted({e['steps'] for e in rep['a2c'].values()})) or 0} steps per method, masking {'on' if cfg.masking else 'off'}, reward '{cfg.reward}'. "
-        f"Evaluation: {cfg.eval_episodes} episodes of 2000 cycles with fixed seeds.",
+        f"Evaluation: {cfg.eval_episodes} episodes of 2000 cycles with fixed seeds; t_first_* are means over "
+        "the episodes that had the event (how many did / episodes).",
         "",
         "| policy | t_first_harvest | t_first_return | r | returned | % ceiling |",
         "|---|---|---|---|---|---|",

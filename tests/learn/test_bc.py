@@ -1,9 +1,11 @@
 import csv
+from dataclasses import replace
 
 import pytest
 
 from beclone.learn.bc import BCConfig, run
 from beclone.learn.checkpoint import load_model, read_checkpoint
+from beclone.learn.common import RunFolderError
 from beclone.learn.demos import DatasetError, DemoConfig, read_manifest, record
 
 KEEP = ("move", "harvest", "return")
@@ -43,14 +45,25 @@ def test_bc_learns_the_expert_and_logs_each_epoch(datasets):
     model, payload = load_model(root / "run" / "final.pt")
     assert payload["representation"]["observation_shape"] == [6, 6, 35]
     assert read_checkpoint(root / "run" / "checkpoints" / "last.pt")["meta"]["epoch"] == 60
-    # resuming with more epochs continues from the last checkpoint
-    s2 = run(
-        BCConfig(
-            data=str(train), out=str(root / "run"), epochs=62, hidden=(64, 64), lr=3e-3, patience=60, batch_size=16
-        )
+    # the same settings again: the finished run is the answer; other settings are refused, or redone with force
+    cfg = BCConfig(
+        data=str(train), out=str(root / "run"), epochs=60, hidden=(64, 64), lr=3e-3, patience=60, batch_size=16
     )
+    assert run(cfg) == s
+    with pytest.raises(RunFolderError, match="epochs 60 there, 62 asked"):
+        run(replace(cfg, epochs=62))
+    assert len(list(csv.DictReader(open(root / "run" / "metrics.csv")))) == 60
+    s2 = run(replace(cfg, epochs=2, force=True))
     rows = list(csv.DictReader(open(root / "run" / "metrics.csv")))
-    assert [int(r["epoch"]) for r in rows][-3:] == [60, 61, 62] and s2["best"]
+    assert [int(r["epoch"]) for r in rows] == [1, 2] and s2["best"]["epoch"] <= 2
+
+
+def test_a_bc_run_on_another_dataset_is_refused(datasets, tmp_path):
+    root, data, other, _, train = datasets
+    cfg = BCConfig(data=str(train), out=str(tmp_path / "run"), epochs=1, hidden=(8,))
+    run(cfg)
+    with pytest.raises(RunFolderError, match=r"data \(file content\)"):
+        run(replace(cfg, data=str(data)))
 
 
 def test_inverse_dynamics_recovers_expert_actions(datasets):

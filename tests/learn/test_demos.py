@@ -238,3 +238,24 @@ def test_datasets_merge_with_games_kept_apart(tmp_path):
     g = load_dataset(_record(tmp_path / "g", experts=("WorkerRush",), games=1, max_cycles=40, representation="gridnet"))
     with pytest.raises(DatasetError, match="dataset g: recorded for representation name"):
         merge_datasets(a, [g], ["g"])
+
+
+def test_a_dataset_is_reused_only_for_the_same_settings(tmp_path):
+    from dataclasses import replace
+
+    from beclone.learn.common import RunFolderError
+    from beclone.learn.demos import ensure_dataset
+
+    cfg = DemoConfig(out=str(tmp_path / "d"), experts=(HARVESTER,), games=1, max_cycles=200)
+    out = ensure_dataset(cfg)
+    stamp = (out / "manifest.json").stat().st_mtime_ns
+    assert ensure_dataset(cfg) == out and (out / "manifest.json").stat().st_mtime_ns == stamp
+    with pytest.raises(RunFolderError, match=r"games 1 there, 2 asked"):
+        ensure_dataset(replace(cfg, games=2))
+    assert read_manifest(out)["games_per_expert"] == 1
+    ensure_dataset(replace(cfg, games=2, force=True))
+    assert read_manifest(out)["games_per_expert"] == 2
+    # a folder without a settings record is not taken for a dataset of these settings
+    (out / "settings.json").unlink()
+    with pytest.raises(RunFolderError, match="no settings.json"):
+        ensure_dataset(replace(cfg, games=2))
