@@ -26,9 +26,6 @@ import argparse
 
 from beclone.config import add_config_arguments, explicit_args
 
-#: A2C fields the grid sets itself (no option of their own here).
-GRID_SET = ("map", "out", "seed", "init", "masking", "unit_masks", "progress", "force", "resume")
-
 
 def _classes():
     from beclone.learn.configs import A2CConfig
@@ -38,7 +35,7 @@ def _classes():
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from beclone.learn.reproduce import RECIPES
+    from beclone.learn.reproduce import GRID_SET, RECIPES
 
     grid, a2c = _classes()
     parser.add_argument(
@@ -61,6 +58,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from beclone.learn import reproduce
+    from beclone.learn.reproduce import GRID_SET
 
     grid, a2c = _classes()
     if args.report_only:
