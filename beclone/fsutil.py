@@ -1,21 +1,30 @@
-"""Atomic file writes: a file is either its old self (or absent) or completely new, never half-written."""
+"""Atomic file writes: a file is either its old self (or absent) or completely new, never half-written.
+
+:func:`atomic_file` hands out a file object on a temporary file beside the target;
+when the ``with`` block ends without an exception it is flushed to disk and moved
+into place (``os.replace``), otherwise it is removed. :func:`write_atomic` writes
+bytes or text that way. Every writer of run folders and reports goes through here.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
+from typing import BinaryIO
 
 
-def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:
-    """Write ``data`` to a temporary file beside ``path``, flush it to disk, then move it into place."""
+@contextlib.contextmanager
+def atomic_file(path: str | os.PathLike) -> Iterator[BinaryIO]:
+    """A binary file object whose content replaces ``path`` only once the block has finished."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    raw = data.encode("utf-8") if isinstance(data, str) else data
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:
-            f.write(raw)
+            yield f
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -23,3 +32,10 @@ def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:
+    """Write ``data`` to a temporary file beside ``path``, flush it to disk, then move it into place."""
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    with atomic_file(path) as f:
+        f.write(raw)

@@ -38,13 +38,12 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from beclone.errors import BecloneError
-from beclone.fsutil import write_atomic
+from beclone.fsutil import atomic_file, write_atomic
 
 FORMAT = 1
 STATE_FILE = "league.json"
@@ -61,17 +60,8 @@ def write_json_atomic(path: Path, obj: Any) -> None:
 
 def copy_atomic(src: Path, dst: Path) -> None:
     """Copy a file so that ``dst`` is either absent/old or the complete copy."""
-    dst = Path(dst)
-    dst.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=dst.parent, prefix=f".{dst.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        shutil.copyfile(src, tmp)
-        os.replace(tmp, dst)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with open(src, "rb") as f, atomic_file(dst) as out:
+        shutil.copyfileobj(f, out)
 
 
 @dataclass

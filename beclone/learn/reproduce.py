@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import Any
 
 from beclone.errors import BecloneError
+from beclone.fsutil import atomic_file
 from beclone.learn.common import (
     ConfigError,
     RunFolderError,
@@ -660,9 +661,8 @@ def _plot_curves(out: Path, results: list[dict], maps: tuple[str, ...]) -> list[
         ax.legend()
         fig.tight_layout()
         p = out / f"curve-{m.replace('/', '_')}.png"
-        tmp = p.with_name(f".{p.name}.tmp.png")
-        fig.savefig(tmp, dpi=100)
+        with atomic_file(p) as f:
+            fig.savefig(f, dpi=100, format="png")
         plt.close(fig)
-        os.replace(tmp, p)
         paths.append(str(p))
     return paths

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from beclone.errors import BecloneError
+from beclone.fsutil import write_atomic
 
 REQUIRED = ("match_id", "map", "seed", "p0", "p1", "winner", "reason", "cycles")
 REASONS = ("elimination", "time_limit", "crash", "timeout", "invalid")
@@ -149,24 +150,8 @@ def games_for_rating(records: Iterable[dict[str, Any]]) -> Iterator[tuple[str, s
 
 def write_json_atomic(path: str | os.PathLike, obj: Any) -> None:
     """Write JSON to a temporary file beside ``path``, then rename it into place."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(obj, f, indent=2, sort_keys=True, default=str)
-        f.write("\n")
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, p)
+    write_atomic(path, json.dumps(obj, indent=2, sort_keys=True, default=str) + "\n")
 
 
 def write_text_atomic(path: str | os.PathLike, text: str | bytes) -> None:
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
-    data = text.encode("utf-8") if isinstance(text, str) else text
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, p)
+    write_atomic(path, text)
