@@ -1,5 +1,6 @@
 import csv
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -67,7 +68,7 @@ def test_a_rerun_with_other_settings_refuses_or_with_force_redoes(tmp_path):
     # nothing was changed by the refusal: config.json still describes what is there
     assert json.loads((out / "runs" / "4x4-ha-s1" / "config.json").read_text()) == before
     assert json.loads((out / "config.json").read_text())["ha"]["steps"] == 200
-    res = reproduce_run(other.__class__(**{**other.__dict__, "force": True}))
+    res = reproduce_run(replace(other, force=True))
     assert res["ran_now"] == 1
     result = json.loads((out / "runs" / "4x4-ha-s1" / "result.json").read_text())
     assert (
@@ -123,8 +124,6 @@ def test_pipeline_end_to_end_and_a_rerun_with_other_steps(tmp_path):
     assert "BC only" in text and "BeClone (BC + A2C)" in text and "HA (A2C from scratch)" in text and "ceiling" in text
     assert "A2C: 200 steps per method" in text
     assert rep["ceiling"]["bound_returned"] == 132 and set(rep["a2c"]) == {"beclone", "ha"}
-    from dataclasses import replace
-
     with pytest.raises(RunFolderError, match="steps 200 there, 300 asked"):
         pipeline_run(replace(cfg, steps=300))
     assert "A2C: 200 steps per method" in (out / "report.md").read_text()
