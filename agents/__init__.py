@@ -1,6 +1,7 @@
 """BeClone's policy classes: microRTS's scripted AIs, random players and the example bot.
 
-Importing this package registers the built-in bots with :mod:`beclone.policy`:
+:data:`BUILTIN` names them for :mod:`beclone.policy` (through the ``beclone.policies``
+entry point in ``pyproject.toml``):
 
 =======================  ==========================================  ======================
  name                     class                                       reference
@@ -27,9 +28,7 @@ The scripted bots take ``pathfinding="astar"`` (default) or ``"bfs"``; the
 random ones take ``seed``.
 """
 
-from beclone.policy import register
-
-_BUILTIN = {
+BUILTIN: dict[str, str] = {
     "Idle": "agents.passive:PassiveAI",
     "Passive": "agents.passive:PassiveAI",
     "PassiveAI": "agents.passive:PassiveAI",
@@ -50,6 +49,3 @@ _BUILTIN = {
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
 }
-
-for _name, _target in _BUILTIN.items():
-    register(_name, _target)

@@ -24,16 +24,26 @@ Specs the registry understands (:func:`make_policy`):
 
 Keyword arguments are passed to the class. Nothing is ``eval``ed; modules are
 imported only when a spec names them.
+
+The registry names no policy itself. Names come from the entry points of the
+group ``beclone.policies`` (BeClone's own ``pyproject.toml`` lists the bots of
+:mod:`agents` and the trained agents of :mod:`beclone.trained`; any installed
+distribution may add its own) and from :func:`register`. Spec prefixes such as
+``checkpoint:`` and ``socket:`` come from the group ``beclone.spec_prefixes``:
+``PREFIX:REST`` builds the class the entry point names with ``REST`` as its
+first argument.
 """
 
 from __future__ import annotations
 
 import copy
 import importlib
+import importlib.metadata
 import importlib.util
 import inspect
 import random
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
@@ -86,12 +96,18 @@ class PolicyError(BecloneError, ValueError):
     """A policy spec that does not resolve, or a class that is not a policy."""
 
 
-# name -> "module:Class"; resolved lazily so that nothing here imports agents/.
-_REGISTRY: dict[str, str] = {
-    "Idle": "agents.passive:PassiveAI",
-    "Passive": "agents.passive:PassiveAI",
-    "PassiveAI": "agents.passive:PassiveAI",
-}
+# Names given to register(): they come before the names the entry points bring.
+_REGISTRY: dict[str, str] = {}
+# Names the ``beclone.policies`` entry points bring, filled on first use.
+_DISCOVERED: dict[str, str] = {}
+_discovered = False
+
+#: Entry-point group of policy names: an entry point naming a mapping (``name -> "module:Class"``)
+#: is a catalogue of names; one naming a class registers it under the entry point's name.
+POLICIES_GROUP = "beclone.policies"
+#: Entry-point group of spec prefixes: ``NAME = "module:Class"`` makes ``NAME:REST`` a spec that
+#: builds ``Class(REST, **kwargs)``.
+PREFIXES_GROUP = "beclone.spec_prefixes"
 
 
 def register(name: str, target: str | type) -> None:
@@ -102,23 +118,90 @@ def register(name: str, target: str | type) -> None:
 
 
 def registered() -> list[str]:
-    """The registered policy names (built-in bots are registered by ``agents``)."""
-    _load_builtin()
-    return sorted(_REGISTRY)
+    """The registered policy names: those of the entry points and of :func:`register`."""
+    _discover()
+    return sorted({**_DISCOVERED, **_REGISTRY})
 
 
-_builtin_loaded = False
+def _checkout_pyproject() -> Path | None:
+    """``pyproject.toml`` of the checkout this package runs from, or None for an installed package."""
+    root = Path(__file__).resolve().parent.parent
+    p = root / "pyproject.toml"
+    if not p.is_file() or not (root / "beclone" / "policy.py").is_file():
+        return None
+    return p
 
 
-def _load_builtin() -> None:
-    global _builtin_loaded
-    if not _builtin_loaded:
-        _builtin_loaded = True
+def entry_points(group: str) -> list[importlib.metadata.EntryPoint]:
+    """The entry points of ``group``: BeClone's own, then those of other installed distributions.
+
+    Run from a checkout (an editable install, or the source folder on the path),
+    BeClone's own come from the checkout's ``pyproject.toml``, so that they are
+    never older than the code; an installed BeClone's come from its metadata.
+    """
+    own: list[importlib.metadata.EntryPoint] = []
+    pyproject = _checkout_pyproject()
+    if pyproject is not None:
+        import tomllib
+
+        table = tomllib.loads(pyproject.read_text(encoding="utf-8")).get("project", {}).get("entry-points", {})
+        for name, value in table.get(group, {}).items():
+            own.append(importlib.metadata.EntryPoint(name, value, group))
+    others = []
+    for ep in importlib.metadata.entry_points(group=group):
+        dist = getattr(ep, "dist", None)
+        is_own = dist is not None and (dist.metadata["Name"] or "").lower() == "beclone"
+        if pyproject is not None and is_own:
+            continue
+        others.append(ep)
+    return own + others
+
+
+def _discover() -> None:
+    global _discovered
+    if _discovered:
+        return
+    _discovered = True
+    found: dict[str, str] = {}
+    for ep in entry_points(POLICIES_GROUP):
         try:
-            importlib.import_module("agents")
-        except ModuleNotFoundError as e:
-            if e.name != "agents":
-                raise
+            obj = ep.load()
+        except Exception as e:
+            raise PolicyError(
+                f"entry point {ep.name!r} of group {POLICIES_GROUP!r} ({ep.value}) failed to load: "
+                f"{type(e).__name__}: {e}"
+            ) from None
+        if isinstance(obj, Mapping):
+            for name, target in obj.items():
+                found.setdefault(str(name), target if isinstance(target, str) else _target_of(target))
+        elif callable(obj):
+            found.setdefault(ep.name, _target_of(obj))
+        else:
+            raise PolicyError(
+                f"entry point {ep.name!r} of group {POLICIES_GROUP!r} ({ep.value}) names a "
+                f"{type(obj).__name__}; expected a policy class or a mapping of names to 'module:Class'"
+            )
+    _DISCOVERED.update(found)
+
+
+def _target_of(obj: Any) -> str:
+    return f"{obj.__module__}:{obj.__qualname__}"
+
+
+def spec_prefixes() -> dict[str, importlib.metadata.EntryPoint]:
+    """The spec prefixes (``checkpoint``, ``socket``, ...) and the entry point of each, not loaded."""
+    out: dict[str, importlib.metadata.EntryPoint] = {}
+    for ep in entry_points(PREFIXES_GROUP):
+        out.setdefault(ep.name, ep)
+    return out
+
+
+def _split_prefix(spec: str) -> tuple[importlib.metadata.EntryPoint, str] | None:
+    head, sep, rest = spec.partition(":")
+    if not sep:
+        return None
+    ep = spec_prefixes().get(head)
+    return (ep, rest) if ep is not None else None
 
 
 def _load_attr(module_name: str, attr: str, spec: str) -> Any:
@@ -162,21 +245,23 @@ def resolve(spec: str) -> Any:
     if not isinstance(spec, str) or not spec.strip():
         raise PolicyError(f"policy spec must be a non-empty string, got {spec!r}")
     spec = spec.strip()
-    if spec.startswith("checkpoint:"):
-        return _load_attr("beclone.learn.policy", "CheckpointPolicy", spec)
-    if spec.startswith("socket:"):
-        return _load_attr("beclone.socket.client", "SocketPolicy", spec)
+    prefixed = _split_prefix(spec)
+    if prefixed is not None:
+        ep = prefixed[0]
+        module_name, _, attr = ep.value.partition(":")
+        return _load_attr(module_name.strip(), attr.strip(), spec)
     if ":" in spec:
         left, attr = spec.rsplit(":", 1)
         if left.endswith(".py") or "/" in left or "\\" in left:
             return _load_file(left, attr, spec)
         return _load_attr(left, attr, spec)
-    _load_builtin()
-    target = _REGISTRY.get(spec)
+    _discover()
+    target = _REGISTRY.get(spec) or _DISCOVERED.get(spec)
     if target is None:
+        prefixes = ", ".join(f"{p}:..." for p in sorted(spec_prefixes()))
         raise PolicyError(
-            f"unknown policy {spec!r}; known names: {', '.join(sorted(_REGISTRY))} "
-            "(or use module:Class, path/to/file.py:Class, checkpoint:PATH)"
+            f"unknown policy {spec!r}; known names: {', '.join(registered())} "
+            f"(or use module:Class, path/to/file.py:Class{', ' + prefixes if prefixes else ''})"
         )
     module_name, attr = target.split(":", 1)
     return _load_attr(module_name, attr, spec)
@@ -195,13 +280,11 @@ def check_policy(obj: Any, spec: str = "") -> None:
 def make_policy(spec: str, **kwargs: Any) -> PolicyLike:
     """Instantiate the policy a spec names, with keyword arguments."""
     target = resolve(spec)
-    if spec.strip().startswith("checkpoint:"):
-        kwargs = {"path": spec.strip()[len("checkpoint:") :], **kwargs}
-    if spec.strip().startswith("socket:"):
-        kwargs = {"address": spec.strip()[len("socket:") :], **kwargs}
+    prefixed = _split_prefix(spec.strip())
+    args = (prefixed[1],) if prefixed is not None else ()
     if inspect.isclass(target) or callable(target):
         try:
-            obj = target(**kwargs)
+            obj = target(*args, **kwargs)
         except TypeError as e:
             raise PolicyError(f"policy {spec!r}: bad arguments {kwargs}: {e}") from None
     else:

@@ -129,3 +129,114 @@ def test_clone_gives_an_independent_copy():
     c = clone_policy(p)
     assert c is not p and type(c) is type(p) and c.orders is not p.orders
     assert play_match("8x8/basesWorkers8x8.xml", c, make_policy("Idle")).cycles == 185
+
+
+def test_the_registry_itself_names_no_policy_module():
+    import ast
+    from pathlib import Path
+
+    import beclone.policy as registry
+
+    tree = ast.parse(Path(registry.__file__).read_text())
+    docstrings = {
+        id(node.body[0].value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Module | ast.FunctionDef | ast.ClassDef)
+        and node.body
+        and isinstance(node.body[0], ast.Expr)
+        and isinstance(node.body[0].value, ast.Constant)
+    }
+    names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
+    names += [
+        n.value
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in docstrings
+    ]
+    for banned in ("agents", "beclone.learn", "beclone.socket", "beclone.trained"):
+        assert not [s for s in names if banned in s], banned
+
+
+def test_pyproject_entry_points_bring_the_builtin_bots_and_the_prefixes():
+    from beclone.policy import spec_prefixes
+
+    assert set(agents.BUILTIN) <= set(registered())
+    prefixes = spec_prefixes()
+    assert prefixes["checkpoint"].value == "beclone.learn.policy:CheckpointPolicy"
+    assert prefixes["socket"].value == "beclone.socket.client:SocketPolicy"
+    with pytest.raises(PolicyError, match="checkpoint:\\.\\.\\., socket:\\.\\.\\."):
+        make_policy("NoSuchBot")
+
+
+PLUGIN = """
+from beclone.engine.actions import wait
+from beclone.policy import Policy
+
+
+class PlugBot(Policy):
+    '''A bot another distribution brings.'''
+
+    def act(self, view):
+        return [(u.id, wait(5)) for u in view.my_units() if view.is_idle(u)]
+
+
+class Echo(PlugBot):
+    def __init__(self, text, seed=None):
+        super().__init__(seed)
+        self.text = text
+
+
+CATALOGUE = {"PlugAlias": "myplug:PlugBot"}
+"""
+
+
+def _distribution(root, name, entry_points, module=""):
+    info = root / f"{name}-1.0.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {name}\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(entry_points)
+    if module:
+        (root / f"{name}.py").write_text(module)
+
+
+def _run_with(root, code):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(root), *sys.path[1:]])}
+    return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=root)
+
+
+def test_another_distribution_adds_names_and_spec_prefixes_by_entry_points(tmp_path):
+    _distribution(
+        tmp_path,
+        "myplug",
+        "[beclone.policies]\nPlugBot = myplug:PlugBot\nplugs = myplug:CATALOGUE\n"
+        "[beclone.spec_prefixes]\necho = myplug:Echo\n",
+        PLUGIN,
+    )
+    code = (
+        "from beclone.policy import make_policy, registered, PolicyError\n"
+        "from beclone.match import play_match\n"
+        "names = registered()\n"
+        "assert {'PlugBot', 'PlugAlias', 'WorkerRush', 'Idle'} <= set(names), names\n"
+        "assert 'plugs' not in names\n"
+        "assert make_policy('echo:hello there').text == 'hello there'\n"
+        "assert type(make_policy('PlugAlias')).__name__ == 'PlugBot'\n"
+        "r = play_match('8x8/basesWorkers8x8.xml', make_policy('WorkerRush'), make_policy('PlugBot'))\n"
+        "assert r.winner == 0, r\n"
+        "try:\n    make_policy('checkpoint:no/such.pt')\nexcept PolicyError as e:\n    print(e)\n"
+    )
+    done = _run_with(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    assert "no such file" in done.stdout
+
+
+def test_an_entry_point_that_does_not_load_is_one_clear_error(tmp_path):
+    _distribution(tmp_path, "brokenplug", "[beclone.policies]\nGone = no_such_module_xyz:Bot\n")
+    done = _run_with(tmp_path, "from beclone.policy import make_policy\nmake_policy('WorkerRush')\n")
+    assert done.returncode == 1
+    last = done.stderr.strip().splitlines()[-1]
+    assert "PolicyError" in last and "entry point 'Gone' of group 'beclone.policies'" in last
+    assert "no_such_module_xyz" in last

@@ -1,7 +1,10 @@
 """List the registered bots: the names ``--p0``/``--p1`` accept, the class each names and its summary.
 
 Besides these names, a bot spec may be ``package.module:Class``,
-``path/to/file.py:Class`` or ``checkpoint:PATH``. ``--check`` also creates
+``path/to/file.py:Class`` or one of the spec prefixes (``checkpoint:PATH``,
+``socket:HOST:PORT``; the ``beclone.spec_prefixes`` entry points). The trained
+agents that ship with BeClone (:mod:`beclone.trained`) are listed by name.
+``--check`` also creates
 every bot once, which makes sure each class takes no required arguments and
 has ``reset`` and ``act``.
 """
@@ -10,7 +13,7 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.policy import make_policy, registered, resolve
+from beclone.policy import make_policy, registered, resolve, spec_prefixes
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,5 +32,7 @@ def run(args: argparse.Namespace) -> int:
     w1 = max(len(r[1]) for r in rows)
     for name, target, summary in rows:
         print(f"{name.ljust(w0)}  {target.ljust(w1)}  {summary}".rstrip())
-    print("\nalso: package.module:Class, path/to/file.py:Class, checkpoint:PATH")
+    usage = {"checkpoint": "checkpoint:PATH", "socket": "socket:HOST:PORT"}
+    prefixes = [usage.get(p, f"{p}:...") for p in sorted(spec_prefixes())]
+    print("\nalso: " + ", ".join(["package.module:Class", "path/to/file.py:Class", *prefixes]))
     return 0

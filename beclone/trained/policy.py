@@ -1,0 +1,41 @@
+"""The policy of a packaged agent: its checkpoint, checked against its manifest, playing greedily by default."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from beclone.learn.policy import CheckpointPolicy
+from beclone.policy import PolicyError
+from beclone.trained import MODEL, AgentError, agent_folder, read_manifest
+
+
+def file_sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+class TrainedAgent(CheckpointPolicy):
+    """A packaged agent; each agent is a subclass made by :func:`beclone.trained.agent_class`."""
+
+    agent_name: str = ""
+
+    def __init__(self, greedy: bool = True, masking: bool = True, seed: int | None = None):
+        if not self.agent_name:
+            raise PolicyError("TrainedAgent is the base of the packaged agents; play one of them by name")
+        try:
+            folder = agent_folder(self.agent_name)
+            self.manifest = read_manifest(folder)
+        except AgentError as e:
+            raise PolicyError(str(e)) from None
+        model = folder / MODEL
+        want = self.manifest.get("model_sha256")
+        if not model.is_file():
+            raise PolicyError(f"agent {self.agent_name}: {model} is missing")
+        if want != file_sha256(model):
+            raise PolicyError(f"agent {self.agent_name}: {model} does not match field 'model_sha256' of its manifest")
+        super().__init__(str(model), greedy=greedy, masking=masking, seed=seed)
+        self.name = self.agent_name
