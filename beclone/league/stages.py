@@ -206,10 +206,15 @@ class LocalBackend:
         self._live: dict[str, _Live] = {}
 
     def check_plan(self, plan: Plan) -> None:
-        """Refuse unknown phase options, maps that do not load and bots that do not resolve."""
+        """Refuse unknown phase options, maps that do not load and bots that cannot be built.
+
+        Every bot is built once, as tournaments build their participants: a
+        ``socket:HOST:PORT`` member connects here, so a server that is not
+        there stops the league before any work.
+        """
         from beclone.engine.maps import load_map
         from beclone.learn.evaluate import map_path
-        from beclone.policy import resolve
+        from beclone.policy import make_policy
 
         demo_config(plan, Path("unused"))
         bc_config(plan, Path("unused"), Path("unused"))
@@ -230,9 +235,16 @@ class LocalBackend:
         ):
             for i, spec in enumerate(specs):
                 try:
-                    resolve(spec)
+                    bot = make_policy(spec)
                 except BecloneError as e:
                     raise PlanError(f"{plan.source}: {where}[{i}]: {e}") from None
+                except Exception as e:
+                    raise PlanError(
+                        f"{plan.source}: {where}[{i}]: building {spec!r} raised {type(e).__name__}: {e}"
+                    ) from None
+                close = getattr(bot, "close", None)
+                if callable(close):
+                    close()
 
     # ---------------------------------------------------------------- demonstrations and BC
 

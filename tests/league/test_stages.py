@@ -149,6 +149,49 @@ def test_unknown_bots_and_maps_stop_before_any_work(plan_file, tmp_path):
     assert not (tmp_path / "B" / "demos").exists() and not (tmp_path / "C" / "demos").exists()
 
 
+def _free_port():
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_socket_member_stops_the_league_before_any_work(tmp_path, capsys):
+    port = _free_port()
+    bad = tmp_path / "sock.toml"
+    bad.write_text(TINY.replace('scripted = ["Idle", "WorkerRush"]', f'scripted = ["Idle", "socket:127.0.0.1:{port}"]'))
+    code = main(["league", "run", str(bad), "--dir", str(tmp_path / "L"), "--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert "\n" not in err and "pool.scripted[1]" in err and f"cannot connect to 127.0.0.1:{port}" in err
+    assert not (tmp_path / "L" / "demos").exists() and not (tmp_path / "L" / "league.json").exists()
+
+
+def test_a_socket_member_is_connected_once_by_the_plan_check(plan_file, tmp_path):
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+    port = server.getsockname()[1]
+    seen = []
+
+    def serve():
+        conn, _ = server.accept()
+        with conn:
+            conn.sendall(b"BeClone test server\n")
+            seen.append(conn.recv(1))  # b"": the check closed the connection
+
+    t = threading.Thread(target=serve, daemon=True)
+    t.start()
+    ok = tmp_path / "sock.toml"
+    ok.write_text(TINY.replace('scripted = ["Idle", "WorkerRush"]', f'scripted = ["Idle", "socket:127.0.0.1:{port}"]'))
+    LocalBackend(verbose=False).check_plan(load_plan(ok))
+    t.join(10)
+    server.close()
+    assert seen == [b""]
+
+
 def test_a_gridnet_learner_trains_a_chunk_against_per_env_opponents(plan_file, tmp_path):
     import dataclasses
 
