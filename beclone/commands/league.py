@@ -3,6 +3,9 @@
     beclone league run PLAN [--dir DIR]     run or resume (default DIR: runs/league/<league.name>)
     beclone league status DIR               members, ratings with intervals, games, the opponent mix
     beclone league report DIR               DIR/report/: report.md, ratings.png, payoff.png, training.png
+    beclone league export DIR --name NAME --commit SHA [--member M] [--out FOLDER]
+                                            the champion (or M) as a packaged agent FOLDER/NAME
+                                            (default FOLDER: beclone/trained; see beclone.league.export)
 
 League plans are TOML files; tournaments/league-8x8.toml and
 tournaments/league-harvest-4x4.toml ship with BeClone (the tournaments/ folder
@@ -27,6 +30,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("dir", help="league folder")
     p = sub.add_parser("report", help="write a league's report into DIR/report/")
     p.add_argument("dir", help="league folder")
+    p = sub.add_parser(
+        "export",
+        help="write a finished league's champion as a packaged agent",
+        description="Write a member of a finished league (default: its champion) as a packaged agent folder.",
+    )
+    p.add_argument("dir", help="league folder (stage done)")
+    p.add_argument("--name", required=True, help="agent name, e.g. BeClone-8x8 (the name bots play it by)")
+    p.add_argument("--commit", required=True, help="commit of the code that ran the league")
+    p.add_argument("--member", default="champion", help="member to export (default: the champion)")
+    p.add_argument("--out", default=None, help="folder of agents (default: the packaged beclone/trained)")
+    p.add_argument("--summary", default="", help="one-line description (default: made from the league)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,6 +53,11 @@ def run(args: argparse.Namespace) -> int:
         state = run_league(LeagueConfig(plan=args.plan, dir=args.dir, verbose=not args.quiet))
         if not args.quiet:
             print(f"league: stage {state.stage}, generation {state.generation}, {len(state.members)} members")
+        return 0
+    if args.league_command == "export":
+        from beclone.league.export import export_agent
+
+        print(export_agent(args.dir, args.name, args.commit, out=args.out, member=args.member, summary=args.summary))
         return 0
     if args.league_command == "status":
         print(status_text(Path(args.dir)))

@@ -101,28 +101,28 @@ def _catalogue() -> dict[str, str]:
 AGENTS: dict[str, str] = _catalogue()
 
 
-def agent_folder(name: str) -> Path:
-    """The folder of the packaged agent ``name``."""
-    found = _packaged()
+def agent_folder(name: str, root: str | Path | None = None) -> Path:
+    """The folder of agent ``name``: a packaged one, or one under ``root``."""
+    found = _packaged() if root is None else find_agents(Path(root))
     if name not in found:
         known = ", ".join(sorted(found)) or "none"
-        raise AgentError(f"no packaged agent named {name!r} (packaged: {known})")
+        where = "packaged agent" if root is None else f"agent under {root}"
+        raise AgentError(f"no {where} named {name!r} (found: {known})")
     return found[name]
 
 
 @cache
-def agent_class(name: str) -> type:
-    """The policy class of the packaged agent ``name`` (made once; imports torch)."""
+def agent_class(name: str, root: str | None = None) -> type:
+    """The policy class of agent ``name`` (packaged, or under ``root``); made once, imports torch."""
     from beclone.trained.policy import TrainedAgent
 
-    folder = agent_folder(name)
+    folder = agent_folder(name, root)
     manifest = read_manifest(folder)
     doc = str(manifest.get("summary") or f"The trained agent {name}.")
-    return type(
-        class_name(name),
-        (TrainedAgent,),
-        {"__module__": __name__, "__qualname__": class_name(name), "__doc__": doc, "agent_name": name},
-    )
+    attrs = {"__module__": __name__, "__qualname__": class_name(name), "__doc__": doc, "agent_name": name}
+    if root is not None:
+        attrs["agent_root"] = str(root)
+    return type(class_name(name), (TrainedAgent,), attrs)
 
 
 def __getattr__(attr: str) -> Any:

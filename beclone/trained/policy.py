@@ -22,12 +22,14 @@ class TrainedAgent(CheckpointPolicy):
     """A packaged agent; each agent is a subclass made by :func:`beclone.trained.agent_class`."""
 
     agent_name: str = ""
+    #: the folder of agents it comes from (None: the package's)
+    agent_root: str | None = None
 
     def __init__(self, greedy: bool = True, masking: bool = True, seed: int | None = None):
         if not self.agent_name:
             raise PolicyError("TrainedAgent is the base of the packaged agents; play one of them by name")
         try:
-            folder = agent_folder(self.agent_name)
+            folder = agent_folder(self.agent_name, self.agent_root)
             self.manifest = read_manifest(folder)
         except AgentError as e:
             raise PolicyError(str(e)) from None
