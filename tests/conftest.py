@@ -36,3 +36,48 @@ def java():
             pytest.fail(f"Java is required under CI: {reason}")
         pytest.skip(f"Java reference engine unavailable: {reason}")
     return javaref
+
+
+# the smallest real league: one demonstration game, one BC epoch, a gauntlet against Idle; the time
+# limit is spent before the first A2C chunk, so the league ends with the BC member as its champion
+TINY_LEAGUE = """
+[league]
+name = "tiny-export"
+maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]
+max_cycles = 60
+generations = 1
+time_limit_s = 0.001
+seed = 5
+[demos]
+experts = ["beclone.learn.evaluate:CeilingHarvester"]
+games = 1
+options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }
+[bc]
+options = { epochs = 1, hidden = [8] }
+[a2c]
+num_envs = 2
+chunk_steps = 60
+[pool]
+scripted = ["Idle"]
+[snapshots]
+every_steps = 60
+[evaluation]
+games = 2
+workers = 0
+greedy = true
+[exploiter]
+enabled = false
+"""
+
+
+@pytest.fixture(scope="session")
+def tiny_league(tmp_path_factory) -> Path:
+    """A finished league folder (members Idle and bc), run once per test session."""
+    from beclone.league.run import LeagueConfig, run
+
+    root = tmp_path_factory.mktemp("tiny-league")
+    plan = root / "tiny.toml"
+    plan.write_text(TINY_LEAGUE)
+    state = run(LeagueConfig(str(plan), str(root / "L"), verbose=False))
+    assert state.stage == "done" and [m["name"] for m in state.members] == ["Idle", "bc"]
+    return root / "L"

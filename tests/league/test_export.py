@@ -8,50 +8,13 @@ import torch
 
 from beclone.cli import main
 from beclone.league.export import ExportError, export_agent
-from beclone.league.run import LeagueConfig, run
 from beclone.match import play_match
 from beclone.policy import make_policy
 
-# the smallest real league: one demonstration game, one BC epoch, a gauntlet against Idle; the time
-# limit is spent before the first A2C chunk, so the league ends with the BC member as its champion
-TINY = """
-[league]
-name = "tiny-export"
-maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]
-max_cycles = 60
-generations = 1
-time_limit_s = 0.001
-seed = 5
-[demos]
-experts = ["beclone.learn.evaluate:CeilingHarvester"]
-games = 1
-options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }
-[bc]
-options = { epochs = 1, hidden = [8] }
-[a2c]
-num_envs = 2
-chunk_steps = 60
-[pool]
-scripted = ["Idle"]
-[snapshots]
-every_steps = 60
-[evaluation]
-games = 2
-workers = 0
-greedy = true
-[exploiter]
-enabled = false
-"""
 
-
-@pytest.fixture(scope="module")
-def league(tmp_path_factory):
-    root = tmp_path_factory.mktemp("league")
-    plan = root / "tiny.toml"
-    plan.write_text(TINY)
-    state = run(LeagueConfig(str(plan), str(root / "L"), verbose=False))
-    assert state.stage == "done" and [m["name"] for m in state.members] == ["Idle", "bc"]
-    return root / "L"
+@pytest.fixture
+def league(tiny_league):
+    return tiny_league
 
 
 def test_export_writes_weights_plan_and_manifest(league, tmp_path):

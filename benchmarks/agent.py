@@ -1,0 +1,246 @@
+"""Win rates of a packaged agent against its league's scripted bots: greedy and sampled, both seats, distinct games.
+
+    python3 benchmarks/agent.py BeClone-8x8 [--games 100] [--workers 2] [--modes greedy,sampled] [--out FILE]
+
+The agent is played by name, as ``beclone play`` plays it, from the package
+(``beclone/trained/<NAME>``): its plan gives the maps, the rules (cycle
+limit, unit table, conflicts), the scripted bots (``pool.scripted``) and the
+seed. Per mode (``greedy``: the agent's most likely actions; ``sampled``:
+actions drawn from its policy), per bot and map, ``--games`` games are
+played, the agent in seat 0 for the even ones and in seat 1 for the odd ones,
+each game with its own seed. No decision time budget is enforced (a loaded
+machine would otherwise forfeit games).
+
+Deterministic bots make many seeds one game, so every game gets a digest: the
+SHA-256 of every command that enters it (cycle, seat, unit, action, through
+:meth:`beclone.match.Match.record`) and of its end (winner, final cycle).
+Each row counts the distinct digests behind its games. The output starts
+with the command line and names the agent's weights by their SHA-256; with
+``--out`` it is also written to FILE (the package's ``evaluation.txt``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import os
+import platform
+import shlex
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from beclone.match import Match  # noqa: E402
+
+MODES = ("greedy", "sampled")
+
+
+class DigestMatch(Match):
+    """A match that folds every command entering the game into a SHA-256 digest."""
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        self._digest = hashlib.sha256()
+        super().__init__(*args, **kwargs)
+
+    def record(self, seat: int, commands: list) -> None:
+        super().record(seat, commands)
+        if commands:
+            t = self.gs.time
+            self._digest.update("".join(f"{t} {seat} {uid} {tuple(a)}\n" for uid, a in commands).encode())
+
+    def digest(self) -> str:
+        r = self.result()
+        h = self._digest.copy()
+        h.update(f"end {r.winner} {r.cycles} {r.reason}\n".encode())
+        return h.hexdigest()
+
+
+_CACHE: dict[tuple[str, bool], Any] = {}
+
+
+def _policy(spec: str, greedy: bool | None) -> Any:
+    from beclone.policy import clone_policy, make_policy
+
+    key = (spec, bool(greedy))
+    if key not in _CACHE:
+        _CACHE[key] = make_policy(spec) if greedy is None else make_policy(spec, greedy=greedy)
+    return clone_policy(_CACHE[key])
+
+
+def play_one(task: dict[str, Any]) -> dict[str, Any]:
+    """Play one benchmark game; its record (winner from the agent's side, digest, cycles)."""
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
+    if task.get("root"):
+        from beclone.trained import agent_class
+
+        agent = agent_class(task["agent"], task["root"])(greedy=task["mode"] == "greedy")
+    else:
+        agent = _policy(task["agent"], task["mode"] == "greedy")
+    bot = _policy(task["bot"], None)
+    seat = task["seat"]
+    policies = (agent, bot) if seat == 0 else (bot, agent)
+    m = DigestMatch(
+        task["map"],
+        policies,
+        max_cycles=task["max_cycles"],
+        utt=task["utt"],
+        conflicts=task["conflicts"],
+        seed=task["seed"],
+    )
+    r = m.play()
+    outcome = "draw" if r.winner == -1 else ("win" if r.winner == seat else "loss")
+    return {**task, "outcome": outcome, "cycles": r.cycles, "reason": r.reason, "fault": r.fault, "digest": m.digest()}
+
+
+def tasks_for(name: str, games: int, modes: list[str], root: str = "") -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """The games of the benchmark, and what describes it (manifest, plan, bots)."""
+    from beclone.league.plan import load_plan
+    from beclone.league.run import derive_seed
+    from beclone.trained import agent_folder, read_manifest
+
+    folder = agent_folder(name, root or None)
+    manifest = read_manifest(folder)
+    plan = load_plan(folder / "plan.toml")
+    bots = list(plan.pool.scripted)
+    tasks = []
+    for mode in modes:
+        for game_map in manifest["maps"]:
+            for bot in bots:
+                for i in range(games):
+                    tasks.append(
+                        {
+                            "agent": name,
+                            "root": root,
+                            "mode": mode,
+                            "bot": bot,
+                            "map": game_map,
+                            "seat": i % 2,
+                            "game": i,
+                            "seed": derive_seed(plan.league.seed, "agent-benchmark", name, mode, game_map, bot, i),
+                            "max_cycles": int(manifest["max_cycles"]),
+                            "utt": manifest["utt"],
+                            "conflicts": manifest["conflicts"],
+                        }
+                    )
+    return tasks, {"manifest": manifest, "bots": bots, "folder": folder}
+
+
+def run_tasks(tasks: list[dict[str, Any]], workers: int) -> list[dict[str, Any]]:
+    if workers <= 0:
+        return [play_one(t) for t in tasks]
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
+        return list(ex.map(play_one, tasks, chunksize=4))
+
+
+def table(records: list[dict[str, Any]], bots: list[str], mode: str) -> list[str]:
+    """Rows per bot and seat, then per bot: games, W-D-L, win %, score %, distinct games."""
+    lines = [f"{'bot':<15}{'seat':>5}{'games':>7}{'W':>5}{'D':>5}{'L':>5}{'win %':>8}{'score %':>9}{'distinct':>10}"]
+    for bot in bots:
+        for seat in (0, 1, None):
+            rs = [r for r in records if r["mode"] == mode and r["bot"] == bot and (seat is None or r["seat"] == seat)]
+            if not rs:
+                continue
+            w = sum(r["outcome"] == "win" for r in rs)
+            d = sum(r["outcome"] == "draw" for r in rs)
+            n = len(rs)
+            distinct = len({r["digest"] for r in rs})
+            label = "both" if seat is None else str(seat)
+            lines.append(
+                f"{bot:<15}{label:>5}{n:>7}{w:>5}{d:>5}{n - w - d:>5}{100 * w / n:>8.1f}"
+                f"{100 * (w + 0.5 * d) / n:>9.1f}{distinct:>10}"
+            )
+    return lines
+
+
+def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str], seconds: dict[str, float]) -> str:
+    import beclone
+
+    man = info["manifest"]
+    try:
+        import torch
+
+        torch_version = torch.__version__
+    except ImportError:
+        torch_version = "none"
+    out = [
+        "$ python benchmarks/agent.py " + " ".join(shlex.quote(a) for a in argv),
+        "",
+        f"agent {man['name']}: league {man['league']['name']} member {man['member']} ({man['kind']}, "
+        f"step {man['step']}), trained at commit {man['commit']}",
+        f"weights model.pt sha256 {man['model_sha256']}",
+        f"maps {', '.join(man['maps'])}; max {man['max_cycles']} cycles, unit table v{man['utt']}, "
+        f"conflicts {man['conflicts']}; no decision time budget",
+        f"machine: {platform.machine()} {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+        f"torch {torch_version}, beclone {beclone.__version__}",
+        "seat: the agent's seat (0 moves first). distinct: games with different digests (every command and the end).",
+    ]
+    faults = [r for r in records if r["fault"]]
+    for mode in [m for m in MODES if any(r["mode"] == m for r in records)]:
+        rs = [r for r in records if r["mode"] == mode]
+        what = "its most likely actions" if mode == "greedy" else "actions sampled from its policy"
+        out += [
+            "",
+            f"## {mode}: {what}; {len(rs)} games in {seconds[mode]:.0f} s, {len({r['digest'] for r in rs})} distinct",
+            "",
+        ]
+        out += table(rs, info["bots"], mode)
+    out += [
+        "",
+        f"faults: {len(faults)}"
+        + "".join(f"\n  {r['mode']} {r['bot']} game {r['game']}: {r['fault']}" for r in faults),
+    ]
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("agent", help="packaged agent name, e.g. BeClone-8x8 (`beclone bots` lists them)")
+    ap.add_argument("--games", type=int, default=100, help="games per bot, map and mode; even (seats swapped)")
+    ap.add_argument("--workers", type=int, default=2, help="game processes (0: this process)")
+    ap.add_argument("--modes", default="greedy,sampled", help="comma-separated: greedy, sampled")
+    ap.add_argument("--out", default="", help="also write the output to this file")
+    ap.add_argument("--root", default="", help="folder of agents (default: the packaged ones)")
+    args = ap.parse_args(argv)
+    modes = [m.strip() for m in args.modes.split(",") if m.strip()]
+    bad = [m for m in modes if m not in MODES]
+    if bad or not modes:
+        ap.error(f"--modes: expected a comma-separated list of {', '.join(MODES)}, got {args.modes!r}")
+    if args.games < 2 or args.games % 2:
+        ap.error(f"--games: expected an even number of at least 2 (seats swapped), got {args.games}")
+    from beclone.errors import BecloneError
+
+    try:
+        tasks, info = tasks_for(args.agent, args.games, modes, args.root)
+    except BecloneError as e:
+        print(f"benchmarks/agent.py: error: {e}", file=sys.stderr)
+        return 2
+    records: list[dict[str, Any]] = []
+    seconds: dict[str, float] = {}
+    for mode in modes:
+        t0 = time.perf_counter()
+        records += run_tasks([t for t in tasks if t["mode"] == mode], args.workers)
+        seconds[mode] = time.perf_counter() - t0
+    text = report(records, info, argv, seconds)
+    print(text, end="")
+    if args.out:
+        from beclone.fsutil import write_atomic
+
+        write_atomic(args.out, text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""benchmarks/agent.py: a packaged agent against its league's bots, greedy and sampled, distinct games counted."""
+
+from beclone.league.export import export_agent
+from beclone.match import play_match
+from beclone.policy import make_policy
+from benchmarks import agent as bench
+
+
+def test_the_benchmark_counts_games_per_seat_and_distinct_digests(tiny_league, tmp_path, capsys):
+    folder = export_agent(tiny_league, "Tiny-4x4", "0123abc", out=tmp_path)
+    out = tmp_path / "evaluation.txt"
+    args = ["Tiny-4x4", "--root", str(tmp_path), "--games", "4", "--workers", "0", "--out", str(out)]
+    assert bench.main(args) == 0
+    text = capsys.readouterr().out
+    assert out.read_text() == text
+    lines = text.splitlines()
+    assert lines[0] == "$ python benchmarks/agent.py " + " ".join(args)
+    man = __import__("json").loads((folder / "agent.json").read_text())
+    assert f"weights model.pt sha256 {man['model_sha256']}" in text and "trained at commit 0123abc" in text
+    assert "## greedy: its most likely actions; 4 games" in text and "## sampled:" in text
+    greedy = lines[lines.index(next(x for x in lines if x.startswith("## greedy"))) :]
+    rows = [r.split() for r in greedy if r.startswith("Idle ")][:3]
+    # seat, games, distinct: against Idle every seed is the same greedy game from each seat
+    assert [[r[1], r[2], r[-1]] for r in rows] == [["0", "2", "1"], ["1", "2", "1"], ["both", "4", "2"]]
+    assert lines[-1] == "faults: 0"
+
+
+def test_a_digest_is_the_same_for_the_same_game_and_differs_for_another():
+    def digest(p0, p1, seed):
+        m = bench.DigestMatch("8x8/basesWorkers8x8.xml", (make_policy(p0), make_policy(p1)), max_cycles=300, seed=seed)
+        r = m.play()
+        return m.digest(), r
+
+    a, ra = digest("WorkerRush", "Random", 1)
+    b, _ = digest("WorkerRush", "Random", 1)
+    c, _ = digest("WorkerRush", "Random", 2)
+    d, _ = digest("WorkerRush", "Idle", 1)
+    e, _ = digest("WorkerRush", "Idle", 2)
+    assert a == b and a != c and d == e != a  # Idle makes every seed the same game
+    plain = play_match(
+        "8x8/basesWorkers8x8.xml", make_policy("WorkerRush"), make_policy("Random"), max_cycles=300, seed=1
+    )
+    assert (plain.winner, plain.cycles) == (ra.winner, ra.cycles)  # recording the digest changes nothing
+
+
+def test_bad_arguments_exit_2(capsys):
+    assert bench.main(["NoSuchAgent", "--games", "2"]) == 2
+    assert "no packaged agent named 'NoSuchAgent'" in capsys.readouterr().err
+    for bad in (["X", "--games", "3"], ["X", "--modes", "greedy,fast"]):
+        try:
+            bench.main(bad)
+        except SystemExit as e:
+            assert e.code == 2
+        else:
+            raise AssertionError(bad)
