@@ -356,10 +356,12 @@ def parse_plan(data: dict[str, Any], source: str = "<plan>") -> Plan:
 
 
 def load_plan(path: str | Path) -> Plan:
-    """Read and check a league plan file."""
-    p = Path(path)
+    """Read and check a league plan file (a path, or the name of a shipped plan: :mod:`beclone.plans`)."""
+    from beclone.plans import resolve_plan_path, shipped_plans
+
+    p = resolve_plan_path(path)
     if not p.is_file():
-        raise PlanError(f"{p}: no such league plan")
+        raise PlanError(f"{p}: no such league plan (the shipped plans: {', '.join(shipped_plans())})")
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as e:

@@ -332,8 +332,10 @@ def validate(cfg: TournamentConfig) -> None:
 
 
 def load_config(path: str | Path) -> TournamentConfig:
-    """Read and check a tournament file."""
-    p = Path(path)
+    """Read and check a tournament file (a path, or the name of a shipped plan: :mod:`beclone.plans`)."""
+    from beclone.plans import resolve_plan_path
+
+    p = resolve_plan_path(path)
     if not p.is_file():
         raise ConfigError(f"{path}: no such tournament file (expected a TOML file, e.g. tournaments/scripted.toml)")
     try:
@@ -342,7 +344,7 @@ def load_config(path: str | Path) -> TournamentConfig:
         raise ConfigError(f"{path}: not valid TOML: {e}") from None
     except UnicodeDecodeError:
         raise ConfigError(f"{path}: not a UTF-8 text file (expected TOML)") from None
-    return parse_config(raw, str(path), p.resolve().parent)
+    return parse_config(raw, str(p), p.resolve().parent)
 
 
 def with_overrides(
