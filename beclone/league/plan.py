@@ -355,12 +355,17 @@ def parse_plan(data: dict[str, Any], source: str = "<plan>") -> Plan:
 
 
 def load_plan(path: str | Path) -> Plan:
-    """Read and check a league plan file."""
+    """Read and check a league plan file (a path, or the name of a shipped plan: :mod:`beclone.plans`)."""
+    from beclone.plans import resolve_plan_path, shipped_plans
+
+    p = resolve_plan_path(path)
+    if not p.is_file():
+        raise PlanError(f"{p}: no such league plan (the shipped plans: {', '.join(shipped_plans())})")
     try:
-        data = load_toml(path, "league plan")
+        data = load_toml(p, "league plan")
     except ConfigError as e:
         raise PlanError(str(e)) from None
-    return parse_plan(data, str(path))
+    return parse_plan(data, str(p))
 
 
 def plan_from_dict(d: dict[str, Any], source: str) -> Plan:

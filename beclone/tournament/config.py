@@ -331,9 +331,14 @@ def validate(cfg: TournamentConfig) -> None:
 
 
 def load_config(path: str | Path) -> TournamentConfig:
-    """Read and check a tournament file."""
-    raw = load_toml(path, "tournament")
-    return parse_config(raw, str(path), Path(path).resolve().parent)
+    """Read and check a tournament file (a path, or the name of a shipped plan: :mod:`beclone.plans`)."""
+    from beclone.plans import resolve_plan_path
+
+    p = resolve_plan_path(path)
+    if not p.is_file():
+        raise ConfigError(f"{path}: no such tournament file (expected a TOML file, e.g. tournaments/scripted.toml)")
+    raw = load_toml(p, "tournament")
+    return parse_config(raw, str(p), p.resolve().parent)
 
 
 def with_overrides(
