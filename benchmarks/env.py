@@ -37,11 +37,14 @@ read every step); ``strict`` divides our ``rows/s`` (sampling included) by
 Usage::
 
     python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only parallel-16 ...] [--repr gridnet global]
-                              [--repeat 1] [--profile] [--gym-microrts-python PATH] [--mask-layout flat|tuple]
+                              [--repeat 1] [--profile] [--gym-microrts-python PATH] [--gm-env plain shared]
+                              [--mask-layout flat|tuple]
 
 ``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
-shared machine; ``--repeat N`` runs each of our workloads N times and keeps
-the run with the best CPU-time figure. ``--profile`` prints the top functions
+shared machine; ``--repeat N`` plays N rounds per workload, each round one
+gym-microrts run (per ``--gm-env`` kind) then ours, and each side's fastest
+run (``rows/s``) is shown, beside the load averages when the row is printed.
+``--profile`` prints the top functions
 by own time for each of our workloads.
 """
 
@@ -224,10 +227,12 @@ def _figures(name, rep, rows, games, steps, wall, cpu, env_time, episodes, text)
     return out
 
 
-def gym_microrts(python: str, name: str, steps: int, seed: int) -> dict | None:
-    """gym-microrts's figures for a workload: the faster of its two GridNet vec envs (None if it fails)."""
+def gym_microrts(
+    python: str, name: str, steps: int, seed: int, kinds: tuple[str, ...] = ("plain", "shared")
+) -> dict | None:
+    """gym-microrts's figures for a workload: the faster of its GridNet vec envs ``kinds`` (None if all fail)."""
     best = None
-    for kind in ("plain", "shared"):
+    for kind in kinds:
         cmd = [python, str(DRIVER), "--env", kind, "--steps", str(steps), "--seed", str(seed), *GYM_MICRORTS[name]]
         env = dict(os.environ)
         env.pop("PYTHONPATH", None)
@@ -237,9 +242,16 @@ def gym_microrts(python: str, name: str, steps: int, seed: int) -> dict | None:
             print(f"gym-microrts ({kind}) failed for {name}: {p.stderr.strip().splitlines()[-1:]}", file=sys.stderr)
             continue
         r = json.loads(lines[-1])
-        if best is None or r["env rows/s"] > best["env rows/s"]:
+        if best is None or r["rows/s"] > best["rows/s"]:
             best = r
     return best
+
+
+def _load() -> str:
+    """The 1-, 5- and 15-minute load averages (the machine may be shared)."""
+    if not hasattr(os, "getloadavg"):
+        return "n/a"
+    return "/".join(f"{x:.1f}" for x in os.getloadavg())
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -248,45 +260,53 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--only", nargs="*", default=list(CONFIGS), choices=list(CONFIGS))
     ap.add_argument("--repr", nargs="*", default=["gridnet", "global"], choices=["gridnet", "global"])
-    ap.add_argument("--repeat", type=int, default=1, help="runs per workload; the best CPU-time run is shown")
+    ap.add_argument("--repeat", type=int, default=1, help="rounds per workload (both sides); each side's best is shown")
+    ap.add_argument(
+        "--gm-env", nargs="*", default=["plain", "shared"], choices=["plain", "shared"], help="gym-microrts vec envs"
+    )
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--mask-layout", choices=["flat", "tuple"], default=None, help="parallel_env's mask_layout")
     ap.add_argument("--gym-microrts-python", default="", help="a Python with gym-microrts 0.6.0, for its columns")
     args = ap.parse_args(argv)
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"load average at start: {load:.2f} on {os.cpu_count()} cores; steps {args.steps}, seed {args.seed}")
+    print(
+        f"load average at start (1/5/15 min): {_load()} on {os.cpu_count()} cores; steps {args.steps}, seed {args.seed}"
+    )
     print(
         f"{'config':<12} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
-        f"{'episodes':>8} {'gm rows/s':>10} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} {'strict':>6}"
+        f"{'episodes':>8} {'gm rows/s':>10} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} {'strict':>6} {'load 1/5/15':>14}"
     )
     for name in args.only:
         kind = CONFIGS[name][0]
-        ref = None
-        if args.gym_microrts_python and "gridnet" in args.repr:
-            ref = gym_microrts(args.gym_microrts_python, name, args.steps, args.seed)
-        for rep in args.repr:
-            runs = []
-            for _ in range(max(1, args.repeat)):
+        runs: dict[str, list[dict]] = {rep: [] for rep in args.repr}
+        refs: list[dict] = []
+        # the two sides alternate, each run once per round, so both meet the same machine load
+        for _ in range(max(1, args.repeat)):
+            if args.gym_microrts_python and "gridnet" in args.repr:
+                ref = gym_microrts(args.gym_microrts_python, name, args.steps, args.seed, tuple(args.gm_env))
+                if ref is not None:
+                    refs.append(ref)
+            for rep in args.repr:
                 if kind == "vector":
-                    runs.append(run_vector(name, rep, args.steps, args.seed, args.profile))
+                    runs[rep].append(run_vector(name, rep, args.steps, args.seed, args.profile))
                 elif kind == "parallel":
-                    runs.append(run_parallel(name, rep, args.steps, args.seed, args.profile, args.mask_layout))
+                    runs[rep].append(run_parallel(name, rep, args.steps, args.seed, args.profile, args.mask_layout))
                 else:
                     steps = max(1, args.steps // 4)
-                    runs.append(run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout))
-            r = max(runs, key=lambda x: x["rows/cpu-s"])
+                    runs[rep].append(run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout))
+        ref = max(refs, key=lambda x: x["rows/s"]) if refs else None
+        for rep in args.repr:
+            r = max(runs[rep], key=lambda x: x["rows/s"])
             gm = ref if rep == "gridnet" else None
             cols = "" if gm is None else f"{gm['rows/s']:>10.0f} {gm['env rows/s']:>13.0f} {gm['env']:>23}"
             ratio = "" if gm is None else f"{r['rows/s'] / gm['rows/s']:>6.2f} {r['rows/s'] / gm['env rows/s']:>6.2f}"
             print(
                 f"{r['config']:<12} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
-                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>48} {ratio:>13}",
+                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>48} {ratio:>13} {_load():>14}",
                 flush=True,
             )
             if "profile" in r:
                 print(r["profile"])
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"load average at end: {load:.2f}")
+    print(f"load average at end (1/5/15 min): {_load()}")
     return 0
 
 
