@@ -326,6 +326,7 @@ class GameState:
     is_legal = _legal.is_legal
     unit_options = _legal.unit_options
     options_key = _legal.options_key
+    options_keys = _legal.options_keys
     usage = _legal.usage
     action_allowed = _legal.action_allowed
 

@@ -32,6 +32,9 @@ Legal actions (microRTS's ``Unit.getUnitActions`` / ``canExecuteAction``)
     ``unit_options``: the unit's cell and carried resources, its player's
     money when it produces, and what stands on its neighbouring cells. None
     for ranged attackers, whose options depend on every enemy.
+``options_keys(gs, units)``
+    ``[options_key(gs, u) for u in units]`` in one call, for encoders that
+    remember each unit's options between cycles.
 
 Reservations (microRTS's ``ResourceUsage``)
 -------------------------------------------
@@ -51,7 +54,7 @@ Reservations (microRTS's ``ResourceUsage``)
     the ledger (default: all pending actions).
 
 ``GameState`` has ``legal_actions``, ``is_legal``, ``unit_options``,
-``options_key``, ``usage`` and ``action_allowed`` as methods (the same
+``options_key``, ``options_keys``, ``usage`` and ``action_allowed`` as methods (the same
 functions), and ``resource_usage()``.
 """
 
@@ -272,6 +275,24 @@ def options_key(gs: GameState, unit: Unit) -> tuple | None:
         return None
     c = unit._x + unit._y * gs.width
     return (c, unit._res, gs.res[unit._player] if ut.produces else -1, gs._around[c](gs._grid))
+
+
+def options_keys(gs: GameState, units: Iterable[Unit]) -> list[tuple | None]:
+    """:func:`options_key` of each of ``units``, in order."""
+    around = gs._around
+    grid = gs._grid
+    w = gs.width
+    money = gs.res
+    out: list[tuple | None] = []
+    add = out.append
+    for u in units:
+        ut = u._type
+        if ut.can_attack and ut.attack_range != 1:
+            add(None)
+        else:
+            c = u._x + u._y * w
+            add((c, u._res, money[u._player] if ut.produces else -1, around[c](grid)))
+    return out
 
 
 def is_legal(gs: GameState, unit: Unit, action: UnitAction) -> bool:

@@ -75,6 +75,10 @@ from beclone.engine.units import TYPE_NAMES
 from beclone.env.representations import BaseRepresentation
 
 N_FEATURES = 5
+# the direction of each adjacent offset (dx, dy)
+_ADJACENT = {(DX[d], DY[d]): d for d in range(4)}
+# cached unit parts of the masks, at most this many before the cache starts afresh
+_CACHE_LIMIT = 1 << 14
 
 
 class GlobalRepresentation(BaseRepresentation):
@@ -123,6 +127,8 @@ class GlobalRepresentation(BaseRepresentation):
         )
         # a wait of at most one cycle reserves nothing and is over before the next observation
         self._skip_wait = self.wait_duration <= 1
+        # per unit: (engine options key, its mask parts); a unit's owner and type never change
+        self._parts_cache: dict = {}
 
     # ----------------------------------------------------------------- info
     def describe(self) -> dict:
@@ -160,7 +166,7 @@ class GlobalRepresentation(BaseRepresentation):
             d = action.parameter
             return (i, d) if i is not None and isinstance(d, int) and 0 <= d < 4 else None
         if t == ATTACK:
-            dx, dy = action.x - unit._x, action.y - unit._y
+            dx, dy = action.x - unit.x, action.y - unit.y
             for d in range(4):
                 if DX[d] == dx and DY[d] == dy:
                     return len(self.action_types) - 1, d
@@ -175,7 +181,7 @@ class GlobalRepresentation(BaseRepresentation):
         if parts is None:
             return None
         i, d = parts
-        x, y = u._x, u._y
+        x, y = u.x, u.y
         if self._flipped(player):
             x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
         return np.array([x, y, i, d], dtype=np.int64)
@@ -196,27 +202,28 @@ class GlobalRepresentation(BaseRepresentation):
         if self._flipped(player):
             x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
         u = gs.unit_at(x, y)
-        if u is None or u._player != player or u._id in gs.pending:
+        if u is None or u.player != player or u.id in gs.pending:
             return [], 1 if gs.idle_count(player) > 0 else 0
         if not (0 <= i < len(self.action_types)):
             return [], 1
         t, name = self.action_types[i]
         if t == NONE:
-            return [(u._id, self._wait)], 0
+            return [(u.id, self._wait)], 0
         if not (0 <= d < 4):
             return [], 1
         if t == PRODUCE:
-            return [(u._id, UnitAction(PRODUCE, d, -1, -1, name))], 0
+            return [(u.id, UnitAction(PRODUCE, d, -1, -1, name))], 0
         if t == ATTACK:
-            return [(u._id, UnitAction(ATTACK, -1, u._x + DX[d], u._y + DY[d]))], 0
-        return [(u._id, UnitAction(t, d))], 0
+            return [(u.id, UnitAction(ATTACK, -1, u.x + DX[d], u.y + DY[d]))], 0
+        return [(u.id, UnitAction(t, d))], 0
 
     # ---------------------------------------------------------------- masks
     def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
         """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``.
 
-        Read straight from the board, as the engine's ``legal_actions`` lists
-        the commands of each own idle unit: wait always; an attack (full
+        From the engine's options of each own idle unit (``unit_options``,
+        remembered per unit under its ``options_keys`` key), as its
+        ``legal_actions`` lists the commands: wait always; an attack (full
         actions) for each adjacent enemy; a harvest from each adjacent pile
         (carrying nothing) or a return to each adjacent own stockpile
         (carrying); a produce (full actions) of each affordable type and a
@@ -230,57 +237,28 @@ class GlobalRepresentation(BaseRepresentation):
         flip = self._flipped(player)
         ot = base + w + h
         od = ot + len(self.action_types)
-        pending = gs.pending
-        grid = gs._grid
-        terrain = gs.terrain
-        nbrs_of = gs._nbrs
-        money = gs.res[player]
-        attack_index = self._attack_index
-        produce_index = self._produce_index
+        units = gs.idle_units(player)
+        cache = self._parts_cache
+        if len(cache) > _CACHE_LIMIT:
+            cache.clear()
         xs, ys, types, dirs = set(), set(), set(), set()
-        for u in gs.units:
-            if u._player != player or u._id in pending:
-                continue
-            ux, uy = u._x, u._y
+        for u, key in zip(units, gs.options_keys(units)):
+            ux, uy = u.x, u.y
             if flip:
                 xs.add(w - 1 - ux)
                 ys.add(h - 1 - uy)
             else:
                 xs.add(ux)
                 ys.add(uy)
-            types.add(0)
-            ut = u._type
-            nbrs = nbrs_of[ux + uy * w]
-            if attack_index >= 0 and ut.can_attack and ut.attack_range != 0:
-                for d, c2 in nbrs:
-                    o = grid[c2]
-                    if o is not None and o._player >= 0 and o._player != player:
-                        types.add(attack_index)
-                        dirs.add(d)
-            if ut.can_harvest:
-                if u._res == 0:
-                    for d, c2 in nbrs:
-                        o = grid[c2]
-                        if o is not None and o._type.is_resource:
-                            types.add(HARVEST)
-                            dirs.add(d)
-                else:
-                    for d, c2 in nbrs:
-                        o = grid[c2]
-                        if o is not None and o._type.is_stockpile and o._player == player:
-                            types.add(RETURN)
-                            dirs.add(d)
-            open_dirs = [d for d, c2 in nbrs if terrain[c2] == 0 and grid[c2] is None]
-            if open_dirs:
-                if produce_index and ut.produces:
-                    for name in ut.produces:
-                        i = produce_index.get(name)
-                        if i is not None and money >= gs.utt[name].cost:
-                            types.add(i)
-                            dirs.update(open_dirs)
-                if ut.can_move:
-                    types.add(MOVE)
-                    dirs.update(open_dirs)
+            hit = cache.get(u) if key is not None else None
+            if hit is not None and hit[0] == key:
+                parts = hit[1]
+            else:
+                parts = self._unit_parts(gs, u)
+                if key is not None:
+                    cache[u] = (key, parts)
+            types.update(parts[0])
+            dirs.update(parts[1])
         if not types:
             xs, ys, types = {0}, {0}, {0}
         if not dirs:
@@ -296,6 +274,39 @@ class GlobalRepresentation(BaseRepresentation):
         for d in dirs:
             add(od + d)
         return out
+
+    def _unit_parts(self, gs: GameState, u) -> tuple[tuple[int, ...], tuple[int, ...]]:
+        """The action types and directions (board orientation) an own idle unit adds to the masks.
+
+        From the engine's ``unit_options``: wait; an attack (full actions) per
+        adjacent enemy; harvests, returns; a produce (full actions) of each
+        affordable type and a move, toward each open neighbouring cell.
+        """
+        o = gs.unit_options(u)
+        types = [0]
+        dirs: list[int] = []
+        if self._attack_index >= 0:
+            for dxy in o.attacks:
+                d = _ADJACENT.get(dxy)
+                if d is not None:
+                    types.append(self._attack_index)
+                    dirs.append(d)
+        if o.harvests:
+            types.append(HARVEST)
+            dirs += o.harvests
+        if o.returns:
+            types.append(RETURN)
+            dirs += o.returns
+        if o.produces and self._produce_index:
+            for pt in o.produces:
+                i = self._produce_index.get(pt.name)
+                if i is not None:
+                    types.append(i)
+                    dirs += o.open
+        if o.moves:
+            types.append(MOVE)
+            dirs += o.moves
+        return tuple(types), tuple(dirs)
 
     # ---------------------------------------------------------- the runners' side
     def write_masks(self, masks: np.ndarray, jobs: list) -> None:

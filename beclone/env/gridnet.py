@@ -68,8 +68,6 @@ window is mirrored; its actions are mapped back.
 
 from __future__ import annotations
 
-from operator import itemgetter
-
 import numpy as np
 
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
@@ -102,37 +100,6 @@ _DIR_ACTIONS = {t: tuple(UnitAction(t, d) for d in range(4)) for t in (MOVE, HAR
 _PRODUCE_ACTIONS = tuple(tuple(UnitAction(PRODUCE, d, -1, -1, name) for name in TYPE_NAMES) for d in range(4))
 _PLANE_OFFSETS = np.array([0, 5, 10, 13, 21], dtype=np.int64)
 _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
-
-
-_PRODUCIBLE: dict = {}
-_GETTERS: dict = {}
-
-
-def _no_neighbours(grid) -> tuple:
-    return ()
-
-
-def _neighbour_getters(nbrs: tuple) -> tuple:
-    """Per cell, a function of the occupancy list giving what stands on the cell's neighbours (cached per table)."""
-    got = _GETTERS.get(id(nbrs))
-    if got is None or got[0] is not nbrs:
-        if len(_GETTERS) > 64:
-            _GETTERS.clear()
-        getters = tuple(itemgetter(*[c2 for _, c2 in cell]) if cell else _no_neighbours for cell in nbrs)
-        got = _GETTERS[id(nbrs)] = (nbrs, getters)
-    return got[1]
-
-
-def _producible(utt, ut) -> tuple[tuple[int, int], ...]:
-    """``(cost, type id)`` of each type ``ut`` produces, in ``produces`` order (cached per table and type)."""
-    key = (id(utt), ut.id)
-    got = _PRODUCIBLE.get(key)
-    if got is None or got[0] is not utt:
-        if len(_PRODUCIBLE) > 256:
-            _PRODUCIBLE.clear()
-        got = (utt, tuple((utt[name].cost, utt[name].id) for name in ut.produces))
-        _PRODUCIBLE[key] = got
-    return got[1]
 
 
 class GridnetRepresentation(BaseRepresentation):
@@ -194,16 +161,16 @@ class GridnetRepresentation(BaseRepresentation):
     def idle_units(self, gs: GameState, player: int) -> list:
         """The player's idle units, ordered by the cell their actions are read from (the observer's cell order)."""
         pending = gs.pending
-        return self.order_idle(gs, player, [u for u in gs.units if u._player == player and u._id not in pending])
+        return self.order_idle(gs, player, [u for u in gs.units if u.player == player and u.id not in pending])
 
     def order_idle(self, gs: GameState, player: int, units: list) -> list:
         """``units`` (the player's idle units in unit-list order) sorted in place as :meth:`idle_units` orders them."""
         w = gs.width
         if self._flipped(player):
             last = self.n_cells - 1
-            units.sort(key=lambda u: last - (u._x + u._y * w))
+            units.sort(key=lambda u: last - (u.x + u.y * w))
         else:
-            units.sort(key=lambda u: u._x + u._y * w)
+            units.sort(key=lambda u: u.x + u.y * w)
         return units
 
     def unit_cells(self, gs: GameState, player: int, units: list) -> list[int]:
@@ -211,11 +178,11 @@ class GridnetRepresentation(BaseRepresentation):
         w = gs.width
         if self._flipped(player):
             last = self.n_cells - 1
-            return [last - (u._x + u._y * w) for u in units]
-        return [u._x + u._y * w for u in units]
+            return [last - (u.x + u.y * w) for u in units]
+        return [u.x + u.y * w for u in units]
 
     def _unit_entries(self, gs: GameState, u, player: int, flip: bool) -> list[int]:
-        """The set entries (0..77) of an own idle unit's cell, read straight from the board.
+        """The set entries (0..77) of an own idle unit's cell: the engine's ``unit_options`` of the unit.
 
         They are what the engine's ``legal_actions`` lists: attacks on
         adjacent enemies (on every enemy within range for a ranged unit),
@@ -224,61 +191,30 @@ class GridnetRepresentation(BaseRepresentation):
         the moves into open neighbouring cells, and the wait that is always
         there.
         """
-        grid = gs._grid
+        o = gs.unit_options(u)
         dirs = _FLIP_DIR if flip else _SAME_DIR
-        ut = u._type
-        ux, uy = u._x, u._y
-        c = ux + uy * gs.width
-        nbrs = gs._nbrs[c]
         out = [NONE]
         add = out.append
-        if ut.can_attack:
-            if ut.attack_range == 1:
-                melee = _MELEE_ATTACK[flip]
-                for d, c2 in nbrs:
-                    o = grid[c2]
-                    if o is not None and o._player >= 0 and o._player != player:
-                        add(ATTACK)
-                        add(melee[d])
-            else:
-                r2 = ut.attack_range * ut.attack_range
-                for o in gs.units:
-                    if o._player < 0 or o._player == player:
-                        continue
-                    dx, dy = o._x - ux, o._y - uy
-                    if dx * dx + dy * dy <= r2:
-                        if flip:
-                            dx, dy = -dx, -dy
-                        add(ATTACK)
-                        add(_M_ATTACK + (_CENTER + dy) * ATTACK_WINDOW + _CENTER + dx)
-        if ut.can_harvest:
-            if u._res == 0:
-                for d, c2 in nbrs:
-                    o = grid[c2]
-                    if o is not None and o._type.is_resource:
-                        add(HARVEST)
-                        add(_M_HARVEST + dirs[d])
-            else:
-                for d, c2 in nbrs:
-                    o = grid[c2]
-                    if o is not None and o._type.is_stockpile and o._player == player:
-                        add(RETURN)
-                        add(_M_RETURN + dirs[d])
-        terrain = gs.terrain
-        open_dirs = [dirs[d] for d, c2 in nbrs if terrain[c2] == 0 and grid[c2] is None]
-        if open_dirs:
-            if ut.produces:
-                money = gs.res[player]
-                for cost, tid in _producible(gs.utt, ut):
-                    if money >= cost:
-                        add(PRODUCE)
-                        add(_M_PTYPE + tid)
-                        for d in open_dirs:
-                            add(_M_PRODUCE + d)
-            if ut.can_move:
-                add(MOVE)
-                for d in open_dirs:
-                    add(_M_MOVE + d)
+        for dx, dy in o.attacks:
+            if flip:
+                dx, dy = -dx, -dy
+            add(ATTACK)
+            add(_M_ATTACK + (_CENTER + dy) * ATTACK_WINDOW + _CENTER + dx)
+        for d in o.harvests:
+            add(HARVEST)
+            add(_M_HARVEST + dirs[d])
+        for d in o.returns:
+            add(RETURN)
+            add(_M_RETURN + dirs[d])
+        if o.produces:
+            open_dirs = [_M_PRODUCE + dirs[d] for d in o.open]
+            for pt in o.produces:
+                add(PRODUCE)
+                add(_M_PTYPE + pt.id)
+                out += open_dirs
+        if o.moves:
+            add(MOVE)
+            out += [_M_MOVE + dirs[d] for d in o.moves]
         return out
 
     def mask_indices(
@@ -294,7 +230,7 @@ class GridnetRepresentation(BaseRepresentation):
         if units is None:
             units = self.idle_units(gs, player)
         for u in units:
-            c = u._x + u._y * w
+            c = u.x + u.y * w
             cb = base + (hw - 1 - c if flip else c) * CELL_MASK
             idx += [cb + e for e in self._unit_entries(gs, u, player, flip)]
         return idx
@@ -312,17 +248,12 @@ class GridnetRepresentation(BaseRepresentation):
         flip = self._flipped(player)
         ids = self._pattern_ids
         got = []
-        grid = gs._grid
-        w = gs.width
-        money = gs.res[player]
-        around = _neighbour_getters(gs._nbrs) if cache is not None else None
-        for u in units:
+        keys = gs.options_keys(units) if cache is not None else None
+        for j, u in enumerate(units):
             key = None
-            if around is not None:
-                ut = u._type
-                if not (ut.can_attack and ut.attack_range != 1):
-                    c = u._x + u._y * w
-                    key = (c, u._res, money if ut.produces else -1, around[c](grid))
+            if keys is not None:
+                key = keys[j]
+                if key is not None:
                     hit = cache.get(u)
                     if hit is not None and hit[0] == key:
                         got.append(hit[1])
@@ -381,7 +312,7 @@ class GridnetRepresentation(BaseRepresentation):
             dx, dy = k % ATTACK_WINDOW - _CENTER, k // ATTACK_WINDOW - _CENTER
             if flip:
                 dx, dy = -dx, -dy
-            return UnitAction(ATTACK, -1, u._x + dx, u._y + dy)
+            return UnitAction(ATTACK, -1, u.x + dx, u.y + dy)
         return None
 
     def decode_counted(self, gs: GameState, player: int, action) -> tuple[list[tuple[int, UnitAction]], int]:
@@ -409,7 +340,7 @@ class GridnetRepresentation(BaseRepresentation):
         utt = gs.utt
         reserved = gs.reserved_cells()  # nothing changes the game while decoding
         taken: set[int] = set()
-        used_money = [sum(a.cost for a in d.values()) if d else 0 for d in gs._producing]
+        used_money = [gs.reserved_money(p) for p in range(len(gs.res))]
         money = gs.res
         out: list[tuple[int, UnitAction]] = []
         dropped = 0
@@ -417,7 +348,7 @@ class GridnetRepresentation(BaseRepresentation):
         money_on = any(used_money)
         cell_action = self._cell_action
         for u, a in zip(own, rows):
-            cell, cost, p = None, 0, u._player
+            cell, cost, p = None, 0, u.player
             t = a[0]
             if t == NONE:
                 ua = noop
@@ -429,7 +360,7 @@ class GridnetRepresentation(BaseRepresentation):
                 t = ua.type
                 if t == MOVE or t == PRODUCE:
                     d = ua.parameter
-                    cell = u._x + DX[d] + (u._y + DY[d]) * w
+                    cell = u.x + DX[d] + (u.y + DY[d]) * w
                     if cell in reserved or cell in taken:
                         dropped += 1
                         continue
@@ -453,7 +384,7 @@ class GridnetRepresentation(BaseRepresentation):
                 money_on = True
             if ua is noop and skip_waits:
                 continue
-            out.append((u._id, ua))
+            out.append((u.id, ua))
         return out, dropped
 
     # ---------------------------------------------------------- the runners' side
@@ -560,7 +491,7 @@ class GridnetRepresentation(BaseRepresentation):
         if u is None:
             return None
         flip = self._flipped(player)
-        c = u._x + u._y * self.width
+        c = u.x + u.y * self.width
         vec = np.zeros(self.n_cells * 7, dtype=np.int64)
         cell = vec[(self.n_cells - 1 - c if flip else c) * 7 :][:7]
         t = action.type
@@ -578,7 +509,7 @@ class GridnetRepresentation(BaseRepresentation):
                 cell[5] = TYPE_NAMES.index(action.unit_type)
             return vec
         if t == ATTACK:
-            dx, dy = action.x - u._x, action.y - u._y
+            dx, dy = action.x - u.x, action.y - u.y
             if flip:
                 dx, dy = -dx, -dy
             if max(abs(dx), abs(dy)) > _CENTER:

@@ -75,6 +75,20 @@ def test_unit_options_are_the_legal_list_taken_apart_and_the_key_caches_them(map
     assert seen > 500
 
 
+def test_options_keys_are_each_units_options_key_in_order():
+    checked = 0
+    for gs in _random_states("8x8/melee8x8Mixed4.xml", 2, cycles=200):
+        units = [u for u in reversed(gs.units) if u.player >= 0]
+        keys = gs.options_keys(units)
+        assert keys == [gs.options_key(u) for u in units]
+        checked += len(keys)
+    assert checked > 1000
+    gs = game("W0 R1 .", res=(3, 0))
+    w, r = gs.unit(0), gs.unit(1)
+    assert gs.options_keys([]) == []
+    assert gs.options_keys([r, w]) == [None, (0, 0, 3, (r,))]  # a ranged unit has no key; a worker produces
+
+
 def test_options_of_a_worker_beside_a_pile_an_enemy_and_its_base():
     gs = game(
         """

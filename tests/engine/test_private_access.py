@@ -12,9 +12,8 @@ reads the source with ``ast``:
   derive from an engine class (an object's own private state);
 * so are ``from beclone.engine.<module> import _name`` and ``getattr(x, "_name")``.
 
-Until the env's encoders are converted to the engine's legality API,
-``beclone/env/gridnet.py`` and ``beclone/env/global_repr.py`` are excluded
-(by name, below); once they no longer need it the test says so.
+No file outside the engine is excepted: the env's encoders, too, read the
+board through the engine's legality API (``unit_options``, ``options_keys``).
 """
 
 from __future__ import annotations
@@ -27,9 +26,6 @@ ENGINE = ROOT / "beclone" / "engine"
 SCANNED = ("beclone", "agents", "benchmarks", "tests")
 # tests of the engine test its internals; they are the engine's own
 NOT_SCANNED = ("beclone/engine", "tests/engine")
-# the env's encoders still read gs._grid, gs._nbrs, gs._producing and unit slots; to be converted to
-# beclone.engine.legal (unit_options, options_key, resource_usage) and the units' public attributes
-EXCLUDED = ("beclone/env/gridnet.py", "beclone/env/global_repr.py")
 
 
 def _private(name: str) -> bool:
@@ -179,18 +175,10 @@ def test_nothing_outside_the_engine_reads_engine_private_attributes():
     private = engine_private_names()
     files = scanned_files()
     rels = {f.relative_to(ROOT).as_posix() for f in files}
-    assert {"agents/abstraction.py", "agents/random_ai.py", "beclone/match.py", "beclone/learn/policy.py"} <= rels
+    assert {"agents/abstraction.py", "beclone/match.py", "beclone/env/gridnet.py", "beclone/env/global_repr.py"} <= rels
     assert len(files) > 100
-    found, still_needed = [], []
+    found = []
     for path in files:
         rel = path.relative_to(ROOT).as_posix()
-        v = violations(path.read_text(), rel, private)
-        if rel in EXCLUDED:
-            if v:
-                still_needed.append(rel)
-            continue
-        found += v
+        found += violations(path.read_text(), rel, private)
     assert found == []
-    assert sorted(still_needed) == sorted(e for e in EXCLUDED if (ROOT / e).exists()), (
-        "an excluded file no longer reads engine internals: remove it from EXCLUDED"
-    )
