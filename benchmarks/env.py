@@ -27,11 +27,12 @@ flattening of the per-agent dicts).
 that Python (one with gym-microrts 0.6.0 and Java; its docstring says how to
 install it) for the GridNet rows, once with ``MicroRTSGridModeVecEnv`` and
 once with ``MicroRTSGridModeSharedMemVecEnv``, and prints the faster one's
-figures: ``gm rows/s`` (its own sampling included, the same sampler) and
+figures: ``gm rows/s`` (its own sampling included, the same sampler), ``gm
+rows/cpu-s`` (per CPU-second of its process, the JVM's threads included) and
 ``gm env rows/s`` (the time inside its ``step`` and ``get_action_mask``
 only). ``ratio`` divides our ``rows/s`` by ``gm rows/s``, both with the same
-sampling (the issue's measure: random masked actions, observations and masks
-read every step); ``strict`` divides our ``rows/s`` (sampling included) by
+sampling (the measure: random masked actions, observations and masks read
+every step); ``cpu`` divides the two ``rows/cpu-s``; ``strict`` divides our ``rows/s`` (sampling included) by
 ``gm env rows/s`` (sampling left out): the comparison least favourable to us.
 
 Usage::
@@ -103,7 +104,7 @@ def _flat(mask) -> np.ndarray:
 
 def _timed(step, sample, steps: int, profile: bool) -> tuple[float, float, float, int, str]:
     """Run ``steps`` of ``step(sample())``; (wall, cpu, time inside step, episodes, profile text)."""
-    prof = cProfile.Profile() if profile else None
+    prof = cProfile.Profile(time.process_time) if profile else None  # CPU time: the machine may be shared
     env_time = 0.0
     episodes = 0
     t0 = time.perf_counter()
@@ -273,7 +274,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(
         f"{'config':<12} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
-        f"{'episodes':>8} {'gm rows/s':>10} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} {'strict':>6} {'load 1/5/15':>14}"
+        f"{'episodes':>8} {'gm rows/s':>10} {'gm rows/cpu-s':>13} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} "
+        f"{'cpu':>6} {'strict':>6} {'load 1/5/15':>14}"
     )
     for name in args.only:
         kind = CONFIGS[name][0]
@@ -297,11 +299,17 @@ def main(argv: list[str] | None = None) -> int:
         for rep in args.repr:
             r = max(runs[rep], key=lambda x: x["rows/s"])
             gm = ref if rep == "gridnet" else None
-            cols = "" if gm is None else f"{gm['rows/s']:>10.0f} {gm['env rows/s']:>13.0f} {gm['env']:>23}"
-            ratio = "" if gm is None else f"{r['rows/s'] / gm['rows/s']:>6.2f} {r['rows/s'] / gm['env rows/s']:>6.2f}"
+            cols = ""
+            ratio = ""
+            if gm is not None:
+                cols = f"{gm['rows/s']:>10.0f} {gm['rows/cpu-s']:>13.0f} {gm['env rows/s']:>13.0f} {gm['env']:>23}"
+                ratio = (
+                    f"{r['rows/s'] / gm['rows/s']:>6.2f} {r['rows/cpu-s'] / gm['rows/cpu-s']:>6.2f} "
+                    f"{r['rows/s'] / gm['env rows/s']:>6.2f}"
+                )
             print(
                 f"{r['config']:<12} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
-                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>48} {ratio:>13} {_load():>14}",
+                f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>62} {ratio:>20} {_load():>14}",
                 flush=True,
             )
             if "profile" in r:

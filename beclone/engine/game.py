@@ -274,7 +274,9 @@ class GameState:
         return self._reserved.keys()
 
     def reserved_money(self, player: int) -> int:
-        return sum(a.cost for a in self._producing[player].values())
+        """Money the player's pending productions reserve."""
+        d = self._producing[player]
+        return sum(map(_cost_of, d.values())) if d else 0
 
     def unit_counts(self) -> tuple[int, ...]:
         return tuple(self._counts)
