@@ -278,6 +278,10 @@ class GameState:
         d = self._producing[player]
         return sum(map(_cost_of, d.values())) if d else 0
 
+    def reserved_money_by_player(self) -> list[int]:
+        """:meth:`reserved_money` of every player, in player order (a fresh list)."""
+        return [sum(map(_cost_of, d.values())) if d else 0 for d in self._producing]
+
     def unit_counts(self) -> tuple[int, ...]:
         return tuple(self._counts)
 

@@ -29,9 +29,11 @@ Legal actions (microRTS's ``Unit.getUnitActions`` / ``canExecuteAction``)
     produce per direction in ``open``, a move per ``moves``, then the wait.
 ``options_key(gs, unit)``
     a hashable value such that, for one unit, equal keys mean equal
-    ``unit_options``: the unit's cell and carried resources, its player's
-    money when it produces, and what stands on its neighbouring cells. None
-    for ranged attackers, whose options depend on every enemy.
+    ``unit_options``: ``(cell, carried resources, the player's money when
+    the unit produces else -1, neighbours)``, ``neighbours`` being what
+    stands on the cell's in-map neighbours (a unit or None), in
+    ``neighbour_table`` order. None for ranged attackers, whose options
+    depend on every enemy.
 ``options_keys(gs, units)``
     ``[options_key(gs, u) for u in units]`` in one call, for encoders that
     remember each unit's options between cycles.
@@ -79,6 +81,7 @@ RETURN_ACTIONS = tuple(UnitAction(RETURN, d) for d in range(4))
 WAIT_ACTIONS = tuple(UnitAction(NONE, n) for n in range(256))
 WAIT10 = WAIT_ACTIONS[10]
 _BIT = (1, 2, 4, 8)
+_OFFSETS = tuple((DX[d], DY[d]) for d in range(4))
 
 
 def _by_mask(per_direction: Sequence[UnitAction]) -> tuple[tuple[UnitAction, ...], ...]:
@@ -228,44 +231,50 @@ def unit_options(gs: GameState, unit: Unit) -> UnitOptions:
     ut = unit._type
     me = unit._player
     grid = gs._grid
-    ux, uy = unit._x, unit._y
-    nbrs = gs._nbrs[ux + uy * gs.width]
-    attacks: tuple[tuple[int, int], ...] = ()
-    if ut.can_attack:
-        if ut.attack_range == 1:
-            attacks = tuple(
-                (DX[d], DY[d]) for d, c in nbrs if (o := grid[c]) is not None and o._player >= 0 and o._player != me
-            )
-        else:
-            r2 = ut.attack_range * ut.attack_range
-            found = []
-            for o in gs.units:
-                if o._player < 0 or o._player == me:
-                    continue
-                dx, dy = o._x - ux, o._y - uy
-                if dx * dx + dy * dy <= r2:
-                    found.append((dx, dy))
-            attacks = tuple(found)
-    harvests: tuple[int, ...] = ()
-    returns: tuple[int, ...] = ()
-    if ut.can_harvest:
-        if unit._res == 0:
-            harvests = tuple(d for d, c in nbrs if (o := grid[c]) is not None and o._type.is_resource)
-        else:
-            returns = tuple(
-                d for d, c in nbrs if (o := grid[c]) is not None and o._type.is_stockpile and o._player == me
-            )
     terrain = gs.terrain
-    open_dirs = tuple(d for d, c in nbrs if terrain[c] == 0 and grid[c] is None)
+    melee = ut.can_attack and ut.attack_range == 1
+    harvester = ut.can_harvest
+    empty = unit._res == 0
+    attacks: list[tuple[int, int]] = []
+    gathered: list[int] = []  # harvest directions (carrying nothing) or return directions (carrying)
+    open_dirs: list[int] = []
+    for d, c in gs._nbrs[unit._x + unit._y * gs.width]:
+        o = grid[c]
+        if o is None:
+            if not terrain[c]:
+                open_dirs.append(d)
+            continue
+        op = o._player
+        if melee and op >= 0 and op != me:
+            attacks.append(_OFFSETS[d])
+        if harvester:
+            if empty:
+                if o._type.is_resource:
+                    gathered.append(d)
+            elif op == me and o._type.is_stockpile:
+                gathered.append(d)
+    if ut.can_attack and not melee:
+        ux, uy = unit._x, unit._y
+        r2 = ut.attack_range * ut.attack_range
+        for o in gs.units:
+            if o._player < 0 or o._player == me:
+                continue
+            dx, dy = o._x - ux, o._y - uy
+            if dx * dx + dy * dy <= r2:
+                attacks.append((dx, dy))
     produces: tuple[UnitType, ...] = ()
     moves: tuple[int, ...] = ()
-    if open_dirs:
+    opened = tuple(open_dirs)
+    if opened:
         if ut.produces:
             money = gs.res[me]
             produces = tuple(pt for cost, pt, _ in gs._produce[ut.id] if money >= cost)
         if ut.can_move:
-            moves = open_dirs
-    return UnitOptions(attacks, harvests, returns, produces, moves, open_dirs)
+            moves = opened
+    gathered_t = tuple(gathered)
+    return UnitOptions(
+        tuple(attacks), gathered_t if empty else (), () if empty else gathered_t, produces, moves, opened
+    )
 
 
 def options_key(gs: GameState, unit: Unit) -> tuple | None:

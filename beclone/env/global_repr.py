@@ -71,14 +71,27 @@ import numpy as np
 
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
+from beclone.engine.legal import neighbour_table
 from beclone.engine.units import TYPE_NAMES
 from beclone.env.representations import BaseRepresentation
 
 N_FEATURES = 5
 # the direction of each adjacent offset (dx, dy)
 _ADJACENT = {(DX[d], DY[d]): d for d in range(4)}
-# cached unit parts of the masks, at most this many before the cache starts afresh
-_CACHE_LIMIT = 1 << 14
+_BIT = (1, 2, 4, 8)
+# the commands an action can stand for, built once (shared immutable values)
+_DIR_ACTIONS = {t: tuple(UnitAction(t, d) for d in range(4)) for t in (MOVE, HARVEST, RETURN)}
+_PRODUCE_ACTIONS = {name: tuple(UnitAction(PRODUCE, d, -1, -1, name) for d in range(4)) for name in TYPE_NAMES}
+_HARVEST_BIT, _RETURN_BIT, _MOVE_BIT = 1 << HARVEST, 1 << RETURN, 1 << MOVE
+
+
+def _ones(bits: int) -> tuple[int, ...]:
+    """The indices of the set bits of ``bits``, in increasing order."""
+    return tuple(i for i in range(bits.bit_length()) if bits >> i & 1)
+
+
+_ONES = tuple(_ones(b) for b in range(16))  # for direction sets
+_FLIP_BITS = tuple(((b << 2) | (b >> 2)) & 15 for b in range(16))  # direction d shows as (d + 2) % 4
 
 
 class GlobalRepresentation(BaseRepresentation):
@@ -127,8 +140,9 @@ class GlobalRepresentation(BaseRepresentation):
         )
         # a wait of at most one cycle reserves nothing and is over before the next observation
         self._skip_wait = self.wait_duration <= 1
-        # per unit: (engine options key, its mask parts); a unit's owner and type never change
-        self._parts_cache: dict = {}
+        self._nbrs_of = neighbour_table(self.width, self.height)
+        self._attack_bit = 1 << self._attack_index if self._attack_index >= 0 else 0
+        self._type_ones = tuple(_ones(b) for b in range(1 << len(types)))  # action-type sets by their bits
 
     # ----------------------------------------------------------------- info
     def describe(self) -> dict:
@@ -196,9 +210,14 @@ class GlobalRepresentation(BaseRepresentation):
     def decode_values(self, gs: GameState, player: int, values: list) -> tuple[list[tuple[int, UnitAction]], int]:
         """:meth:`decode_counted` of an action already turned into a list (``[x, y, type, direction]``)."""
         try:
-            x, y, i, d = (int(v) for v in values)
+            x, y, i, d = values
         except (TypeError, ValueError):
             return [], 1
+        if not (type(x) is int and type(y) is int and type(i) is int and type(d) is int):
+            try:
+                x, y, i, d = (int(v) for v in values)
+            except (TypeError, ValueError):
+                return [], 1
         if self._flipped(player):
             x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
         u = gs.unit_at(x, y)
@@ -212,17 +231,17 @@ class GlobalRepresentation(BaseRepresentation):
         if not (0 <= d < 4):
             return [], 1
         if t == PRODUCE:
-            return [(u.id, UnitAction(PRODUCE, d, -1, -1, name))], 0
+            return [(u.id, _PRODUCE_ACTIONS[name][d])], 0
         if t == ATTACK:
             return [(u.id, UnitAction(ATTACK, -1, u.x + DX[d], u.y + DY[d]))], 0
-        return [(u.id, UnitAction(t, d))], 0
+        return [(u.id, _DIR_ACTIONS[t][d])], 0
 
     # ---------------------------------------------------------------- masks
     def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
         """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``.
 
-        From the engine's options of each own idle unit (``unit_options``,
-        remembered per unit under its ``options_keys`` key), as its
+        From what the engine's ``options_keys`` says stands around each own
+        idle unit (``unit_options`` for a ranged attacker), as its
         ``legal_actions`` lists the commands: wait always; an attack (full
         actions) for each adjacent enemy; a harvest from each adjacent pile
         (carrying nothing) or a return to each adjacent own stockpile
@@ -232,81 +251,113 @@ class GlobalRepresentation(BaseRepresentation):
         """
         if out is None:
             out = []
-        add = out.append
         w, h = self.width, self.height
         flip = self._flipped(player)
         ot = base + w + h
         od = ot + len(self.action_types)
         units = gs.idle_units(player)
-        cache = self._parts_cache
-        if len(cache) > _CACHE_LIMIT:
-            cache.clear()
-        xs, ys, types, dirs = set(), set(), set(), set()
+        if not units:  # nothing to command: every component allows only 0
+            out += (base, base + w, ot, od)
+            return out
+        nbrs_of = self._nbrs_of
+        terrain = gs.terrain
+        money = gs.res[player]
+        utt = gs.utt
+        attack_bit = self._attack_bit
+        produce_index = self._produce_index
+        xs, ys = set(), set()
+        types = dirs = 0  # sets of action types and directions as bits (bit i: value i)
         for u, key in zip(units, gs.options_keys(units)):
-            ux, uy = u.x, u.y
             if flip:
-                xs.add(w - 1 - ux)
-                ys.add(h - 1 - uy)
+                xs.add(w - 1 - u.x)
+                ys.add(h - 1 - u.y)
             else:
-                xs.add(ux)
-                ys.add(uy)
-            hit = cache.get(u) if key is not None else None
-            if hit is not None and hit[0] == key:
-                parts = hit[1]
-            else:
-                parts = self._unit_parts(gs, u)
-                if key is not None:
-                    cache[u] = (key, parts)
-            types.update(parts[0])
-            dirs.update(parts[1])
-        if not types:
-            xs, ys, types = {0}, {0}, {0}
-        if not dirs:
-            dirs = {0}
-        elif flip:
-            dirs = {(d + 2) % 4 for d in dirs}
+                xs.add(u.x)
+                ys.add(u.y)
+            if key is None:  # a ranged attacker: its options depend on every enemy
+                t, d = self._unit_parts(gs, u)
+                types |= t
+                dirs |= d
+                continue
+            # the key holds what stands on the unit's neighbouring cells, in neighbour_table order
+            ut = u.type
+            attacks = attack_bit and ut.can_attack
+            harvester = ut.can_harvest
+            empty = u.resources == 0
+            opened = 0
+            for (d, c2), o in zip(nbrs_of[key[0]], key[3]):
+                if o is None:
+                    if not terrain[c2]:
+                        opened |= _BIT[d]
+                    continue
+                op = o.player
+                if attacks and op >= 0 and op != player:
+                    types |= attack_bit
+                    dirs |= _BIT[d]
+                if harvester:
+                    if empty:
+                        if o.type.is_resource:
+                            types |= _HARVEST_BIT
+                            dirs |= _BIT[d]
+                    elif op == player and o.type.is_stockpile:
+                        types |= _RETURN_BIT
+                        dirs |= _BIT[d]
+            if opened:
+                if produce_index and ut.produces:
+                    for name in ut.produces:
+                        i = produce_index.get(name)
+                        if i is not None and money >= utt[name].cost:
+                            types |= 1 << i
+                            dirs |= opened
+                if ut.can_move:
+                    types |= _MOVE_BIT
+                    dirs |= opened
         for x in xs:
-            add(base + x)
+            out.append(base + x)
         for y in ys:
-            add(base + w + y)
-        for i in types:
-            add(ot + i)
-        for d in dirs:
-            add(od + d)
+            out.append(base + w + y)
+        out += [ot + i for i in self._type_ones[types | 1]]  # wait is always there
+        if dirs:
+            out += [od + d for d in _ONES[_FLIP_BITS[dirs] if flip else dirs]]
+        else:  # no direction to choose: only direction 0
+            out.append(od)
         return out
 
-    def _unit_parts(self, gs: GameState, u) -> tuple[tuple[int, ...], tuple[int, ...]]:
-        """The action types and directions (board orientation) an own idle unit adds to the masks.
+    def _unit_parts(self, gs: GameState, u) -> tuple[int, int]:
+        """The action types and directions (board orientation) an own idle unit adds to the masks, as bits.
 
         From the engine's ``unit_options``: wait; an attack (full actions) per
         adjacent enemy; harvests, returns; a produce (full actions) of each
         affordable type and a move, toward each open neighbouring cell.
         """
         o = gs.unit_options(u)
-        types = [0]
-        dirs: list[int] = []
+        types = 1  # wait
+        dirs = 0
         if self._attack_index >= 0:
             for dxy in o.attacks:
                 d = _ADJACENT.get(dxy)
                 if d is not None:
-                    types.append(self._attack_index)
-                    dirs.append(d)
-        if o.harvests:
-            types.append(HARVEST)
-            dirs += o.harvests
-        if o.returns:
-            types.append(RETURN)
-            dirs += o.returns
+                    types |= 1 << self._attack_index
+                    dirs |= 1 << d
+        for d in o.harvests:
+            types |= 1 << HARVEST
+            dirs |= 1 << d
+        for d in o.returns:
+            types |= 1 << RETURN
+            dirs |= 1 << d
         if o.produces and self._produce_index:
+            open_bits = 0
+            for d in o.open:
+                open_bits |= 1 << d
             for pt in o.produces:
                 i = self._produce_index.get(pt.name)
                 if i is not None:
-                    types.append(i)
-                    dirs += o.open
-        if o.moves:
-            types.append(MOVE)
-            dirs += o.moves
-        return tuple(types), tuple(dirs)
+                    types |= 1 << i
+                    dirs |= open_bits
+        for d in o.moves:
+            types |= 1 << MOVE
+            dirs |= 1 << d
+        return types, dirs
 
     # ---------------------------------------------------------- the runners' side
     def write_masks(self, masks: np.ndarray, jobs: list) -> None:

@@ -102,6 +102,34 @@ _PLANE_OFFSETS = np.array([0, 5, 10, 13, 21], dtype=np.int64)
 _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
 
 
+def _entries_of(o, flip: bool) -> list[int]:
+    """The set entries (0..77) of a cell whose unit has the engine's options ``o`` (``unit_options``)."""
+    dirs = _FLIP_DIR if flip else _SAME_DIR
+    out = [NONE]
+    add = out.append
+    for dx, dy in o.attacks:
+        if flip:
+            dx, dy = -dx, -dy
+        add(ATTACK)
+        add(_M_ATTACK + (_CENTER + dy) * ATTACK_WINDOW + _CENTER + dx)
+    for d in o.harvests:
+        add(HARVEST)
+        add(_M_HARVEST + dirs[d])
+    for d in o.returns:
+        add(RETURN)
+        add(_M_RETURN + dirs[d])
+    if o.produces:
+        open_dirs = [_M_PRODUCE + dirs[d] for d in o.open]
+        for pt in o.produces:
+            add(PRODUCE)
+            add(_M_PTYPE + pt.id)
+            out += open_dirs
+    if o.moves:
+        add(MOVE)
+        out += [_M_MOVE + dirs[d] for d in o.moves]
+    return out
+
+
 class GridnetRepresentation(BaseRepresentation):
     """gym-microrts's GridNet observation, action and mask (see the module docstring)."""
 
@@ -135,6 +163,7 @@ class GridnetRepresentation(BaseRepresentation):
         # anything is observed: issuing it or not leaves the same game, so the runners do not issue it.
         self._skip_waits = self.noop_duration <= 1
         self._pattern_ids: dict[tuple[int, ...], int] = {}
+        self._pattern_of_options: dict[tuple, int] = {}  # (flip, the unit's options) -> its pattern
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
         self._generation = 0  # bumped whenever the pattern table starts afresh (seat caches then empty)
 
@@ -191,31 +220,7 @@ class GridnetRepresentation(BaseRepresentation):
         the moves into open neighbouring cells, and the wait that is always
         there.
         """
-        o = gs.unit_options(u)
-        dirs = _FLIP_DIR if flip else _SAME_DIR
-        out = [NONE]
-        add = out.append
-        for dx, dy in o.attacks:
-            if flip:
-                dx, dy = -dx, -dy
-            add(ATTACK)
-            add(_M_ATTACK + (_CENTER + dy) * ATTACK_WINDOW + _CENTER + dx)
-        for d in o.harvests:
-            add(HARVEST)
-            add(_M_HARVEST + dirs[d])
-        for d in o.returns:
-            add(RETURN)
-            add(_M_RETURN + dirs[d])
-        if o.produces:
-            open_dirs = [_M_PRODUCE + dirs[d] for d in o.open]
-            for pt in o.produces:
-                add(PRODUCE)
-                add(_M_PTYPE + pt.id)
-                out += open_dirs
-        if o.moves:
-            add(MOVE)
-            out += [_M_MOVE + dirs[d] for d in o.moves]
-        return out
+        return _entries_of(gs.unit_options(u), flip)
 
     def mask_indices(
         self, gs: GameState, player: int, base: int = 0, out: list | None = None, units: list | None = None
@@ -247,6 +252,7 @@ class GridnetRepresentation(BaseRepresentation):
         """
         flip = self._flipped(player)
         ids = self._pattern_ids
+        by_options = self._pattern_of_options
         got = []
         keys = gs.options_keys(units) if cache is not None else None
         for j, u in enumerate(units):
@@ -258,15 +264,21 @@ class GridnetRepresentation(BaseRepresentation):
                     if hit is not None and hit[0] == key:
                         got.append(hit[1])
                         continue
-            entries = tuple(self._unit_entries(gs, u, player, flip))
-            i = ids.get(entries)
+            o = gs.unit_options(u)
+            # equal options give equal entries: the options (produced types by id) name the pattern
+            okey = (flip, *o[:3], tuple([pt.id for pt in o.produces]) if o.produces else (), o.moves, o.open)
+            i = by_options.get(okey)
             if i is None:
-                i = ids[entries] = len(ids)
-                if i >= len(self._patterns):
-                    grown = np.zeros((2 * len(self._patterns), CELL_MASK), dtype=bool)
-                    grown[:i] = self._patterns[:i]
-                    self._patterns = grown
-                self._patterns[i, list(entries)] = True
+                entries = tuple(_entries_of(o, flip))
+                i = ids.get(entries)
+                if i is None:
+                    i = ids[entries] = len(ids)
+                    if i >= len(self._patterns):
+                        grown = np.zeros((2 * len(self._patterns), CELL_MASK), dtype=bool)
+                        grown[:i] = self._patterns[:i]
+                        self._patterns = grown
+                    self._patterns[i, list(entries)] = True
+                by_options[okey] = i
             if key is not None:
                 cache[u] = (key, i)
             got.append(i)
@@ -277,9 +289,10 @@ class GridnetRepresentation(BaseRepresentation):
 
         Returns whether it did (every cache given to :meth:`mask_patterns` must then be emptied).
         """
-        if len(self._pattern_ids) <= limit:
+        if len(self._pattern_ids) <= limit and len(self._pattern_of_options) <= 4 * limit:
             return False
         self._pattern_ids = {}
+        self._pattern_of_options = {}
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
         return True
 
@@ -340,7 +353,7 @@ class GridnetRepresentation(BaseRepresentation):
         utt = gs.utt
         reserved = gs.reserved_cells()  # nothing changes the game while decoding
         taken: set[int] = set()
-        used_money = [gs.reserved_money(p) for p in range(len(gs.res))]
+        used_money = gs.reserved_money_by_player()
         money = gs.res
         out: list[tuple[int, UnitAction]] = []
         dropped = 0

@@ -85,13 +85,13 @@ def weight_vector(weights: dict[str, float] | None = None) -> np.ndarray:
     return np.array([float(weights.get(n, 0.0)) for n in REWARD_NAMES], dtype=np.float32)
 
 
-def _nearest_resource(gs: GameState, x: int, y: int) -> int:
+def _nearest_resource(piles: list[tuple[int, int]], x: int, y: int) -> int:
+    """Manhattan distance from ``(x, y)`` to the nearest of ``piles`` (-1 when there is none)."""
     best = -1
-    for u in gs.units:
-        if u.type.is_resource:
-            d = abs(u.x - x) + abs(u.y - y)
-            if best < 0 or d < best:
-                best = d
+    for px, py in piles:
+        d = (px - x if px >= x else x - px) + (py - y if py >= y else y - py)
+        if best < 0 or d < best:
+            best = d
     return best
 
 
@@ -106,6 +106,7 @@ def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | N
             r[0] = 1.0 if w == player else -1.0
     if not events:
         return r
+    piles = None  # the resource piles' cells, read once when first needed
     for ev in events:
         if ev[1] != player:
             continue
@@ -138,8 +139,10 @@ def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | N
                         ox, oy = u.x, u.y  # issued this step and not finished: the unit has not moved
                     else:
                         ox, oy = u.x - DX[d], u.y - DY[d]
-                    before = _nearest_resource(gs, ox, oy)
-                    after = _nearest_resource(gs, ox + DX[d], oy + DY[d])
+                    if piles is None:
+                        piles = [(p.x, p.y) for p in gs.units if p.type.is_resource]
+                    before = _nearest_resource(piles, ox, oy)
+                    after = _nearest_resource(piles, ox + DX[d], oy + DY[d])
                     if before < 0 or after >= before:
                         r[8] -= 1
         elif kind == "harvest":

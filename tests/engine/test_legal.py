@@ -148,6 +148,7 @@ def test_a_partial_view_counts_only_the_reservations_it_can_see():
     gs.issue(1, [(1, produce(DOWN, "Worker"))])
     full, fog = View(gs, 0), View(gs, 0, partial=True)
     assert full.reserved_money(1) == 1 and full.reserved_cells() == {19}
+    assert gs.reserved_money_by_player() == [0, 1] and gs.reserved_money(1) == 1
     assert fog.reserved_money(1) == 0 and fog.reserved_cells() == set() and fog.free(9, 1)
     assert fog.resource_usage() == ResourceUsage((), [0, 0])
     assert View(gs, 1, partial=True).reserved_money(1) == 1

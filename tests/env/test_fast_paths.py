@@ -95,39 +95,26 @@ def test_global_masks_read_from_the_board_equal_the_legal_actions(map_name, opti
                 assert np.array_equal(rep.flat_mask(gs, p), global_mask_from_legal_actions(rep, gs, p))
 
 
-@pytest.mark.parametrize("limit", [1 << 14, 3])
-def test_global_masks_from_remembered_unit_options_equal_the_legal_actions(monkeypatch, limit):
-    """One representation over whole games: a unit's mask parts come back from the cache while its options
-    key stays the same, and a cache that outgrows its limit starts afresh."""
+@pytest.mark.parametrize("options", [{"full_actions": True}, {"full_actions": True, "rotate": True}, {}])
+def test_global_masks_through_whole_games_equal_the_legal_actions(options):
+    """One representation and one game object cycle after cycle (melee and ranged attackers, producers,
+    harvesters), every cycle checked for both players."""
     import random
 
-    import beclone.env.global_repr as G
     from beclone.engine.maps import load_map
 
-    monkeypatch.setattr(G, "_CACHE_LIMIT", limit)
+    checked = 0
     for map_name in (MIXED8, MAP8):
         gs = load_map(map_name).new_game(seed=5)
-        rep = GlobalRepresentation(gs.width, gs.height, full_actions=True)
-        calls, visits = [0], 0
-        fresh = rep._unit_parts
-
-        def counted(gs, u, fresh=fresh, calls=calls):
-            calls[0] += 1
-            return fresh(gs, u)
-
-        monkeypatch.setattr(rep, "_unit_parts", counted)
+        rep = GlobalRepresentation(gs.width, gs.height, **options)
         rng = random.Random(5)
         while gs.time < 300 and not gs.gameover():
             for p in (0, 1):
-                visits += gs.idle_count(p)
+                checked += gs.idle_count(p)
                 assert np.array_equal(rep.flat_mask(gs, p), global_mask_from_legal_actions(rep, gs, p))
                 gs.issue(p, [(u.id, rng.choice(gs.legal_actions(u))) for u in gs.idle_units(p) if rng.random() < 0.3])
             gs.cycle()
-        assert visits > 300
-        if limit > 100:
-            assert calls[0] < 0.75 * visits
-        else:
-            assert len(rep._parts_cache) <= limit + max(gs.idle_count(0), gs.idle_count(1))
+    assert checked > 600
 
 
 @pytest.mark.parametrize(
