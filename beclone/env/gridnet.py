@@ -84,17 +84,8 @@ ATTACK_WINDOW = 7
 _CENTER = ATTACK_WINDOW // 2
 # offsets of the components inside a cell's 78 mask entries
 _M_TYPE, _M_MOVE, _M_HARVEST, _M_RETURN, _M_PRODUCE, _M_PTYPE, _M_ATTACK = (0, 6, 10, 14, 18, 22, 29)
-_DIR_OFFSET = {MOVE: _M_MOVE, HARVEST: _M_HARVEST, RETURN: _M_RETURN, PRODUCE: _M_PRODUCE}
 _SAME_DIR = (0, 1, 2, 3)
 _FLIP_DIR = (2, 3, 0, 1)
-# mask entry of the attack on the neighbour in direction d, as seen unturned / turned
-_MELEE_ATTACK = {
-    flip: tuple(
-        _M_ATTACK + (_CENTER + (-DY[d] if flip else DY[d])) * ATTACK_WINDOW + _CENTER + (-DX[d] if flip else DX[d])
-        for d in range(4)
-    )
-    for flip in (False, True)
-}
 # the commands a cell can stand for, built once (direction already in the board's orientation)
 _DIR_ACTIONS = {t: tuple(UnitAction(t, d) for d in range(4)) for t in (MOVE, HARVEST, RETURN)}
 _PRODUCE_ACTIONS = tuple(tuple(UnitAction(PRODUCE, d, -1, -1, name) for name in TYPE_NAMES) for d in range(4))
