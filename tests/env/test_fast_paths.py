@@ -95,6 +95,28 @@ def test_global_masks_read_from_the_board_equal_the_legal_actions(map_name, opti
                 assert np.array_equal(rep.flat_mask(gs, p), global_mask_from_legal_actions(rep, gs, p))
 
 
+@pytest.mark.parametrize("options", [{"full_actions": True}, {"full_actions": True, "rotate": True}, {}])
+def test_global_masks_through_whole_games_equal_the_legal_actions(options):
+    """One representation and one game object cycle after cycle (melee and ranged attackers, producers,
+    harvesters), every cycle checked for both players."""
+    import random
+
+    from beclone.engine.maps import load_map
+
+    checked = 0
+    for map_name in (MIXED8, MAP8):
+        gs = load_map(map_name).new_game(seed=5)
+        rep = GlobalRepresentation(gs.width, gs.height, **options)
+        rng = random.Random(5)
+        while gs.time < 300 and not gs.gameover():
+            for p in (0, 1):
+                checked += gs.idle_count(p)
+                assert np.array_equal(rep.flat_mask(gs, p), global_mask_from_legal_actions(rep, gs, p))
+                gs.issue(p, [(u.id, rng.choice(gs.legal_actions(u))) for u in gs.idle_units(p) if rng.random() < 0.3])
+            gs.cycle()
+    assert checked > 600
+
+
 @pytest.mark.parametrize(
     "map_name,rep,options",
     [
