@@ -11,9 +11,9 @@ played, the agent in seat 0 for the even ones and in seat 1 for the odd ones,
 each game with its own seed. No decision time budget is enforced (a loaded
 machine would otherwise forfeit games).
 
-Deterministic bots make many seeds one game, so every game gets a digest: the
-SHA-256 of every command that enters it (cycle, seat, unit, action, through
-:meth:`beclone.match.Match.record`) and of its end (winner, final cycle).
+Deterministic bots make many seeds one game, so every game is counted by the
+digest that :class:`beclone.match.Match` keeps of it (every command that enters
+the game and how it ends).
 Each row counts the distinct digests behind its games. The output starts
 with the command line and names the agent's weights by their SHA-256; with
 ``--out`` it is also written to FILE (the package's ``evaluation.txt``).
@@ -22,7 +22,6 @@ with the command line and names the agent's weights by their SHA-256; with
 from __future__ import annotations
 
 import argparse
-import hashlib
 import os
 import platform
 import shlex
@@ -36,26 +35,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from beclone.match import Match  # noqa: E402
 
 MODES = ("greedy", "sampled")
-
-
-class DigestMatch(Match):
-    """A match that folds every command entering the game into a SHA-256 digest."""
-
-    def __init__(self, *args: Any, **kwargs: Any):
-        self._digest = hashlib.sha256()
-        super().__init__(*args, **kwargs)
-
-    def record(self, seat: int, commands: list) -> None:
-        super().record(seat, commands)
-        if commands:
-            t = self.gs.time
-            self._digest.update("".join(f"{t} {seat} {uid} {tuple(a)}\n" for uid, a in commands).encode())
-
-    def digest(self) -> str:
-        r = self.result()
-        h = self._digest.copy()
-        h.update(f"end {r.winner} {r.cycles} {r.reason}\n".encode())
-        return h.hexdigest()
 
 
 _CACHE: dict[tuple[str, bool], Any] = {}
@@ -87,7 +66,7 @@ def play_one(task: dict[str, Any]) -> dict[str, Any]:
     bot = _policy(task["bot"], None)
     seat = task["seat"]
     policies = (agent, bot) if seat == 0 else (bot, agent)
-    m = DigestMatch(
+    m = Match(
         task["map"],
         policies,
         max_cycles=task["max_cycles"],
@@ -97,7 +76,7 @@ def play_one(task: dict[str, Any]) -> dict[str, Any]:
     )
     r = m.play()
     outcome = "draw" if r.winner == -1 else ("win" if r.winner == seat else "loss")
-    return {**task, "outcome": outcome, "cycles": r.cycles, "reason": r.reason, "fault": r.fault, "digest": m.digest()}
+    return {**task, "outcome": outcome, "cycles": r.cycles, "reason": r.reason, "fault": r.fault, "digest": r.digest}
 
 
 def tasks_for(name: str, games: int, modes: list[str], root: str = "") -> tuple[list[dict[str, Any]], dict[str, Any]]:

@@ -27,9 +27,9 @@ def test_the_benchmark_counts_games_per_seat_and_distinct_digests(tiny_league, t
 
 def test_a_digest_is_the_same_for_the_same_game_and_differs_for_another():
     def digest(p0, p1, seed):
-        m = bench.DigestMatch("8x8/basesWorkers8x8.xml", (make_policy(p0), make_policy(p1)), max_cycles=300, seed=seed)
+        m = bench.Match("8x8/basesWorkers8x8.xml", (make_policy(p0), make_policy(p1)), max_cycles=300, seed=seed)
         r = m.play()
-        return m.digest(), r
+        return r.digest, r
 
     a, ra = digest("WorkerRush", "Random", 1)
     b, _ = digest("WorkerRush", "Random", 1)
