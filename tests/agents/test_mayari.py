@@ -227,7 +227,7 @@ def test_a_second_action_for_one_unit_replaces_the_first():
 
     bot.act = act
     t, ids, m = follow("Mayari_vs_LD_NoWhereToRun9x8", bot)
-    assert t is None
+    assert t is None  # every state matched the trace's, the one after cycle 440 included
     ranged = ids.to_engine[2011]
     assert [str(a) for uid, a in seen if uid == ranged] == ["move(up)", "move(down)"]
     gold = _lines("Mayari_vs_LD_NoWhereToRun9x8")
@@ -397,3 +397,12 @@ def test_live_against_the_jar(java, tmp_path):
     t, _, m = follow_trace(gold, path, 0, "WorkerRush", 500)
     assert t is None
     assert (m.gs.winner(), m.gs.time) == (rows[0]["winner"], rows[0]["cycles"])
+
+
+def test_under_partial_observability_no_enemy_in_sight_is_the_same_clear_error():
+    """The reference is a full-observability bot: with no enemy in sight it fails as on a map without one."""
+    r = play_match(
+        "16x16/basesWorkers16x16.xml", Mayari(seed=1), make_policy("WorkerRush"), partial=True, max_cycles=200
+    )
+    assert (r.winner, r.reason, r.fault_player) == (1, "crash", 0)
+    assert "there is no enemy unit" in r.fault
