@@ -543,7 +543,8 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
         "fixed-seed episodes). t_first_* are cycles, the mean over the episodes that had the event, with "
         "(episodes that had it / episodes) ('-' = none had it); r is the resource_gather reward per 2000-cycle "
         "episode (+1 per harvest, +1 per return); returned is resources returned per episode; "
-        "% ceiling = returned / ceiling. The settings of every row follow the table.",
+        "% ceiling = returned / ceiling. A BC only row is the map's one BC network (where every BeClone run "
+        "starts) evaluated on each training seed's episodes. The settings of every row follow the table.",
         "",
         "| map | method | seeds | steps | t_first_harvest | t_first_return | r | returned | % ceiling |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -582,7 +583,8 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
     timing = read_json(out / "timing.json", "timing") if (out / "timing.json").is_file() else {}
     lines += [
         "",
-        f"Experts: {experts}, each scored over {expert_games} games against Idle (game seeds 0..{expert_games - 1}).",
+        f"Experts: {experts}, each scored over {expert_games} games against Idle (game seeds 0..{expert_games - 1}; "
+        "a deterministic bot plays the same game whatever the seed).",
         f"Demonstrations: {experts} against Idle, {cfg.demo_games} games per expert and map, action types "
         f"{', '.join(cfg.keep_types)} of the harvesting workers, restricted {'on' if cfg.restrict_demos else 'off'}, "
         f"commands withheld with probability {cfg.skip_prob:g}. BC: {cfg.bc_epochs} epochs at most.",
