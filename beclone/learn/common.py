@@ -5,9 +5,15 @@ Every run writes one folder:
 ====================  ==========================================================
  file                  content
 ====================  ==========================================================
- ``config.json``       the resolved config (every field, defaults included)
+ ``settings.json``     the stage, the settings that determine its output (the config
+                       less :data:`NOT_SETTINGS`, plus the digests of the files it
+                       reads) and their sha256: :func:`start_run` reuses a folder
+                       only for the same settings (see :func:`check_folder`)
+ ``config.json``       the resolved config (every field, defaults included) of what
+                       is in the folder
  ``run.json``          the command line, code version (``beclone.__version__``
-                       and ``git describe`` when available), seeds, start time
+                       and ``git describe`` when available), seeds, start time;
+                       ``reopened``: the later invocations that reused the folder
  ``metrics.csv``       one row per report (step or epoch), header from the first
  ``checkpoints/``      ``last.pt`` (for resuming) and periodic snapshots
  ``final.pt``          the trained network
