@@ -1,6 +1,7 @@
 """BeClone's policy classes: microRTS's scripted AIs, random players and the example bot.
 
-Importing this package registers the built-in bots with :mod:`beclone.policy`:
+:data:`BUILTIN` names them for :mod:`beclone.policy` (through the ``beclone.policies``
+entry point in ``pyproject.toml``):
 
 =======================  ==========================================  ======================
  name                     class                                       reference
@@ -18,18 +19,20 @@ Importing this package registers the built-in bots with :mod:`beclone.policy`:
  PassiveAI
  Random                   ``agents.random_ai:RandomAI``               seeded, same rules
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
+ Mayari                   ``agents.mayari:Mayari``                    exact (golden traces)
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
+ NaiveMCTS                ``agents.search:NaiveMCTS``                 microRTS's defaults, seeded
+ MonteCarlo               ``agents.search:MonteCarlo``                microRTS's defaults, seeded
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
+ CoacAI                   ``agents.coac:CoacAI``                      exact (golden traces)
 =======================  ==========================================  ======================
 
 The scripted bots take ``pathfinding="astar"`` (default) or ``"bfs"``; the
 random ones take ``seed``.
 """
 
-from beclone.policy import register
-
-_BUILTIN = {
+BUILTIN: dict[str, str] = {
     "Idle": "agents.passive:PassiveAI",
     "Passive": "agents.passive:PassiveAI",
     "PassiveAI": "agents.passive:PassiveAI",
@@ -46,10 +49,11 @@ _BUILTIN = {
     "RandomAI": "agents.random_ai:RandomAI",
     "RandomBiased": "agents.random_ai:RandomBiasedAI",
     "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
+    "Mayari": "agents.mayari:Mayari",
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
+    "CoacAI": "agents.coac:CoacAI",
+    "NaiveMCTS": "agents.search:NaiveMCTS",
+    "MonteCarlo": "agents.search:MonteCarlo",
 }
-
-for _name, _target in _BUILTIN.items():
-    register(_name, _target)

@@ -14,6 +14,7 @@ All keys but ``participants`` and ``maps`` are optional::
     max_cycles = 3000              # default cycle limit of a map; a draw when it is reached
     time_budget_ms = 100           # per-cycle decision budget of a policy (absent or 0: none); over it = loss
     game_timeout_s = 600           # wall-clock limit of one game; a game that runs longer is stopped
+    opening = 0                    # cycles of seeded random play that open every game (see beclone/match.py)
     traces = false                 # true: keep a trace of every game in <out>/traces/<match_id>.jsonl.gz
     self_play = false              # true: a round robin also pits every participant against itself
 
@@ -60,6 +61,7 @@ _TOP_KEYS = {
     "max_cycles",
     "time_budget_ms",
     "game_timeout_s",
+    "opening",
     "traces",
     "self_play",
     "participants",
@@ -113,6 +115,7 @@ class TournamentConfig:
     traces: bool = False
     self_play: bool = False
     source: str = ""
+    opening: int = 0
 
     @property
     def rounds(self) -> int:
@@ -304,6 +307,7 @@ def parse_config(raw: dict[str, Any], source: str = "", base: Path | None = None
         traces=_bool(raw, "traces", False, source),
         self_play=_bool(raw, "self_play", False, source),
         source=source,
+        opening=_int(raw, "opening", 0, source, minimum=0),
     )
     validate(cfg)
     return cfg
@@ -327,9 +331,14 @@ def validate(cfg: TournamentConfig) -> None:
 
 
 def load_config(path: str | Path) -> TournamentConfig:
-    """Read and check a tournament file."""
-    raw = load_toml(path, "tournament")
-    return parse_config(raw, str(path), Path(path).resolve().parent)
+    """Read and check a tournament file (a path, or the name of a shipped plan: :mod:`beclone.plans`)."""
+    from beclone.plans import resolve_plan_path
+
+    p = resolve_plan_path(path)
+    if not p.is_file():
+        raise ConfigError(f"{path}: no such tournament file (expected a TOML file, e.g. tournaments/scripted.toml)")
+    raw = load_toml(p, "tournament")
+    return parse_config(raw, str(p), p.resolve().parent)
 
 
 def with_overrides(
