@@ -496,6 +496,11 @@ def _settings_line(label: str, rs: list[dict[str, Any]]) -> str:
         ("eval_episodes", "eval episodes"),
         ("eval_greedy", "greedy eval"),
     )
+    if all(r["method"] == "bc" for r in rs):
+        # no A2C step is taken: only the network and the evaluation settings apply
+        keys = tuple(
+            kv for kv in keys if kv[0] in ("steps", "hidden", "masking", "unit_masks", "eval_episodes", "eval_greedy")
+        )
     parts = []
     for k, name in keys:
         vals = sorted({str(r["config"].get(k)) for r in rs})

@@ -44,6 +44,8 @@ def test_reproduce_grid_tables_plots_and_reuse(tmp_path):
     assert "ours HA (ha) | 2 | 200 |" in md and "ours BC only (bc) | 2 | 0 |" in md and "ours BeClone (beclone)" in md
     # success counts beside the means over successful episodes, and per-seed evaluation streams stated
     assert "/4) |" in md and "evaluation seeds s1: 101000..101001, s2: 102000..102001" in md
+    bc_line = next(line for line in md.splitlines() if line.startswith("- 4x4 bc:"))
+    assert "steps 0" in bc_line and "lr" not in bc_line and "entropy" not in bc_line
     # the same evaluation episodes are not replayed for both seeds
     evals = {s: json.loads((out / "runs" / f"4x4-ha-s{s}" / "result.json").read_text())["eval"]["seed"] for s in (1, 2)}
     assert evals == {1: 101000, 2: 102000}
