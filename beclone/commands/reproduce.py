@@ -15,7 +15,10 @@ paper's from-scratch settings. Options given explicitly win over the recipe.
 
 Every A2C option (``--steps``, ``--lr``, ``--entropy-coef``...) sets that field for
 both methods; ``--ha-FIELD`` and ``--beclone-FIELD`` set it for one (and win over
-the shared one). The table lists the settings of every row. A folder that holds
+the shared one). ``--config FILE.toml`` reads the same settings from a file (top-level
+grid and shared A2C fields, tables ``[ha]`` and ``[beclone]``, ``recipe``); options given
+win over it, and per-method settings over shared ones. The table lists the settings of
+every row. A folder that holds
 runs of other settings is refused unless ``--force``; ``--report-only`` rebuilds
 the reports of the grid the folder was made with.
 """
@@ -24,7 +27,7 @@ from __future__ import annotations
 
 import argparse
 
-from beclone.config import add_config_arguments, explicit_args
+from beclone.config import add_config_arguments, add_config_file_argument, explicit_args, load_toml
 
 
 def _classes():
@@ -38,10 +41,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from beclone.learn.reproduce import GRID_SET, RECIPES
 
     grid, a2c = _classes()
+    add_config_file_argument(parser)
     parser.add_argument(
         "--recipe",
         choices=sorted(RECIPES),
-        default="paper",
+        default=None,
         help="paper: the paper's setup (default); plus: CeilingHarvester expert, --skip-prob 0.3, --demo-games 20, "
         "--masking on, --unit-masks, and for BeClone --beclone-lr 1e-5, --beclone-entropy-coef 0.01, "
         "--beclone-value-warmup 8000 (explicit options win)",
@@ -73,7 +77,12 @@ def run(args: argparse.Namespace) -> int:
         for k in GRID_SET:
             if k not in {f for f in grid.__dataclass_fields__}:
                 explicit.pop(k, None)
-        cfg = reproduce.recipe_config(args.recipe, **explicit)
+        from_file = {}
+        if args.config:
+            from_file = reproduce.overrides_from_table(load_toml(args.config, "reproduce config"), args.config)
+        recipe = args.recipe or from_file.pop("recipe", "paper")
+        from_file.pop("recipe", None)
+        cfg = reproduce.recipe_config(recipe, **(from_file | explicit))
         out = reproduce.run(cfg)
         print(f"{out['runs']} runs ({out['ran_now']} run now) in {out['wall_seconds'] / 60:.1f} min")
     if out["missing"] or out["stale"]:

@@ -190,6 +190,42 @@ def recipe_config(recipe: str = "paper", **overrides: Any) -> ReproduceConfig:
     )
 
 
+def overrides_from_table(table: dict[str, Any], where: str) -> dict[str, Any]:
+    """:func:`recipe_config` overrides from a TOML table, each value checked against its field.
+
+    Top-level keys are grid fields or A2C fields (both methods); tables ``[ha]`` and
+    ``[beclone]`` hold one method's A2C fields; ``recipe`` names the recipe (returned
+    under that key).
+    """
+    from beclone.config import from_table
+
+    grid_fields = {f.name for f in fields(ReproduceConfig)} - {"ha", "beclone"}
+    a2c_fields = {f.name for f in fields(A2CConfig)} - set(GRID_SET)
+    out: dict[str, Any] = {}
+    for k, v in table.items():
+        if k == "recipe":
+            if v not in RECIPES:
+                raise ConfigError(f"{where}: field 'recipe' is {v!r}, expected one of {', '.join(sorted(RECIPES))}")
+            out[k] = v
+        elif k in ("ha", "beclone"):
+            if not isinstance(v, dict):
+                raise ConfigError(f"{where}: field {k!r} is {v!r}, expected a table of A2C settings")
+            bad = sorted(set(v) & set(GRID_SET))
+            if bad:
+                raise ConfigError(f"{where} [{k}]: field {bad[0]!r} is set by the grid, not per method")
+            checked = from_table(A2CConfig, v, f"{where} [{k}]")
+            out.update({f"{k}.{name}": getattr(checked, name) for name in v})
+        elif k in grid_fields:
+            out[k] = getattr(from_table(ReproduceConfig, {k: v}, where), k)
+        elif k in a2c_fields:
+            out[k] = getattr(from_table(A2CConfig, {k: v}, where), k)
+        else:
+            raise ConfigError(
+                f"{where}: field {k!r} is unknown; expected a grid field, an A2C field, 'recipe', [ha] or [beclone]"
+            )
+    return out
+
+
 def _method_label(method: str, masking: bool, unit_masks: bool = False) -> str:
     return method + ("+mask" if masking else "") + ("+unit" if unit_masks else "")
 

@@ -132,3 +132,23 @@ def test_pipeline_end_to_end_and_a_rerun_with_other_steps(tmp_path):
     rep = pipeline_run(replace(cfg, steps=300, force=True))
     assert {v["steps"] for v in rep["a2c"].values()} == {300}
     assert "A2C: 300 steps per method" in (out / "report.md").read_text()
+
+
+def test_a_grid_from_a_toml_file(tmp_path, capsys):
+    from beclone.cli import main
+    from beclone.config import ConfigError, load_toml
+    from beclone.learn.reproduce import overrides_from_table
+
+    f = tmp_path / "grid.toml"
+    f.write_text('recipe = "plus"\nmaps = ["6x6"]\nsteps = 5000\n[ha]\nlr = 1e-3\n')
+    o = overrides_from_table(load_toml(f), str(f))
+    assert o == {"recipe": "plus", "maps": ("6x6",), "steps": 5000, "ha.lr": 1e-3}
+    cfg = recipe_config(o.pop("recipe"), **o)
+    assert cfg.maps == ("6x6",) and cfg.ha.steps == cfg.beclone.steps == 5000
+    assert cfg.ha.lr == 1e-3 and cfg.beclone.lr == 1e-5 and cfg.experts[0].endswith("CeilingHarvester")
+    with pytest.raises(ConfigError, match=r"\[beclone\]: field 'seed' is set by the grid"):
+        overrides_from_table({"beclone": {"seed": 3}}, "g.toml")
+    f.write_text('steps = "many"\n')
+    assert main(["reproduce", "--config", str(f), "--out", str(tmp_path / "r")]) == 2
+    assert "grid.toml: field 'steps' is 'many', expected an integer" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
