@@ -1,6 +1,7 @@
 """BeClone's policy classes: microRTS's scripted AIs, random players and the example bot.
 
-Importing this package registers the built-in bots with :mod:`beclone.policy`:
+:data:`BUILTIN` names them for :mod:`beclone.policy` (through the ``beclone.policies``
+entry point in ``pyproject.toml``):
 
 =======================  ==========================================  ======================
  name                     class                                       reference
@@ -31,9 +32,7 @@ The scripted bots take ``pathfinding="astar"`` (default) or ``"bfs"``; the
 random ones take ``seed``.
 """
 
-from beclone.policy import register
-
-_BUILTIN = {
+BUILTIN: dict[str, str] = {
     "Idle": "agents.passive:PassiveAI",
     "Passive": "agents.passive:PassiveAI",
     "PassiveAI": "agents.passive:PassiveAI",
@@ -58,6 +57,3 @@ _BUILTIN = {
     "NaiveMCTS": "agents.search:NaiveMCTS",
     "MonteCarlo": "agents.search:MonteCarlo",
 }
-
-for _name, _target in _BUILTIN.items():
-    register(_name, _target)

@@ -18,8 +18,9 @@ and whether it has switched to all-out attack. What it decides, in order:
                  ``basesWorkers16x16A`` more than 0) or once a base was found
                  cut off
  bases           on maps up to 8 wide every base trains workers whenever it
-                 can (twice booked); then bases train workers while there are
-                 fewer than 2 per base or 15 spare money
+                 can (booking the cost twice); then bases train workers
+                 while there are fewer than 2 workers per base (those in
+                 training counted) or at least 15 money to spare
  combat units    see "fighting" below
 ==============  ============================================================
 
@@ -27,8 +28,8 @@ and whether it has switched to all-out attack. What it decides, in order:
 left to hit, stand (``wait(1)``). Enemies in range that will not have moved
 away before the blow lands are hit, the one the blow would kill first (the
 least overkill), else the closest. If every enemy in range is about to move,
-wait for it (a ranged unit steps away first when the enemy would stay out of
-its own reach, or when the enemy's move ends before our unit could step).
+wait for it (a ranged unit steps away instead when the enemy, after its
+move, would still be out of its own reach).
 Otherwise chase the enemy closest to where it will be after its move, when
 we outnumber the enemy's army by more than 4 in cost or it is within 5;
 else gather at the centroid of our fighters, and chase from within 3 of it
@@ -53,7 +54,9 @@ piles (it enters them).
 ``16x16/basesWorkers16x16A.xml``, recognised from Java's ``String.hashCode``
 of microRTS's text of the initial state (players' money, every unit with
 its ID), as the reference bot does; ``16x16/basesWorkers16x16.xml`` has the
-same contents and the same hash.
+same contents and the same hash. The reference decides it at the first
+decision of its instance's life (its ``reset()`` keeps it); here it is
+decided at the first decision of every game.
 
 **Randomness**: an attacker with no path to its target tries the four moves
 starting from a random direction (:meth:`CoacAI.random_direction`, drawn
@@ -285,6 +288,8 @@ class CoacAI(AbstractionLayerAI):
         self.attack_all = False
         self.was_separated = False
         self.map_16x16a: bool | None = None  # decided at the first decision of the game
+        self._near_key: tuple | None = None
+        self._near: list[Unit] = []
 
     def random_direction(self, unit: Unit) -> int:
         """The direction (0-3) an attacker without a path starts trying moves from."""
@@ -294,6 +299,9 @@ class CoacAI(AbstractionLayerAI):
     def decide(self, fr: Frame) -> None:
         if self.map_16x16a is None:
             self.map_16x16a = java_string_hash(state_text(fr.view)) == HASH_16X16A
+        if not fr.idle:
+            self._busy_cycle(fr)
+            return
         self._survey(fr)
         me = self.player
         if fr.money[me] == 0 and not self.piles:
@@ -307,6 +315,20 @@ class CoacAI(AbstractionLayerAI):
         for u in self.fighters:
             self._fight(fr, u)
 
+    def _busy_cycle(self, fr: Frame) -> None:
+        """A cycle in which none of our units is idle: no order can change, only the two lasting flags.
+
+        (The harvesters of dead workers or bases are forgotten at the next
+        cycle with an idle unit instead: nothing reads them in between.)
+        """
+        if fr.money[self.player] == 0 and not fr.resources:
+            self.attack_all = True
+        if not self.was_separated and fr.width < 10:
+            self._fill = None
+            for b in fr.own:
+                if b.type.is_stockpile and self._cut_off(fr, b):
+                    break
+
     def _survey(self, fr: Frame) -> None:
         """This cycle's unit lists, bookings and base facts."""
         me = self.player
@@ -314,80 +336,108 @@ class CoacAI(AbstractionLayerAI):
         idle = fr.idle
         barracks_type = self.barracks_type
         self.spent = 0
-        self.piles: list[Unit] = []
+        self.piles = piles = []
         all_bases: list[Unit] = []
-        self.bases: list[Unit] = []
-        self.workers: list[Unit] = []
-        self.busy_workers: list[Unit] = []
-        self.fighters: list[Unit] = []
-        self.busy_fighters: list[Unit] = []
-        self.enemy_army: list[Unit] = []
-        self.my_barracks: list[Unit] = []
-        self.enemies: list[Unit] = []
-        self.targets: list[Unit] = []  # enemies not yet booked to die
-        self.worker_fighters: list[Unit] = []
+        self.bases = bases = []
+        self.workers = workers = []
+        self.busy_workers = busy_workers = []
+        self.fighters = fighters = []
+        self.busy_fighters = busy_fighters = []
+        self.enemy_army = enemy_army = []
+        self.my_barracks = my_barracks = []
+        self.enemies = enemies = []
+        self.worker_fighters = []
         for u in fr.units:
             t = u.type
-            mine = u.player == me
-            enemy = u.player >= 0 and not mine
+            p = u.player
+            mine = p == me
             if t.is_resource:
-                self.piles.append(u)
+                piles.append(u)
             elif t.is_stockpile:
-                if not enemy:
-                    self.bases.append(u)
+                if mine or p < 0:
+                    bases.append(u)
                 all_bases.append(u)
             elif t.can_harvest and mine:
-                (self.workers if u.id in idle else self.busy_workers).append(u)
+                (workers if u.id in idle else busy_workers).append(u)
             elif not t.can_harvest and t.can_attack:
                 if mine:
-                    (self.fighters if u.id in idle else self.busy_fighters).append(u)
+                    (fighters if u.id in idle else busy_fighters).append(u)
                 else:
-                    self.enemy_army.append(u)
-            elif t is barracks_type and mine:
-                self.my_barracks.append(u)
-            if enemy:
-                self.enemies.append(u)
-                self.targets.append(u)
-        self.near_piles = [r for r in self.piles if (b := _closest(r, all_bases)) is not None and b.player == me]
+                    enemy_army.append(u)
+            elif mine and t is barracks_type:
+                my_barracks.append(u)
+            if p >= 0 and not mine:
+                enemies.append(u)
+        self.targets = list(enemies)  # enemies not yet booked to die
+        # piles and bases never move: which piles are nearest to one of our bases changes only with the sets
+        key = (tuple(r.id for r in piles), tuple(b.id for b in all_bases))
+        if self._near_key != key:
+            self._near_key = key
+            self._near = [r for r in piles if (b := _closest(r, all_bases)) is not None and b.player == me]
+        self.near_piles = self._near
+        # blows under way (busy fighters first, then busy workers) and barracks under construction
         self.booked: dict[int, int] = {}  # enemy ID -> damage of blows under way or ordered
-        for u in self.busy_fighters + self.busy_workers:
-            a = view.action_of(u)
+        self.building_for: set[int] = set()  # base IDs with a barracks under construction
+        action_of = view.action_of
+        for u in busy_fighters:
+            a = action_of(u)
             if a is not None and a[0].type == ATTACK:
                 victim = view.unit_at(a[0].x, a[0].y)
                 if victim is not None:
                     self._book(u, victim)
-        alive = {u.id for u in self.workers} | {u.id for u in self.busy_workers}
-        base_ids = {b.id for b in self.bases}
-        for wid in [w for w, b in self.harvesting.items() if w not in alive or b not in base_ids]:
-            del self.harvesting[wid]
-        self.building_for: set[int] = set()  # base IDs with a barracks under construction
-        for u in self.busy_workers:
-            a = view.action_of(u)
-            if a is not None and a[0].type == PRODUCE and a[0].unit_type == barracks_type.name:
-                b = _closest(u, self.bases)
+        for u in busy_workers:
+            a = action_of(u)
+            if a is None:
+                continue
+            a = a[0]
+            if a.type == ATTACK:
+                victim = view.unit_at(a.x, a.y)
+                if victim is not None:
+                    self._book(u, victim)
+            elif a.type == PRODUCE and a.unit_type == barracks_type.name:
+                b = _closest(u, bases)
                 if b is not None:
                     self.building_for.add(b.id)
-        self.cut_off = {b.id: self._cut_off(fr, b) for b in self.bases}
+        if self.harvesting:
+            alive = {u.id for u in workers}
+            alive.update(u.id for u in busy_workers)
+            base_ids = {b.id for b in bases}
+            for wid in [w for w, b in self.harvesting.items() if w not in alive or b not in base_ids]:
+                del self.harvesting[wid]
+        self._fill: bytearray | None = None
+        self.cut_off = {b.id: self._cut_off(fr, b) for b in bases} if fr.width < 10 else {}
 
     def _cut_off(self, fr: Frame, base: Unit) -> bool:
         """Flood fill from the base (maps narrower than 10): True when no enemy unit is reached."""
         if fr.width >= 10:
             return False
-        me, w, h = self.player, fr.width, fr.height
-        seen = {(base.x, base.y)}
-        todo = [(base.x, base.y)]
-        terrain = fr.view.terrain
+        w = fr.width
+        if self._fill is None:  # per cell: 2 enemy unit, 1 wall or resource pile (entered, not left), 0 else
+            me = self.player
+            fill = bytearray(fr.view.terrain)
+            for u in fr.units:
+                if u.player >= 0 and u.player != me:
+                    fill[u.x + u.y * w] = 2
+                elif u.type.is_resource:
+                    fill[u.x + u.y * w] = 1
+            self._fill = fill
+        fill = self._fill
+        nbrs = fr.geo.nbrs
+        start = base.x + base.y * w
+        seen = bytearray(len(fill))
+        seen[start] = 1
+        todo = [start]
         while todo:
-            x, y = todo.pop()
-            o = fr.unit_at(x, y)
-            if o is not None and o.player >= 0 and o.player != me:
+            c = todo.pop()
+            k = fill[c]
+            if k == 2:
                 return False
-            if terrain[x + y * w] or (o is not None and o.type.is_resource):
+            if k:
                 continue
-            for nx, ny in ((x, y + 1), (x, y - 1), (x + 1, y), (x - 1, y)):
-                if 0 <= nx < w and 0 <= ny < h and (nx, ny) not in seen:
-                    seen.add((nx, ny))
-                    todo.append((nx, ny))
+            for nb in nbrs[c]:
+                if not seen[nb]:
+                    seen[nb] = 1
+                    todo.append(nb)
         self.was_separated = True
         return True
 

@@ -50,17 +50,23 @@ What the reference does and this port keeps:
   when it steps aside or edges toward a target (the reference shuffles them
   with an unseeded generator); here they come from the policy's seeded
   ``rng``, so the same seed plays the same game;
-* the reference stops refining paths when a cycle has used 65 of its 100 ms,
-  but only on maps at least 24 wide with at least 24 units; this port always
-  refines, so that its games do not depend on the machine's speed.
+* the reference stops refining paths (and, for each kind of unit, trying
+  more targets) when a cycle has used most of its 100 ms, but only on maps
+  at least 24 wide with at least 24 units; this port never stops early, so
+  that its games do not depend on the machine's speed.
 
 Where the reference itself fails, so does this port, with a clear message
-instead of Java's exception: a turn with no enemy unit left where the
-reference would dereference one raises :class:`MayariError`.
+instead of Java's exception (or, in one place, its endless loop): a decision
+that needs the nearest enemy unit when there is none raises
+:class:`MayariError` (the match loop records a crash of this player). That
+happens on a map without enemy units once there is money for barracks, and
+under partial observability as soon as no enemy is in sight: Mayari is a bot
+for fully observable games.
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
 from math import isqrt
 
 from agents.pathfinding import Geometry, astar, geometry
@@ -113,6 +119,16 @@ def heading(src: tuple[int, int], dst: tuple[int, int]) -> int:
     if abs(dx) > abs(dy):
         return RIGHT if dx > 0 else LEFT
     return DOWN if dy > 0 else UP
+
+
+@lru_cache(maxsize=64)
+def masks(width: int, height: int) -> tuple[int, int, int]:
+    """Byte-per-cell masks of a board: every cell, every cell but the first column, every cell but the last."""
+    n = width * height
+    one = int.from_bytes(b"\x01" * n, "little")
+    not_first = int.from_bytes(bytes(0 if c % width == 0 else 1 for c in range(n)), "little")
+    not_last = int.from_bytes(bytes(0 if c % width == width - 1 else 1 for c in range(n)), "little")
+    return one, not_first, not_last
 
 
 def at(u: Unit) -> tuple[int, int]:
@@ -170,7 +186,17 @@ class Mayari(Policy):
         return directions[self.rng.randrange(len(directions))]
 
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
+        if not view.idle_units():
+            # every decision starts from an idle own unit: with none, only the memory is kept up to date
+            self.forget(view)
+            return []
         return _Turn(self, view).decide()
+
+    def forget(self, view: View) -> None:
+        """Drop the harvesters that are gone, and all of them while no own base stands."""
+        if not any(u.type.name == "Base" for u in view.my_units()):
+            self.harvesters.clear()
+        self.harvesters[:] = [i for i in self.harvesters if view.unit(i) is not None]
 
 
 class _Turn:
@@ -192,10 +218,6 @@ class _Turn:
         self.n_units = len(units)
         self.grid: dict[int, Unit] = {u.x + u.y * w: u for u in units}
         self.pending: dict[int, tuple[UnitAction, int]] = {}
-        for u in units:
-            a = view.action_of(u)
-            if a is not None:
-                self.pending[u.id] = a
         self.actions: list[tuple[Unit, UnitAction]] = []
         self.chosen: set[int] = set()  # units with an action this cycle
         self.taken: set[int] = set()  # cells claimed this cycle (and by pending productions)
@@ -203,6 +225,9 @@ class _Turn:
         self.spent = 0
         self.damage: dict[int, int] = {}  # unit ID -> damage expected from attacks
         self._astar_cache: dict[tuple, int] = {}
+        self._cut_cache: dict[tuple, bool] = {}
+        self._occupied: bytearray | None = None
+        self._closed: tuple[int, bytearray] | None = None
         self._blocked_base: bytearray | None = None
         self._blocked: tuple[int, bytearray] | None = None
         self._geo: Geometry | None = None
@@ -213,16 +238,45 @@ class _Turn:
         self.enemies: list[Unit] = []
         self.own_fighters: list[Unit] = []
         self.enemy_fighters: list[Unit] = []
+        # what pending actions already commit: production sites, money, future units, damage
+        self.future_barracks: list[tuple[int, int]] = []
+        self.future_heavies = 0
+        self.enemy_future_heavies = 0
+        pending = self.pending
+        action_of = view.action_of
         for u in units:
             t = u.type
             if t.is_resource:
                 self.resources.append(u)
                 continue
             enemy = u.player >= 0 and u.player != me
-            by_role.setdefault((enemy, t.name), []).append(u)
+            role = by_role.get((enemy, t.name))
+            if role is None:
+                by_role[enemy, t.name] = [u]
+            else:
+                role.append(u)
             (self.enemies if enemy else self.own).append(u)
             if t.can_attack:
                 (self.enemy_fighters if enemy else self.own_fighters).append(u)
+            a = action_of(u)
+            if a is None:
+                continue
+            pending[u.id] = a
+            act = a[0]
+            if act.type == PRODUCE:
+                self.lock(u.x, u.y, act.parameter)
+                if not enemy:
+                    self.spent += utt[act.unit_type].cost
+                    if act.unit_type == "Barracks":
+                        self.future_barracks.append(self.step_of(u.x, u.y, act.parameter))
+                    elif act.unit_type == "Heavy":
+                        self.future_heavies += 1
+                elif act.unit_type == "Heavy":
+                    self.enemy_future_heavies += 1
+            elif act.type == ATTACK:
+                target = self.unit_at(act.x, act.y)
+                if target is not None:
+                    self.damage[target.id] = self.damage.get(target.id, 0) + t.max_damage
         self.bases = by_role.get((False, "Base"), [])
         self.barracks = by_role.get((False, "Barracks"), [])
         self.workers = by_role.get((False, "Worker"), [])
@@ -234,38 +288,7 @@ class _Turn:
         self.enemy_workers = by_role.get((True, "Worker"), [])
         self.enemy_heavies = by_role.get((True, "Heavy"), [])
         self.enemy_archers = by_role.get((True, "Ranged"), [])
-
-        # what pending actions already commit: production sites, money, future units, damage
-        self.future_barracks: list[tuple[int, int]] = []
-        self.future_heavies = 0
-        self.enemy_future_heavies = 0
-        non_resources = [u for u in units if not u.type.is_resource]
-        for u in non_resources:
-            a = self.pending.get(u.id)
-            if a is None or a[0].type != PRODUCE:
-                continue
-            act = a[0]
-            self.lock(u.x, u.y, act.parameter)
-            enemy = u.player != me
-            if not enemy:
-                self.spent += utt[act.unit_type].cost
-                if act.unit_type == "Barracks":
-                    self.future_barracks.append(self.step_of(u.x, u.y, act.parameter))
-                elif act.unit_type == "Heavy":
-                    self.future_heavies += 1
-            elif act.unit_type == "Heavy":
-                self.enemy_future_heavies += 1
-        for u in non_resources:
-            a = self.pending.get(u.id)
-            if a is None or a[0].type != ATTACK:
-                continue
-            t = self.unit_at(a[0].x, a[0].y)
-            if t is not None:
-                self.damage[t.id] = self.damage.get(t.id, 0) + u.type.max_damage
-
-        if not self.bases:
-            bot.harvesters.clear()
-        bot.harvesters[:] = [i for i in bot.harvesters if view.unit(i) is not None]
+        bot.forget(view)
 
     # ------------------------------------------------------------ the cycle
     def decide(self) -> list[tuple[int, UnitAction]]:
@@ -387,7 +410,9 @@ class _Turn:
         if self._blocked is not None and self._blocked[0] == self._taken_version:
             return self._blocked[1]
         if self._blocked_base is None:
-            base = self.view.occupancy()
+            if self._occupied is None:
+                self._occupied = self.view.occupancy()
+            base = bytearray(self._occupied)
             n = len(base)
             for c in self.view.reserved_cells():
                 if 0 <= c < n:
@@ -409,6 +434,19 @@ class _Turn:
             d = self._astar_cache[key] = astar(self.geo, self.blocked(), key[0], tx, ty, 1)
         return d
 
+    def closed(self) -> bytearray:
+        """Walls, units and the cells taken this cycle (pending moves of others do not count here)."""
+        if self._closed is not None and self._closed[0] == self._taken_version:
+            return self._closed[1]
+        if self._occupied is None:
+            self._occupied = self.view.occupancy()
+        grid = bytearray(self._occupied)
+        for c in self.taken:
+            if 0 <= c < len(grid):
+                grid[c] = 1
+        self._closed = (self._taken_version, grid)
+        return grid
+
     def flood_step(self, u: Unit, dst: tuple[int, int], radius: int) -> int:
         """The step of a flood fill from ``dst`` (through cells with no unit, wall or claim): -1 if none.
 
@@ -417,14 +455,9 @@ class _Turn:
         then left, down, up, right.
         """
         w, h = self.w, self.h
-        taken, grid, terrain = self.taken, self.grid, self.terrain
-
-        def closed(x: int, y: int) -> bool:
-            if not (0 <= x < w and 0 <= y < h):
-                return True
-            c = x + y * w
-            return terrain[c] != 0 or c in taken or c in grid
-
+        closed = self.closed()
+        terrain, grid = self.terrain, self.grid
+        nbrs = self.geo.nbrs
         # candidate steps: in the map, no wall, no unit (a claimed cell only when it is ``dst`` itself)
         options = [
             (x, y)
@@ -433,31 +466,30 @@ class _Turn:
         ]
         start = u.x + u.y * w
         goal = dst[0] + dst[1] * w
-        dist: dict[int, int] = {goal: 0}
-        want = {x + y * w for x, y in options if not closed(x, y)} - {goal}
-        frontier = [dst]
+        dist = [-1] * (w * h)
+        dist[goal] = 0
+        want = {x + y * w for x, y in options if not closed[x + y * w]} - {goal}
+        frontier = [goal]
         d = 0
         while frontier and want and d < radius:
             d += 1
             nxt = []
-            for fx, fy in frontier:
-                for x, y in ring(fx, fy, 1):
-                    c = x + y * w
-                    if c in dist or closed(x, y):
-                        continue
-                    dist[c] = d
-                    want.discard(c)
-                    nxt.append((x, y))
+            for c in frontier:
+                for nb in nbrs[c]:
+                    if dist[nb] < 0 and not closed[nb]:
+                        dist[nb] = d
+                        want.discard(nb)
+                        nxt.append(nb)
             frontier = nxt
-            if start in dist:  # only when the unit stands on ``dst``: the reference stops after one ring
+            if dist[start] >= 0:  # only when the unit stands on ``dst``: the reference stops after one ring
                 break
         best, best_fit = None, None
         for x, y in options:
-            c = x + y * w
-            if c not in dist:
+            dc = dist[x + y * w]
+            if dc < 0:
                 continue
             dx, dy = x - dst[0], y - dst[1]
-            fit = -1000 * dist[c] - isqrt(dx * dx + dy * dy)
+            fit = -1000 * dc - isqrt(dx * dx + dy * dy)
             if best_fit is None or fit > best_fit:
                 best, best_fit = (x, y), fit
         if best is None:
@@ -474,8 +506,49 @@ class _Turn:
         return f if f >= 0 else d
 
     def is_cut_off(self, u: Unit, targets: list[Unit]) -> bool:
-        """Whether A* finds no step from ``u`` toward any target (a target already adjacent counts as none)."""
-        return all(self.astar_next_to(u, t.x, t.y) < 0 for t in targets)
+        """Whether A* finds no step from ``u`` toward any target (a target already adjacent counts as none).
+
+        A* finds a step exactly when the unit does not stand next to (or on)
+        the target and some cell it can reach through unclaimed cells is the
+        target's or next to it; one flood from the unit answers for every target.
+        """
+        key = (u.id, self._taken_version)
+        got = self._cut_cache.get(key)
+        if got is not None:
+            return got
+        w = self.w
+        nbrs = self.geo.nbrs
+        goals = set()
+        for t in targets:
+            if abs(t.x - u.x) + abs(t.y - u.y) > 1:
+                c = t.x + t.y * w
+                goals.add(c)
+                goals.update(nbrs[c])
+        cut = True
+        if goals:
+            # flood on byte-per-cell bit masks: one big-integer step grows the reached set by one cell each way
+            n = w * self.h
+            one, not_first, not_last = masks(w, self.h)
+            free = one & ~int.from_bytes(self.blocked(), "little")
+            marks = bytearray(n)
+            for c in goals:
+                marks[c] = 1
+            goal = int.from_bytes(marks, "little") & free
+            reached = 1 << (8 * (u.x + u.y * w))
+            row = 8 * w
+            while True:
+                grown = reached | (
+                    (((reached << 8) & not_first) | ((reached >> 8) & not_last) | (reached << row) | (reached >> row))
+                    & free
+                )
+                if grown & goal:
+                    cut = False
+                    break
+                if grown == reached:
+                    break
+                reached = grown
+        self._cut_cache[key] = cut
+        return cut
 
     # ------------------------------------------------------------ unit actions
     def step_toward(self, u: Unit, xy: tuple[int, int]) -> bool:
@@ -600,18 +673,31 @@ class _Turn:
         return False
 
     def fight_nearby(self) -> None:
+        """Each idle fighter tries the enemies best score first (ties in list order), at most ``cutoff`` of them.
+
+        The reference picks the best remaining enemy again after each failed
+        try; the scores do not change until a try succeeds, so one stable sort
+        gives the same order. Enemies scored as out of reach cannot be engaged
+        (too far to hit, to come into range or to threaten): they count as
+        tries without being tried.
+        """
         cutoff = 12 if len(self.enemy_fighters) > 24 else 24
+        # beyond this (squared) distance a unit can neither hit, nor wait for, nor be threatened by an enemy
+        longest = max(t.attack_range for t in self.utt.types) + 1
+        reach = max(self.utt["Ranged"].attack_range + 3, longest)
+        reach2 = reach * reach
         for u in self.own:
             if self.busy(u) or not u.type.can_attack:
                 continue
-            candidates = list(self.enemies)
-            tries = 0
-            while candidates and tries < cutoff:
-                c = first_max(candidates, lambda e, u=u: self.nearby_score(u, e))
-                if self.engage(u, c):
+            scores = [self.nearby_score(u, e) for e in self.enemies]
+            order = sorted(range(len(scores)), key=lambda i: -scores[i])
+            for i in order[:cutoff]:
+                e = self.enemies[i]
+                dx, dy = u.x - e.x, u.y - e.y
+                if dx * dx + dy * dy > reach2:
+                    continue
+                if self.engage(u, e):
                     break
-                candidates.remove(c)
-                tries += 1
 
     # ------------------------------------------------------------ 2. barracks
     def barracks_missing(self) -> bool:
@@ -775,7 +861,7 @@ class _Turn:
             return 15
         if self.w > 16:
             return 2
-        if self.is_cut_off(base, self.enemies) or self.time > 1000:
+        if self.time > 1000 or self.is_cut_off(base, self.enemies):
             return 2
         return max(len(self.enemy_workers) // max(len(self.enemy_bases), 1), 2)
 
@@ -805,11 +891,10 @@ class _Turn:
         for base in self.bases:
             if self.busy(base):
                 continue
-            wanted = self.workers_wanted(base)
             if not self.resources and self.money - self.spent == 1:
                 self.train_anywhere(base, "Worker")
                 continue
-            if self.w >= 9 and len(self.workers) + trained + producing >= wanted * len(self.bases):
+            if self.w >= 9 and len(self.workers) + trained + producing >= self.workers_wanted(base) * len(self.bases):
                 continue
             ok = self.train(base, self.worker_exit(base), "Worker") or self.train_anywhere(base, "Worker")
             trained += ok
@@ -937,5 +1022,6 @@ class _Turn:
         for u in units:
             if self.busy(u):
                 continue
-            if any(self.unit_at(x, y) is not None for x, y in ring(u.x, u.y, 1)):
+            grid = self.grid
+            if any(c in grid for c in self.geo.nbrs[u.x + u.y * self.w]):
                 self.step_aside(u)

@@ -39,13 +39,12 @@ Every error names the file, the field and what was expected (:class:`ConfigError
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from beclone.config import ConfigError, load_toml  # the one config error and TOML loader
 from beclone.engine.game import CONFLICT_POLICIES
-from beclone.errors import BecloneError
 
 FORMATS = ("round-robin", "gauntlet")
 UTT_VERSIONS = (1, 2, 3)
@@ -69,10 +68,6 @@ _TOP_KEYS = {
     "maps",
     "description",
 }
-
-
-class ConfigError(BecloneError, ValueError):
-    """A tournament file (or override) that does not describe a valid tournament."""
 
 
 @dataclass(frozen=True)
@@ -336,17 +331,14 @@ def validate(cfg: TournamentConfig) -> None:
 
 
 def load_config(path: str | Path) -> TournamentConfig:
-    """Read and check a tournament file."""
-    p = Path(path)
+    """Read and check a tournament file (a path, or the name of a shipped plan: :mod:`beclone.plans`)."""
+    from beclone.plans import resolve_plan_path
+
+    p = resolve_plan_path(path)
     if not p.is_file():
         raise ConfigError(f"{path}: no such tournament file (expected a TOML file, e.g. tournaments/scripted.toml)")
-    try:
-        raw = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: not valid TOML: {e}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"{path}: not a UTF-8 text file (expected TOML)") from None
-    return parse_config(raw, str(path), p.resolve().parent)
+    raw = load_toml(p, "tournament")
+    return parse_config(raw, str(p), p.resolve().parent)
 
 
 def with_overrides(
