@@ -175,6 +175,7 @@ def add_config_arguments(
         flag = "--" + prefix + f.name.replace("_", "-")
         help_ = _plain((helps or {}).get(f.name) or docs.get(f.name, ""))
         shown = ",".join(map(_shown, default)) if isinstance(default, tuple) else _shown(default)
+        shown = shown or "none"
         help_ = f"{help_} (default: {shown})" if help_ else f"(default: {shown})"
         dest = dest_prefix + f.name
         if isinstance(default, bool):
