@@ -190,6 +190,42 @@ def recipe_config(recipe: str = "paper", **overrides: Any) -> ReproduceConfig:
     )
 
 
+def overrides_from_table(table: dict[str, Any], where: str) -> dict[str, Any]:
+    """:func:`recipe_config` overrides from a TOML table, each value checked against its field.
+
+    Top-level keys are grid fields or A2C fields (both methods); tables ``[ha]`` and
+    ``[beclone]`` hold one method's A2C fields; ``recipe`` names the recipe (returned
+    under that key).
+    """
+    from beclone.config import from_table
+
+    grid_fields = {f.name for f in fields(ReproduceConfig)} - {"ha", "beclone"}
+    a2c_fields = {f.name for f in fields(A2CConfig)} - set(GRID_SET)
+    out: dict[str, Any] = {}
+    for k, v in table.items():
+        if k == "recipe":
+            if v not in RECIPES:
+                raise ConfigError(f"{where}: field 'recipe' is {v!r}, expected one of {', '.join(sorted(RECIPES))}")
+            out[k] = v
+        elif k in ("ha", "beclone"):
+            if not isinstance(v, dict):
+                raise ConfigError(f"{where}: field {k!r} is {v!r}, expected a table of A2C settings")
+            bad = sorted(set(v) & set(GRID_SET))
+            if bad:
+                raise ConfigError(f"{where} [{k}]: field {bad[0]!r} is set by the grid, not per method")
+            checked = from_table(A2CConfig, v, f"{where} [{k}]")
+            out.update({f"{k}.{name}": getattr(checked, name) for name in v})
+        elif k in grid_fields:
+            out[k] = getattr(from_table(ReproduceConfig, {k: v}, where), k)
+        elif k in a2c_fields:
+            out[k] = getattr(from_table(A2CConfig, {k: v}, where), k)
+        else:
+            raise ConfigError(
+                f"{where}: field {k!r} is unknown; expected a grid field, an A2C field, 'recipe', [ha] or [beclone]"
+            )
+    return out
+
+
 def _method_label(method: str, masking: bool, unit_masks: bool = False) -> str:
     return method + ("+mask" if masking else "") + ("+unit" if unit_masks else "")
 
@@ -496,6 +532,11 @@ def _settings_line(label: str, rs: list[dict[str, Any]]) -> str:
         ("eval_episodes", "eval episodes"),
         ("eval_greedy", "greedy eval"),
     )
+    if all(r["method"] == "bc" for r in rs):
+        # no A2C step is taken: only the network and the evaluation settings apply
+        keys = tuple(
+            kv for kv in keys if kv[0] in ("steps", "hidden", "masking", "unit_masks", "eval_episodes", "eval_greedy")
+        )
     parts = []
     for k, name in keys:
         vals = sorted({str(r["config"].get(k)) for r in rs})
@@ -543,7 +584,8 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
         "fixed-seed episodes). t_first_* are cycles, the mean over the episodes that had the event, with "
         "(episodes that had it / episodes) ('-' = none had it); r is the resource_gather reward per 2000-cycle "
         "episode (+1 per harvest, +1 per return); returned is resources returned per episode; "
-        "% ceiling = returned / ceiling. The settings of every row follow the table.",
+        "% ceiling = returned / ceiling. A BC only row is the map's one BC network (where every BeClone run "
+        "starts) evaluated on each training seed's episodes. The settings of every row follow the table.",
         "",
         "| map | method | seeds | steps | t_first_harvest | t_first_return | r | returned | % ceiling |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -590,7 +632,8 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
     timing = read_json(out / "timing.json", "timing") if (out / "timing.json").is_file() else {}
     lines += [
         "",
-        f"Experts: {experts}, each scored over {expert_games} games against Idle (game seeds 0..{expert_games - 1}).",
+        f"Experts: {experts}, each scored over {expert_games} games against Idle (game seeds 0..{expert_games - 1}; "
+        "a deterministic bot plays the same game whatever the seed).",
         f"Demonstrations: {experts} against Idle, {cfg.demo_games} games per expert and map, action types "
         f"{', '.join(cfg.keep_types)} of the harvesting workers, restricted {'on' if cfg.restrict_demos else 'off'}, "
         f"commands withheld with probability {cfg.skip_prob:g}. BC: {cfg.bc_epochs} epochs at most.",
