@@ -9,6 +9,9 @@ on the ``PATH``. One way to get it::
     pip install gym-microrts==0.6.0 "numpy<1.24" pillow
     python benchmarks/env.py --gym-microrts-python gm/bin/python
 
+On Python 3.9.18 with Java 17 this resolves JPype1 1.8.1 (gym-microrts pins
+``>=1.3.0,<2.0.0``), gym 0.21.0 and numpy 1.23.5.
+
 ``benchmarks/env.py`` calls this script once per workload, in a subprocess
 (a JVM started by JPype cannot be restarted), and prints its figures beside
 ours. It uses gym-microrts's public API only, as a user would:
