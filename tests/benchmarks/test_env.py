@@ -1,0 +1,31 @@
+"""The env benchmark runs end to end with tiny budgets: every workload kind prints its row with the load beside it,
+and a gym-microrts side that cannot run leaves our rows printed with no ratio."""
+
+import sys
+
+from benchmarks import env as bench
+
+
+def test_each_kind_of_workload_prints_a_row_with_the_load(capsys):
+    assert bench.main(["--steps", "4", "--only", "parallel-8", "supersuit-8", "bots-8", "--repr", "gridnet"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("load average at start (1/5/15 min): ")
+    rows = {
+        line.split()[0]: line.split()
+        for line in out
+        if line.split()[:1] in (["parallel-8"], ["supersuit-8"], ["bots-8"])
+    }
+    assert set(rows) == {"parallel-8", "supersuit-8", "bots-8"}
+    assert rows["supersuit-8"][2] == "16" and rows["bots-8"][2] == "8" and rows["parallel-8"][2] == "2"
+    for f in rows.values():
+        assert float(f[3]) > 0 and float(f[4]) > 0  # rows/s and rows/cpu-s
+        assert f[-1].count("/") == 2  # the load averages close the row
+    assert out[-1].startswith("load average at end")
+
+
+def test_a_failing_reference_python_is_reported_and_gives_no_ratio(capsys):
+    assert bench.gym_microrts(sys.executable, "parallel-8", 2, 0, ("plain",)) is None  # no gym_microrts here
+    assert "gym-microrts (plain) failed for parallel-8" in capsys.readouterr().err
+    bench.main(["--steps", "3", "--only", "parallel-8", "--repr", "gridnet", "--gym-microrts-python", sys.executable])
+    row = [line for line in capsys.readouterr().out.splitlines() if line.startswith("parallel-8")][0]
+    assert "MicroRTSGrid" not in row and len(row.split()) == 9
