@@ -19,9 +19,13 @@ entry point in ``pyproject.toml``):
  PassiveAI
  Random                   ``agents.random_ai:RandomAI``               seeded, same rules
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
+ Mayari                   ``agents.mayari:Mayari``                    exact (golden traces)
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
+ NaiveMCTS                ``agents.search:NaiveMCTS``                 microRTS's defaults, seeded
+ MonteCarlo               ``agents.search:MonteCarlo``                microRTS's defaults, seeded
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
  ExampleBot               ``agents.example_bot:ExampleBot``           (a bot to copy)
+ CoacAI                   ``agents.coac:CoacAI``                      exact (golden traces)
 =======================  ==========================================  ======================
 
 The scripted bots take ``pathfinding="astar"`` (default) or ``"bfs"``; the
@@ -45,7 +49,11 @@ BUILTIN: dict[str, str] = {
     "RandomAI": "agents.random_ai:RandomAI",
     "RandomBiased": "agents.random_ai:RandomBiasedAI",
     "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
+    "Mayari": "agents.mayari:Mayari",
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
+    "CoacAI": "agents.coac:CoacAI",
+    "NaiveMCTS": "agents.search:NaiveMCTS",
+    "MonteCarlo": "agents.search:MonteCarlo",
 }

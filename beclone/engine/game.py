@@ -274,7 +274,13 @@ class GameState:
         return self._reserved.keys()
 
     def reserved_money(self, player: int) -> int:
-        return sum(a.cost for a in self._producing[player].values())
+        """Money the player's pending productions reserve."""
+        d = self._producing[player]
+        return sum(map(_cost_of, d.values())) if d else 0
+
+    def reserved_money_by_player(self) -> list[int]:
+        """:meth:`reserved_money` of every player, in player order (a fresh list)."""
+        return [sum(map(_cost_of, d.values())) if d else 0 for d in self._producing]
 
     def unit_counts(self) -> tuple[int, ...]:
         return tuple(self._counts)
@@ -326,6 +332,7 @@ class GameState:
     is_legal = _legal.is_legal
     unit_options = _legal.unit_options
     options_key = _legal.options_key
+    options_keys = _legal.options_keys
     usage = _legal.usage
     action_allowed = _legal.action_allowed
 

@@ -71,10 +71,27 @@ import numpy as np
 
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
+from beclone.engine.legal import neighbour_table
 from beclone.engine.units import TYPE_NAMES
 from beclone.env.representations import BaseRepresentation
 
 N_FEATURES = 5
+# the direction of each adjacent offset (dx, dy)
+_ADJACENT = {(DX[d], DY[d]): d for d in range(4)}
+_BIT = (1, 2, 4, 8)
+# the commands an action can stand for, built once (shared immutable values)
+_DIR_ACTIONS = {t: tuple(UnitAction(t, d) for d in range(4)) for t in (MOVE, HARVEST, RETURN)}
+_PRODUCE_ACTIONS = {name: tuple(UnitAction(PRODUCE, d, -1, -1, name) for d in range(4)) for name in TYPE_NAMES}
+_HARVEST_BIT, _RETURN_BIT, _MOVE_BIT = 1 << HARVEST, 1 << RETURN, 1 << MOVE
+
+
+def _ones(bits: int) -> tuple[int, ...]:
+    """The indices of the set bits of ``bits``, in increasing order."""
+    return tuple(i for i in range(bits.bit_length()) if bits >> i & 1)
+
+
+_ONES = tuple(_ones(b) for b in range(16))  # for direction sets
+_FLIP_BITS = tuple(((b << 2) | (b >> 2)) & 15 for b in range(16))  # direction d shows as (d + 2) % 4
 
 
 class GlobalRepresentation(BaseRepresentation):
@@ -123,6 +140,9 @@ class GlobalRepresentation(BaseRepresentation):
         )
         # a wait of at most one cycle reserves nothing and is over before the next observation
         self._skip_wait = self.wait_duration <= 1
+        self._nbrs_of = neighbour_table(self.width, self.height)
+        self._attack_bit = 1 << self._attack_index if self._attack_index >= 0 else 0
+        self._type_ones = tuple(_ones(b) for b in range(1 << len(types)))  # action-type sets by their bits
 
     # ----------------------------------------------------------------- info
     def describe(self) -> dict:
@@ -160,7 +180,7 @@ class GlobalRepresentation(BaseRepresentation):
             d = action.parameter
             return (i, d) if i is not None and isinstance(d, int) and 0 <= d < 4 else None
         if t == ATTACK:
-            dx, dy = action.x - unit._x, action.y - unit._y
+            dx, dy = action.x - unit.x, action.y - unit.y
             for d in range(4):
                 if DX[d] == dx and DY[d] == dy:
                     return len(self.action_types) - 1, d
@@ -175,7 +195,7 @@ class GlobalRepresentation(BaseRepresentation):
         if parts is None:
             return None
         i, d = parts
-        x, y = u._x, u._y
+        x, y = u.x, u.y
         if self._flipped(player):
             x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
         return np.array([x, y, i, d], dtype=np.int64)
@@ -190,33 +210,39 @@ class GlobalRepresentation(BaseRepresentation):
     def decode_values(self, gs: GameState, player: int, values: list) -> tuple[list[tuple[int, UnitAction]], int]:
         """:meth:`decode_counted` of an action already turned into a list (``[x, y, type, direction]``)."""
         try:
-            x, y, i, d = (int(v) for v in values)
+            x, y, i, d = values
         except (TypeError, ValueError):
             return [], 1
+        if not (type(x) is int and type(y) is int and type(i) is int and type(d) is int):
+            try:
+                x, y, i, d = (int(v) for v in values)
+            except (TypeError, ValueError):
+                return [], 1
         if self._flipped(player):
             x, y, d = self.width - 1 - x, self.height - 1 - y, (d + 2) % 4
         u = gs.unit_at(x, y)
-        if u is None or u._player != player or u._id in gs.pending:
+        if u is None or u.player != player or u.id in gs.pending:
             return [], 1 if gs.idle_count(player) > 0 else 0
         if not (0 <= i < len(self.action_types)):
             return [], 1
         t, name = self.action_types[i]
         if t == NONE:
-            return [(u._id, self._wait)], 0
+            return [(u.id, self._wait)], 0
         if not (0 <= d < 4):
             return [], 1
         if t == PRODUCE:
-            return [(u._id, UnitAction(PRODUCE, d, -1, -1, name))], 0
+            return [(u.id, _PRODUCE_ACTIONS[name][d])], 0
         if t == ATTACK:
-            return [(u._id, UnitAction(ATTACK, -1, u._x + DX[d], u._y + DY[d]))], 0
-        return [(u._id, UnitAction(t, d))], 0
+            return [(u.id, UnitAction(ATTACK, -1, u.x + DX[d], u.y + DY[d]))], 0
+        return [(u.id, _DIR_ACTIONS[t][d])], 0
 
     # ---------------------------------------------------------------- masks
     def mask_indices(self, gs: GameState, player: int, base: int = 0, out: list | None = None) -> list[int]:
         """The set entries of :meth:`flat_mask`, offset by ``base``, appended to ``out``.
 
-        Read straight from the board, as the engine's ``legal_actions`` lists
-        the commands of each own idle unit: wait always; an attack (full
+        From what the engine's ``options_keys`` says stands around each own
+        idle unit (``unit_options`` for a ranged attacker), as its
+        ``legal_actions`` lists the commands: wait always; an attack (full
         actions) for each adjacent enemy; a harvest from each adjacent pile
         (carrying nothing) or a return to each adjacent own stockpile
         (carrying); a produce (full actions) of each affordable type and a
@@ -225,77 +251,113 @@ class GlobalRepresentation(BaseRepresentation):
         """
         if out is None:
             out = []
-        add = out.append
         w, h = self.width, self.height
         flip = self._flipped(player)
         ot = base + w + h
         od = ot + len(self.action_types)
-        pending = gs.pending
-        grid = gs._grid
+        units = gs.idle_units(player)
+        if not units:  # nothing to command: every component allows only 0
+            out += (base, base + w, ot, od)
+            return out
+        nbrs_of = self._nbrs_of
         terrain = gs.terrain
-        nbrs_of = gs._nbrs
         money = gs.res[player]
-        attack_index = self._attack_index
+        utt = gs.utt
+        attack_bit = self._attack_bit
         produce_index = self._produce_index
-        xs, ys, types, dirs = set(), set(), set(), set()
-        for u in gs.units:
-            if u._player != player or u._id in pending:
-                continue
-            ux, uy = u._x, u._y
+        xs, ys = set(), set()
+        types = dirs = 0  # sets of action types and directions as bits (bit i: value i)
+        for u, key in zip(units, gs.options_keys(units)):
             if flip:
-                xs.add(w - 1 - ux)
-                ys.add(h - 1 - uy)
+                xs.add(w - 1 - u.x)
+                ys.add(h - 1 - u.y)
             else:
-                xs.add(ux)
-                ys.add(uy)
-            types.add(0)
-            ut = u._type
-            nbrs = nbrs_of[ux + uy * w]
-            if attack_index >= 0 and ut.can_attack and ut.attack_range != 0:
-                for d, c2 in nbrs:
-                    o = grid[c2]
-                    if o is not None and o._player >= 0 and o._player != player:
-                        types.add(attack_index)
-                        dirs.add(d)
-            if ut.can_harvest:
-                if u._res == 0:
-                    for d, c2 in nbrs:
-                        o = grid[c2]
-                        if o is not None and o._type.is_resource:
-                            types.add(HARVEST)
-                            dirs.add(d)
-                else:
-                    for d, c2 in nbrs:
-                        o = grid[c2]
-                        if o is not None and o._type.is_stockpile and o._player == player:
-                            types.add(RETURN)
-                            dirs.add(d)
-            open_dirs = [d for d, c2 in nbrs if terrain[c2] == 0 and grid[c2] is None]
-            if open_dirs:
+                xs.add(u.x)
+                ys.add(u.y)
+            if key is None:  # a ranged attacker: its options depend on every enemy
+                t, d = self._unit_parts(gs, u)
+                types |= t
+                dirs |= d
+                continue
+            # the key holds what stands on the unit's neighbouring cells, in neighbour_table order
+            ut = u.type
+            attacks = attack_bit and ut.can_attack
+            harvester = ut.can_harvest
+            empty = u.resources == 0
+            opened = 0
+            for (d, c2), o in zip(nbrs_of[key[0]], key[3]):
+                if o is None:
+                    if not terrain[c2]:
+                        opened |= _BIT[d]
+                    continue
+                op = o.player
+                if attacks and op >= 0 and op != player:
+                    types |= attack_bit
+                    dirs |= _BIT[d]
+                if harvester:
+                    if empty:
+                        if o.type.is_resource:
+                            types |= _HARVEST_BIT
+                            dirs |= _BIT[d]
+                    elif op == player and o.type.is_stockpile:
+                        types |= _RETURN_BIT
+                        dirs |= _BIT[d]
+            if opened:
                 if produce_index and ut.produces:
                     for name in ut.produces:
                         i = produce_index.get(name)
-                        if i is not None and money >= gs.utt[name].cost:
-                            types.add(i)
-                            dirs.update(open_dirs)
+                        if i is not None and money >= utt[name].cost:
+                            types |= 1 << i
+                            dirs |= opened
                 if ut.can_move:
-                    types.add(MOVE)
-                    dirs.update(open_dirs)
-        if not types:
-            xs, ys, types = {0}, {0}, {0}
-        if not dirs:
-            dirs = {0}
-        elif flip:
-            dirs = {(d + 2) % 4 for d in dirs}
+                    types |= _MOVE_BIT
+                    dirs |= opened
         for x in xs:
-            add(base + x)
+            out.append(base + x)
         for y in ys:
-            add(base + w + y)
-        for i in types:
-            add(ot + i)
-        for d in dirs:
-            add(od + d)
+            out.append(base + w + y)
+        out += [ot + i for i in self._type_ones[types | 1]]  # wait is always there
+        if dirs:
+            out += [od + d for d in _ONES[_FLIP_BITS[dirs] if flip else dirs]]
+        else:  # no direction to choose: only direction 0
+            out.append(od)
         return out
+
+    def _unit_parts(self, gs: GameState, u) -> tuple[int, int]:
+        """The action types and directions (board orientation) an own idle unit adds to the masks, as bits.
+
+        From the engine's ``unit_options``: wait; an attack (full actions) per
+        adjacent enemy; harvests, returns; a produce (full actions) of each
+        affordable type and a move, toward each open neighbouring cell.
+        """
+        o = gs.unit_options(u)
+        types = 1  # wait
+        dirs = 0
+        if self._attack_index >= 0:
+            for dxy in o.attacks:
+                d = _ADJACENT.get(dxy)
+                if d is not None:
+                    types |= 1 << self._attack_index
+                    dirs |= 1 << d
+        for d in o.harvests:
+            types |= 1 << HARVEST
+            dirs |= 1 << d
+        for d in o.returns:
+            types |= 1 << RETURN
+            dirs |= 1 << d
+        if o.produces and self._produce_index:
+            open_bits = 0
+            for d in o.open:
+                open_bits |= 1 << d
+            for pt in o.produces:
+                i = self._produce_index.get(pt.name)
+                if i is not None:
+                    types |= 1 << i
+                    dirs |= open_bits
+        for d in o.moves:
+            types |= 1 << MOVE
+            dirs |= 1 << d
+        return types, dirs
 
     # ---------------------------------------------------------- the runners' side
     def write_masks(self, masks: np.ndarray, jobs: list) -> None:

@@ -14,6 +14,7 @@ All keys but ``participants`` and ``maps`` are optional::
     max_cycles = 3000              # default cycle limit of a map; a draw when it is reached
     time_budget_ms = 100           # per-cycle decision budget of a policy (absent or 0: none); over it = loss
     game_timeout_s = 600           # wall-clock limit of one game; a game that runs longer is stopped
+    opening = 0                    # cycles of seeded random play that open every game (see beclone/match.py)
     traces = false                 # true: keep a trace of every game in <out>/traces/<match_id>.jsonl.gz
     self_play = false              # true: a round robin also pits every participant against itself
 
@@ -38,13 +39,12 @@ Every error names the file, the field and what was expected (:class:`ConfigError
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from beclone.config import ConfigError, load_toml  # the one config error and TOML loader
 from beclone.engine.game import CONFLICT_POLICIES
-from beclone.errors import BecloneError
 
 FORMATS = ("round-robin", "gauntlet")
 UTT_VERSIONS = (1, 2, 3)
@@ -61,16 +61,13 @@ _TOP_KEYS = {
     "max_cycles",
     "time_budget_ms",
     "game_timeout_s",
+    "opening",
     "traces",
     "self_play",
     "participants",
     "maps",
     "description",
 }
-
-
-class ConfigError(BecloneError, ValueError):
-    """A tournament file (or override) that does not describe a valid tournament."""
 
 
 @dataclass(frozen=True)
@@ -118,6 +115,7 @@ class TournamentConfig:
     traces: bool = False
     self_play: bool = False
     source: str = ""
+    opening: int = 0
 
     @property
     def rounds(self) -> int:
@@ -309,6 +307,7 @@ def parse_config(raw: dict[str, Any], source: str = "", base: Path | None = None
         traces=_bool(raw, "traces", False, source),
         self_play=_bool(raw, "self_play", False, source),
         source=source,
+        opening=_int(raw, "opening", 0, source, minimum=0),
     )
     validate(cfg)
     return cfg
@@ -338,12 +337,7 @@ def load_config(path: str | Path) -> TournamentConfig:
     p = resolve_plan_path(path)
     if not p.is_file():
         raise ConfigError(f"{path}: no such tournament file (expected a TOML file, e.g. tournaments/scripted.toml)")
-    try:
-        raw = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: not valid TOML: {e}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"{path}: not a UTF-8 text file (expected TOML)") from None
+    raw = load_toml(p, "tournament")
     return parse_config(raw, str(p), p.resolve().parent)
 
 
