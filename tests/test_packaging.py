@@ -38,6 +38,7 @@ def test_wheel_ships_maps_and_plans_and_loads_them_outside_the_checkout(wheel, t
         "beclone/socket/client.py",
         "beclone/trained/__init__.py",
         "agents/rush.py",
+        "agents/search/__init__.py",
         "beclone/engine/game.py",
     ):
         assert required in names, required
