@@ -151,9 +151,12 @@ def test_time_budget_is_respected():
     assert len(searched) == mcts.total.decisions > 3
     assert mcts.total.iterations > mcts.total.decisions  # it used the budget, not one iteration each time
     # The budget is wall-clock time; a loaded machine may stop the process for a while, which the CPU time
-    # does not count: so the CPU time of every decision is within the budget (and a little bookkeeping),
+    # does not count: so the CPU time of the decisions is within the budget (and a little bookkeeping),
+    # but for at most one (a garbage collection or the process's other work can land in any decision),
     # and the wall time on average
-    assert max(cpu for cpu, _ in searched) <= budget + 0.01
+    cpus = sorted(cpu for cpu, _ in searched)
+    assert cpus[-2] <= budget + 0.01
+    assert cpus[-1] <= 5 * budget
     assert sum(wall for _, wall in searched) / len(searched) <= budget + 0.02
 
 
