@@ -122,15 +122,16 @@ def run_games(
 
 
 class JavaSession:
-    """One warm JVM running the ``Bench`` harness: send it a command line, get its JSON answer.
+    """One warm JVM running a harness (``Bench`` by default): send it a command line, get its JSON answer.
 
     The JVM stays up between commands, so a benchmark can warm the JIT once
     and then alternate timed rounds with the Python side in one run. Use as a
     context manager, or call :meth:`close`.
     """
 
-    def __init__(self, jvm: tuple[str, ...] = ()):
-        cmd = java_command("Bench", harness=("Bench",), jvm=jvm)
+    def __init__(self, jvm: tuple[str, ...] = (), harness: str = "Bench"):
+        self.harness = harness
+        cmd = java_command(harness, harness=(harness,), jvm=jvm)
         self._proc = subprocess.Popen(
             cmd, cwd=ROOT, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
         )
@@ -139,15 +140,15 @@ class JavaSession:
         """Send one command (its words joined by spaces); its answer, or RuntimeError with the harness's message."""
         proc = self._proc
         if proc.poll() is not None:
-            raise RuntimeError(f"the Java bench harness exited with status {proc.returncode}")
+            raise RuntimeError(f"the Java {self.harness} harness exited with status {proc.returncode}")
         proc.stdin.write(" ".join(str(w) for w in words) + "\n")
         proc.stdin.flush()
         line = proc.stdout.readline()
         if not line:
-            raise RuntimeError(f"the Java bench harness stopped answering (status {proc.poll()})")
+            raise RuntimeError(f"the Java {self.harness} harness stopped answering (status {proc.poll()})")
         answer = json.loads(line)
         if "error" in answer:
-            raise RuntimeError(f"Java bench harness: {answer['error']}")
+            raise RuntimeError(f"Java {self.harness} harness: {answer['error']}")
         return answer
 
     def close(self) -> None:

@@ -50,10 +50,8 @@ on the same state; they are timing samples, not distinct results.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -116,38 +114,6 @@ def describe(gs) -> dict:
 def describe_java(answer: dict) -> dict:
     pending = sorted([p[0], *_action_key(p[1], p[2], p[3], p[4], p[5]), p[6]] for p in answer["pending"])
     return {"time": answer["time"], "res": answer["res"], "units": sorted(answer["units"]), "pending": pending}
-
-
-class SearchSession:
-    """One warm JVM running the ``SearchBench`` harness (see its header for the commands)."""
-
-    def __init__(self) -> None:
-        cmd = javaref.java_command("SearchBench", harness=("SearchBench",))
-        self._proc = subprocess.Popen(
-            cmd, cwd=ROOT, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
-        )
-
-    def request(self, *words: object) -> dict:
-        proc = self._proc
-        proc.stdin.write(" ".join(str(w) for w in words) + "\n")
-        proc.stdin.flush()
-        line = proc.stdout.readline()
-        if not line:
-            raise RuntimeError(f"the Java search harness stopped answering (status {proc.poll()})")
-        answer = json.loads(line)
-        if "error" in answer:
-            raise RuntimeError(f"Java search harness: {answer['error']}")
-        return answer
-
-    def close(self) -> None:
-        if self._proc.poll() is None:
-            try:
-                self._proc.stdin.write("quit\n")
-                self._proc.stdin.flush()
-                self._proc.wait(timeout=10)
-            except (OSError, subprocess.TimeoutExpired):
-                self._proc.kill()
-                self._proc.wait()
 
 
 def ours(gs, algo: str, calls: int, iterations: int | None, seed0: int) -> dict:
@@ -314,7 +280,7 @@ def main(argv: list[str] | None = None) -> int:
         if reason:
             print(f"Java unavailable: {reason}", file=sys.stderr)
             return 2
-        java = SearchSession()
+        java = javaref.JavaSession(harness="SearchBench")  # see its header for the commands
     print(
         f"machine: {platform.machine()} {platform.system()}, {os.cpu_count()} CPUs, Python {platform.python_version()}"
     )
