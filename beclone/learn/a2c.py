@@ -365,7 +365,9 @@ def _mean(values: list[float]) -> float | None:
 
 
 #: What a run writes in its folder (removed when ``force`` redoes it with other settings).
-RUN_OUTPUTS = ("checkpoints", "final.pt", "result.json", "metrics.csv", "tb")
+RUN_OUTPUTS = ("checkpoints", "final.pt", "result.json", "metrics.csv", "tb", "eval-greedy.json", "eval-sampled.json")
+#: The two ways a network plays in an evaluation: its likeliest actions, or actions drawn from it.
+PLAY_MODES = ("greedy", "sampled")
 
 
 def run_inputs(cfg: A2CConfig) -> dict[str, str]:
@@ -482,6 +484,52 @@ def run(cfg: A2CConfig) -> dict[str, Any]:
     write_json(result_path, result)
     trainer.venv.close()
     return result
+
+
+def evaluate_mode(folder: str | Path, cfg: A2CConfig, mode: str, compute: bool = True) -> dict[str, Any] | None:
+    """A finished run's final network evaluated in one play mode (``greedy`` or ``sampled``).
+
+    The run's own mode (``cfg.eval_greedy``) is its ``result.json``'s evaluation; the
+    other is played on the same episodes (same seeds) once and kept in
+    ``eval-<mode>.json``, keyed on the final weights' digest and the evaluation
+    settings, so that a changed network or setting is evaluated again, never reused.
+    With ``compute`` false, a mode that has not been played is None.
+    """
+    from beclone.learn.datasets import sha256
+
+    if mode not in PLAY_MODES:
+        raise ConfigError(f"evaluation mode {mode!r}: expected one of {', '.join(PLAY_MODES)}")
+    folder = Path(folder)
+    greedy = mode == "greedy"
+    if greedy == cfg.eval_greedy:
+        return read_result(folder / "result.json")["eval"]
+    final = folder / "final.pt"
+    if not final.is_file():
+        raise RunFolderError(f"run folder {folder}: has no final.pt to evaluate ({mode} play)")
+    key = {
+        "final_sha256": sha256(final),
+        "episodes": cfg.eval_episodes,
+        "seed": cfg.eval_seed,
+        "greedy": greedy,
+        "masking": cfg.masking,
+        "unit_masks": cfg.unit_masks,
+        "max_cycles": cfg.max_cycles,
+        "opponent": cfg.opponent,
+    }
+    path = folder / f"eval-{mode}.json"
+    if path.is_file():
+        kept = read_json(path, "run evaluation")
+        if isinstance(kept, dict) and kept.get("key") == key and isinstance(kept.get("eval"), dict):
+            return kept["eval"]
+    if not compute:
+        return None
+    venv = make_venv(cfg, num_envs=1)
+    rep = venv.representation.describe()
+    venv.close()
+    model, _ = load_model(final, rep)
+    metrics = evaluate_model(model, cfg, greedy=greedy)
+    write_json(path, {"key": key, "eval": metrics})
+    return metrics
 
 
 def finite_or_none(v: float | None) -> float | None:

@@ -62,6 +62,7 @@ CSV_FIELDS = (
     "map",
     "method",
     "seed",
+    "play",
     "steps",
     "episodes",
     "t_first_harvest",
@@ -293,18 +294,31 @@ def _a2c_config(cfg: ReproduceConfig, map_name: str, method: str, masking: bool,
     return c
 
 
+def _job_config(job: dict[str, Any]) -> A2CConfig:
+    d = dict(job["config"])
+    d["hidden"] = tuple(d["hidden"])
+    return A2CConfig(**d)
+
+
 def run_job(job: dict[str, Any]) -> dict[str, Any]:
     """One run of the grid (a top-level function so that worker processes can run it)."""
     from beclone.learn import a2c
 
-    d = dict(job["config"])
-    d["hidden"] = tuple(d["hidden"])
-    a2c_cfg = a2c.A2CConfig(**d)
+    a2c_cfg = _job_config(job)
     result = a2c.run(a2c_cfg)
     if result.get("label") != job["label"] or result.get("method") != job["method"]:
         result = result | {"label": job["label"], "method": job["method"]}
         write_json(Path(a2c_cfg.out) / "result.json", result)
     return result
+
+
+def eval_job(job: dict[str, Any]) -> None:
+    """A finished run's network in both play modes (greedy and sampled), each kept in its folder."""
+    from beclone.learn.a2c import PLAY_MODES, evaluate_mode
+
+    c = _job_config(job)
+    for mode in PLAY_MODES:
+        evaluate_mode(c.out, c, mode)
 
 
 def _grid(cfg: ReproduceConfig) -> list[tuple[str, bool, str, int]]:
@@ -348,27 +362,9 @@ def run(cfg: ReproduceConfig) -> dict[str, Any]:
     jobs = _jobs(cfg)
     t_prep = time.perf_counter() - t0
     todo = [j for j in jobs if not _finished(j)]
-    if cfg.backend == "ray":
-        _run_ray(cfg, todo)
-    elif cfg.workers <= 1 or len(todo) <= 1:
-        for j in todo:
-            run_job(j)
-    else:
-        import multiprocessing as mp
-
-        with ProcessPoolExecutor(max_workers=cfg.workers, mp_context=mp.get_context("spawn")) as pool:
-            futures = [pool.submit(run_job, j) for j in todo]
-            bar = None
-            if cfg.progress:
-                from tqdm import tqdm
-
-                bar = tqdm(total=len(futures), unit="run", desc="reproduce")
-            for f in as_completed(futures):
-                f.result()
-                if bar is not None:
-                    bar.update(1)
-            if bar is not None:
-                bar.close()
+    _map_jobs(cfg, run_job, todo, "reproduce")
+    # every run is reported in both play modes; the mode a run was not evaluated in is played once
+    _map_jobs(cfg, eval_job, jobs, "evaluate")
     wall = time.perf_counter() - t0
     timing = {"wall_seconds": wall, "prepare_seconds": t_prep, "runs": len(jobs), "ran_now": len(todo)}
     history = (
@@ -383,6 +379,34 @@ def run(cfg: ReproduceConfig) -> dict[str, Any]:
     return {"out": str(root), **reports, **timing}
 
 
+def _map_jobs(cfg: ReproduceConfig, fn, jobs: list[dict[str, Any]], desc: str) -> None:
+    """``fn`` on every job: in this process, in ``workers`` processes or on Ray."""
+    if not jobs:
+        return
+    if cfg.backend == "ray":
+        _run_ray(cfg, fn, jobs)
+        return
+    if cfg.workers <= 1 or len(jobs) <= 1:
+        for j in jobs:
+            fn(j)
+        return
+    import multiprocessing as mp
+
+    with ProcessPoolExecutor(max_workers=cfg.workers, mp_context=mp.get_context("spawn")) as pool:
+        futures = [pool.submit(fn, j) for j in jobs]
+        bar = None
+        if cfg.progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(futures), unit="run", desc=desc)
+        for f in as_completed(futures):
+            f.result()
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+
+
 def _finished(job: dict[str, Any]) -> bool:
     """The run's folder holds a finished run of exactly this job's settings."""
     from beclone.learn.a2c import run_inputs
@@ -391,19 +415,17 @@ def _finished(job: dict[str, Any]) -> bool:
     if not (folder / "result.json").is_file():
         return False
     rec = read_settings(folder)
-    d = dict(job["config"])
-    d["hidden"] = tuple(d["hidden"])
-    c = A2CConfig(**d)
+    c = _job_config(job)
     return rec is not None and rec.get("sha256") == settings_hash(settings_of(c, run_inputs(c)))
 
 
-def _run_ray(cfg: ReproduceConfig, todo: list[dict[str, Any]]) -> None:
+def _run_ray(cfg: ReproduceConfig, fn, todo: list[dict[str, Any]]) -> None:
     try:
         import ray
     except ImportError:
         raise ConfigError("reproduce: backend 'ray' needs Ray (pip install 'beclone[ray]')") from None
     ray.init(address=cfg.ray_address or None, ignore_reinit_error=True)
-    remote = ray.remote(num_cpus=1)(run_job)
+    remote = ray.remote(num_cpus=1)(fn)
     ray.get([remote.remote(j) for j in todo])
 
 
@@ -449,7 +471,7 @@ def config_from_dict(d: dict[str, Any]) -> ReproduceConfig:
 
 def _results(out: Path, cfg: ReproduceConfig) -> tuple[list[dict[str, Any]], list[str], list[str]]:
     """The grid's finished runs whose folders hold its settings; the missing and the stale folders."""
-    from beclone.learn.a2c import read_result, run_inputs
+    from beclone.learn.a2c import PLAY_MODES, evaluate_mode, read_result, run_inputs
 
     rows, missing, stale = [], [], []
     bc_final: dict[tuple[str, bool], str] = {}
@@ -476,6 +498,7 @@ def _results(out: Path, cfg: ReproduceConfig) -> tuple[list[dict[str, Any]], lis
         r["method"] = method
         r["label"] = _method_label(method, masking, cfg.unit_masks)
         r["config"] = read_json(folder / "config.json", "run config")
+        r["evals"] = {mode: evaluate_mode(folder, c, mode, compute=False) for mode in PLAY_MODES}
         rows.append(r)
     return rows, missing, stale
 
@@ -508,6 +531,8 @@ def _first_cell(evals: list[dict[str, Any]], key: str, count_key: str) -> str:
 
 
 METHOD_NAMES = {"ha": "HA", "bc": "BC only", "beclone": "BeClone"}
+#: The play modes every network is reported in (beclone.learn.a2c.PLAY_MODES).
+MODES = ("greedy", "sampled")
 
 
 def _expert_name(spec: str) -> str:
@@ -530,13 +555,10 @@ def _settings_line(label: str, rs: list[dict[str, Any]]) -> str:
         ("masking", "masking"),
         ("unit_masks", "unit masks"),
         ("eval_episodes", "eval episodes"),
-        ("eval_greedy", "greedy eval"),
     )
     if all(r["method"] == "bc" for r in rs):
         # no A2C step is taken: only the network and the evaluation settings apply
-        keys = tuple(
-            kv for kv in keys if kv[0] in ("steps", "hidden", "masking", "unit_masks", "eval_episodes", "eval_greedy")
-        )
+        keys = tuple(kv for kv in keys if kv[0] in ("steps", "hidden", "masking", "unit_masks", "eval_episodes"))
     parts = []
     for k, name in keys:
         vals = sorted({str(r["config"].get(k)) for r in rs})
@@ -565,14 +587,23 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_FIELDS)
     for r in results:
-        e = r["eval"]
-        w.writerow(
-            [r["map"], _label(r), r["seed"], r["steps"], e.get("episodes")]
-            + [
-                "" if e.get(k) is None else (f"{e[k]:.4g}" if isinstance(e[k], float) else e[k])
-                for k in ("t_first_harvest", "harvest_episodes", "t_first_return", "return_episodes", "r", "returned")
-            ]
-        )
+        for mode, e in r["evals"].items():
+            if e is None:
+                continue
+            w.writerow(
+                [r["map"], _label(r), r["seed"], mode, r["steps"], e.get("episodes")]
+                + [
+                    "" if e.get(k) is None else (f"{e[k]:.4g}" if isinstance(e[k], float) else e[k])
+                    for k in (
+                        "t_first_harvest",
+                        "harvest_episodes",
+                        "t_first_return",
+                        "return_episodes",
+                        "r",
+                        "returned",
+                    )
+                ]
+            )
     atomic_write_text(out / "table3.csv", buf.getvalue())
     maps = cfg.maps
     experts = ", ".join(_expert_name(e) for e in cfg.experts)
@@ -585,49 +616,61 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
         "(episodes that had it / episodes) ('-' = none had it); r is the resource_gather reward per 2000-cycle "
         "episode (+1 per harvest, +1 per return); returned is resources returned per episode; "
         "% ceiling = returned / ceiling. A BC only row is the map's one BC network (where every BeClone run "
-        "starts) evaluated on each training seed's episodes. The settings of every row follow the table.",
+        "starts) evaluated on each training seed's episodes. Every network is evaluated twice on the same "
+        "episodes: play greedy takes its likeliest actions, play sampled draws them from it. "
+        "The settings of every row follow the table.",
         "",
-        "| map | method | seeds | steps | t_first_harvest | t_first_return | r | returned | % ceiling |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| map | method | play | seeds | steps | t_first_harvest | t_first_return | r | returned | % ceiling |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     expert_games = 3
     for m in maps:
         c = ceiling(m)
         lines.append(
-            f"| {m} | **ceiling** ({'exact' if c.exact else 'bound'}) | | | | | {c.bound_r} | {c.bound_returned} | 100% |"
+            f"| {m} | **ceiling** ({'exact' if c.exact else 'bound'}) | | | | | | {c.bound_r} | {c.bound_returned} | 100% |"
         )
         scores = expert_scores(m, tuple(cfg.experts), episodes=expert_games)
         for bot, s in scores.items():
             pct = 100 * s["returned"] / c.bound_returned if c.bound_returned else 0
             lines.append(
-                f"| {m} | expert {_expert_name(bot)} | | | {fmt(s['t_first_harvest'])} | {fmt(s['t_first_return'])} | "
+                f"| {m} | expert {_expert_name(bot)} | | | | {fmt(s['t_first_harvest'])} | {fmt(s['t_first_return'])} | "
                 f"{s['r']:.2f} | {s['returned']:.2f} | {pct:.0f}% |"
             )
         for method, (fh, fr, rr) in PAPER_TABLE3.get(m, {}).items():
             lines.append(
-                f"| {m} | paper {method.upper() if method == 'ha' else 'BeClone'} | 3 | 2M | {fmt(fh)} | {fmt(fr)} | {rr} | | |"
+                f"| {m} | paper {method.upper() if method == 'ha' else 'BeClone'} | | 3 | 2M | {fmt(fh)} | {fmt(fr)} | {rr} | | |"
             )
         for method in METHODS:
             for lab in sorted({_label(r) for r in results if r["map"] == m and r["method"] == method}):
                 rs = [r for r in results if r["map"] == m and _label(r) == lab]
-                ev = [r["eval"] for r in rs]
-                ret_mean = _mean_std([e["returned"] for e in ev])[0] or 0.0
-                pct = 100 * ret_mean / c.bound_returned if c.bound_returned else 0
                 steps = sorted({r["steps"] for r in rs})
-                lines.append(
-                    f"| {m} | ours {METHOD_NAMES[method]} ({lab}) | {len(rs)} | {'/'.join(_steps(s) for s in steps)} | "
-                    f"{_first_cell(ev, 't_first_harvest', 'harvest_episodes')} | "
-                    f"{_first_cell(ev, 't_first_return', 'return_episodes')} | "
-                    f"{_cell([e['r'] for e in ev])} | {_cell([e['returned'] for e in ev])} | {pct:.0f}% |"
-                )
-    distinct = [r["eval"]["distinct_episodes"] for r in results if "distinct_episodes" in r["eval"]]
-    if distinct:
-        lines += [
-            "",
-            f"Distinct evaluation episodes per run (a seed is not a game): {min(distinct)} to {max(distinct)} "
-            f"of {'/'.join(sorted({str(r['eval'].get('episodes')) for r in results}))}, "
-            f"{'/'.join(sorted({'greedy' if r['eval'].get('greedy') else 'sampled' for r in results}))} play.",
-        ]
+                for mode in MODES:
+                    ev = [r["evals"][mode] for r in rs if r["evals"].get(mode) is not None]
+                    if not ev:
+                        lines.append(
+                            f"| {m} | ours {METHOD_NAMES[method]} ({lab}) | {mode} | 0 of {len(rs)} | | "
+                            "not evaluated: rerun `beclone reproduce` with the same settings | | | | |"
+                        )
+                        continue
+                    ret_mean = _mean_std([e["returned"] for e in ev])[0] or 0.0
+                    pct = 100 * ret_mean / c.bound_returned if c.bound_returned else 0
+                    seeds = f"{len(ev)}" if len(ev) == len(rs) else f"{len(ev)} of {len(rs)}"
+                    lines.append(
+                        f"| {m} | ours {METHOD_NAMES[method]} ({lab}) | {mode} | {seeds} | "
+                        f"{'/'.join(_steps(s) for s in steps)} | "
+                        f"{_first_cell(ev, 't_first_harvest', 'harvest_episodes')} | "
+                        f"{_first_cell(ev, 't_first_return', 'return_episodes')} | "
+                        f"{_cell([e['r'] for e in ev])} | {_cell([e['returned'] for e in ev])} | {pct:.0f}% |"
+                    )
+    lines.append("")
+    for mode in MODES:
+        evs = [r["evals"][mode] for r in results if r["evals"].get(mode) is not None]
+        distinct = [e["distinct_episodes"] for e in evs if "distinct_episodes" in e]
+        if distinct:
+            lines.append(
+                f"Distinct evaluation episodes per run (a seed is not a game), {mode} play: {min(distinct)} to "
+                f"{max(distinct)} of {'/'.join(sorted({str(e.get('episodes')) for e in evs}))}."
+            )
     sps = [r["steps_per_second"] for r in results if r.get("steps_per_second")]
     timing = read_json(out / "timing.json", "timing") if (out / "timing.json").is_file() else {}
     lines += [

@@ -110,15 +110,19 @@ def test_reproduce_and_pipeline_commands(tmp_path, capsys):
     )
     assert "1 runs (1 run now)" in capsys.readouterr().out
     rows = (r / "table3.csv").read_text().splitlines()
-    assert len(rows) == 2 and rows[1].startswith("4x4,ha,1,100,1,")
+    assert (
+        len(rows) == 3
+        and rows[1].startswith("4x4,ha,1,greedy,100,1,")
+        and rows[2].startswith("4x4,ha,1,sampled,100,1,")
+    )
     md = (r / "table3.md").read_text()
-    assert "| 4x4 | ours HA (ha) | 1 | 100 |" in md and "| 4x4 | expert WorkerDefense |" in md
+    assert "| 4x4 | ours HA (ha) | sampled | 1 | 100 |" in md and "| 4x4 | expert WorkerDefense |" in md
     assert "- 4x4 ha: steps 100, lr 0.0007, entropy 0.1" in md and "Runs: 1 of the grid's 1." in md
     (r / "table3.md").unlink()
     assert main(["reproduce", "--report-only", "--out", str(r)]) == 0
     assert (
         "1 runs in the table" in capsys.readouterr().out
-        and "| 4x4 | ours HA (ha) | 1 | 100 |" in (r / "table3.md").read_text()
+        and "| 4x4 | ours HA (ha) | sampled | 1 | 100 |" in (r / "table3.md").read_text()
     )
     # a folder that is no reproduce run is an error, not an empty table
     assert main(["reproduce", "--report-only", "--out", str(tmp_path)]) == 2

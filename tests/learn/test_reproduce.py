@@ -27,13 +27,12 @@ def test_reproduce_grid_tables_plots_and_reuse(tmp_path):
     res = reproduce_run(cfg)
     rows = list(csv.DictReader(open(out / "table3.csv")))
     assert tuple(rows[0]) == CSV_FIELDS
-    assert sorted((r["method"], r["seed"], r["steps"]) for r in rows) == [
-        ("bc", "1", "0"),
-        ("bc", "2", "0"),
-        ("beclone", "1", "200"),
-        ("beclone", "2", "200"),
-        ("ha", "1", "200"),
-        ("ha", "2", "200"),
+    # every run is reported in both play modes
+    assert sorted((r["method"], r["seed"], r["steps"], r["play"]) for r in rows) == [
+        (method, seed, steps, play)
+        for method, steps in (("bc", "0"), ("beclone", "200"), ("ha", "200"))
+        for seed in ("1", "2")
+        for play in ("greedy", "sampled")
     ]
     for r in rows:
         assert r["episodes"] == "2" and 0 <= int(r["harvest_episodes"]) <= 2
@@ -42,7 +41,14 @@ def test_reproduce_grid_tables_plots_and_reuse(tmp_path):
     assert "Distinct evaluation episodes per run" in md
     # the demonstrations' experts are the ones named, each scored
     assert "| 4x4 | expert WorkerRush |" in md and "| 4x4 | expert WorkerDefense |" in md
-    assert "ours HA (ha) | 2 | 200 |" in md and "ours BC only (bc) | 2 | 0 |" in md and "ours BeClone (beclone)" in md
+    assert "ours HA (ha) | greedy | 2 | 200 |" in md and "ours HA (ha) | sampled | 2 | 200 |" in md
+    assert "ours BC only (bc) | greedy | 2 | 0 |" in md and "ours BeClone (beclone) | sampled |" in md
+    assert "Distinct evaluation episodes per run (a seed is not a game), greedy play:" in md
+    # the mode a run was not evaluated in is played on the same episodes and kept in its folder
+    ha1 = out / "runs" / "4x4-ha-s1"
+    kept = json.loads((ha1 / "eval-greedy.json").read_text())
+    assert kept["eval"]["greedy"] is True and kept["eval"]["seed"] == 101000 and len(kept["key"]["final_sha256"]) == 64
+    assert json.loads((ha1 / "result.json").read_text())["eval"]["greedy"] is False
     # success counts beside the means over successful episodes, and per-seed evaluation streams stated
     assert "/4) |" in md and "evaluation seeds s1: 101000..101001, s2: 102000..102001" in md
     bc_line = next(line for line in md.splitlines() if line.startswith("- 4x4 bc:"))
@@ -54,10 +60,19 @@ def test_reproduce_grid_tables_plots_and_reuse(tmp_path):
     assert (out / "bc" / "4x4-nomask" / "final.pt").is_file()
     # a second invocation with the same settings keeps the finished runs
     stamp = (out / "runs" / "4x4-ha-s1" / "result.json").stat().st_mtime_ns
+    kept_stamp = (ha1 / "eval-greedy.json").stat().st_mtime_ns
     res = reproduce_run(cfg)
     assert res["ran_now"] == 0 and (out / "runs" / "4x4-ha-s1" / "result.json").stat().st_mtime_ns == stamp
+    assert (ha1 / "eval-greedy.json").stat().st_mtime_ns == kept_stamp
     build_reports(out)
-    assert (out / "table3.md").read_text().count("| ours ") == 3
+    assert (out / "table3.md").read_text().count("| ours ") == 6
+    # a kept evaluation of other weights is not reused: the report says the mode is missing
+    (ha1 / "eval-greedy.json").write_text(json.dumps(kept | {"key": kept["key"] | {"final_sha256": "0" * 64}}))
+    build_reports(out)
+    md = (out / "table3.md").read_text()
+    assert "ours HA (ha) | greedy | 1 of 2 |" in md
+    rows = list(csv.DictReader(open(out / "table3.csv")))
+    assert len(rows) == 11
 
 
 def test_a_rerun_with_other_settings_refuses_or_with_force_redoes(tmp_path):
