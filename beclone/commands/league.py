@@ -43,6 +43,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument("--member", default="champion", help="member to export (default: the champion)")
     p.add_argument("--out", default=None, help="folder of agents (default: the packaged beclone/trained)")
     p.add_argument("--summary", default="", help="one-line description (default: made from the league)")
+    p.add_argument(
+        "--precision",
+        default="float16",
+        choices=("float16", "float32"),
+        help="how the weights are stored (default float16: half the size; they load as float32)",
+    )
     p = sub.add_parser(
         "evaluate",
         help="play the evaluation protocol of a member against the scripted bots (see beclone/league/evaluation.py)",
@@ -146,7 +152,17 @@ def run(args: argparse.Namespace) -> int:
     if args.league_command == "export":
         from beclone.league.export import export_agent
 
-        print(export_agent(args.dir, args.name, args.commit, out=args.out, member=args.member, summary=args.summary))
+        print(
+            export_agent(
+                args.dir,
+                args.name,
+                args.commit,
+                out=args.out,
+                member=args.member,
+                summary=args.summary,
+                precision=args.precision,
+            )
+        )
         return 0
     if args.league_command == "status":
         print(status_text(Path(args.dir)))

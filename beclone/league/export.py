@@ -1,13 +1,17 @@
 """Export a finished league's champion as a packaged agent (``beclone league export``).
 
     beclone league export runs/league/8x8 --name BeClone-8x8 --commit SHA [--member NAME] [--out DIR]
+                                            [--precision float16|float32]
 
 writes ``DIR/NAME/`` (default ``DIR``: the packaged agents' folder,
 ``beclone/trained``), the folder :mod:`beclone.trained` registers by name:
 
 * ``model.pt``: the member's network, re-saved without optimizer state (a
   BeClone checkpoint, read back with ``torch.load(weights_only=True)`` and
-  checked equal to the league's before the folder is moved into place);
+  checked equal to the league's before the folder is moved into place). By
+  default its floating-point weights are stored in float16, half the size;
+  loading widens them back to float32, so the packaged agent plays the
+  rounded weights, and its evaluation is measured on exactly those;
 * ``plan.toml``: the league's copy of its plan;
 * ``agent.json``: the manifest (name, summary, the member and its league, the
   maps and rules it played, the commit of the code that ran the league, the
@@ -34,6 +38,8 @@ from typing import Any
 from beclone.errors import BecloneError
 
 COMMIT_RE = re.compile(r"^[0-9a-f]{7,40}$")
+#: How the packaged weights may be stored.
+PRECISIONS = ("float16", "float32")
 
 
 class ExportError(BecloneError, ValueError):
@@ -48,6 +54,7 @@ def export_agent(
     out: str | Path | None = None,
     member: str = "champion",
     summary: str = "",
+    precision: str = "float16",
 ) -> Path:
     """Write the packaged agent ``name`` from a member of the finished league in ``run_dir``; its folder."""
     import torch
@@ -61,6 +68,8 @@ def export_agent(
     from beclone.trained.policy import file_sha256
 
     folder = Path(run_dir)
+    if precision not in PRECISIONS:
+        raise ExportError(f"--precision {precision!r}: expected one of {', '.join(PRECISIONS)}")
     if not NAME_RE.match(name or ""):
         raise ExportError(f"--name {name!r}: expected letters, digits, '-' or '_', starting with a letter")
     if not COMMIT_RE.match(commit or ""):
@@ -137,15 +146,18 @@ def export_agent(
         "representation": rep.get("name"),
         "greedy": True,
         "commit": commit,
+        "weights_dtype": precision,
     }
     root = Path(out) if out is not None else agents_dir()
     root.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=root))
     try:
         meta = {**payload["meta"], "agent": name, "league_member": member}
-        save_checkpoint(tmp / MODEL, model, rep, meta=meta)
+        dtype = getattr(torch, precision)
+        stored = model.to(dtype) if precision != "float32" else model
+        save_checkpoint(tmp / MODEL, stored, rep, meta=meta | {"weights_dtype": precision})
         back = read_checkpoint(tmp / MODEL)  # torch.load(weights_only=True)
-        original = payload["state_dict"]
+        original = {k: v.to(dtype) if v.is_floating_point() else v for k, v in payload["state_dict"].items()}
         if set(back["state_dict"]) != set(original) or not all(
             torch.equal(back["state_dict"][k], original[k]) for k in original
         ):

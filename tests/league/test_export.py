@@ -30,11 +30,22 @@ def test_export_writes_weights_plan_and_manifest(league, tmp_path):
     assert man["league_evaluation"]["vs_scripted"]["Idle"] == {"w": 0, "d": 2, "l": 0}
     assert (folder / "plan.toml").read_text() == (league / "plan.toml").read_text()
     # the weights load without pickled classes, carry no optimizer state and equal the league's
+    # rounded to float16 (the default precision)
     payload = torch.load(folder / "model.pt", map_location="cpu", weights_only=True)
     assert "optimizer" not in payload and payload["meta"]["agent"] == "Tiny-4x4"
+    assert man["weights_dtype"] == "float16" and payload["meta"]["weights_dtype"] == "float16"
     league_ckpt = torch.load(league / "bc" / "final.pt", map_location="cpu", weights_only=True)
     assert set(payload["state_dict"]) == set(league_ckpt["state_dict"])
-    assert all(torch.equal(payload["state_dict"][k], v) for k, v in league_ckpt["state_dict"].items())
+    assert all(payload["state_dict"][k].dtype == torch.float16 for k in league_ckpt["state_dict"])
+    assert all(torch.equal(payload["state_dict"][k], v.half()) for k, v in league_ckpt["state_dict"].items())
+    # float32 keeps the league's weights bit for bit, in about twice the bytes
+    full = export_agent(league, "Tiny-4x4-f32", "0123abc", out=tmp_path, precision="float32")
+    full_sd = torch.load(full / "model.pt", map_location="cpu", weights_only=True)["state_dict"]
+    assert all(torch.equal(full_sd[k], v) for k, v in league_ckpt["state_dict"].items())
+    assert (full / "model.pt").stat().st_size > 1.5 * (folder / "model.pt").stat().st_size
+    shutil.rmtree(full)
+    with pytest.raises(ExportError, match="--precision 'int8': expected one of float16, float32"):
+        export_agent(league, "Tiny-4x4", "0123abc", out=tmp_path, precision="int8")
     import hashlib
 
     assert man["model_sha256"] == hashlib.sha256((folder / "model.pt").read_bytes()).hexdigest()
