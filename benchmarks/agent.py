@@ -1,6 +1,7 @@
 """Win rates of a packaged agent against its league's scripted bots: greedy and sampled, both seats, distinct games.
 
-    python3 benchmarks/agent.py BeClone-8x8 [--games 100] [--workers 2] [--modes greedy,sampled] [--out FILE]
+    python3 benchmarks/agent.py BeClone-8x8 [--games 100] [--workers 2] [--modes greedy,sampled]
+                                            [--opening N] [--unseen-maps A,B|none] [--out FILE]
 
 The agent is played by name, as ``beclone play`` plays it, from the package
 (``beclone/trained/<NAME>``): its plan gives the maps, the rules (cycle
@@ -10,6 +11,13 @@ actions drawn from its policy), per bot and map, ``--games`` games are
 played, the agent in seat 0 for the even ones and in seat 1 for the odd ones,
 each game with its own seed. No decision time budget is enforced (a loaded
 machine would otherwise forfeit games).
+
+As the evaluation protocol asks (``beclone/league/evaluation.py``), the maps
+the agent trained on are reported apart from maps it never saw (the plan's
+``evaluation.unseen_maps``, or ``--unseen-maps``), and every game opens with the
+plan's ``evaluation.opening`` cycles of seeded random play (or ``--opening``),
+so that a greedy agent against a deterministic bot plays one game per seed
+rather than one game per seat, and no game starts where its training games did.
 
 Deterministic bots make many seeds one game, so every game is counted by the
 digest that :class:`beclone.match.Match` keeps of it (every command that enters
@@ -73,14 +81,26 @@ def play_one(task: dict[str, Any]) -> dict[str, Any]:
         utt=task["utt"],
         conflicts=task["conflicts"],
         seed=task["seed"],
+        opening=task.get("opening", 0),
     )
     r = m.play()
     outcome = "draw" if r.winner == -1 else ("win" if r.winner == seat else "loss")
     return {**task, "outcome": outcome, "cycles": r.cycles, "reason": r.reason, "fault": r.fault, "digest": r.digest}
 
 
-def tasks_for(name: str, games: int, modes: list[str], root: str = "") -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    """The games of the benchmark, and what describes it (manifest, plan, bots)."""
+def tasks_for(
+    name: str,
+    games: int,
+    modes: list[str],
+    root: str = "",
+    opening: int | None = None,
+    unseen_maps: list[str] | None = None,
+) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """The games of the benchmark, and what describes it (manifest, plan, bots, maps, opening).
+
+    ``opening`` and ``unseen_maps`` default to the plan's evaluation settings.
+    """
+    from beclone.league.evaluation import check_unseen_maps
     from beclone.league.plan import load_plan
     from beclone.league.run import derive_seed
     from beclone.trained import agent_folder, read_manifest
@@ -89,9 +109,12 @@ def tasks_for(name: str, games: int, modes: list[str], root: str = "") -> tuple[
     manifest = read_manifest(folder)
     plan = load_plan(folder / "plan.toml")
     bots = list(plan.pool.scripted)
+    opening = plan.evaluation.opening if opening is None else opening
+    unseen = list(check_unseen_maps(plan, plan.evaluation.unseen_maps if unseen_maps is None else unseen_maps))
+    trained = list(manifest["maps"])
     tasks = []
     for mode in modes:
-        for game_map in manifest["maps"]:
+        for game_map in trained + unseen:
             for bot in bots:
                 for i in range(games):
                     tasks.append(
@@ -107,9 +130,12 @@ def tasks_for(name: str, games: int, modes: list[str], root: str = "") -> tuple[
                             "max_cycles": int(manifest["max_cycles"]),
                             "utt": manifest["utt"],
                             "conflicts": manifest["conflicts"],
+                            "opening": opening,
+                            "trained": game_map in trained,
                         }
                     )
-    return tasks, {"manifest": manifest, "bots": bots, "folder": folder}
+    info = {"manifest": manifest, "bots": bots, "folder": folder, "opening": opening, "unseen": unseen}
+    return tasks, info
 
 
 def run_tasks(tasks: list[dict[str, Any]], workers: int) -> list[dict[str, Any]]:
@@ -161,6 +187,8 @@ def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str],
         f"weights model.pt sha256 {man['model_sha256']}",
         f"maps {', '.join(man['maps'])}; max {man['max_cycles']} cycles, unit table v{man['utt']}, "
         f"conflicts {man['conflicts']}; no decision time budget",
+        f"maps it never trained on: {', '.join(info['unseen']) or 'none'}; every game opens with "
+        f"{info['opening']} cycles of seeded random play",
         f"machine: {platform.machine()} {os.cpu_count()} CPUs, Python {platform.python_version()}, "
         f"torch {torch_version}, beclone {beclone.__version__}",
         "seat: the agent's seat (0 moves first). distinct: games with different digests (every command and the end).",
@@ -172,9 +200,14 @@ def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str],
         out += [
             "",
             f"## {mode}: {what}; {len(rs)} games in {seconds[mode]:.0f} s, {len({r['digest'] for r in rs})} distinct",
-            "",
         ]
-        out += table(rs, info["bots"], mode)
+        for trained, title in ((True, "maps it trained on"), (False, "maps it never trained on")):
+            group = [r for r in rs if r.get("trained", True) == trained]
+            if not group:
+                continue
+            maps = sorted({r["map"] for r in group}, key=[r["map"] for r in group].index)
+            out += ["", f"### {title}: {', '.join(maps)}", ""]
+            out += table(group, info["bots"], mode)
     out += [
         "",
         f"faults: {len(faults)}"
@@ -192,7 +225,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--modes", default="greedy,sampled", help="comma-separated: greedy, sampled")
     ap.add_argument("--out", default="", help="also write the output to this file")
     ap.add_argument("--root", default="", help="folder of agents (default: the packaged ones)")
+    ap.add_argument(
+        "--opening", type=int, default=None, help="cycles of seeded random play opening each game (default: the plan's)"
+    )
+    ap.add_argument(
+        "--unseen-maps",
+        default=None,
+        help="comma-separated maps the agent never trained on, or 'none' (default: the plan's evaluation.unseen_maps)",
+    )
     args = ap.parse_args(argv)
+    if args.opening is not None and args.opening < 0:
+        ap.error(f"--opening: expected 0 or more cycles, got {args.opening}")
+    unseen = None
+    if args.unseen_maps is not None:
+        unseen = [] if args.unseen_maps.strip() == "none" else [m for m in args.unseen_maps.split(",") if m.strip()]
     modes = [m.strip() for m in args.modes.split(",") if m.strip()]
     bad = [m for m in modes if m not in MODES]
     if bad or not modes:
@@ -202,7 +248,7 @@ def main(argv: list[str] | None = None) -> int:
     from beclone.errors import BecloneError
 
     try:
-        tasks, info = tasks_for(args.agent, args.games, modes, args.root)
+        tasks, info = tasks_for(args.agent, args.games, modes, args.root, args.opening, unseen)
     except BecloneError as e:
         print(f"benchmarks/agent.py: error: {e}", file=sys.stderr)
         return 2

@@ -53,3 +53,32 @@ def test_bad_arguments_exit_2(capsys):
             assert e.code == 2
         else:
             raise AssertionError(bad)
+
+
+def test_unseen_maps_are_reported_apart_and_openings_make_each_seed_its_own_game(tiny_league, tmp_path, capsys):
+    export_agent(tiny_league, "Tiny-4x4", "0123abc", out=tmp_path)
+    args = ["Tiny-4x4", "--root", str(tmp_path), "--games", "4", "--workers", "0", "--modes", "greedy"]
+    args += ["--opening", "6", "--unseen-maps", "4x4/basesWorkers4x4.xml"]
+    assert bench.main(args) == 0
+    text = capsys.readouterr().out
+    assert "maps it never trained on: 4x4/basesWorkers4x4.xml; every game opens with 6 cycles" in text
+    lines = text.splitlines()
+    trained = lines.index("### maps it trained on: 4x4/baseTwoWorkersMaxResources4x4.xml")
+    unseen = lines.index("### maps it never trained on: 4x4/basesWorkers4x4.xml")
+    assert trained < unseen
+    idle_trained = next(r.split() for r in lines[trained:unseen] if r.startswith("Idle ") and " both " in r)
+    idle_unseen = next(r.split() for r in lines[unseen:] if r.startswith("Idle ") and " both " in r)
+    # four seeds, four games: the random openings part the greedy games against Idle
+    assert idle_trained[2] == "4" and idle_trained[-1] == "4" and idle_unseen[-1] == "4"
+    # a map the agent trained on cannot be called unseen
+    bad = [
+        "Tiny-4x4",
+        "--root",
+        str(tmp_path),
+        "--games",
+        "2",
+        "--unseen-maps",
+        "4x4/baseTwoWorkersMaxResources4x4.xml",
+    ]
+    assert bench.main(bad) == 2
+    assert "is one of league.maps" in capsys.readouterr().err
