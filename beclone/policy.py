@@ -139,6 +139,12 @@ def entry_points(group: str) -> list[importlib.metadata.EntryPoint]:
     BeClone's own come from the checkout's ``pyproject.toml``, so that they are
     never older than the code; an installed BeClone's come from its metadata.
     """
+    own, others = _entry_points(group)
+    return own + others
+
+
+def _entry_points(group: str) -> tuple[list[importlib.metadata.EntryPoint], list[importlib.metadata.EntryPoint]]:
+    """BeClone's own entry points of ``group`` and those of other distributions (see :func:`entry_points`)."""
     own: list[importlib.metadata.EntryPoint] = []
     pyproject = _checkout_pyproject()
     if pyproject is not None:
@@ -151,10 +157,26 @@ def entry_points(group: str) -> list[importlib.metadata.EntryPoint]:
     for ep in importlib.metadata.entry_points(group=group):
         dist = getattr(ep, "dist", None)
         is_own = dist is not None and (dist.metadata["Name"] or "").lower() == "beclone"
-        if pyproject is not None and is_own:
+        if is_own:
+            if pyproject is None:
+                own.append(ep)
             continue
         others.append(ep)
-    return own + others
+    return own, others
+
+
+#: Entry points of other distributions that failed to load: one sentence each (see :func:`plugin_errors`).
+_PLUGIN_ERRORS: list[str] = []
+
+
+def plugin_errors() -> list[str]:
+    """Why each policy entry point of another distribution failed to load (its names are then unknown).
+
+    A broken plugin does not stop BeClone's own bots or the other plugins from being found;
+    asking for a name that is nowhere found mentions these failures.
+    """
+    _discover()
+    return list(_PLUGIN_ERRORS)
 
 
 def _discover() -> None:
@@ -163,24 +185,32 @@ def _discover() -> None:
         return
     _discovered = True
     found: dict[str, str] = {}
-    for ep in entry_points(POLICIES_GROUP):
+    own, others = _entry_points(POLICIES_GROUP)
+    for ep in own + others:
+        problem = ""
         try:
             obj = ep.load()
         except Exception as e:
-            raise PolicyError(
-                f"entry point {ep.name!r} of group {POLICIES_GROUP!r} ({ep.value}) failed to load: "
-                f"{type(e).__name__}: {e}"
-            ) from None
-        if isinstance(obj, Mapping):
-            for name, target in obj.items():
-                found.setdefault(str(name), target if isinstance(target, str) else _target_of(target))
-        elif callable(obj):
-            found.setdefault(ep.name, _target_of(obj))
+            problem = f"failed to load: {type(e).__name__}: {e}"
         else:
-            raise PolicyError(
-                f"entry point {ep.name!r} of group {POLICIES_GROUP!r} ({ep.value}) names a "
-                f"{type(obj).__name__}; expected a policy class or a mapping of names to 'module:Class'"
-            )
+            if isinstance(obj, Mapping):
+                for name, target in obj.items():
+                    found.setdefault(str(name), target if isinstance(target, str) else _target_of(target))
+            elif callable(obj):
+                found.setdefault(ep.name, _target_of(obj))
+            else:
+                problem = (
+                    f"names a {type(obj).__name__}; expected a policy class or a mapping of names to 'module:Class'"
+                )
+        if problem:
+            where = f"entry point {ep.name!r} of group {POLICIES_GROUP!r} ({ep.value})"
+            dist = getattr(getattr(ep, "dist", None), "metadata", None)
+            if dist is not None and dist["Name"]:
+                where += f" of distribution {dist['Name']!r}"
+            if ep in own:
+                _discovered = False
+                raise PolicyError(f"{where} {problem}")
+            _PLUGIN_ERRORS.append(f"{where} {problem}")
     _DISCOVERED.update(found)
 
 
@@ -259,9 +289,10 @@ def resolve(spec: str) -> Any:
     target = _REGISTRY.get(spec) or _DISCOVERED.get(spec)
     if target is None:
         prefixes = ", ".join(f"{p}:..." for p in sorted(spec_prefixes()))
+        broken = f"; not searched, as they failed: {'; '.join(_PLUGIN_ERRORS)}" if _PLUGIN_ERRORS else ""
         raise PolicyError(
             f"unknown policy {spec!r}; known names: {', '.join(registered())} "
-            f"(or use module:Class, path/to/file.py:Class{', ' + prefixes if prefixes else ''})"
+            f"(or use module:Class, path/to/file.py:Class{', ' + prefixes if prefixes else ''}){broken}"
         )
     module_name, attr = target.split(":", 1)
     return _load_attr(module_name, attr, spec)

@@ -233,10 +233,23 @@ def test_another_distribution_adds_names_and_spec_prefixes_by_entry_points(tmp_p
     assert "no such file" in done.stdout
 
 
-def test_an_entry_point_that_does_not_load_is_one_clear_error(tmp_path):
+def test_a_plugin_that_does_not_load_hides_only_its_own_names(tmp_path):
     _distribution(tmp_path, "brokenplug", "[beclone.policies]\nGone = no_such_module_xyz:Bot\n")
-    done = _run_with(tmp_path, "from beclone.policy import make_policy\nmake_policy('WorkerRush')\n")
-    assert done.returncode == 1
-    last = done.stderr.strip().splitlines()[-1]
-    assert "PolicyError" in last and "entry point 'Gone' of group 'beclone.policies'" in last
-    assert "no_such_module_xyz" in last
+    code = (
+        "from beclone.policy import make_policy, plugin_errors, PolicyError\n"
+        "assert type(make_policy('WorkerRush')).__name__ == 'WorkerRush'\n"
+        "print(plugin_errors())\n"
+        "try:\n    make_policy('GoneBot')\nexcept PolicyError as e:\n    print('ERR', e)\n"
+    )
+    done = _run_with(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    errors, err = done.stdout.strip().splitlines()
+    assert "entry point 'Gone' of group 'beclone.policies'" in errors and "of distribution 'brokenplug'" in errors
+    assert "no_such_module_xyz" in errors
+    # the unknown name's error says which plugin could not be searched
+    assert err.startswith("ERR unknown policy 'GoneBot'") and "not searched, as they failed" in err
+    assert "no_such_module_xyz" in err
+    # `beclone bots` lists the built-in bots and names the broken plugin on stderr
+    done = _run_with(tmp_path, "import sys\nfrom beclone.cli import main\nsys.exit(main(['bots']))\n")
+    assert done.returncode == 0, done.stderr
+    assert "WorkerRush" in done.stdout and "brokenplug" in done.stderr and "failed to load" in done.stderr

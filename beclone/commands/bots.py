@@ -12,8 +12,9 @@ has ``reset`` and ``act``.
 from __future__ import annotations
 
 import argparse
+import sys
 
-from beclone.policy import make_policy, registered, resolve, spec_prefixes
+from beclone.policy import make_policy, plugin_errors, registered, resolve, spec_prefixes
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,4 +36,6 @@ def run(args: argparse.Namespace) -> int:
     usage = {"checkpoint": "checkpoint:PATH", "socket": "socket:HOST:PORT"}
     prefixes = [usage.get(p, f"{p}:...") for p in sorted(spec_prefixes())]
     print("\nalso: " + ", ".join(["package.module:Class", "path/to/file.py:Class", *prefixes]))
+    for problem in plugin_errors():
+        print(f"beclone bots: warning: {problem}; its names are not listed", file=sys.stderr)
     return 0
