@@ -148,12 +148,17 @@ def protocol_folder(folder: Path, mode: str, member: str) -> Path:
 
 
 def check_unseen_maps(plan: Plan, maps: Iterable[str]) -> tuple[str, ...]:
-    """The unseen maps, checked: they load, are not league maps and have the league's board size."""
+    """The unseen maps, checked: they load, are not league maps and have the league's board size.
+
+    A plan whose networks are fully convolutional (``[bc] options.encoder = "fcn"``)
+    reads boards of any size, so its unseen maps may have other sizes.
+    """
     from beclone.engine.maps import load_map
     from beclone.errors import BecloneError
 
     trained = [load_map(m) for m in plan.league.maps]
     size = (trained[0].width, trained[0].height)
+    any_size = plan.bc.options.get("encoder") == "fcn"
     out = []
     for i, m in enumerate(maps):
         where = f"{plan.source}: evaluation.unseen_maps[{i}]"
@@ -163,9 +168,10 @@ def check_unseen_maps(plan: Plan, maps: Iterable[str]) -> tuple[str, ...]:
             gm = load_map(m)
         except BecloneError as e:
             raise PlanError(f"{where}: {e}") from None
-        if (gm.width, gm.height) != size:
+        if (gm.width, gm.height) != size and not any_size:
             raise PlanError(
-                f"{where}: {m!r} is {gm.width}x{gm.height}; the league's networks play {size[0]}x{size[1]} boards"
+                f"{where}: {m!r} is {gm.width}x{gm.height}; the league's networks play {size[0]}x{size[1]} boards "
+                '(a plan with [bc] options.encoder = "fcn" reads any size)'
             )
         out.append(m)
     return tuple(out)

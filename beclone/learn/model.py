@@ -99,6 +99,9 @@ class CellConvNet(nn.Module):
     appended at every cell; a 1x1 convolution with ReLU, then a 1x1 convolution
     to the cell's logits. The value is a linear layer on the board's mean and
     max features after the last hidden layer.
+
+    No layer depends on the board's size, so the network reads a board of any
+    size: one trained on 8x8 plays 9x8 or 16x16 boards (:meth:`ActorCritic.reads_any_board`).
     """
 
     def __init__(self, h: int, w: int, c: int, block: int, width: int):
@@ -118,7 +121,7 @@ class CellConvNet(nn.Module):
     def features(self, obs: torch.Tensor) -> torch.Tensor:
         x = self.trunk(obs.permute(0, 3, 1, 2))
         g = torch.cat([x.mean(dim=(2, 3)), x.amax(dim=(2, 3))], dim=1)
-        return self.mix(torch.cat([x, g[:, :, None, None].expand(-1, -1, self.h, self.w)], dim=1))
+        return self.mix(torch.cat([x, g[:, :, None, None].expand(-1, -1, x.shape[2], x.shape[3])], dim=1))
 
     def logits_of(self, z: torch.Tensor) -> torch.Tensor:
         # (B, block, h, w) -> (B, h*w*block), cell by cell in row-major order
@@ -167,6 +170,17 @@ class ActorCritic(nn.Module):
             )
             self.policy_head = _init(nn.Linear(width, n_out), 0.01)
             self.value_head = _init(nn.Linear(width, 1), 1.0)
+
+    @property
+    def reads_any_board(self) -> bool:
+        """Whether the network plays boards of other sizes than it was built for (the fcn encoder)."""
+        return self.config.encoder == "fcn"
+
+    def cell_block(self) -> tuple[int, ...]:
+        """The action components of one board cell (the fcn encoder's period of ``nvec``)."""
+        if not self.reads_any_board:
+            raise ValueError(f"a {self.config.encoder} network has no per-cell action block")
+        return self.nvec[: _period(self.nvec)]
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """``(logits (B, sum(nvec)), value (B,))``."""

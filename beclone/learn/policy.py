@@ -5,6 +5,8 @@ observation of its representation (rebuilt from the description stored in the
 checkpoint), samples an action vector (masked by default, or the most likely
 one with ``greedy=True``) and the representation decodes it into commands: one
 command per cycle with the global representation, one per cell with GridNet.
+A network of the fully convolutional encoder (``fcn``) plays maps of any size;
+the others play the board size they were trained on.
 
     beclone play 4x4/baseTwoWorkersMaxResources4x4.xml --p0 checkpoint:runs/x/final.pt --p1 Idle
 """
@@ -58,12 +60,22 @@ class CheckpointPolicy(Policy):
         d = self.rep_desc
         w, h = int(d.get("width", view.width)), int(d.get("height", view.height))
         if (w, h) != (view.width, view.height):
-            raise PolicyError(
-                f"checkpoint {self.path}: trained on {w}x{h} boards, cannot play a {view.width}x{view.height} map"
-            )
+            if not self.model.reads_any_board:
+                raise PolicyError(
+                    f"checkpoint {self.path}: trained on {w}x{h} boards, cannot play a {view.width}x{view.height} "
+                    f"map (its {self.model.config.encoder} network reads one board size; the fcn encoder reads any)"
+                )
+            w, h = view.width, view.height
         options = dict(d.get("options", {}))
         options["partial"] = bool(view.partial)
         self._rep = make_representation(d["name"], w, h, options)
+        if self.model.reads_any_board:
+            self.nvec = tuple(int(n) for n in np.asarray(self._rep.action_nvec).ravel())
+        if self.model.reads_any_board and self.nvec != self.model.cell_block() * (w * h):
+            raise PolicyError(
+                f"checkpoint {self.path}: its network's per-cell actions {list(self.model.cell_block())} do not "
+                f"match the {d['name']} representation's on a {w}x{h} board"
+            )
         seed = self.rng.randrange(2**31)
         self._gen.manual_seed(seed)
         self._np_rng = np.random.default_rng(seed)

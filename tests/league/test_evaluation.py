@@ -74,3 +74,11 @@ def test_unseen_maps_are_checked():
         check_unseen_maps(plan, ["8x8/nope.xml"])
     with pytest.raises(PlanError, match="league.maps"):
         _plan(unseen_maps=["8x8/basesWorkers8x8.xml"])
+    # fully convolutional networks read any board: their unseen maps may have other sizes
+    fcn = _plan(bc={"options": {"encoder": "fcn", "hidden": [16]}})
+    assert check_unseen_maps(fcn, ["NoWhereToRun9x8.xml", "4x4/basesWorkers4x4.xml"]) == (
+        "NoWhereToRun9x8.xml",
+        "4x4/basesWorkers4x4.xml",
+    )
+    with pytest.raises(PlanError, match='encoder = "fcn" reads any size'):
+        check_unseen_maps(plan, ["NoWhereToRun9x8.xml"])
