@@ -115,7 +115,11 @@ def test_every_shipped_agent_has_its_plan_weights_and_measured_evaluation(name):
     assert text.startswith(f"$ python benchmarks/agent.py {name} ")
     assert f"weights model.pt sha256 {man['model_sha256']}" in text  # measured on these very weights
     assert "## greedy:" in text and "## sampled:" in text and "distinct" in text
+    # one table per mode and map group (the maps it trained on, and those it never saw when the plan names any)
+    groups = [line for line in text.splitlines() if line.startswith("### ")]
+    assert sum(g.startswith("### maps it trained on: ") for g in groups) == 2
+    assert len(groups) == 2 * (1 + bool(plan.evaluation.unseen_maps))
     for bot in plan.pool.scripted:
-        assert sum(line.split()[:2] == [bot, "both"] for line in text.splitlines()) == 2, bot
+        assert sum(line.split()[:2] == [bot, "both"] for line in text.splitlines()) == len(groups), bot
     r = play_match(man["maps"][0], make_policy(name), make_policy("WorkerRush"), max_cycles=man["max_cycles"])
     assert r.fault == ""
