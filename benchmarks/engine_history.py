@@ -1,0 +1,148 @@
+"""Engine speed across commits: benchmarks/engine.py's random legal play, ours only, commit beside commit.
+
+Usage::
+
+    python benchmarks/engine_history.py COMMIT [COMMIT ...] [--games 20] [--rounds 3] [--seed 0]
+                                        [--maps 8x8/basesWorkers8x8.xml ...]
+
+Each commit's tree is exported with ``git archive`` into a temporary folder and
+runs as it is: every measurement is a fresh process whose ``beclone`` and
+``benchmarks`` packages come from that tree (checked before timing), calling
+that commit's own ``benchmarks/engine.py`` ``play()`` with the given games,
+map and seed (round ``r`` plays seed ``seed + r``, as ``engine.py`` does).
+Rounds alternate the commits: in each round and map every commit plays once, in
+an order rotated from round to round, so that all commits meet the same machine
+load. ``play()`` times itself (CPU time of its process, after the map is
+loaded), so process start and imports are not counted.
+
+Per commit and map: the median, lowest and highest cycles per CPU second over
+the rounds, the median wall-clock figure, and the digest of the outcomes of all
+its rounds. Equal digests mean the commits played the same games; the last
+column says whether a commit's digest equals the first commit's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MAPS = ["8x8/basesWorkers8x8.xml", "16x16/basesWorkers16x16.xml"]
+
+# Run in the exported tree (the current directory, first on sys.path): one play() of its benchmark.
+WORKER = """
+import json, sys
+from pathlib import Path
+tree = Path.cwd().resolve()
+import beclone, benchmarks.engine as be
+for mod in (beclone, be):
+    if tree not in Path(mod.__file__).resolve().parents:
+        sys.exit(f"{mod.__name__} came from {mod.__file__}, not from {tree}")
+print(json.dumps(be.play(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))))
+"""
+
+
+def export(commit: str, into: Path) -> tuple[str, Path]:
+    """Export ``commit``'s tree under ``into``; its full hash and folder."""
+    full = subprocess.run(
+        ["git", "rev-parse", "--verify", f"{commit}^{{commit}}"], cwd=ROOT, capture_output=True, text=True
+    )
+    if full.returncode:
+        raise SystemExit(f"engine_history: {commit}: not a commit of {ROOT} ({full.stderr.strip()})")
+    sha = full.stdout.strip()
+    folder = into / f"eng-{sha[:7]}"
+    folder.mkdir()
+    archive = subprocess.run(
+        ["git", "archive", sha, "beclone", "benchmarks", "maps"], cwd=ROOT, capture_output=True, check=True
+    )
+    with tempfile.TemporaryFile() as f:
+        f.write(archive.stdout)
+        f.seek(0)
+        with tarfile.open(fileobj=f) as tar:
+            tar.extractall(folder, filter="data")
+    return sha, folder
+
+
+def measure(folder: Path, map_name: str, games: int, seed: int) -> dict:
+    """One ``play()`` of the tree in ``folder``, in a fresh process."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
+    p = subprocess.run(
+        [sys.executable, "-c", WORKER, map_name, str(games), str(seed)],
+        cwd=folder,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    if p.returncode:
+        raise SystemExit(f"engine_history: {folder.name} on {map_name}: {p.stderr.strip()}")
+    return json.loads(p.stdout)
+
+
+def uptime() -> str:
+    try:
+        return subprocess.run(["uptime"], capture_output=True, text=True).stdout.rstrip()
+    except OSError:
+        return " load average: " + ", ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("commits", nargs="+", help="commits to compare (any git revision)")
+    parser.add_argument("--games", type=int, default=20, help="games per commit, map and round (default 20)")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--maps", nargs="+", default=MAPS)
+    args = parser.parse_args(argv)
+    print("$ python benchmarks/engine_history.py " + " ".join(argv if argv is not None else sys.argv[1:]))
+    print(time.strftime("%a %b %d %H:%M:%S UTC %Y", time.gmtime()))
+    print(uptime(), flush=True)
+    with tempfile.TemporaryDirectory(prefix="engine-history-") as tmp:
+        trees = [(c, *export(c, Path(tmp))) for c in args.commits]
+        # results[map][commit index] -> list of play() results, one per round
+        results = {m: [[] for _ in trees] for m in args.maps}
+        for r in range(args.rounds):
+            for m in args.maps:
+                n = len(trees)
+                for k in range(n):
+                    i = (k + r) % n
+                    results[m][i].append(measure(trees[i][2], m, args.games, args.seed + r))
+            print(f"round {r + 1}/{args.rounds} done; {uptime().strip()}", flush=True)
+    widths = (28, 12, 8, 6, 9, 9, 9, 9, 13, 5)
+    head = ("map", "commit", "sha", "games", "cpu c/s", "min", "max", "wall c/s", "outcomes", "same")
+    print(" ".join(f"{h:<{w}}" if j < 3 else f"{h:>{w}}" for j, (h, w) in enumerate(zip(head, widths))))
+    for m in args.maps:
+        first = None
+        for (name, sha, _), runs in zip(trees, results[m]):
+            cps = [x["cycles"] / x["cpu"] for x in runs]
+            wps = [x["cycles"] / x["wall"] for x in runs]
+            digest = hashlib.sha256("".join(x["digest"] for x in runs).encode()).hexdigest()[:12]
+            first = first or digest
+            cells = (
+                m,
+                name,
+                sha[:7],
+                sum(x["games"] for x in runs),
+                f"{statistics.median(cps):.0f}",
+                f"{min(cps):.0f}",
+                f"{max(cps):.0f}",
+                f"{statistics.median(wps):.0f}",
+                digest,
+                "yes" if digest == first else "NO",
+            )
+            print(" ".join(f"{c!s:<{w}}" if j < 3 else f"{c!s:>{w}}" for j, (c, w) in enumerate(zip(cells, widths))))
+    print(uptime())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
