@@ -15,6 +15,13 @@ an order rotated from round to round, so that all commits meet the same machine
 load. ``play()`` times itself (CPU time of its process, after the map is
 loaded), so process start and imports are not counted.
 
+``--same-process`` instead loads every tree's ``beclone`` and ``benchmarks``
+into this one process (each tree's modules imported afresh, the previous ones
+put aside) and alternates their ``play()`` calls there: the finest A/B, as
+both sides share the process, its memory and the machine's load moment by
+moment. A ``--chunks N`` split plays each round's games as N alternating
+parts of ``games / N`` games (the same games, in the same order).
+
 Per commit and map: the median, lowest and highest cycles per CPU second over
 the rounds, the median wall-clock figure, and the digest of the outcomes of all
 its rounds. Equal digests mean the commits played the same games; the last
@@ -27,12 +34,14 @@ import argparse
 import hashlib
 import json
 import os
+import random
 import statistics
 import subprocess
 import sys
 import tarfile
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -88,6 +97,54 @@ def measure(folder: Path, map_name: str, games: int, seed: int) -> dict:
     return json.loads(p.stdout)
 
 
+def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
+    """The ``play`` function of the tree in ``folder``, imported into this process beside the others.
+
+    The tree's modules are kept apart and put back into ``sys.modules`` for
+    each call, so that imports made inside functions find the same tree.
+    """
+    mine = ("beclone", "benchmarks")
+
+    def ours() -> dict:
+        return {k: m for k, m in sys.modules.items() if k.split(".")[0] in mine}
+
+    for k in ours():
+        del sys.modules[k]
+    sys.path.insert(0, str(folder))
+    try:
+        import beclone
+        import beclone.engine.game  # noqa: F401  (imported inside functions elsewhere)
+        import benchmarks.engine as be
+
+        for mod in (beclone, be):
+            if folder.resolve() not in Path(mod.__file__).resolve().parents:
+                raise SystemExit(f"engine_history: {mod.__name__} came from {mod.__file__}, not from {folder}")
+        modules = ours()
+    finally:
+        sys.path.remove(str(folder))
+
+    def play(map_name: str, games: int, seed: int) -> dict:
+        for k in ours():
+            del sys.modules[k]
+        sys.modules.update(modules)
+        return be.play(map_name, games, seed)
+
+    return play
+
+
+def merge(parts: list[dict]) -> dict:
+    """One result from the results of a round's parts (their digests chained)."""
+    if len(parts) == 1:
+        return parts[0]
+    return {
+        "games": sum(x["games"] for x in parts),
+        "cycles": sum(x["cycles"] for x in parts),
+        "cpu": sum(x["cpu"] for x in parts),
+        "wall": sum(x["wall"] for x in parts),
+        "digest": hashlib.sha256("".join(x["digest"] for x in parts).encode()).hexdigest()[:12],
+    }
+
+
 def uptime() -> str:
     try:
         return subprocess.run(["uptime"], capture_output=True, text=True).stdout.rstrip()
@@ -102,20 +159,39 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--maps", nargs="+", default=MAPS)
+    parser.add_argument("--same-process", action="store_true", help="alternate the trees inside this process")
+    parser.add_argument("--chunks", type=int, default=1, help="with --same-process: parts per round (default 1)")
     args = parser.parse_args(argv)
+    if args.chunks < 1 or args.games % args.chunks:
+        parser.error(f"--chunks must be a positive divisor of --games ({args.games}), not {args.chunks}")
+    if args.chunks > 1 and not args.same_process:
+        parser.error("--chunks needs --same-process")
     print("$ python benchmarks/engine_history.py " + " ".join(argv if argv is not None else sys.argv[1:]))
     print(time.strftime("%a %b %d %H:%M:%S UTC %Y", time.gmtime()))
     print(uptime(), flush=True)
     with tempfile.TemporaryDirectory(prefix="engine-history-") as tmp:
         trees = [(c, *export(c, Path(tmp))) for c in args.commits]
+        plays = [load_in_process(folder) for _, _, folder in trees] if args.same_process else None
         # results[map][commit index] -> list of play() results, one per round
         results = {m: [[] for _ in trees] for m in args.maps}
+        n = len(trees)
         for r in range(args.rounds):
             for m in args.maps:
-                n = len(trees)
-                for k in range(n):
-                    i = (k + r) % n
-                    results[m][i].append(measure(trees[i][2], m, args.games, args.seed + r))
+                if plays is None:
+                    for k in range(n):
+                        i = (k + r) % n
+                        results[m][i].append(measure(trees[i][2], m, args.games, args.seed + r))
+                    continue
+                parts = [[] for _ in trees]
+                rng = random.Random(args.seed + r)  # play()'s own seeding, split into parts
+                size = args.games // args.chunks
+                for _ in range(args.chunks):
+                    part_seed = rng.randrange(2**31)
+                    for k in range(n):
+                        i = (k + r) % n
+                        parts[i].append(plays[i](m, size, part_seed))
+                for i in range(n):
+                    results[m][i].append(merge(parts[i]))
             print(f"round {r + 1}/{args.rounds} done; {uptime().strip()}", flush=True)
     widths = (28, 12, 8, 6, 9, 9, 9, 9, 13, 5)
     head = ("map", "commit", "sha", "games", "cpu c/s", "min", "max", "wall c/s", "outcomes", "same")
