@@ -198,7 +198,7 @@ class GameState:
         self.res = list(resources)
         self.units: list[Unit] = []
         self._grid: list[Unit | None] = [None] * (width * height)
-        self._occ = bytearray(self.terrain)  # 1 where a wall or a unit is
+        self._occ = bytearray(self.terrain)  # 1 where a wall or a unit is, else 0 (kept so by every move)
         self._owned: list[list[Unit]] = [[] for _ in self.res]  # per player, unit-list order
         self._neutral: list[Unit] = []  # resource piles (player -1), unit-list order
         self._by_id: dict[int, Unit] = {}
@@ -216,9 +216,11 @@ class GameState:
         self.stats = [PlayerStats() for _ in self.res]
         self.events: list | None = None
         self._nbrs = _legal.neighbour_table(width, height)
+        self._nbr_bits = _legal.neighbour_bits_table(width, height)
         self._around = _legal.neighbour_getters(width, height)
         self._attacks = _legal.attack_table(width, height)
         self._produce = _legal.produce_table(self.utt)
+        self._cheapest = _legal.cheapest_produce(self.utt)
         for u in units:
             self._place(u)
         self.next_id = next_id if next_id is not None else max((u.id for u in units), default=-1) + 1
@@ -609,7 +611,7 @@ class GameState:
                         c = u._x + u._y * w
                         if grid[c] is u:
                             grid[c] = None
-                            occ[c] = 0
+                            occ[c] = self.terrain[c]
                         c = nx + ny * w
                         grid[c] = u
                         occ[c] = 1
@@ -652,7 +654,7 @@ class GameState:
                 grid = self._grid
                 if grid[u._x + u._y * w] is u:
                     grid[u._x + u._y * w] = None
-                    self._occ[u._x + u._y * w] = 0
+                    self._occ[u._x + u._y * w] = self.terrain[u._x + u._y * w]
                 grid[nx + ny * w] = u
                 self._occ[nx + ny * w] = 1
             move_unit(u, nx, ny)
@@ -741,7 +743,7 @@ class GameState:
         c = u._x + u._y * self.width
         if self._grid[c] is u:
             self._grid[c] = None
-            self._occ[c] = 0
+            self._occ[c] = self.terrain[c]
         if u._player >= 0:
             self._counts[u._player] -= 1
             self.stats[u._player].lost += 1
@@ -801,9 +803,11 @@ class GameState:
         g.stats = [s.copy() for s in self.stats]
         g.events = None
         g._nbrs = self._nbrs
+        g._nbr_bits = self._nbr_bits
         g._around = self._around
         g._attacks = self._attacks
         g._produce = self._produce
+        g._cheapest = self._cheapest
         grid: list[Unit | None] = [None] * len(self._grid)
         occ = bytearray(self.terrain)
         by_id: dict[int, Unit] = {}

@@ -90,6 +90,29 @@ def _by_mask(per_direction: Sequence[UnitAction]) -> tuple[tuple[UnitAction, ...
 
 
 MOVES_BY_MASK = _by_mask(MOVE_ACTIONS)
+# per direction bit (1 up, 2 right, 4 down, 8 left), that direction's harvest / return
+HARVEST_BY_BIT = (
+    None,
+    HARVEST_ACTIONS[0],
+    HARVEST_ACTIONS[1],
+    None,
+    HARVEST_ACTIONS[2],
+    None,
+    None,
+    None,
+    HARVEST_ACTIONS[3],
+)
+RETURN_BY_BIT = (
+    None,
+    RETURN_ACTIONS[0],
+    RETURN_ACTIONS[1],
+    None,
+    RETURN_ACTIONS[2],
+    None,
+    None,
+    None,
+    RETURN_ACTIONS[3],
+)
 
 
 class UnitOptions(NamedTuple):
@@ -120,6 +143,12 @@ def neighbour_table(width: int, height: int) -> tuple[tuple[tuple[int, int], ...
 
 
 @lru_cache(maxsize=64)
+def neighbour_bits_table(width: int, height: int) -> tuple[tuple[tuple[int, int], ...], ...]:
+    """:func:`neighbour_table` with each direction ``d`` given as its bit ``1 << d``: ``(cell, bit)`` pairs."""
+    return tuple(tuple((c, _BIT[d]) for d, c in row) for row in neighbour_table(width, height))
+
+
+@lru_cache(maxsize=64)
 def attack_table(width: int, height: int) -> tuple[UnitAction, ...]:
     """Per cell, the attack action that targets it."""
     return tuple(UnitAction(ATTACK, -1, c % width, c // width) for c in range(width * height))
@@ -139,6 +168,12 @@ def produce_table(utt: UnitTypeTable) -> tuple[tuple[tuple[int, UnitType, tuple]
         )
         for ut in utt.types
     )
+
+
+@lru_cache(maxsize=16)
+def cheapest_produce(utt: UnitTypeTable) -> tuple[int, ...]:
+    """Per type ID, the lowest cost of the types it produces (0 for a type that produces nothing)."""
+    return tuple(min((utt[name].cost for name in ut.produces), default=0) for ut in utt.types)
 
 
 def _no_neighbours(grid) -> tuple:
@@ -166,19 +201,19 @@ def legal_actions(gs: GameState, unit: Unit, none_duration: int = 10) -> list[Un
     """The unit's legal actions in microRTS's order (``Unit.getUnitActions``); see the module docstring."""
     ut = unit._type
     me = unit._player
-    grid = gs._grid
-    terrain = gs.terrain
+    occ = gs._occ  # 0 exactly where neither a wall nor a unit is
     out: list[UnitAction] = []
     opened = 0  # bit d set: the neighbour in direction d is open
     gathered = None  # harvests or returns: listed after every attack
     melee = ut.can_attack and ut.attack_range == 1
     harvester = ut.can_harvest
     empty = unit._res == 0
-    for d, c in gs._nbrs[unit._x + unit._y * gs.width]:
-        o = grid[c]
-        if o is None:
-            if not terrain[c]:
-                opened |= _BIT[d]
+    for c, bit in gs._nbr_bits[unit._x + unit._y * gs.width]:
+        if not occ[c]:
+            opened |= bit
+            continue
+        o = gs._grid[c]
+        if o is None:  # a wall
             continue
         op = o._player
         if melee and op >= 0 and op != me:
@@ -187,14 +222,14 @@ def legal_actions(gs: GameState, unit: Unit, none_duration: int = 10) -> list[Un
             if empty:
                 if o._type.is_resource:
                     if gathered is None:
-                        gathered = [HARVEST_ACTIONS[d]]
+                        gathered = [HARVEST_BY_BIT[bit]]
                     else:
-                        gathered.append(HARVEST_ACTIONS[d])
+                        gathered.append(HARVEST_BY_BIT[bit])
             elif op == me and o._type.is_stockpile:
                 if gathered is None:
-                    gathered = [RETURN_ACTIONS[d]]
+                    gathered = [RETURN_BY_BIT[bit]]
                 else:
-                    gathered.append(RETURN_ACTIONS[d])
+                    gathered.append(RETURN_BY_BIT[bit])
     if not melee and ut.can_attack:
         attacks = gs._attacks
         x, y = unit._x, unit._y
@@ -212,9 +247,10 @@ def legal_actions(gs: GameState, unit: Unit, none_duration: int = 10) -> list[Un
     if opened:
         if ut.produces:
             money = gs.res[me]
-            for cost, _, by_mask in gs._produce[ut.id]:
-                if money >= cost:
-                    out += by_mask[opened]
+            if money >= gs._cheapest[ut.id]:
+                for cost, _, by_mask in gs._produce[ut.id]:
+                    if money >= cost:
+                        out += by_mask[opened]
         if ut.can_move:
             out += MOVES_BY_MASK[opened]
     if none_duration == 10:
