@@ -91,28 +91,8 @@ def _by_mask(per_direction: Sequence[UnitAction]) -> tuple[tuple[UnitAction, ...
 
 MOVES_BY_MASK = _by_mask(MOVE_ACTIONS)
 # per direction bit (1 up, 2 right, 4 down, 8 left), that direction's harvest / return
-HARVEST_BY_BIT = (
-    None,
-    HARVEST_ACTIONS[0],
-    HARVEST_ACTIONS[1],
-    None,
-    HARVEST_ACTIONS[2],
-    None,
-    None,
-    None,
-    HARVEST_ACTIONS[3],
-)
-RETURN_BY_BIT = (
-    None,
-    RETURN_ACTIONS[0],
-    RETURN_ACTIONS[1],
-    None,
-    RETURN_ACTIONS[2],
-    None,
-    None,
-    None,
-    RETURN_ACTIONS[3],
-)
+HARVEST_BY_BIT = tuple(HARVEST_ACTIONS[_BIT.index(b)] if b in _BIT else None for b in range(9))
+RETURN_BY_BIT = tuple(RETURN_ACTIONS[_BIT.index(b)] if b in _BIT else None for b in range(9))
 
 
 class UnitOptions(NamedTuple):
@@ -369,7 +349,7 @@ def is_legal(gs: GameState, unit: Unit, action: UnitAction) -> bool:
         return False
     c = nx + ny * w
     if t == MOVE:
-        return ut.can_move and gs.terrain[c] == 0 and gs._grid[c] is None
+        return ut.can_move and not gs._occ[c]  # no wall, no unit
     if t == HARVEST:
         other = gs._grid[c]
         return ut.can_harvest and unit._res == 0 and other is not None and other._type.is_resource
@@ -387,9 +367,7 @@ def is_legal(gs: GameState, unit: Unit, action: UnitAction) -> bool:
         if name not in gs.utt:
             return False
         pt = gs.utt[name]
-        return (
-            pt.id in ut.produces_ids and gs.res[unit._player] >= pt.cost and gs.terrain[c] == 0 and gs._grid[c] is None
-        )
+        return pt.id in ut.produces_ids and gs.res[unit._player] >= pt.cost and not gs._occ[c]
     return False
 
 
@@ -498,11 +476,12 @@ class ResourceUsage:
         """Whether an action's usage is consistent with this ledger (``action.consistentWith(self)``)."""
         if cell is not None and cell in self.cells:
             return False
-        for p, m in enumerate(self.money):
-            if m:
-                total = m + (cost if p == player else 0)
-                if total > 0 and total > money[p]:
-                    return False
+        if any(self.money):  # only players with money in the ledger are tested
+            for p, m in enumerate(self.money):
+                if m:
+                    total = m + (cost if p == player else 0)
+                    if total > 0 and total > money[p]:
+                        return False
         return True
 
     def try_fit(self, cell: int | None, cost: int, player: int, money: Sequence[int]) -> bool:
@@ -528,11 +507,12 @@ class ResourceUsage:
         if cell is not None and cell in self.cells:
             return False
         used = self.money
-        for p, m in enumerate(used):
-            if m:
-                total = m + (cost if p == player else 0)
-                if total > 0 and total > money[p]:
-                    return False
+        if any(used):  # only players with money in the ledger are tested
+            for p, m in enumerate(used):
+                if m:
+                    total = m + (cost if p == player else 0)
+                    if total > 0 and total > money[p]:
+                        return False
         if cell is not None:
             self.cells.add(cell)
         if cost:
