@@ -363,6 +363,7 @@ class GameState:
         by_finish = self._by_finish
         refuse = self.busy_units == "refuse"
         is_legal = _legal.is_legal
+        busy = self._busy
         t = self.time
         w = self.width
         self._batch = batch = self._batch + 1
@@ -401,7 +402,7 @@ class GameState:
                 if old is None:
                     seq = self._seq
                     self._seq = seq + 1
-                    self._busy[player] += 1
+                    busy[player] += 1
                 else:  # the new action takes the old one's place in issue order
                     self._withdraw(old)
                     seq = old.seq
@@ -582,6 +583,12 @@ class GameState:
             if len(ready) > 1:
                 ready.sort(key=_seq_key)
             pending = self.pending
+            busy = self._busy
+            reserved = self._reserved
+            grid = self._grid
+            occ = self._occ
+            terrain = self.terrain
+            w = self.width
             for a in ready:
                 if not a.live:
                     continue
@@ -590,11 +597,11 @@ class GameState:
                 if pending.get(uid) is a:
                     del pending[uid]
                     if u._player >= 0:
-                        self._busy[u._player] -= 1
+                        busy[u._player] -= 1
                     cell = a.cell
                     if cell >= 0:
-                        if self._reserved.get(cell) is a:
-                            del self._reserved[cell]
+                        if reserved.get(cell) is a:
+                            del reserved[cell]
                         a.cell = -1
                     if a.cost:
                         self._producing[u._player].pop(a.seq, None)
@@ -603,15 +610,12 @@ class GameState:
                 at = act.type
                 if at == MOVE:
                     d = act.parameter
-                    w = self.width
                     nx, ny = u._x + DX[d], u._y + DY[d]
                     if u._alive:
-                        grid = self._grid
-                        occ = self._occ
                         c = u._x + u._y * w
                         if grid[c] is u:
                             grid[c] = None
-                            occ[c] = self.terrain[c]
+                            occ[c] = terrain[c]
                         c = nx + ny * w
                         grid[c] = u
                         occ[c] = 1
