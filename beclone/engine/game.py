@@ -364,8 +364,10 @@ class GameState:
         refuse = self.busy_units == "refuse"
         is_legal = _legal.is_legal
         busy = self._busy
+        occ = self._occ
         t = self.time
         w = self.width
+        h = self.height
         self._batch = batch = self._batch + 1
         issued = illegal = 0
         for uid, action in actions:
@@ -386,16 +388,29 @@ class GameState:
                 else:
                     rep.replaced += 1
             requested = action
-            if not is_legal(self, u, action):
+            at = action.type
+            cell = -1  # a legal move's target cell
+            # is_legal, its two commonest cases written out: a move with an int direction, a wait of int cycles
+            if at == MOVE and type(d := action.parameter) is int and 0 <= d < 4:
+                nx, ny = u._x + DX[d], u._y + DY[d]
+                ok = 0 <= nx < w and 0 <= ny < h and u._type.can_move and not occ[nx + ny * w]
+                if ok:
+                    cell = nx + ny * w
+            elif at == NONE and type(action.parameter) is int:
+                ok = True
+            else:
+                ok = is_legal(self, u, action)
+            if not ok:
                 action = UnitAction(NONE, self.duration(u, action))
+                at = NONE
                 illegal += 1
             elif action.x != -1 or action.y != -1 or action.unit_type is not None:
-                action = _canonical(action)
+                action = _canonical(action)  # the same type, parameter and target
             issued += 1
-            at = action.type
-            if at == PRODUCE or (
-                at == MOVE and (u._x + DX[action.parameter] + (u._y + DY[action.parameter]) * w) in reserved
-            ):
+            if at == MOVE and cell < 0:
+                d = action.parameter
+                cell = u._x + DX[d] + (u._y + DY[d]) * w
+            if at == PRODUCE or (at == MOVE and cell in reserved):
                 action = self._assign(u, action, rep, old)  # a reservation that may clash
             else:
                 # an action that reserves nothing, or a move into a cell nobody reserved: no conflict is possible
@@ -417,8 +432,7 @@ class GameState:
                 finish = t + dur if dur > 1 else t + 1
                 a = Assignment(u, action, t, seq, finish, batch)
                 if at == MOVE:
-                    d = action.parameter
-                    a.cell = cell = u._x + DX[d] + (u._y + DY[d]) * w
+                    a.cell = cell
                     reserved[cell] = a
                 pending[uid] = a
                 lst = by_finish.get(finish)
