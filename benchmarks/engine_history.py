@@ -68,8 +68,7 @@ def export(commit: str, into: Path) -> tuple[str, Path]:
     if full.returncode:
         raise SystemExit(f"engine_history: {commit}: not a commit of {ROOT} ({full.stderr.strip()})")
     sha = full.stdout.strip()
-    folder = into / f"eng-{sha[:7]}"
-    folder.mkdir()
+    folder = Path(tempfile.mkdtemp(prefix=f"eng-{sha[:7]}-", dir=into))
     archive = subprocess.run(
         ["git", "archive", sha, "beclone", "benchmarks", "maps"], cwd=ROOT, capture_output=True, check=True
     )
@@ -100,15 +99,17 @@ def measure(folder: Path, map_name: str, games: int, seed: int) -> dict:
 def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
     """The ``play`` function of the tree in ``folder``, imported into this process beside the others.
 
-    The tree's modules are kept apart and put back into ``sys.modules`` for
-    each call, so that imports made inside functions find the same tree.
+    The tree's modules are kept apart and put into ``sys.modules`` for the
+    time of each call (imports made inside functions find the same tree), the
+    modules there before put back after it.
     """
     mine = ("beclone", "benchmarks")
 
     def ours() -> dict:
         return {k: m for k, m in sys.modules.items() if k.split(".")[0] in mine}
 
-    for k in ours():
+    before = ours()
+    for k in before:
         del sys.modules[k]
     sys.path.insert(0, str(folder))
     try:
@@ -122,12 +123,21 @@ def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
         modules = ours()
     finally:
         sys.path.remove(str(folder))
-
-    def play(map_name: str, games: int, seed: int) -> dict:
         for k in ours():
             del sys.modules[k]
+        sys.modules.update(before)
+
+    def play(map_name: str, games: int, seed: int) -> dict:
+        before = ours()
+        for k in before:
+            del sys.modules[k]
         sys.modules.update(modules)
-        return be.play(map_name, games, seed)
+        try:
+            return be.play(map_name, games, seed)
+        finally:
+            for k in ours():
+                del sys.modules[k]
+            sys.modules.update(before)
 
     return play
 
