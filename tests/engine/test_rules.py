@@ -7,10 +7,13 @@ the state after the cycles that matter. Pictures are read by
 """
 
 import dataclasses
+import random
 
 import pytest
 
 from beclone.engine.actions import DOWN, LEFT, RIGHT, UP, attack, harvest, move, produce, return_, wait
+from beclone.engine.game import GameState
+from beclone.engine.maps import load_map
 from beclone.engine.units import UnitTypeTable, unit_type_table
 from beclone.engine.view import View
 from beclone.match import play_match
@@ -609,3 +612,32 @@ def test_a_partial_game_copy_holds_only_what_the_player_sees():
     assert [u.id for u in copy.units] == [0]
     assert copy.free(5, 0) and not gs.free(5, 0)  # the unseen move's reservation is gone too
     assert copy.stats[1].lost == 0 and gs.stats[1].lost == 0
+
+
+def _occupancy_from_board(gs) -> bytearray:
+    occ = bytearray(gs.terrain)
+    for u in gs.units:
+        occ[u.x + u.y * gs.width] = 1
+    return occ
+
+
+@pytest.mark.parametrize("map_name", ["8x8/basesWorkers8x8Obstacle.xml", "8x8/FourBasesWorkers8x8.xml"])
+def test_the_occupancy_is_the_walls_and_the_units_after_every_cycle(map_name):
+    gs = load_map(map_name).new_game(seed=1)
+    rng = random.Random(1)
+    while gs.time < 800 and not gs.gameover():
+        for p in (0, 1):
+            gs.issue(p, [(u.id, rng.choice(gs.legal_actions(u))) for u in gs.idle_units(p)])
+        gs.cycle()
+        assert gs.occupancy() == _occupancy_from_board(gs) == gs.clone().occupancy()
+
+
+def test_a_cell_a_unit_leaves_goes_back_to_its_terrain():
+    gs = game("W0 . .")
+    # a unit standing on a wall (no shipped map has one) steps off it: the wall stays closed
+    odd = GameState(3, 1, b"\x01\x00\x00", [5, 5], [gs.unit(0).copy()], gs.utt)
+    odd.issue(0, [(0, move(RIGHT))])
+    run(odd, 10)
+    assert at(odd, 1, 0) == "W0"
+    assert odd.occupancy() == bytearray(b"\x01\x01\x00") == odd.clone().occupancy()
+    assert move(LEFT) not in odd.legal_actions(odd.unit(0)) and not odd.is_legal(odd.unit(0), move(LEFT))
