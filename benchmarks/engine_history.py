@@ -24,8 +24,11 @@ parts of ``games / N`` games (the same games, in the same order).
 
 Per commit and map: the median, lowest and highest cycles per CPU second over
 the rounds, the median wall-clock figure, and the digest of the outcomes of all
-its rounds. Equal digests mean the commits played the same games; the last
-column says whether a commit's digest equals the first commit's.
+its rounds. ``vs 1st`` is the median over the rounds of the commit's cycles
+per CPU second divided by the first commit's in the same round (a paired
+figure, steadier than the medians while the machine's load drifts). Equal
+digests mean the commits played the same games; the last column says whether
+a commit's digest equals the first commit's.
 """
 
 from __future__ import annotations
@@ -203,13 +206,14 @@ def main(argv: list[str] | None = None) -> int:
                 for i in range(n):
                     results[m][i].append(merge(parts[i]))
             print(f"round {r + 1}/{args.rounds} done; {uptime().strip()}", flush=True)
-    widths = (28, 12, 8, 6, 9, 9, 9, 9, 13, 5)
-    head = ("map", "commit", "sha", "games", "cpu c/s", "min", "max", "wall c/s", "outcomes", "same")
+    widths = (28, 12, 8, 6, 9, 9, 9, 9, 8, 13, 5)
+    head = ("map", "commit", "sha", "games", "cpu c/s", "min", "max", "wall c/s", "vs 1st", "outcomes", "same")
     print(" ".join(f"{h:<{w}}" if j < 3 else f"{h:>{w}}" for j, (h, w) in enumerate(zip(head, widths))))
     for m in args.maps:
-        first = None
+        first = base = None
         for (name, sha, _), runs in zip(trees, results[m]):
             cps = [x["cycles"] / x["cpu"] for x in runs]
+            base = base or cps
             wps = [x["cycles"] / x["wall"] for x in runs]
             digest = hashlib.sha256("".join(x["digest"] for x in runs).encode()).hexdigest()[:12]
             first = first or digest
@@ -222,6 +226,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"{min(cps):.0f}",
                 f"{max(cps):.0f}",
                 f"{statistics.median(wps):.0f}",
+                f"{statistics.median(c / b for c, b in zip(cps, base)):.3f}",
                 digest,
                 "yes" if digest == first else "NO",
             )

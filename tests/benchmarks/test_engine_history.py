@@ -33,8 +33,9 @@ def test_the_same_commit_twice_plays_the_same_games(capsys, extra):
     assert [r[1] for r in rows] == ["HEAD", "HEAD"]
     assert all(r[3] == "2" for r in rows)  # games: one per round
     assert all(float(r[4]) > 0 for r in rows)  # cycles per CPU second
-    assert rows[0][8] == rows[1][8]  # the outcome digests
-    assert [r[9] for r in rows] == ["yes", "yes"]
+    assert rows[0][8] == "1.000"  # the first commit against itself, round by round
+    assert rows[0][9] == rows[1][9]  # the outcome digests
+    assert [r[10] for r in rows] == ["yes", "yes"]
 
 
 def test_chunks_split_a_round_and_every_tree_plays_the_same_parts(capsys):
@@ -42,7 +43,7 @@ def test_chunks_split_a_round_and_every_tree_plays_the_same_parts(capsys):
     assert engine_history.main(args) == 0
     rows = _rows(capsys.readouterr().out)
     assert [r[3] for r in rows] == ["2", "2"]
-    assert rows[0][8] == rows[1][8]
+    assert rows[0][9] == rows[1][9]
 
 
 def test_a_play_in_process_uses_the_exported_tree_and_leaves_this_process_as_it_was(tmp_path):
