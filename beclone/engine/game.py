@@ -198,7 +198,7 @@ class GameState:
         self.res = list(resources)
         self.units: list[Unit] = []
         self._grid: list[Unit | None] = [None] * (width * height)
-        self._occ = bytearray(self.terrain)  # 1 where a wall or a unit is
+        self._occ = bytearray(self.terrain)  # 1 where a wall or a unit is, else 0 (kept so by every move)
         self._owned: list[list[Unit]] = [[] for _ in self.res]  # per player, unit-list order
         self._neutral: list[Unit] = []  # resource piles (player -1), unit-list order
         self._by_id: dict[int, Unit] = {}
@@ -216,9 +216,11 @@ class GameState:
         self.stats = [PlayerStats() for _ in self.res]
         self.events: list | None = None
         self._nbrs = _legal.neighbour_table(width, height)
+        self._nbr_bits = _legal.neighbour_bits_table(width, height)
         self._around = _legal.neighbour_getters(width, height)
         self._attacks = _legal.attack_table(width, height)
         self._produce = _legal.produce_table(self.utt)
+        self._cheapest = _legal.cheapest_produce(self.utt)
         for u in units:
             self._place(u)
         self.next_id = next_id if next_id is not None else max((u.id for u in units), default=-1) + 1
@@ -361,8 +363,11 @@ class GameState:
         by_finish = self._by_finish
         refuse = self.busy_units == "refuse"
         is_legal = _legal.is_legal
+        busy = self._busy
+        occ = self._occ
         t = self.time
         w = self.width
+        h = self.height
         self._batch = batch = self._batch + 1
         issued = illegal = 0
         for uid, action in actions:
@@ -383,23 +388,36 @@ class GameState:
                 else:
                     rep.replaced += 1
             requested = action
-            if not is_legal(self, u, action):
+            at = action.type
+            cell = -1  # a legal move's target cell
+            # is_legal, its two commonest cases written out: a move with an int direction, a wait of int cycles
+            if at == MOVE and type(d := action.parameter) is int and 0 <= d < 4:
+                nx, ny = u._x + DX[d], u._y + DY[d]
+                ok = 0 <= nx < w and 0 <= ny < h and u._type.can_move and not occ[nx + ny * w]
+                if ok:
+                    cell = nx + ny * w
+            elif at == NONE and type(action.parameter) is int:
+                ok = True
+            else:
+                ok = is_legal(self, u, action)
+            if not ok:
                 action = UnitAction(NONE, self.duration(u, action))
+                at = NONE
                 illegal += 1
             elif action.x != -1 or action.y != -1 or action.unit_type is not None:
-                action = _canonical(action)
+                action = _canonical(action)  # the same type, parameter and target
             issued += 1
-            at = action.type
-            if at == PRODUCE or (
-                at == MOVE and (u._x + DX[action.parameter] + (u._y + DY[action.parameter]) * w) in reserved
-            ):
+            if at == MOVE and cell < 0:
+                d = action.parameter
+                cell = u._x + DX[d] + (u._y + DY[d]) * w
+            if at == PRODUCE or (at == MOVE and cell in reserved):
                 action = self._assign(u, action, rep, old)  # a reservation that may clash
             else:
                 # an action that reserves nothing, or a move into a cell nobody reserved: no conflict is possible
                 if old is None:
                     seq = self._seq
                     self._seq = seq + 1
-                    self._busy[player] += 1
+                    busy[player] += 1
                 else:  # the new action takes the old one's place in issue order
                     self._withdraw(old)
                     seq = old.seq
@@ -414,8 +432,7 @@ class GameState:
                 finish = t + dur if dur > 1 else t + 1
                 a = Assignment(u, action, t, seq, finish, batch)
                 if at == MOVE:
-                    d = action.parameter
-                    a.cell = cell = u._x + DX[d] + (u._y + DY[d]) * w
+                    a.cell = cell
                     reserved[cell] = a
                 pending[uid] = a
                 lst = by_finish.get(finish)
@@ -580,6 +597,12 @@ class GameState:
             if len(ready) > 1:
                 ready.sort(key=_seq_key)
             pending = self.pending
+            busy = self._busy
+            reserved = self._reserved
+            grid = self._grid
+            occ = self._occ
+            terrain = self.terrain
+            w = self.width
             for a in ready:
                 if not a.live:
                     continue
@@ -588,11 +611,11 @@ class GameState:
                 if pending.get(uid) is a:
                     del pending[uid]
                     if u._player >= 0:
-                        self._busy[u._player] -= 1
+                        busy[u._player] -= 1
                     cell = a.cell
                     if cell >= 0:
-                        if self._reserved.get(cell) is a:
-                            del self._reserved[cell]
+                        if reserved.get(cell) is a:
+                            del reserved[cell]
                         a.cell = -1
                     if a.cost:
                         self._producing[u._player].pop(a.seq, None)
@@ -601,15 +624,12 @@ class GameState:
                 at = act.type
                 if at == MOVE:
                     d = act.parameter
-                    w = self.width
                     nx, ny = u._x + DX[d], u._y + DY[d]
                     if u._alive:
-                        grid = self._grid
-                        occ = self._occ
                         c = u._x + u._y * w
                         if grid[c] is u:
                             grid[c] = None
-                            occ[c] = 0
+                            occ[c] = terrain[c]
                         c = nx + ny * w
                         grid[c] = u
                         occ[c] = 1
@@ -652,7 +672,7 @@ class GameState:
                 grid = self._grid
                 if grid[u._x + u._y * w] is u:
                     grid[u._x + u._y * w] = None
-                    self._occ[u._x + u._y * w] = 0
+                    self._occ[u._x + u._y * w] = self.terrain[u._x + u._y * w]
                 grid[nx + ny * w] = u
                 self._occ[nx + ny * w] = 1
             move_unit(u, nx, ny)
@@ -741,7 +761,7 @@ class GameState:
         c = u._x + u._y * self.width
         if self._grid[c] is u:
             self._grid[c] = None
-            self._occ[c] = 0
+            self._occ[c] = self.terrain[c]
         if u._player >= 0:
             self._counts[u._player] -= 1
             self.stats[u._player].lost += 1
@@ -801,9 +821,11 @@ class GameState:
         g.stats = [s.copy() for s in self.stats]
         g.events = None
         g._nbrs = self._nbrs
+        g._nbr_bits = self._nbr_bits
         g._around = self._around
         g._attacks = self._attacks
         g._produce = self._produce
+        g._cheapest = self._cheapest
         grid: list[Unit | None] = [None] * len(self._grid)
         occ = bytearray(self.terrain)
         by_id: dict[int, Unit] = {}
