@@ -154,8 +154,7 @@ def export_agent(
     try:
         meta = {**payload["meta"], "agent": name, "league_member": member}
         dtype = getattr(torch, precision)
-        stored = model.to(dtype) if precision != "float32" else model
-        save_checkpoint(tmp / MODEL, stored, rep, meta=meta | {"weights_dtype": precision})
+        save_checkpoint(tmp / MODEL, model.to(dtype), rep, meta=meta | {"weights_dtype": precision})
         back = read_checkpoint(tmp / MODEL)  # torch.load(weights_only=True)
         original = {k: v.to(dtype) if v.is_floating_point() else v for k, v in payload["state_dict"].items()}
         if set(back["state_dict"]) != set(original) or not all(

@@ -72,7 +72,7 @@ from beclone.learn.common import (
     torch_threads,
     write_json,
 )
-from beclone.learn.configs import A2CConfig
+from beclone.learn.configs import PLAY_MODES, A2CConfig
 from beclone.learn.evaluate import map_path, summarise
 from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
 
@@ -366,8 +366,6 @@ def _mean(values: list[float]) -> float | None:
 
 #: What a run writes in its folder (removed when ``force`` redoes it with other settings).
 RUN_OUTPUTS = ("checkpoints", "final.pt", "result.json", "metrics.csv", "tb", "eval-greedy.json", "eval-sampled.json")
-#: The two ways a network plays in an evaluation: its likeliest actions, or actions drawn from it.
-PLAY_MODES = ("greedy", "sampled")
 
 
 def run_inputs(cfg: A2CConfig) -> dict[str, str]:

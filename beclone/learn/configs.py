@@ -10,6 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+#: The two ways a network plays in an evaluation: its likeliest actions, or actions drawn from it.
+PLAY_MODES = ("greedy", "sampled")
+
 
 @dataclass(frozen=True)
 class BCConfig:

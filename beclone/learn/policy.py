@@ -71,11 +71,11 @@ class CheckpointPolicy(Policy):
         self._rep = make_representation(d["name"], w, h, options)
         if self.model.reads_any_board:
             self.nvec = tuple(int(n) for n in np.asarray(self._rep.action_nvec).ravel())
-        if self.model.reads_any_board and self.nvec != self.model.cell_block() * (w * h):
-            raise PolicyError(
-                f"checkpoint {self.path}: its network's per-cell actions {list(self.model.cell_block())} do not "
-                f"match the {d['name']} representation's on a {w}x{h} board"
-            )
+            if self.nvec != self.model.cell_block() * (w * h):
+                raise PolicyError(
+                    f"checkpoint {self.path}: its network's per-cell actions {list(self.model.cell_block())} do not "
+                    f"match the {d['name']} representation's on a {w}x{h} board"
+                )
         seed = self.rng.randrange(2**31)
         self._gen.manual_seed(seed)
         self._np_rng = np.random.default_rng(seed)

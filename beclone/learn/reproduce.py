@@ -55,7 +55,7 @@ from beclone.learn.common import (
     start_run,
     write_json,
 )
-from beclone.learn.configs import A2CConfig
+from beclone.learn.configs import PLAY_MODES, A2CConfig
 from beclone.learn.evaluate import PAPER_TABLE3, ceiling, expert_scores, fmt
 
 CSV_FIELDS = (
@@ -314,7 +314,7 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
 
 def eval_job(job: dict[str, Any]) -> None:
     """A finished run's network in both play modes (greedy and sampled), each kept in its folder."""
-    from beclone.learn.a2c import PLAY_MODES, evaluate_mode
+    from beclone.learn.a2c import evaluate_mode
 
     c = _job_config(job)
     for mode in PLAY_MODES:
@@ -471,7 +471,7 @@ def config_from_dict(d: dict[str, Any]) -> ReproduceConfig:
 
 def _results(out: Path, cfg: ReproduceConfig) -> tuple[list[dict[str, Any]], list[str], list[str]]:
     """The grid's finished runs whose folders hold its settings; the missing and the stale folders."""
-    from beclone.learn.a2c import PLAY_MODES, evaluate_mode, read_result, run_inputs
+    from beclone.learn.a2c import evaluate_mode, read_result, run_inputs
 
     rows, missing, stale = [], [], []
     bc_final: dict[tuple[str, bool], str] = {}
@@ -531,8 +531,6 @@ def _first_cell(evals: list[dict[str, Any]], key: str, count_key: str) -> str:
 
 
 METHOD_NAMES = {"ha": "HA", "bc": "BC only", "beclone": "BeClone"}
-#: The play modes every network is reported in (beclone.learn.a2c.PLAY_MODES).
-MODES = ("greedy", "sampled")
 
 
 def _expert_name(spec: str) -> str:
@@ -644,7 +642,7 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
             for lab in sorted({_label(r) for r in results if r["map"] == m and r["method"] == method}):
                 rs = [r for r in results if r["map"] == m and _label(r) == lab]
                 steps = sorted({r["steps"] for r in rs})
-                for mode in MODES:
+                for mode in PLAY_MODES:
                     ev = [r["evals"][mode] for r in rs if r["evals"].get(mode) is not None]
                     if not ev:
                         lines.append(
@@ -663,7 +661,7 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
                         f"{_cell([e['r'] for e in ev])} | {_cell([e['returned'] for e in ev])} | {pct:.0f}% |"
                     )
     lines.append("")
-    for mode in MODES:
+    for mode in PLAY_MODES:
         evs = [r["evals"][mode] for r in results if r["evals"].get(mode) is not None]
         distinct = [e["distinct_episodes"] for e in evs if "distinct_episodes" in e]
         if distinct:
