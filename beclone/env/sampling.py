@@ -83,30 +83,34 @@ def sample_masked(rng: np.random.Generator, masks: np.ndarray, nvec: np.ndarray)
     rows = masks.shape[0]
     period, width, n_blocks, gather, keep = _block_layout(nvec)
     m = np.ascontiguousarray(masks).reshape(rows * n_blocks, width)
-    out = np.zeros((rows * n_blocks, period), dtype=np.int64)
     if n_blocks > 1:
         if keep is not None:  # a block's first 8 bytes as one word, masked to the first component
-            active = np.flatnonzero(m.view(np.uint8)[:, :8].view(np.uint64)[:, 0] & keep)
+            words = np.ndarray((rows * n_blocks,), np.uint64, m, 0, (width,))
+            active = (words & keep).nonzero()[0]
         else:
             first = m[:, 0].copy()
             for k in range(1, int(nvec[0])):
                 first |= m[:, k]
-            active = np.flatnonzero(first)
+            active = first.nonzero()[0]
         sub = m[active]
     else:
         active = None
         sub = m
-    if len(sub):
-        noise = np.zeros((len(sub), width + 1))
-        drawn = noise[:, :width]
-        drawn[:] = rng.random(sub.shape)
-        drawn += 1.0
-        drawn *= sub
-        picks = noise[:, gather].argmax(axis=2)
-        if active is None:
-            out[:] = picks
-        else:
-            out[active] = picks
+    k = len(sub)
+    if active is not None and k == 0:
+        return np.zeros((rows, len(nvec)), dtype=np.int64)
+    if k:
+        drawn = rng.random(sub.shape)
+        drawn += 1.0  # every allowed entry's draw is then positive, every other one 0
+        noise = np.zeros((k, width + 1))
+        np.copyto(noise[:, :width], drawn, where=sub)
+        picks = noise.take(gather, axis=1).argmax(axis=2)
+    else:
+        picks = np.zeros((0, period), dtype=np.int64)
+    if active is None:
+        return picks.reshape(rows, len(nvec))
+    out = np.zeros((rows * n_blocks, period), dtype=np.int64)
+    out[active] = picks
     return out.reshape(rows, len(nvec))
 
 
