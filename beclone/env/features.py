@@ -211,7 +211,11 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
         out.reshape(n_total, per_row)[whole] = rep._template
     if writes:
         if patterns is not None:
-            cells2d[list(writes)] = patterns[list(writes.values())]
+            if len(writes) <= _FEW:  # one by one: cheaper than a fancy index for a few cells
+                for c, k in writes.items():
+                    cells2d[c] = patterns[k]
+            else:
+                cells2d[list(writes)] = patterns[list(writes.values())]
         else:
             cells2d[list(writes)] = rep._template[:n_planes]
             if ones:
@@ -220,6 +224,8 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
 
 
 _MAX_PATTERNS = 1 << 15
+#: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
+_FEW = 16
 
 
 def _cell_codes(rep) -> tuple:

@@ -91,6 +91,8 @@ _DIR_ACTIONS = {t: tuple(UnitAction(t, d) for d in range(4)) for t in (MOVE, HAR
 _PRODUCE_ACTIONS = tuple(tuple(UnitAction(PRODUCE, d, -1, -1, name) for name in TYPE_NAMES) for d in range(4))
 _PLANE_OFFSETS = np.array([0, 5, 10, 13, 21], dtype=np.int64)
 _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
+#: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
+_FEW = 16
 
 
 def _entries_of(o, flip: bool) -> list[int]:
@@ -395,7 +397,9 @@ class GridnetRepresentation(BaseRepresentation):
     def write_masks(self, masks: np.ndarray, jobs: list) -> None:
         """The masks of the rows of ``jobs``: only the cells of idle units hold entries (see :mod:`beclone.env.rows`).
 
-        Each seat row keeps the cells it set (``mask_at``, cleared next time)
+        Each seat row keeps the cells it set with their patterns
+        (``mask_at``: ``(generation, {cell: pattern})``; a cell whose pattern
+        is unchanged is not written again, a cell no longer set is cleared)
         and its idle units with the cells their actions are read from
         (``idle``, counted over all rows: ``row * n_cells + cell``), which
         stay exact as long as the game does not change.
@@ -404,10 +408,10 @@ class GridnetRepresentation(BaseRepresentation):
         if self.forget_mask_patterns():
             self._generation += 1
         gen = self._generation
-        cell_rows: list[int] = []
-        patterns: list[int] = []
+        sets: list[tuple[int, int]] = []  # (cell over all rows, pattern)
         whole: list[int] = []
         clear: list[int] = []
+        flipped = self._flipped
         for gs, seats, _table, idle in jobs:
             for s in seats:
                 seat = s.seat
@@ -416,17 +420,21 @@ class GridnetRepresentation(BaseRepresentation):
                     cells = self.unit_cells(gs, seat, units)
                 else:  # (cell, unit) pairs: sorted by the observer's cell order, as idle_units does
                     pairs = idle[seat]
-                    if self._flipped(seat):
+                    if flipped(seat):
                         pairs.sort(reverse=True)
-                        cells = [hw - 1 - c for c, _ in pairs]
+                        last = hw - 1
+                        cells = [last - c for c, _ in pairs]
                     else:
                         pairs.sort()
                         cells = [c for c, _ in pairs]
                     units = [u for _, u in pairs]
-                if s.mask_at is None:
+                shown = s.mask_at
+                if shown is None:
                     whole.append(s.row)
+                    old = same = {}
                 else:
-                    clear += s.mask_at
+                    old = shown[1]
+                    same = old if shown[0] == gen else {}  # pattern ids of another generation mean nothing now
                 cache = s.cache
                 if cache.get(None) != gen:
                     cache.clear()
@@ -435,19 +443,32 @@ class GridnetRepresentation(BaseRepresentation):
                     rb = s.row * hw
                     at = [rb + c for c in cells]
                     s.idle = (units, at)
-                    s.mask_at = at
-                    cell_rows += at
-                    patterns += self.mask_patterns(gs, seat, units, cache)
+                    new = dict(zip(at, self.mask_patterns(gs, seat, units, cache)))
+                    s.mask_at = (gen, new)
+                    if old:
+                        clear += [c for c in old if c not in new]
+                    get = same.get
+                    sets += [cp for cp in new.items() if get(cp[0]) != cp[1]]
                 else:
                     s.idle = None
-                    s.mask_at = []
+                    s.mask_at = (gen, {})
+                    clear += old
         cells2d = masks.reshape(-1, CELL_MASK)
         if whole:
             masks[whole] = False
         if clear:
-            cells2d[clear] = False
-        if cell_rows:
-            cells2d[cell_rows] = self._patterns[patterns]
+            if len(clear) <= _FEW:
+                for c in clear:
+                    cells2d[c] = False
+            else:
+                cells2d[clear] = False
+        if sets:
+            table = self._patterns  # (read after mask_patterns, which may grow it)
+            if len(sets) <= _FEW:
+                for c, i in sets:
+                    cells2d[c] = table[i]
+            else:
+                cells2d[[c for c, _ in sets]] = table[[i for _, i in sets]]
 
     def read_actions(self, actions: np.ndarray, seats: list) -> list:
         """Per seat row, the 7 entries of each idle unit's cell, in one fancy index over all rows."""
@@ -467,7 +488,7 @@ class GridnetRepresentation(BaseRepresentation):
                 ci += idle[1]
         if not ci:
             return [[] for _ in seats]
-        flat = actions.reshape(-1, 7)[ci].tolist()
+        flat = actions.reshape(-1, 7).take(ci, axis=0).tolist()
         return [[] if sp is None else flat[sp[0] : sp[1]] for sp in spans]
 
     def read_action(self, action, seat) -> list | None:
@@ -479,7 +500,7 @@ class GridnetRepresentation(BaseRepresentation):
         if seat is None or seat.idle is None:
             return []
         rb = seat.row * self.n_cells
-        return acts[[c - rb for c in seat.idle[1]]].tolist()
+        return acts.take([c - rb for c in seat.idle[1]], axis=0).tolist()
 
     def decode_prepared(self, gs: GameState, player: int, prepared, seat) -> tuple[list[tuple[int, UnitAction]], int]:
         """:meth:`decode_units` of the seat row's idle units; one-cycle waits are left out (counted the same)."""

@@ -19,7 +19,8 @@ What a write costs is proportional to what changed:
   (:meth:`~beclone.env.representations.BaseRepresentation.write_masks`):
   GridNet's live only in the cells of idle units, each cell's 78 entries one
   row of a table of patterns met so far, remembered per unit with what they
-  were read from; the cells set last time are cleared, the new ones copied in.
+  were read from; of the cells set last time those no longer set are cleared,
+  and the cells whose pattern changed are copied in.
   GridNet also keeps each row's idle units and their cells in ``SeatRow.idle``,
   so that the next step reads the actions of those cells only
   (``read_actions``/``decode_prepared``).
@@ -41,8 +42,8 @@ class SeatRow:
     """One row of a runner: the seat it shows, and what the incremental writers remember of it.
 
     ``shown`` is the unit table the observation row shows (None: unknown);
-    ``mask_at`` the mask cells a representation set last time (None:
-    unknown); ``idle`` what the representation kept for decoding the next
+    ``mask_at`` what a representation remembers of the mask cells it set
+    last time (None: unknown); ``idle`` what the representation kept for decoding the next
     action (GridNet: the idle units and their cells); ``cache`` the
     representation's per-game memo (emptied with every new game).
     """
