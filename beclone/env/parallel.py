@@ -215,6 +215,7 @@ class MicroRTSParallelEnv(ParallelEnv):
             self._seat_rows[s.seat] = s
             live.append(s)
         self._live = live
+        self._agent_rows = [(a, self._seat[a], self._seat_rows[self._seat[a]]) for a in self.possible_agents]
         self._rows = Rows(rep, live)
         self.match: Match | None = None
         self._base_seed: int | None = None
@@ -312,13 +313,14 @@ class MicroRTSParallelEnv(ParallelEnv):
         rep = self.representation
         bad = [0, 0]
         orders: list = [None, None]
-        for agent in self.possible_agents:
-            seat = self._seat[agent]
-            act = actions.get(agent) if isinstance(actions, dict) else None
+        get = actions.get if isinstance(actions, dict) else None
+        for agent, seat, rec in self._agent_rows:
+            act = get(agent) if get is not None else None
             if act is None:
                 continue
-            rec = self._seat_rows[seat]
             prepared = rep.read_action(act, rec)
+            if prepared is not None and not len(prepared) and rec.idle is None:
+                continue  # no idle unit: nothing to decode, nothing dropped
 
             def learner(seat: int, rec=rec, prepared=prepared) -> list:
                 cmds, b = rep.decode_prepared(gs, seat, prepared, rec)
@@ -333,11 +335,16 @@ class MicroRTSParallelEnv(ParallelEnv):
         over = m.finished
         fault = m.fault
         truncated = ended and not over and fault is None
+        term = bool(ended and not truncated)
+        trunc = bool(truncated)
+        fault_text = None if fault is None else f"player {fault.player} {fault.reason}: {fault.message}"
         obs, rewards, terms, truncs, infos = {}, {}, {}, {}, {}
         mine: tuple[list, list] = ([], [])
         for ev in events:
             if 0 <= ev[1] <= 1:
                 mine[ev[1]].append(ev)
+        reports = m.reports
+        cycle = gs.time
         for agent in self.agents:
             seat = self._seat[agent]
             if mine[seat] or over:
@@ -346,17 +353,17 @@ class MicroRTSParallelEnv(ParallelEnv):
             else:  # nothing happened to this player: every component is 0
                 comp = np.zeros(R.N_COMPONENTS, dtype=np.float32)
                 reward = self._zero_reward
-            report = m.reports[seat]
+            report = reports[seat]
             rewards[agent] = reward
-            terms[agent] = bool(ended and not truncated)
-            truncs[agent] = bool(truncated)
+            terms[agent] = term
+            truncs[agent] = trunc
             info = {
                 "reward_components": comp,
                 "invalid": int(bad[seat] + (report.invalid if report is not None else 0)),
-                "cycle": gs.time,
+                "cycle": cycle,
             }
-            if fault is not None:
-                info["fault"] = f"player {fault.player} {fault.reason}: {fault.message}"
+            if fault_text is not None:
+                info["fault"] = fault_text
             infos[agent] = info
             obs[agent] = self._observe(agent)
         if ended:
