@@ -159,11 +159,15 @@ def run_parallel(name: str, rep: str, steps: int, seed: int, profile: bool, layo
     state = {"episodes": 0}
     state["obs"], _ = env.reset(seed=seed)
 
+    agents = list(enumerate(env.possible_agents))
+    masks = np.zeros((len(agents), int(np.sum(nvec))), dtype=np.int8)  # the agents' masks, stacked
+
     def sample():
         obs = state["obs"]
-        masks = np.stack([_flat(obs[a]["action_mask"]) for a in env.possible_agents])
+        for i, a in agents:
+            masks[i] = _flat(obs[a]["action_mask"])
         acts = sample_masked(rng, masks, nvec)
-        return {a: acts[i] for i, a in enumerate(env.possible_agents)}
+        return {a: acts[i] for i, a in agents}
 
     def step(a):
         obs, rewards, terms, truncs, infos = env.step(a)

@@ -97,15 +97,21 @@ def _nearest_resource(piles: list[tuple[int, int]], x: int, y: int) -> int:
 
 def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | None = None) -> np.ndarray:
     """The component vector of ``player`` for one step's events (read after the step's cycle)."""
-    r = np.zeros(N_COMPONENTS, dtype=np.float32) if out is None else out
-    if out is not None:
-        r.fill(0)
+    # summed in Python (small integers, exact either way), written into the array once
+    r = [0.0] * N_COMPONENTS
     if gs.gameover():
         w = gs.winner()
         if w >= 0:
             r[0] = 1.0 if w == player else -1.0
-    if not events:
-        return r
+    if events:
+        _add_events(r, events, player, gs)
+    if out is None:
+        return np.array(r, dtype=np.float32)
+    out[:] = r
+    return out
+
+
+def _add_events(r: list[float], events: list, player: int, gs: GameState) -> None:
     piles = None  # the resource piles' cells, read once when first needed
     for ev in events:
         if ev[1] != player:
@@ -150,4 +156,3 @@ def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | N
             r[9] += 1
         elif kind == "return":
             r[7] += ev[3]
-    return r
