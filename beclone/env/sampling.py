@@ -38,7 +38,8 @@ def _block_layout(nvec: np.ndarray) -> tuple[int, int, int, np.ndarray, np.uint6
 
     The gather table, ``(period, largest component)``, holds for each
     component the columns of its entries within a block, padded with the
-    index of an extra always-zero column. The last item, when the first
+    component's first column again (``argmax`` takes the first of equal
+    values, so the padding is never picked over the entry it repeats). The last item, when the first
     component has at most 8 entries and a block at least 8, is the 8-byte
     word that keeps the first component's bytes of a block's first 8.
     """
@@ -55,9 +56,10 @@ def _block_layout(nvec: np.ndarray) -> tuple[int, int, int, np.ndarray, np.uint6
                 break
         block = [int(n) for n in nvec[:period]]
         width = sum(block)
-        gather = np.full((period, max(block)), width, dtype=np.intp)
+        gather = np.zeros((period, max(block)), dtype=np.intp)
         start = 0
         for k, n in enumerate(block):
+            gather[k, :] = start
             gather[k, :n] = np.arange(start, start + n)
             start += n
         keep = None
@@ -92,7 +94,7 @@ def sample_masked(rng: np.random.Generator, masks: np.ndarray, nvec: np.ndarray)
             for k in range(1, int(nvec[0])):
                 first |= m[:, k]
             active = first.nonzero()[0]
-        sub = m[active]
+        sub = m.take(active, axis=0)
     else:
         active = None
         sub = m
@@ -100,11 +102,10 @@ def sample_masked(rng: np.random.Generator, masks: np.ndarray, nvec: np.ndarray)
     if active is not None and k == 0:
         return np.zeros((rows, len(nvec)), dtype=np.int64)
     if k:
-        drawn = rng.random(sub.shape)
-        drawn += 1.0  # every allowed entry's draw is then positive, every other one 0
-        noise = np.zeros((k, width + 1))
-        np.copyto(noise[:, :width], drawn, where=sub)
-        picks = noise.take(gather, axis=1).argmax(axis=2)
+        # every allowed entry keeps its draw (in [0, 1)), every other one reads -1: the largest allowed draw
+        # wins, and a component that allows nothing picks its first entry, 0
+        drawn = np.where(sub, rng.random(sub.shape), -1.0)
+        picks = drawn.take(gather, axis=1).argmax(axis=2)
     else:
         picks = np.zeros((0, period), dtype=np.int64)
     if active is None:
