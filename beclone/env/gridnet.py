@@ -415,19 +415,23 @@ class GridnetRepresentation(BaseRepresentation):
         for gs, seats, _table, idle in jobs:
             for s in seats:
                 seat = s.seat
+                rb = s.row * hw
                 if idle is None:
                     units = self.idle_units(gs, seat)
-                    cells = self.unit_cells(gs, seat, units)
+                    at = [rb + c for c in self.unit_cells(gs, seat, units)]
                 else:  # (cell, unit) pairs: sorted by the observer's cell order, as idle_units does
                     pairs = idle[seat]
-                    if flipped(seat):
+                    if not pairs:
+                        units = at = None
+                    elif flipped(seat):
                         pairs.sort(reverse=True)
-                        last = hw - 1
-                        cells = [last - c for c, _ in pairs]
+                        top = rb + hw - 1
+                        at = [top - c for c, _ in pairs]
+                        units = [u for _, u in pairs]
                     else:
                         pairs.sort()
-                        cells = [c for c, _ in pairs]
-                    units = [u for _, u in pairs]
+                        at = [rb + c for c, _ in pairs]
+                        units = [u for _, u in pairs]
                 shown = s.mask_at
                 if shown is None:
                     whole.append(s.row)
@@ -440,8 +444,6 @@ class GridnetRepresentation(BaseRepresentation):
                     cache.clear()
                     cache[None] = gen
                 if units:
-                    rb = s.row * hw
-                    at = [rb + c for c in cells]
                     s.idle = (units, at)
                     new = dict(zip(at, self.mask_patterns(gs, seat, units, cache)))
                     s.mask_at = (gen, new)
