@@ -146,6 +146,24 @@ def test_incremental_rows_equal_rows_built_from_scratch(map_name, rep, options):
             assert np.array_equal(masks[row], expect)
 
 
+def test_incremental_masks_stay_exact_when_the_pattern_table_restarts():
+    """Pattern ids are renumbered whenever the table starts afresh: a cell shown under an old id is rewritten."""
+    import functools
+
+    v = VecEnv(MIXED8, num_envs=2, representation="gridnet", opponent=None, max_cycles=150)
+    rep = v.representation
+    rep.forget_mask_patterns = functools.partial(GridnetRepresentation.forget_mask_patterns, rep, 3)
+    rng = np.random.default_rng(3)
+    obs, masks = v.reset(seed=3)
+    generations = rep._generation
+    for _ in range(200):
+        obs, masks, *_ = v.step(sample_masked(rng, masks, v.action_nvec))
+        for row in range(v.num_rows):
+            gs = v.game_states()[int(v.env_index[row])]
+            assert np.array_equal(masks[row], gridnet_mask_from_legal_actions(rep, gs, int(v.seats[row])))
+    assert rep._generation > generations + 10
+
+
 def sample_by_blocks(rng, masks, period):
     """The sampler's contract, written block by block: one draw of a block's width per sampled block."""
     rows, size = masks.shape
