@@ -153,7 +153,7 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
     per_row = rep._template.size
     hw = per_row // n_planes
     cells2d = out.reshape(n_total * hw, n_planes)
-    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns = _cell_codes(rep)
+    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns, pattern_rows = _cell_codes(rep)
     ego = rep.egocentric
     pile_seat = rep.pile_self_seat
     whole: list[int] = []
@@ -213,7 +213,7 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
         if patterns is not None:
             if len(writes) <= _FEW:  # one by one: cheaper than a fancy index for a few cells
                 for c, k in writes.items():
-                    cells2d[c] = patterns[k]
+                    cells2d[c] = pattern_rows[k]
             else:
                 cells2d[list(writes)] = patterns[list(writes.values())]
         else:
@@ -229,11 +229,12 @@ _FEW = 16
 
 
 def _cell_codes(rep) -> tuple:
-    """``(offsets, tops, strides, patterns)`` of a representation's five groups, built once per representation.
+    """``(offsets, tops, strides, patterns, rows)`` of a representation's five groups, built once per representation.
 
     ``patterns[k]`` is the planes of one cell whose codes ``(c0..c4)`` give
     ``k = c0*s0 + c1*s1 + c2*s2 + c3*s3 + c4`` (``strides = (s0, s1, s2, s3)``);
     ``None`` when there would be more than :data:`_MAX_PATTERNS` of them.
+    ``rows`` is ``list(patterns)``, its rows as views (cheaper to write from), or None.
     """
     got = rep.__dict__.get("_cell_code_cache")
     if got is not None:
@@ -252,7 +253,7 @@ def _cell_codes(rep) -> tuple:
         codes = np.indices(sizes).reshape(5, -1).T
         patterns = np.zeros((n, n_planes), dtype=np.float32)
         patterns[np.arange(n)[:, None], codes + np.array(offsets)] = 1
-    got = (offsets, tops, (s0, s1, s2, s3), patterns)
+    got = (offsets, tops, (s0, s1, s2, s3), patterns, None if patterns is None else list(patterns))
     rep._cell_code_cache = got
     return got
 

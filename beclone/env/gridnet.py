@@ -158,6 +158,8 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_ids: dict[tuple[int, ...], int] = {}
         self._pattern_of_options: dict[tuple, int] = {}  # (flip, the unit's options) -> its pattern
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
+        self._pattern_rows: list[np.ndarray] = []  # row i of the table, as a view (writing a view is cheaper)
+        self._no_entries = np.zeros(CELL_MASK, dtype=bool)
         self._generation = 0  # bumped whenever the pattern table starts afresh (seat caches then empty)
 
     def describe(self) -> dict:
@@ -270,7 +272,9 @@ class GridnetRepresentation(BaseRepresentation):
                         grown = np.zeros((2 * len(self._patterns), CELL_MASK), dtype=bool)
                         grown[:i] = self._patterns[:i]
                         self._patterns = grown
+                        self._pattern_rows = list(grown[:i])
                     self._patterns[i, list(entries)] = True
+                    self._pattern_rows.append(self._patterns[i])
                 by_options[okey] = i
             if key is not None:
                 cache[u] = (key, i)
@@ -287,6 +291,7 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_ids = {}
         self._pattern_of_options = {}
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
+        self._pattern_rows = []
         return True
 
     @property
@@ -460,15 +465,17 @@ class GridnetRepresentation(BaseRepresentation):
             masks[whole] = False
         if clear:
             if len(clear) <= _FEW:
+                nothing = self._no_entries
                 for c in clear:
-                    cells2d[c] = False
+                    cells2d[c] = nothing
             else:
                 cells2d[clear] = False
         if sets:
             table = self._patterns  # (read after mask_patterns, which may grow it)
             if len(sets) <= _FEW:
+                pattern_rows = self._pattern_rows
                 for c, i in sets:
-                    cells2d[c] = table[i]
+                    cells2d[c] = pattern_rows[i]
             else:
                 cells2d[[c for c, _ in sets]] = table[[i for _, i in sets]]
 
