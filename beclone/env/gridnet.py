@@ -249,16 +249,19 @@ class GridnetRepresentation(BaseRepresentation):
         ids = self._pattern_ids
         by_options = self._pattern_of_options
         got = []
-        keys = gs.options_keys(units) if cache is not None else None
-        for j, u in enumerate(units):
-            key = None
-            if keys is not None:
-                key = keys[j]
-                if key is not None:
-                    hit = cache.get(u)
-                    if hit is not None and hit[0] == key:
-                        got.append(hit[1])
-                        continue
+        add = got.append
+        if cache is None:
+            keys = [None] * len(units)
+            get = None
+        else:
+            keys = gs.options_keys(units)
+            get = cache.get
+        for u, key in zip(units, keys):
+            if key is not None:
+                hit = get(u)
+                if hit is not None and hit[0] == key:
+                    add(hit[1])
+                    continue
             o = gs.unit_options(u)
             # equal options give equal entries: the options (produced types by id) name the pattern
             okey = (flip, *o[:3], tuple([pt.id for pt in o.produces]) if o.produces else (), o.moves, o.open)
@@ -278,7 +281,7 @@ class GridnetRepresentation(BaseRepresentation):
                 by_options[okey] = i
             if key is not None:
                 cache[u] = (key, i)
-            got.append(i)
+            add(i)
         return got
 
     def forget_mask_patterns(self, limit: int = 1 << 16) -> bool:
