@@ -512,7 +512,10 @@ class GridnetRepresentation(BaseRepresentation):
         if seat is None or seat.idle is None:
             return []
         rb = seat.row * self.n_cells
-        return acts.take([c - rb for c in seat.idle[1]], axis=0).tolist()
+        cells = seat.idle[1]
+        if len(cells) <= 3:  # row by row: cheaper than one take for a few cells
+            return [acts[c - rb].tolist() for c in cells]
+        return acts.take([c - rb for c in cells], axis=0).tolist()
 
     def decode_prepared(self, gs: GameState, player: int, prepared, seat) -> tuple[list[tuple[int, UnitAction]], int]:
         """:meth:`decode_units` of the seat row's idle units; one-cycle waits are left out (counted the same)."""
