@@ -349,6 +349,14 @@ class GridnetRepresentation(BaseRepresentation):
         A wait of at most one cycle reserves nothing and ends in the cycle it was issued for, so with
         ``noop_duration <= 1`` a runner that only reads the state after the cycle may skip issuing it.
         """
+        if skip_waits:
+            for a in rows:
+                if a[0] != NONE:
+                    break
+            else:  # waits only: no cell, no cost; each is dropped alone if some player's reserved money is short
+                money = gs.res
+                short = any(m > 0 and m > money[i] for i, m in enumerate(gs.reserved_money_by_player()))
+                return [], len(rows) if short else 0
         w = gs.width
         flip = self._flipped(player)
         utt = gs.utt

@@ -181,3 +181,35 @@ def test_factory_and_describe():
     assert small.encode(gs, 0, 7, UnitAction(ATTACK, -1, 3, 3)).reshape(16, 7)[1].tolist() == [5, 0, 0, 0, 0, 0, 47]
     assert small.encode(gs, 0, 7, move(UP)).reshape(16, 7)[1].tolist() == [1, 0, 0, 0, 0, 0, 0]
     assert small.encode(gs, 0, 7, UnitAction(ATTACK, -1, 3, 3 + 4)) is None
+
+
+def test_waits_only_decode_as_the_general_path_short_money_included():
+    """Rows of waits alone take a shortcut; it drops and keeps exactly what the cell-by-cell path does."""
+    units = (
+        _unit(1, "Base", 0, 0, 0, hp=10)
+        + _unit(2, "Base", 0, 3, 3, hp=10)
+        + _unit(3, "Base", 1, 4, 0, hp=10)
+        + _unit(4, "Worker", 1, 4, 4)
+    )
+    rep = GridnetRepresentation(5, 5)
+    seen_short = 0
+    for money in (0, 1, 2, 5):
+        gs = _map(units, money=money)
+        gs.issue(0, [(1, produce(DOWN, "Worker"))])
+        short = _map(units, money=money)
+        short.issue(0, [(1, produce(DOWN, "Worker"))])
+        short.res = [0, money]  # less money than the pending production reserves: every command is dropped
+        states = [gs, short] + random_states("8x8/basesWorkersBarracks8x8.xml", 6, seed=3, money=money)
+        for g in states:
+            r = rep if g.width == 5 else GridnetRepresentation(g.width, g.height)
+            for p in (0, 1):
+                own = r.idle_units(g, p)
+                if not own:
+                    continue
+                rows = [[NONE, 0, 0, 0, 0, 0, 0] for _ in own]
+                fast = r.decode_units(g, p, own, rows, skip_waits=True)
+                cmds, dropped = r.decode_units(g, p, own, rows, skip_waits=False)
+                assert fast == ([], dropped)
+                assert len(cmds) + dropped == len(own)
+                seen_short += dropped > 0
+    assert seen_short > 0
