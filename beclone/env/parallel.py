@@ -347,8 +347,9 @@ class MicroRTSParallelEnv(ParallelEnv):
         cycle = gs.time
         for agent in self.agents:
             seat = self._seat[agent]
-            if mine[seat] or over:
-                comp = R.compute(mine[seat], seat, gs)
+            values = R.components(mine[seat], seat, gs) if mine[seat] or over else None
+            if values is not None and any(values):
+                comp = np.array(values, dtype=np.float32)
                 reward = float(comp @ self.weights)
             else:  # nothing happened to this player: every component is 0
                 comp = np.zeros(R.N_COMPONENTS, dtype=np.float32)

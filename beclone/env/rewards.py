@@ -97,7 +97,15 @@ def _nearest_resource(piles: list[tuple[int, int]], x: int, y: int) -> int:
 
 def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | None = None) -> np.ndarray:
     """The component vector of ``player`` for one step's events (read after the step's cycle)."""
-    # summed in Python (small integers, exact either way), written into the array once
+    r = components(events, player, gs)
+    if out is None:
+        return np.array(r, dtype=np.float32)
+    out[:] = r
+    return out
+
+
+def components(events: list | None, player: int, gs: GameState) -> list[float]:
+    """:func:`compute` as a list of floats (summed in Python: small integers, exact either way)."""
     r = [0.0] * N_COMPONENTS
     if gs.gameover():
         w = gs.winner()
@@ -105,10 +113,7 @@ def compute(events: list | None, player: int, gs: GameState, out: np.ndarray | N
             r[0] = 1.0 if w == player else -1.0
     if events:
         _add_events(r, events, player, gs)
-    if out is None:
-        return np.array(r, dtype=np.float32)
-    out[:] = r
-    return out
+    return r
 
 
 def _add_events(r: list[float], events: list, player: int, gs: GameState) -> None:
