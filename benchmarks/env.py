@@ -39,7 +39,7 @@ Usage::
 
     python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only parallel-16 ...] [--repr gridnet global]
                               [--repeat 1] [--profile] [--gym-microrts-python PATH] [--gm-env plain shared]
-                              [--mask-layout flat|tuple]
+                              [--mask-layout flat|tuple] [--ss-cpus N]
 
 ``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
 shared machine; ``--repeat N`` plays N rounds per workload, each round one
@@ -183,14 +183,36 @@ def run_parallel(name: str, rep: str, steps: int, seed: int, profile: bool, layo
     return _figures(name, rep, len(env.possible_agents), games, steps, wall, cpu, env_time, episodes, text)
 
 
-def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, layout: str | None) -> dict:
-    """8 self-play games on 16x16 through SuperSuit's vector constructors, as the README's recipe builds them."""
+def _proc_cpu(pids: list[int]) -> float:
+    """CPU seconds (user + system) the processes ``pids`` have used so far (0 where /proc cannot say)."""
+    total = 0.0
+    for pid in pids:
+        try:
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        total += (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    return total
+
+
+def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, layout: str | None, cpus: int = 0) -> dict:
+    """8 self-play games on 16x16 through SuperSuit's vector constructors, as the README's recipe builds them.
+
+    ``cpus`` 0 or 1: ``pettingzoo_env_to_vec_env_v1`` then ``concat_vec_envs_v1(num_cpus=0)``; more:
+    :func:`beclone.env.supersuit_vec_env` with ``num_cpus=cpus`` (SuperSuit's ``ProcConcatVec``, its
+    seeds made distinct), the worker processes' CPU time counted in ``rows/cpu-s``.
+    """
     import supersuit as ss
 
     _, map_name, games, _ = CONFIGS[name]
     kw = {} if layout is None else {"mask_layout": layout}
-    venv = ss.pettingzoo_env_to_vec_env_v1(benv.parallel_env(map=map_name, representation=rep, max_cycles=2000, **kw))
-    venv = ss.concat_vec_envs_v1(venv, games, num_cpus=0, base_class="gymnasium")
+    if cpus > 1:
+        venv = benv.supersuit_vec_env(games, num_cpus=cpus, map=map_name, representation=rep, max_cycles=2000, **kw)
+    else:
+        venv = ss.pettingzoo_env_to_vec_env_v1(
+            benv.parallel_env(map=map_name, representation=rep, max_cycles=2000, **kw)
+        )
+        venv = ss.concat_vec_envs_v1(venv, games, num_cpus=0, base_class="gymnasium")
     nvec = venv.action_space.nvec
     rng = np.random.default_rng(seed)
     state = {}
@@ -207,9 +229,13 @@ def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, lay
 
     for _ in range(10):  # warm-up
         step(sample())
+    workers = [p.pid for p in getattr(venv, "procs", [])]
+    worker_cpu = _proc_cpu(workers)
     wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
+    cpu += _proc_cpu(workers) - worker_cpu
     venv.close()
-    return _figures(name, rep, venv.num_envs, games, steps, wall, cpu, env_time, episodes, text)
+    label = name if cpus <= 1 else f"{name} num_cpus={cpus}"
+    return _figures(label, rep, venv.num_envs, games, steps, wall, cpu, env_time, episodes, text)
 
 
 def _figures(name, rep, rows, games, steps, wall, cpu, env_time, episodes, text) -> dict:
@@ -267,6 +293,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--mask-layout", choices=["flat", "tuple"], default=None, help="parallel_env's mask_layout")
+    ap.add_argument(
+        "--ss-cpus",
+        type=int,
+        default=0,
+        help="supersuit-8: SuperSuit's num_cpus (0: concat_vec_envs_v1 in this process; N > 1: supersuit_vec_env's N "
+        "worker processes)",
+    )
     ap.add_argument("--gym-microrts-python", default="", help="a Python with gym-microrts 0.6.0, for its columns")
     args = ap.parse_args(argv)
     print(
@@ -294,7 +327,9 @@ def main(argv: list[str] | None = None) -> int:
                     runs[rep].append(run_parallel(name, rep, args.steps, args.seed, args.profile, args.mask_layout))
                 else:
                     steps = max(1, args.steps // 4)
-                    runs[rep].append(run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout))
+                    runs[rep].append(
+                        run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout, args.ss_cpus)
+                    )
         ref = max(refs, key=lambda x: x["rows/s"]) if refs else None
         for rep in args.repr:
             r = max(runs[rep], key=lambda x: x["rows/s"])

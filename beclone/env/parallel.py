@@ -96,6 +96,7 @@ from beclone.env.gridnet import GridnetRepresentation
 from beclone.env.representations import make_representation
 from beclone.env.rows import Rows, SeatRow
 from beclone.env.sampling import MaskedMultiDiscrete, _block_layout
+from beclone.env.spaces import ObservationDict
 from beclone.match import Match
 from beclone.policy import PolicyLike
 
@@ -232,9 +233,8 @@ class MicroRTSParallelEnv(ParallelEnv):
             mask = spaces.Box(0, 1, (rep.mask_size,), np.int8)
         else:
             mask = spaces.Tuple(tuple(spaces.Box(0, 1, (int(n),), np.int8) for n in rep.action_nvec))
-        return spaces.Dict(
-            {"observation": spaces.Box(0.0, 1.0, rep.observation_shape, np.float32), "action_mask": mask}
-        )
+        # a gymnasium Dict whose batching (SuperSuit, gymnasium's vector utilities) skips the generic dispatch
+        return ObservationDict(spaces.Box(0.0, 1.0, rep.observation_shape, np.float32), mask)
 
     @functools.cache  # noqa: B019
     def action_space(self, agent: str) -> MaskedMultiDiscrete:

@@ -35,6 +35,7 @@ env (CleanRL's PettingZoo scripts, for instance) our own runner instead.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -43,29 +44,133 @@ from beclone.env.vector import VecEnv
 
 
 def supersuit_vec_env(num_envs: int = 8, *, num_cpus: int = 0, base_class: str = "gymnasium", **env_options: Any):
-    """``num_envs`` copies of :func:`beclone.env.parallel_env` through SuperSuit's vector constructors.
+    """``num_envs`` copies of :func:`beclone.env.parallel_env` in SuperSuit's vector envs, copy ``j`` seeded ``seed + j``.
 
-    ``pettingzoo_env_to_vec_env_v1`` then ``concat_vec_envs_v1`` (see the
-    module docstring); the returned object also carries ``seats`` and
+    ``num_cpus`` 0 or 1: ``pettingzoo_env_to_vec_env_v1`` then
+    ``concat_vec_envs_v1`` (SuperSuit's ``ConcatVecEnv``), as the module
+    docstring's recipe. ``num_cpus > 1``: the copies split into ``num_cpus``
+    worker processes as ``concat_vec_envs_v1`` splits them (SuperSuit's
+    ``ProcConcatVec`` running its ``ConcatVecEnv`` in each), through
+    :class:`SeededProcConcatVec`, which seeds copy ``j`` with ``seed + j``
+    whatever the process, so every ``num_cpus`` plays the same games, rows in
+    the same order. The returned object also carries ``seats`` and
     ``env_index`` arrays saying which seat and copy each row is.
     """
     import supersuit as ss
 
     from beclone.env.parallel import MicroRTSParallelEnv
 
-    if num_cpus > 1:
+    if num_envs < 1:
+        raise ValueError(f"supersuit_vec_env: num_envs must be at least 1, not {num_envs}")
+    if base_class not in ("gymnasium", "stable_baselines", "stable_baselines3"):
         raise ValueError(
-            "supersuit_vec_env: num_cpus > 1 gives copies overlapping seeds in SuperSuit 3.11; use num_cpus=0 "
-            "or beclone.env.vector.VecEnv"
+            f"supersuit_vec_env: base_class must be 'gymnasium', 'stable_baselines' or 'stable_baselines3', "
+            f"not {base_class!r}"
         )
     env = MicroRTSParallelEnv(**env_options)
     agents = list(env.possible_agents)
     venv = ss.pettingzoo_env_to_vec_env_v1(env)
-    venv = ss.concat_vec_envs_v1(venv, num_envs, num_cpus=num_cpus, base_class=base_class)
+    num_cpus = min(int(num_cpus), num_envs)
+    if num_cpus <= 1:
+        venv = ss.concat_vec_envs_v1(venv, num_envs, num_cpus=0, base_class=base_class)
+    else:
+        venv = _process_class().build(venv, num_envs, num_cpus)
+        if base_class == "stable_baselines3":
+            from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
+
+            venv = SB3VecEnvWrapper(venv)
+        elif base_class == "stable_baselines":
+            from supersuit.vector.sb_vector_wrapper import SBVecEnvWrapper
+
+            venv = SBVecEnvWrapper(venv)
     seats = [int(a.rsplit("_", 1)[1]) for a in agents]
     venv.seats = np.array(seats * num_envs, dtype=np.int64)
     venv.env_index = np.repeat(np.arange(num_envs), len(agents))
     return venv
+
+
+@functools.cache
+def _process_class():
+    """:class:`SeededProcConcatVec`, built on first use (SuperSuit is imported only when used)."""
+    from supersuit.vector import ConcatVecEnv, ProcConcatVec
+    from supersuit.vector.constructors import call_wrap
+    from supersuit.vector.multiproc_vec import numpy_deepcopy
+    from supersuit.vector.vector_constructors import vec_env_args
+
+    class SeededProcConcatVec(ProcConcatVec):
+        """SuperSuit's ``ProcConcatVec`` whose copy ``j`` plays the game seeded ``seed + j``, whatever its process.
+
+        SuperSuit 3.11 sends ``seed + i`` to process ``i``, whose
+        ``ConcatVecEnv`` adds its own copy index: process ``i``'s copy ``j``
+        plays ``seed + i + j`` and the processes' games overlap. This one
+        sends each process ``seed`` plus the index of its first copy. Also:
+        ``reset`` returns one info dict per row (SuperSuit's gives each
+        process's compressed list), ``step`` hands out the infos as they came
+        through the pipe (fresh objects, no ``deepcopy``), and actions whose
+        values fit travel to the workers as int8 (SuperSuit pickles them
+        through a pipe every step; the workers widen them to the action
+        space's dtype).
+        """
+
+        @classmethod
+        def build(cls, markov_env, num_envs: int, num_cpus: int) -> SeededProcConcatVec:
+            """``num_envs`` copies of ``markov_env`` (a ``pettingzoo_env_to_vec_env_v1``) split as SuperSuit splits them."""
+            env_fns, obs_space, act_space = vec_env_args(markov_env, num_envs)
+            per = (num_envs + num_cpus - 1) // num_cpus  # concat_vec_envs_v1's split
+            starts = list(range(0, num_envs, per))
+            constrs = [call_wrap(ConcatVecEnv, env_fns[s : s + per]) for s in starts]
+            return cls(constrs, obs_space, act_space, num_envs * markov_env.num_envs, markov_env.metadata, starts)
+
+        def __init__(self, vec_env_constrs, observation_space, action_space, tot_num_envs, metadata, copy_starts):
+            self.copy_starts = list(copy_starts)
+            super().__init__(vec_env_constrs, observation_space, action_space, tot_num_envs, metadata)
+            nvec = getattr(action_space, "nvec", None)
+            self._int8_actions = nvec is not None and int(np.max(nvec)) <= 128
+
+        def _infos(self, compressed: list) -> list[dict]:
+            infos: list[dict] = [{} for _ in range(self.num_envs)]
+            for start, comp in zip(self.idx_starts, compressed):
+                for i, info in comp:
+                    infos[start + i] = info
+            return infos
+
+        def reset(self, seed: int | None = None, options: dict | None = None):
+            for start, pipe in zip(self.copy_starts, self.pipes):
+                pipe.send(("reset", (None if seed is None else int(seed) + start, options)))
+            infos = self._infos(self._receive_info())
+            return numpy_deepcopy(self.observations_buffers), infos
+
+        def step_async(self, actions) -> None:
+            actions = np.asarray(actions)
+            if (
+                self._int8_actions
+                and actions.dtype.kind in "iu"
+                and actions.size
+                and actions.min() >= 0
+                and actions.max() <= 127
+            ):
+                actions = actions.astype(np.int8)
+            for i, pipe in enumerate(self.pipes):
+                start, end = self.idx_starts[i : i + 2]
+                pipe.send(("step", actions[start:end]))
+
+        def step_wait(self):
+            infos = self._infos(self._receive_info())
+            return (
+                numpy_deepcopy(self.observations_buffers),
+                self.shared_rews.np_arr.copy(),
+                self.shared_terms.np_arr.astype(bool),
+                self.shared_truncs.np_arr.astype(bool),
+                infos,
+            )
+
+    return SeededProcConcatVec
+
+
+def __getattr__(name: str):
+    if name == "SeededProcConcatVec":
+        return _process_class()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class SuperSuitStyleVecEnv:

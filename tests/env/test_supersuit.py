@@ -69,8 +69,11 @@ def test_supersuit_helper_runs_episodes_and_keeps_seat_bookkeeping():
 def test_supersuit_against_a_bot_and_refusals():
     v = supersuit_vec_env(2, map=MAP4, opponent="Idle")
     assert v.num_envs == 2 and v.seats.tolist() == [0, 0]
-    with pytest.raises(ValueError, match="num_cpus"):
-        supersuit_vec_env(4, num_cpus=2, map=MAP4)
+    v.close()
+    with pytest.raises(ValueError, match="num_envs"):
+        supersuit_vec_env(0, map=MAP4)
+    with pytest.raises(ValueError, match="base_class"):
+        supersuit_vec_env(2, map=MAP4, base_class="rllib")
     with pytest.raises(ValueError, match="mask_layout"):
         SuperSuitStyleVecEnv(VecEnv(MAP4, num_envs=1), mask_layout="nested")
 
@@ -106,3 +109,71 @@ def test_own_runner_with_supersuits_interface_gives_the_same_games(layout):
             assert np.array_equal(x["reward_components"], y["reward_components"]) and x["invalid"] == y["invalid"]
     assert trunc1.all() and trunc2.all() and not term1.any()
     assert all("episode" in i for i in infos1)
+
+
+def _trace(venv, steps: int) -> np.ndarray:
+    """The observations of every row over ``steps`` steps of no-op actions (the bot's moves make the games)."""
+    obs, _ = venv.reset(seed=3)
+    out = [obs["observation"]]
+    noop = np.zeros((venv.num_envs, len(venv.action_space.nvec)), dtype=np.int64)
+    for _ in range(steps):
+        obs, *_ = venv.step(noop)
+        out.append(obs["observation"])
+    venv.close()
+    return np.stack(out, axis=1)  # (rows, steps + 1, ...)
+
+
+def test_two_worker_processes_play_distinct_reproducible_games_in_the_documented_order():
+    opts = dict(map=MAP8, representation="gridnet", opponent="RandomBiased", max_cycles=100)
+    two = _trace(supersuit_vec_env(8, num_cpus=2, **opts), 25)
+    again = _trace(supersuit_vec_env(8, num_cpus=2, **opts), 25)
+    one = _trace(supersuit_vec_env(8, num_cpus=0, **opts), 25)
+    assert two.shape[0] == 8
+    assert len({two[k].tobytes() for k in range(8)}) == 8  # 8 copies, 8 distinct games
+    assert np.array_equal(two, again)  # the same seed twice: the same games
+    assert np.array_equal(two, one)  # row k is copy k, seeded 3 + k, whatever the number of processes
+    lone = benv.parallel_env(**opts)
+    o, _ = lone.reset(seed=3 + 5)
+    assert np.array_equal(two[5, 0], o["player_0"]["observation"])
+
+
+def test_supersuits_own_split_over_processes_repeats_games():
+    # what supersuit_vec_env mends: process i's copy j plays seed + i + j, so 8 copies on 2 processes play 5 games
+    env = benv.parallel_env(map=MAP8, representation="gridnet", opponent="RandomBiased", max_cycles=100)
+    venv = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 8, num_cpus=2, base_class="gymnasium")
+    trace = _trace(venv, 25)
+    assert len({trace[k].tobytes() for k in range(8)}) == 5
+
+
+def test_worker_processes_give_per_row_infos_and_copies_the_next_step_keeps():
+    v = supersuit_vec_env(3, num_cpus=2, map=MAP4, max_cycles=6)
+    assert v.num_envs == 6 and v.env_index.tolist() == [0, 0, 1, 1, 2, 2]
+    obs, infos = v.reset(seed=0)
+    assert isinstance(infos, list) and len(infos) == 6 and all("reward_components" in i for i in infos)
+    first = obs["observation"].copy()
+    rng = np.random.default_rng(0)
+    ended = 0
+    for _ in range(6):
+        a = sample_masked(rng, obs["action_mask"], v.action_space.nvec)
+        new, r, term, trunc, infos = v.step(a)
+        assert len(infos) == 6 and r.shape == (6,) and term.dtype == bool
+        ended += int((term | trunc).sum())
+        obs = new
+    assert ended == 6  # every copy reached its cycle limit once
+    # the reset observation handed out before is not overwritten by the worker's later writes
+    lone = benv.parallel_env(map=MAP4, max_cycles=6)
+    assert np.array_equal(first[4], lone.reset(seed=2)[0]["player_0"]["observation"])
+    v.close()
+
+
+def test_out_of_range_actions_reach_the_workers_unchanged():
+    # 257 would read 1 (a move) if narrowed to int8; it must stay out of range, as in one process
+    bad = np.full((4, 4 * 4 * 7), 257, dtype=np.int64)
+    invalid = []
+    for cpus in (0, 2):
+        v = supersuit_vec_env(2, num_cpus=cpus, map=MAP4, representation="gridnet", max_cycles=6)
+        v.reset(seed=0)
+        _, _, _, _, infos = v.step(bad)
+        invalid.append([i["invalid"] for i in infos])
+        v.close()
+    assert invalid[0] == invalid[1] and min(invalid[0]) > 0
