@@ -1,6 +1,6 @@
 """SuperSuit glue: the parallel env through SuperSuit's vector constructors, and ``VecEnv`` behind their interface.
 
-The recipe (the README's), on the PettingZoo env as it is::
+The recipe (the README's), in one process, on the PettingZoo env as it is::
 
     import supersuit as ss
     import beclone.env
@@ -11,26 +11,51 @@ The recipe (the README's), on the PettingZoo env as it is::
     obs, infos = venv.reset(seed=0)      # obs["action_mask"]: (16, h*w*78) int8, one row per agent
     actions = beclone.env.sample_masked(rng, obs["action_mask"], venv.action_space.nvec)
 
-Rows are the agents of copy 0, then of copy 1, ...; copy ``j`` plays the
-games seeded ``seed + j``. With the default flat mask, SuperSuit stacks each
-agent's observation and mask as two arrays, which costs next to nothing; the
-tuple layout makes it stack one array per action component (1,792 of them
-per agent on 16x16 with GridNet), which is what made SuperSuit crawl: keep the
-flat layout for vectorising. Known SuperSuit 3.11 pitfalls, and how
-:func:`supersuit_vec_env` meets them:
+and over worker processes (SuperSuit's ``ProcConcatVec``, copies split as
+``concat_vec_envs_v1`` splits them)::
 
+    venv = beclone.env.supersuit_vec_env(8, num_cpus=2, map="16x16/basesWorkers16x16.xml", representation="gridnet")
+
+Rows are the agents of copy 0, then of copy 1, ...; copy ``j`` plays the
+games seeded ``seed + j`` (its first episode; later ones follow
+:func:`beclone.env.common.episode_seed` from there), the same games whatever
+``num_cpus`` :func:`supersuit_vec_env` is given. The env's observation space
+(:class:`beclone.env.spaces.ObservationDict`) batches through gymnasium's
+vector utilities without their generic per-subspace dispatch. With the
+default flat mask, SuperSuit stacks each agent's observation and mask as two
+arrays; the tuple layout makes it stack one array per action component
+(1,792 of them per agent on 16x16 with GridNet), which is what made SuperSuit
+crawl: keep the flat layout for vectorising. Known SuperSuit 3.11 pitfalls,
+and how :func:`supersuit_vec_env` meets them:
+
+* with ``num_cpus > 1``, ``concat_vec_envs_v1`` gives process ``i``'s copy
+  ``j`` the seed ``seed + i + j``: 8 copies on 2 processes play 5 distinct
+  games. A copy cannot tell from what SuperSuit hands it which one it is
+  (process 0's copy 1 and process 1's copy 0 get the same seed, options and
+  pickled env), so the env cannot mend it: :func:`supersuit_vec_env` builds
+  the same ``ProcConcatVec`` through :class:`SeededProcConcatVec`, which
+  sends each process ``seed`` plus the index of its first copy;
+* with ``num_cpus > 1``, SuperSuit's ``reset`` returns one compressed list
+  of ``(row, info)`` pairs per process instead of one info per row, and its
+  ``step`` deep-copies every info dict it has just unpickled:
+  :class:`SeededProcConcatVec` returns one dict per row and skips the copy;
+* with ``num_cpus > 1``, the actions go to the workers pickled through a
+  pipe each step: :class:`SeededProcConcatVec` sends them as int8 when every
+  value fits (the workers widen them again), other values unchanged;
+* each worker process costs a fork (or, under the ``spawn`` and
+  ``forkserver`` start methods, a fresh interpreter) and a copy of the env;
+  the two sides then hand each step to each other through pipes, so on a
+  machine whose cores are busy with other work the processes wait on the
+  scheduler and one process (``num_cpus=0``) is faster;
 * ``infos`` is a list of per-row dicts, not gymnasium's dict of arrays
   (``gymnasium.wrappers.vector.RecordEpisodeStatistics`` refuses it);
-* with ``num_cpus > 1`` the copies' seeds overlap (process ``i`` gives its
-  copies ``seed + i + j``), so identical games appear: the helper refuses
-  ``num_cpus > 1``; :class:`beclone.env.vector.VecEnv` seeds each game itself
-  and is faster in one process;
 * ``black_death_v3`` fails on Dict observations; it is not needed here,
   because both agents of a game always end in the same step;
 * nothing in SuperSuit applies the masks: the policy must.
 
 :class:`SuperSuitStyleVecEnv` gives code written against SuperSuit's vector
-env (CleanRL's PettingZoo scripts, for instance) our own runner instead.
+env (CleanRL's PettingZoo scripts, for instance) our own runner instead
+(:class:`beclone.env.vector.VecEnv`, which seeds each game itself).
 """
 
 from __future__ import annotations
