@@ -19,6 +19,7 @@ same treatment for ``concatenate`` (SuperSuit stacks each copy's actions).
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
@@ -33,6 +34,8 @@ _dict_concatenate = concatenate.dispatch(spaces.Dict)
 _dict_empty = create_empty_array.dispatch(spaces.Dict)
 _dict_write = write_to_shared_memory.dispatch(spaces.Dict)
 _base_concatenate = concatenate.dispatch(spaces.MultiDiscrete)
+#: shared-memory array -> its numpy view (the entry goes with the array)
+_shared_views: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 class ObservationDict(spaces.Dict):
@@ -96,7 +99,10 @@ def _write_to_shared_memory(
         value = np.asarray(values[key], dtype=dtype)
         if value.shape != shape:
             raise ValueError(f"write_to_shared_memory: {key} has shape {value.shape}, expected {shape}")
-        destination = np.frombuffer(shared_memory[key].get_obj(), dtype=dtype)
+        memory = shared_memory[key]
+        destination = _shared_views.get(memory)
+        if destination is None:  # (np.frombuffer on a ctypes array costs more than the row's copy)
+            destination = _shared_views[memory] = np.frombuffer(memory.get_obj(), dtype=dtype)
         destination[index * size : (index + 1) * size] = value.reshape(-1)
 
 
