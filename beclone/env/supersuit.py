@@ -149,8 +149,6 @@ def _process_class():
         def __init__(self, vec_env_constrs, observation_space, action_space, tot_num_envs, metadata, copy_starts):
             self.copy_starts = list(copy_starts)
             super().__init__(vec_env_constrs, observation_space, action_space, tot_num_envs, metadata)
-            nvec = getattr(action_space, "nvec", None)
-            self._int8_actions = nvec is not None and int(np.max(nvec)) <= 128
 
         def _infos(self, compressed: list) -> list[dict]:
             infos: list[dict] = [{} for _ in range(self.num_envs)]
@@ -166,18 +164,15 @@ def _process_class():
             return numpy_deepcopy(self.observations_buffers), infos
 
         def step_async(self, actions) -> None:
-            actions = np.asarray(actions)
-            if (
-                self._int8_actions
-                and actions.dtype.kind in "iu"
-                and actions.size
-                and actions.min() >= 0
-                and actions.max() <= 127
-            ):
-                actions = actions.astype(np.int8)
+            arr = np.asarray(actions)
+            if arr.ndim == 0 or arr.dtype.kind not in "iu":
+                super().step_async(actions)
+                return
+            if arr.size and arr.dtype != np.int8 and arr.min() >= -128 and arr.max() <= 127:
+                arr = arr.astype(np.int8)  # lossless: the workers widen it to the action space's dtype
             for i, pipe in enumerate(self.pipes):
                 start, end = self.idx_starts[i : i + 2]
-                pipe.send(("step", actions[start:end]))
+                pipe.send(("step", arr[start:end]))
 
         def step_wait(self):
             infos = self._infos(self._receive_info())
