@@ -206,6 +206,7 @@ def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, lay
 
     _, map_name, games, _ = CONFIGS[name]
     kw = {} if layout is None else {"mask_layout": layout}
+    started = time.perf_counter()
     if cpus > 1:
         venv = benv.supersuit_vec_env(games, num_cpus=cpus, map=map_name, representation=rep, max_cycles=2000, **kw)
     else:
@@ -217,6 +218,8 @@ def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, lay
     rng = np.random.default_rng(seed)
     state = {}
     state["obs"], _ = venv.reset(seed=seed)
+    label = name if cpus <= 1 else f"{name} num_cpus={cpus}"
+    print(f"# {label}: built and reset in {time.perf_counter() - started:.3f} s", flush=True)
 
     def sample():
         m = state["obs"]["action_mask"]
@@ -234,7 +237,6 @@ def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, lay
     wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
     cpu += _proc_cpu(workers) - worker_cpu
     venv.close()
-    label = name if cpus <= 1 else f"{name} num_cpus={cpus}"
     return _figures(label, rep, venv.num_envs, games, steps, wall, cpu, env_time, episodes, text)
 
 
