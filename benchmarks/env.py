@@ -233,9 +233,16 @@ def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, lay
     for _ in range(10):  # warm-up
         step(sample())
     workers = [p.pid for p in getattr(venv, "procs", [])]
-    worker_cpu = _proc_cpu(workers)
+    worker_cpu = [_proc_cpu([w]) for w in workers]
     wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
-    cpu += _proc_cpu(workers) - worker_cpu
+    if workers:
+        used = [_proc_cpu([w]) - c for w, c in zip(workers, worker_cpu)]
+        print(
+            f"# {label}: CPU ms per step: main {1e3 * cpu / steps:.2f}, workers "
+            + ", ".join(f"{1e3 * u / steps:.2f}" for u in used),
+            flush=True,
+        )
+        cpu += sum(used)
     venv.close()
     return _figures(label, rep, venv.num_envs, games, steps, wall, cpu, env_time, episodes, text)
 
