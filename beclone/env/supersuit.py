@@ -44,9 +44,11 @@ and how :func:`supersuit_vec_env` meets them:
   value fits (the workers widen them again), other values unchanged;
 * each worker process costs a fork (or, under the ``spawn`` and
   ``forkserver`` start methods, a fresh interpreter) and a copy of the env;
-  the two sides then hand each step to each other through pipes, so on a
-  machine whose cores are busy with other work the processes wait on the
-  scheduler and one process (``num_cpus=0``) is faster;
+  the two sides then hand each step to each other through pipes, which
+  costs CPU of its own: on two cores the main process's share of a step
+  plus one worker's is about the whole single-process step, and on cores
+  busy with other work the processes also wait on the scheduler; there one
+  process (``num_cpus=0``) is as fast or faster;
 * ``infos`` is a list of per-row dicts, not gymnasium's dict of arrays
   (``gymnasium.wrappers.vector.RecordEpisodeStatistics`` refuses it);
 * ``black_death_v3`` fails on Dict observations; it is not needed here,
