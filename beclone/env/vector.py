@@ -59,7 +59,9 @@ first episode and derives later episodes' seeds from ``(seed, i, episode)``
 (:func:`beclone.env.common.episode_seed`); each player's view is seeded from
 the game seed by :func:`beclone.match.player_seed`, as in ``beclone play``,
 so a run is reproducible from its seed and a bot plays the same game here as
-there. A bot that crashes (or returns garbage) ends its game as a fault, as
+there. ``first_env=k`` seeds game ``i`` as game ``k + i`` (a worker process
+of :mod:`beclone.env.workers` runs games ``k, k+1, ...`` of a larger batch;
+rows, ``env_index`` and the records' ``row`` and ``env`` stay its own). A bot that crashes (or returns garbage) ends its game as a fault, as
 in a tournament: the episode record then has a ``fault`` entry.
 """
 
@@ -131,6 +133,7 @@ class VecEnv:
         partial: bool = False,
         seed: int = 0,
         learner_seat: int = 0,
+        first_env: int = 0,
     ):
         if num_envs < 1:
             raise ValueError(f"VecEnv: num_envs must be at least 1, not {num_envs}")
@@ -157,6 +160,7 @@ class VecEnv:
         self.partial = bool(partial)
         self.self_play = opponent is None
         self.learner_seat = learner_seat
+        self.first_env = int(first_env)  # seeds: game i is game first_env + i of a larger batch
         options = dict(repr_options or {})
         if isinstance(representation, (str, type)):
             options.setdefault("partial", self.partial)
@@ -256,7 +260,7 @@ class VecEnv:
             g.next_controllers = ctl
 
     def _new_game(self, g: _Game) -> None:
-        g.seed = episode_seed(self._seed, g.index, g.episode)
+        g.seed = episode_seed(self._seed, self.first_env + g.index, g.episode)
         if g.next_controllers is not None:
             g.controllers = g.next_controllers
             g.next_controllers = None
@@ -281,6 +285,39 @@ class VecEnv:
         g.invalid = [0, 0]
         g.first_harvest = [-1, -1]
         g.first_return = [-1, -1]
+
+    def _use_buffers(self, buffers: dict[str, np.ndarray]) -> None:
+        """Write the step's outputs into these arrays (same shapes and dtypes) instead of the runner's own.
+
+        Keys: ``obs``, ``masks``, ``rewards``, ``dones``, ``truncated``,
+        ``reward_components``, ``invalid``, ``learning``; called before
+        :meth:`reset` (:mod:`beclone.env.workers` hands each worker its rows
+        of shared memory this way).
+        """
+        own = {
+            "obs": self._rows.obs,
+            "masks": self._rows.masks,
+            "rewards": self._rewards,
+            "dones": self._dones,
+            "truncated": self._trunc,
+            "reward_components": self._comp,
+            "invalid": self._invalid,
+            "learning": self._learning_buf,
+        }
+        for key, buf in buffers.items():
+            if buf.shape != own[key].shape or buf.dtype != own[key].dtype:
+                raise ValueError(
+                    f"VecEnv: buffer {key!r} must be {own[key].dtype} {own[key].shape}, not {buf.dtype} {buf.shape}"
+                )
+        b = buffers
+        self._rows.obs = self._obs = b.get("obs", self._rows.obs)
+        self._rows.masks = self._masks = b.get("masks", self._rows.masks)
+        self._rewards = b.get("rewards", self._rewards)
+        self._dones = b.get("dones", self._dones)
+        self._trunc = b.get("truncated", self._trunc)
+        self._comp = b.get("reward_components", self._comp)
+        self._invalid = b.get("invalid", self._invalid)
+        self._learning_buf = b.get("learning", self._learning_buf)
 
     def _write_rows(self, games: list[_Game]) -> None:
         """The observations and masks of these games' rows (:meth:`beclone.env.rows.Rows.write`)."""

@@ -1,0 +1,470 @@
+"""``VecEnv`` over several worker processes: the same games and rows, spread over CPU cores.
+
+:func:`make_vec_env` takes :class:`~beclone.env.vector.VecEnv`'s arguments
+plus ``workers``: ``workers=1`` (the default) is a plain ``VecEnv`` in this
+process; ``workers=N`` gives a :class:`WorkerVecEnv`, whose N worker
+processes each run a ``VecEnv`` over a contiguous slice of the games (as
+even as can be: 8 games over 3 workers are 3, 3 and 2). It has ``VecEnv``'s
+public face (``reset``, ``step``, ``set_opponent``, ``seats``,
+``env_index``, ``learning``, ``num_envs``, ``num_rows``, ``representation``,
+``action_nvec``, ``weights``, ``close``) and plays exactly the same games:
+game ``i`` keeps its global index for its seeds (``seed + i``, then
+:func:`beclone.env.common.episode_seed`), so obs, masks, rewards, dones,
+infos and episode records equal a single ``VecEnv``'s with the same seed and
+actions (``tests/env/test_workers.py``). Episode records carry the global
+``row`` and ``env``.
+
+It pays only where cores are spare: one step waits for the slowest worker,
+and the learner's own work (sampling, the network) runs in this process
+meanwhile idle workers wait. On a machine whose cores are already busy it is
+slower than one process (pipe round trips, context switches).
+
+How it works: obs, masks, rewards, dones, the arrays of ``infos`` and the
+actions live in one block of shared memory (``multiprocessing.RawArray``);
+each worker's ``VecEnv`` writes its rows of it in place. A step copies the
+actions in, sends every worker one small pipe message and waits for each
+one's reply, the list of episodes that ended. As with ``VecEnv``, the arrays
+returned are the runner's own buffers, rewritten in place by the next step:
+copy what you keep and do not write into them. ``weights`` is shared too:
+changing it in place (or assigning it) reaches every worker at the next step.
+
+Errors: a worker that raises during ``reset``/``step`` or dies closes the
+runner and raises one :class:`WorkerError` here, with the worker's traceback
+as its cause; a bad argument found while the workers build their games
+(an unknown opponent spec, say) is raised here as the worker raised it.
+``close()`` (or leaving a ``with`` block, or the runner being garbage
+collected, or the interpreter exiting) ends every worker.
+``game_states()`` returns copies of the games (pickled across), for reading.
+
+Start method: ``"forkserver"`` by default. Workers are forked from a clean
+server process started from the interpreter, so nothing of this process is
+inherited: not torch's thread pools (a learner imports torch; forking a
+process whose threads hold locks can hang the child), not its open files or
+its GPU state; after the server's start, workers start quickly. The env
+itself imports neither torch nor PettingZoo's training stack. ``"spawn"``
+is as safe and slower to start; ``"fork"`` starts fastest and needs no
+``if __name__ == "__main__":`` guard in a script, but is only safe while
+this process runs no other threads. With ``"forkserver"`` and ``"spawn"``, as
+for any multiprocessing pool, a script that makes a ``WorkerVecEnv`` at top
+level needs that guard, and an opponent or representation given as an
+object must be picklable (a spec string always is); one that is not is
+refused here with a ``TypeError`` naming the argument.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import pickle
+import signal
+import time
+import traceback
+from collections.abc import Sequence
+from multiprocessing import util as mp_util
+from typing import Any
+
+import numpy as np
+
+from beclone.engine.game import GameState
+from beclone.engine.maps import GameMap
+from beclone.env import rewards as R
+from beclone.env.vector import VecEnv
+from beclone.policy import PolicyLike
+
+START_METHODS = ("forkserver", "spawn", "fork")
+_OUTPUTS = ("obs", "masks", "rewards", "dones", "truncated", "reward_components", "invalid", "learning")
+_ALIGN = 64
+
+
+class WorkerError(RuntimeError):
+    """A worker process of a :class:`WorkerVecEnv` raised or died; the runner is closed."""
+
+
+class RemoteTraceback(Exception):
+    """The traceback of an error raised in a worker process (the cause of the error raised here)."""
+
+    def __init__(self, text: str):
+        super().__init__(text)
+        self.text = text
+
+    def __str__(self) -> str:
+        return "\n" + self.text
+
+
+def _layout(num_rows: int, obs_shape: tuple, mask_size: int, n_actions: int, weights: np.ndarray) -> tuple[dict, int]:
+    """``(name -> (offset, shape, dtype), total bytes)`` of the shared block."""
+    fields = {
+        "actions": ((num_rows, n_actions), np.dtype(np.int64)),
+        "obs": ((num_rows, *obs_shape), np.dtype(np.float32)),
+        "masks": ((num_rows, mask_size), np.dtype(bool)),
+        "rewards": ((num_rows,), np.dtype(np.float32)),
+        "dones": ((num_rows,), np.dtype(bool)),
+        "truncated": ((num_rows,), np.dtype(bool)),
+        "reward_components": ((num_rows, R.N_COMPONENTS), np.dtype(np.float32)),
+        "invalid": ((num_rows,), np.dtype(np.int64)),
+        "learning": ((num_rows,), np.dtype(bool)),
+        "weights": (weights.shape, weights.dtype),
+    }
+    out, offset = {}, 0
+    for name, (shape, dtype) in fields.items():
+        out[name] = (offset, tuple(int(s) for s in shape), dtype.str)
+        size = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+        offset += -(-size // _ALIGN) * _ALIGN
+    return out, max(offset, _ALIGN)
+
+
+def _views(raw, layout: dict) -> dict[str, np.ndarray]:
+    buf = np.frombuffer(raw, dtype=np.uint8)
+    out = {}
+    for name, (offset, shape, dtype) in layout.items():
+        dt = np.dtype(dtype)
+        n = int(np.prod(shape, dtype=np.int64))
+        out[name] = buf[offset : offset + n * dt.itemsize].view(dt).reshape(shape)
+    return out
+
+
+def _portable(e: BaseException) -> BaseException:
+    """``e`` if it survives pickling, else a RuntimeError with its type and message."""
+    try:
+        pickle.loads(pickle.dumps(e))
+        return e
+    except Exception:
+        return RuntimeError(f"{type(e).__name__}: {e}")
+
+
+def _serve(conn, raw, layout: dict, kwargs: dict, first_env: int, r0: int, r1: int) -> None:
+    """A worker's loop: a VecEnv over games ``first_env ..`` writing rows ``r0:r1`` of the shared block."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the main process's to handle; it closes us
+    try:
+        arrays = _views(raw, layout)
+        venv = VecEnv(**kwargs, first_env=first_env)
+        venv.weights = arrays["weights"]
+        venv._use_buffers({k: arrays[k][r0:r1] for k in _OUTPUTS})
+        learning = arrays["learning"][r0:r1]
+        learning[:] = venv.learning
+        actions = arrays["actions"][r0:r1]
+    except BaseException as e:
+        conn.send(("raise", _portable(e), traceback.format_exc()))
+        conn.close()
+        return
+    conn.send(("ok", None))
+    while True:
+        try:
+            msg = conn.recv()
+        except (EOFError, OSError):
+            break  # the main process is gone
+        op = msg[0]
+        out: Any = None
+        try:
+            if op == "step":
+                out = venv.step(actions)[4]["episodes"]
+                for ep in out:
+                    ep["row"] += r0
+                    ep["env"] += first_env
+            elif op == "reset":
+                venv.reset(msg[1])
+                learning[:] = venv.learning
+            elif op == "opponent":
+                venv.set_opponent(msg[1], msg[2])
+            elif op == "states":
+                out = venv.game_states()
+            elif op == "cpu":
+                out = time.process_time()
+            elif op == "close":
+                venv.close()
+                conn.send(("ok", None))
+                break
+            else:
+                raise ValueError(f"unknown request {op!r}")
+        except Exception as e:
+            conn.send(("raise", _portable(e), traceback.format_exc()))
+            continue
+        conn.send(("ok", out))
+    conn.close()
+
+
+def _shutdown(procs: list, conns: list) -> None:
+    """Ask every worker to stop, then make sure it has (terminate, then kill, what lingers)."""
+    for c in conns:
+        try:
+            c.send(("close",))
+        except (OSError, ValueError):
+            pass
+    deadline = time.monotonic() + 5.0
+    for p in procs:
+        p.join(max(0.0, deadline - time.monotonic()))
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+            p.join(1.0)
+        if p.is_alive():
+            p.kill()
+            p.join(1.0)
+    for c in conns:
+        c.close()
+    for p in procs:
+        p.close()
+
+
+def _check_picklable(name: str, value: Any) -> None:
+    try:
+        pickle.dumps(value)
+    except Exception as e:
+        raise TypeError(
+            f"WorkerVecEnv: {name} {value!r} cannot be pickled to reach the worker processes ({e}); "
+            "give a policy spec string (e.g. 'WorkerRush', 'module:Class'), a picklable object, or use workers=1"
+        ) from None
+
+
+class WorkerVecEnv:
+    """A :class:`~beclone.env.vector.VecEnv` whose games run in ``workers`` processes (see the module docstring).
+
+    Takes ``VecEnv``'s arguments, plus ``workers`` (1 to ``num_envs``) and
+    ``start_method`` (``"forkserver"``, ``"spawn"`` or ``"fork"``).
+    """
+
+    def __init__(
+        self,
+        map: str | GameMap | Sequence[str | GameMap] = "4x4/baseTwoWorkersMaxResources4x4.xml",
+        num_envs: int = 8,
+        representation="global",
+        repr_options: dict | None = None,
+        opponent: str | PolicyLike | None = "Idle",
+        max_cycles: int = 2000,
+        reward_weights: dict[str, float] | None = None,
+        utt: int = 2,
+        conflicts: str = "cancel-both",
+        partial: bool = False,
+        seed: int = 0,
+        learner_seat: int = 0,
+        *,
+        workers: int = 2,
+        start_method: str = "forkserver",
+    ):
+        self._closed = True
+        self._finalizer = None
+        if start_method not in START_METHODS:
+            raise ValueError(
+                f"WorkerVecEnv: start_method must be one of {', '.join(START_METHODS)}, not {start_method!r}"
+            )
+        kwargs = dict(
+            map=map,
+            num_envs=num_envs,
+            representation=representation,
+            repr_options=repr_options,
+            opponent=opponent,
+            max_cycles=max_cycles,
+            reward_weights=reward_weights,
+            utt=utt,
+            conflicts=conflicts,
+            partial=partial,
+            seed=seed,
+            learner_seat=learner_seat,
+        )
+        # this process's VecEnv builds no game: it checks the arguments and gives the layout (rows, seats, spaces)
+        layout_env = VecEnv(**(kwargs | {"opponent": None if opponent is None else "Idle"}))
+        check_workers(workers, layout_env.num_envs)
+        for name in ("opponent", "representation", "map"):
+            if not isinstance(kwargs[name], str) and kwargs[name] is not None:
+                _check_picklable(name, kwargs[name])
+        self.workers = int(workers)
+        self.start_method = start_method
+        self.maps = layout_env.maps
+        self.width, self.height = layout_env.width, layout_env.height
+        self.num_envs = layout_env.num_envs
+        self.max_cycles = layout_env.max_cycles
+        self.utt, self.conflicts, self.partial = utt, conflicts, layout_env.partial
+        self.self_play = layout_env.self_play
+        self.learner_seat = learner_seat
+        self.representation = layout_env.representation
+        self.observation_shape = layout_env.observation_shape
+        self.action_nvec = layout_env.action_nvec
+        self.reward_names = layout_env.reward_names
+        self.seats = layout_env.seats
+        self.env_index = layout_env.env_index
+        self.num_rows = layout_env.num_rows
+        weights = layout_env.weights
+        layout_env.close()
+
+        n, w = self.num_envs, self.workers
+        sizes = [n // w + (1 if k < n % w else 0) for k in range(w)]
+        self._env0 = [sum(sizes[:k]) for k in range(w)]
+        rows_per_game = 2 if self.self_play else 1
+        self._slices = [(e0, e0 + s, e0 * rows_per_game, (e0 + s) * rows_per_game) for e0, s in zip(self._env0, sizes)]
+
+        layout, total = _layout(
+            self.num_rows, self.observation_shape, int(self.representation.mask_size), len(self.action_nvec), weights
+        )
+        ctx = mp.get_context(start_method)
+        raw = ctx.RawArray("b", total)
+        self._arrays = _views(raw, layout)
+        self._arrays["weights"][:] = weights
+        self._procs: list = []
+        self._conns: list = []
+        self._started = False
+        self._finalizer = mp_util.Finalize(self, _shutdown, args=(self._procs, self._conns), exitpriority=100)
+        daemon = not mp.current_process().daemon
+        try:
+            for k, (e0, e1, r0, r1) in enumerate(self._slices):
+                mine, theirs = ctx.Pipe()
+                args = (theirs, raw, layout, kwargs | {"num_envs": e1 - e0}, e0, r0, r1)
+                p = ctx.Process(target=_serve, args=args, name=f"beclone-vecenv-{k}", daemon=daemon)
+                p.start()
+                theirs.close()
+                self._procs.append(p)
+                self._conns.append(mine)
+            self._closed = False
+            self._gather("start", fatal=False)
+        except BaseException:
+            self.close()
+            raise
+
+    # ------------------------------------------------------------ plumbing
+    def _describe(self, k: int) -> str:
+        e0, e1 = self._slices[k][:2]
+        return f"WorkerVecEnv worker {k} (games {e0}..{e1 - 1}, pid {self._procs[k].pid})"
+
+    def _receive(self, k: int, what: str) -> tuple:
+        try:
+            return self._conns[k].recv()
+        except (EOFError, OSError):
+            p = self._procs[k]
+            p.join(1.0)
+            code = p.exitcode
+            desc = self._describe(k)
+            self.close()
+            raise WorkerError(f"{desc} died during {what} (exit code {code})") from None
+
+    def _gather(self, what: str, fatal: bool = True, only: int | None = None) -> list:
+        """Every worker's reply (or worker ``only``'s); an error: fatal closes the runner, else re-raised as is."""
+        if self._closed:
+            raise RuntimeError(f"WorkerVecEnv.{what}: the runner is closed")
+        ks = range(len(self._conns)) if only is None else [only]
+        replies = [self._receive(k, what) for k in ks]
+        for k, reply in zip(ks, replies):
+            if reply[0] == "raise":
+                exc, text = reply[1], reply[2]
+                if fatal:
+                    desc = self._describe(k)
+                    self.close()
+                    raise WorkerError(f"{desc} failed during {what}: {type(exc).__name__}: {exc}") from RemoteTraceback(
+                        text
+                    )
+                if what == "start":
+                    self.close()
+                raise exc from RemoteTraceback(text)
+        return [r[1] for r in replies]
+
+    def _send(self, msg: tuple, what: str, only: int | None = None) -> None:
+        if self._closed:
+            raise RuntimeError(f"WorkerVecEnv.{what}: the runner is closed")
+        for k in range(len(self._conns)) if only is None else [only]:
+            try:
+                self._conns[k].send(msg)
+            except OSError:
+                self._receive(k, what)  # raises: the worker is gone
+
+    # ------------------------------------------------------------- control
+    @property
+    def weights(self) -> np.ndarray:
+        """The reward weights, shared with the workers: changes in place reach them at the next step."""
+        return self._arrays["weights"]
+
+    @weights.setter
+    def weights(self, value) -> None:
+        self._arrays["weights"][:] = value
+
+    @property
+    def learning(self) -> np.ndarray:
+        """Per row: whether the row's seat is currently played by the learner (its actions are used)."""
+        return self._arrays["learning"].copy()
+
+    def set_opponent(self, env_index: int, policy: str | PolicyLike | None) -> None:
+        """Change who plays game ``env_index``'s non-learner seat from its next reset on (as ``VecEnv``'s)."""
+        if not 0 <= env_index < self.num_envs:
+            raise IndexError(f"set_opponent: env_index {env_index} out of range 0..{self.num_envs - 1}")
+        if policy is None and not self.self_play:
+            raise ValueError(
+                "set_opponent: this VecEnv plays against bots (one row per game); None (self-play) "
+                "needs a VecEnv made with opponent=None"
+            )
+        if policy is not None and not isinstance(policy, str):
+            _check_picklable("opponent", policy)
+        k = max(j for j, e0 in enumerate(self._env0) if e0 <= env_index)
+        self._send(("opponent", int(env_index) - self._env0[k], policy), "set_opponent", only=k)
+        self._gather("set_opponent", fatal=False, only=k)
+
+    def reset(self, seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Start every game afresh; returns ``(obs, masks)`` (the shared buffers: copy to keep)."""
+        self._send(("reset", None if seed is None else int(seed)), "reset")
+        self._gather("reset")
+        self._started = True
+        return self._arrays["obs"], self._arrays["masks"]
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Advance every game one cycle with one action vector per row (as ``VecEnv.step``)."""
+        if self._closed:
+            raise RuntimeError("WorkerVecEnv.step: the runner is closed")
+        if not self._started:
+            raise RuntimeError("VecEnv.step called before reset()")
+        actions = np.asarray(actions)
+        buf = self._arrays["actions"]
+        if actions.shape != buf.shape:
+            raise ValueError(f"VecEnv.step: actions must have shape {buf.shape}, not {actions.shape}")
+        try:
+            np.copyto(buf, actions, casting="same_kind")
+        except TypeError:
+            raise TypeError(f"VecEnv.step: actions must be integers, not {actions.dtype}") from None
+        self._send(("step",), "step")
+        episodes = [ep for eps in self._gather("step") for ep in eps]
+        a = self._arrays
+        infos = {
+            "reward_components": a["reward_components"],
+            "invalid": a["invalid"],
+            "truncated": a["truncated"],
+            "learning": a["learning"],
+            "episodes": episodes,
+        }
+        return a["obs"], a["masks"], a["rewards"], a["dones"], infos
+
+    def game_states(self) -> list[GameState]:
+        """Copies of the current game of every env (pickled from the workers; changing them changes nothing)."""
+        self._send(("states",), "game_states")
+        return [gs for part in self._gather("game_states") for gs in part]
+
+    def worker_cpu_seconds(self) -> list[float]:
+        """Each worker's CPU time so far (``time.process_time()`` in the worker), in worker order."""
+        self._send(("cpu",), "worker_cpu_seconds")
+        return [float(t) for t in self._gather("worker_cpu_seconds")]
+
+    def close(self) -> None:
+        """End every worker (idempotent); the runner cannot be used afterwards."""
+        self._closed = True
+        self._started = False
+        if self._finalizer is not None:
+            self._finalizer()
+
+    def __enter__(self) -> WorkerVecEnv:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def check_workers(workers: Any, num_envs: int) -> int:
+    """``workers`` as an int, or a ValueError naming the field: it must be 1 to ``num_envs``."""
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or not 1 <= workers <= num_envs:
+        raise ValueError(f"VecEnv: workers must be an integer from 1 to num_envs ({num_envs}), not {workers!r}")
+    return int(workers)
+
+
+def make_vec_env(
+    *args: Any, workers: int = 1, start_method: str = "forkserver", **kwargs: Any
+) -> VecEnv | WorkerVecEnv:
+    """``VecEnv(*args, **kwargs)`` for ``workers=1``, else a :class:`WorkerVecEnv` over ``workers`` processes.
+
+    Both play the same games for the same seed and actions (see the module
+    docstring for when more workers pay).
+    """
+    if isinstance(workers, (int, np.integer)) and not isinstance(workers, bool) and workers == 1:
+        return VecEnv(*args, **kwargs)
+    return WorkerVecEnv(*args, workers=workers, start_method=start_method, **kwargs)
