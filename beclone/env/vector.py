@@ -59,9 +59,10 @@ first episode and derives later episodes' seeds from ``(seed, i, episode)``
 (:func:`beclone.env.common.episode_seed`); each player's view is seeded from
 the game seed by :func:`beclone.match.player_seed`, as in ``beclone play``,
 so a run is reproducible from its seed and a bot plays the same game here as
-there. ``first_env=k`` seeds game ``i`` as game ``k + i`` (a worker process
-of :mod:`beclone.env.workers` runs games ``k, k+1, ...`` of a larger batch;
-rows, ``env_index`` and the records' ``row`` and ``env`` stay its own). A bot that crashes (or returns garbage) ends its game as a fault, as
+there. With ``first_env=k`` game ``i`` is seeded, and takes its map from a
+list of maps, as game ``k + i`` (a worker process of :mod:`beclone.env.workers`
+runs games ``k, k+1, ...`` of a larger batch; rows, ``env_index`` and the
+records' ``row`` and ``env`` stay its own). A bot that crashes (or returns garbage) ends its game as a fault, as
 in a tournament: the episode record then has a ``fault`` entry.
 """
 
@@ -179,7 +180,7 @@ class VecEnv:
         for i in range(self.num_envs):
             g = _Game()
             g.index = i
-            g.map = self.maps[i % len(self.maps)]
+            g.map = self.maps[(self.first_env + i) % len(self.maps)]
             g.match = None
             g.episode = 0
             g.seed = 0
