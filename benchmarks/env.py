@@ -47,6 +47,13 @@ gym-microrts run (per ``--gm-env`` kind) then ours, and each side's fastest
 run (``rows/s``) is shown, beside the load averages when the row is printed.
 ``--profile`` prints the top functions
 by own time for each of our workloads.
+
+``--vec-workers N [M ...]`` runs the ``VecEnv`` workloads (selfplay-4,
+selfplay-8, bots-8) through :func:`beclone.env.workers.make_vec_env` with
+each of these worker counts in turn, in every round (default ``1``: one
+``VecEnv`` in this process); a count other than 1 shows as ``/wN`` after the
+config name, and its ``rows/cpu-s`` divides by this process's CPU time plus
+the workers'.
 """
 
 from __future__ import annotations
@@ -68,7 +75,7 @@ if __package__ in (None, ""):
 import numpy as np
 
 import beclone.env as benv
-from beclone.env.vector import VecEnv
+from beclone.env.workers import make_vec_env
 
 try:
     from beclone.env import sample_masked
@@ -128,9 +135,11 @@ def _timed(step, sample, steps: int, profile: bool) -> tuple[float, float, float
     return wall, cpu, env_time, episodes, text
 
 
-def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
+def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool, workers: int = 1) -> dict:
     _, map_name, games, opponent = CONFIGS[name]
-    venv = VecEnv(map_name, num_envs=games, representation=rep, opponent=opponent, max_cycles=2000, seed=seed)
+    venv = make_vec_env(
+        map_name, num_envs=games, representation=rep, opponent=opponent, max_cycles=2000, seed=seed, workers=workers
+    )
     rng = np.random.default_rng(seed)
     state = {}
     state["obs"], state["masks"] = venv.reset(seed=seed)
@@ -144,9 +153,13 @@ def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool) -> dic
         state["obs"], state["masks"], rewards, dones, infos = venv.step(a)
         return len(infos["episodes"])
 
+    worker_cpu = getattr(venv, "worker_cpu_seconds", list)
+    before = sum(worker_cpu())
     wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
+    cpu += sum(worker_cpu()) - before  # the worker processes' CPU time too
     venv.close()
-    return _figures(name, rep, venv.num_rows, games, steps, wall, cpu, env_time, episodes, text)
+    label = name if workers == 1 else f"{name}/w{workers}"
+    return _figures(label, rep, venv.num_rows, games, steps, wall, cpu, env_time, episodes, text)
 
 
 def run_parallel(name: str, rep: str, steps: int, seed: int, profile: bool, layout: str | None) -> dict:
@@ -268,12 +281,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--mask-layout", choices=["flat", "tuple"], default=None, help="parallel_env's mask_layout")
     ap.add_argument("--gym-microrts-python", default="", help="a Python with gym-microrts 0.6.0, for its columns")
+    ap.add_argument(
+        "--vec-workers", nargs="+", type=int, default=[1], metavar="N", help="worker processes for the VecEnv rows"
+    )
     args = ap.parse_args(argv)
+    for name in args.only:
+        games = CONFIGS[name][2]
+        bad = [w for w in args.vec_workers if not 1 <= w <= games]
+        if CONFIGS[name][0] == "vector" and bad:
+            ap.error(f"--vec-workers: {bad[0]} for {name}, expected 1 to its {games} games")
     print(
         f"load average at start (1/5/15 min): {_load()} on {os.cpu_count()} cores; steps {args.steps}, seed {args.seed}"
     )
     print(
-        f"{'config':<12} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
+        f"{'config':<13} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
         f"{'episodes':>8} {'gm rows/s':>10} {'gm rows/cpu-s':>13} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} "
         f"{'cpu':>6} {'strict':>6} {'load 1/5/15':>14}"
     )
@@ -289,16 +310,18 @@ def main(argv: list[str] | None = None) -> int:
                     refs.append(ref)
             for rep in args.repr:
                 if kind == "vector":
-                    runs[rep].append(run_vector(name, rep, args.steps, args.seed, args.profile))
+                    for w in args.vec_workers:
+                        key = rep if w == args.vec_workers[0] else f"{rep}/w{w}"
+                        runs.setdefault(key, []).append(run_vector(name, rep, args.steps, args.seed, args.profile, w))
                 elif kind == "parallel":
                     runs[rep].append(run_parallel(name, rep, args.steps, args.seed, args.profile, args.mask_layout))
                 else:
                     steps = max(1, args.steps // 4)
                     runs[rep].append(run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout))
         ref = max(refs, key=lambda x: x["rows/s"]) if refs else None
-        for rep in args.repr:
-            r = max(runs[rep], key=lambda x: x["rows/s"])
-            gm = ref if rep == "gridnet" else None
+        for key in sorted(runs, key=lambda k: (args.repr.index(runs[k][0]["repr"]), k)):
+            r = max(runs[key], key=lambda x: x["rows/s"])
+            gm = ref if r["repr"] == "gridnet" else None
             cols = ""
             ratio = ""
             if gm is not None:
@@ -308,7 +331,7 @@ def main(argv: list[str] | None = None) -> int:
                     f"{r['rows/s'] / gm['env rows/s']:>6.2f}"
                 )
             print(
-                f"{r['config']:<12} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
+                f"{r['config']:<13} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
                 f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>62} {ratio:>20} {_load():>14}",
                 flush=True,
             )

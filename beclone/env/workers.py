@@ -2,9 +2,12 @@
 
 :func:`make_vec_env` takes :class:`~beclone.env.vector.VecEnv`'s arguments
 plus ``workers``: ``workers=1`` (the default) is a plain ``VecEnv`` in this
-process; ``workers=N`` gives a :class:`WorkerVecEnv`, whose N worker
-processes each run a ``VecEnv`` over a contiguous slice of the games (as
-even as can be: 8 games over 3 workers are 3, 3 and 2). It has ``VecEnv``'s
+process; ``workers=N`` gives a :class:`WorkerVecEnv`, which splits the games
+into N contiguous slices (as even as can be: 8 games over 3 workers are 3, 3
+and 2), each stepped by its own ``VecEnv``: the first N-1 slices in worker
+processes, the last in this process, which would otherwise only wait for
+them (``in_process=False`` puts it in an Nth worker too, leaving this process
+free). It has ``VecEnv``'s
 public face (``reset``, ``step``, ``set_opponent``, ``seats``,
 ``env_index``, ``learning``, ``num_envs``, ``num_rows``, ``representation``,
 ``action_nvec``, ``weights``, ``close``) and plays exactly the same games:
@@ -14,16 +17,17 @@ infos and episode records equal a single ``VecEnv``'s with the same seed and
 actions (``tests/env/test_workers.py``). Episode records carry the global
 ``row`` and ``env``.
 
-It pays only where cores are spare: one step waits for the slowest worker,
-and the learner's own work (sampling, the network) runs in this process
-meanwhile idle workers wait. On a machine whose cores are already busy it is
-slower than one process (pipe round trips, context switches).
+It pays only where cores are spare, one per worker: one step waits for the
+slowest slice, and the learner's own work (sampling, the network) runs in
+this process while the workers wait. On a machine whose cores are already
+busy it is slower than one process (pipe round trips, context switches).
 
 How it works: obs, masks, rewards, dones, the arrays of ``infos`` and the
-actions live in one block of shared memory (``multiprocessing.RawArray``);
-each worker's ``VecEnv`` writes its rows of it in place. A step copies the
-actions in, sends every worker one small pipe message and waits for each
-one's reply, the list of episodes that ended. As with ``VecEnv``, the arrays
+workers' actions live in one block of shared memory
+(``multiprocessing.RawArray``); each slice's ``VecEnv`` writes its rows of it
+in place. A step copies the workers' actions in, sends every worker one
+small pipe message, steps this process's slice, and waits for each worker's
+reply, the list of episodes that ended. As with ``VecEnv``, the arrays
 returned are the runner's own buffers, rewritten in place by the next step:
 copy what you keep and do not write into them. ``weights`` is shared too:
 changing it in place (or assigning it) reaches every worker at the next step.
@@ -131,17 +135,55 @@ def _portable(e: BaseException) -> BaseException:
         return RuntimeError(f"{type(e).__name__}: {e}")
 
 
+class _Slice:
+    """A VecEnv over games ``first_env ..`` writing rows ``r0:r1`` of the shared block, and its requests."""
+
+    def __init__(self, raw, layout: dict, kwargs: dict, first_env: int, r0: int, r1: int, local: bool):
+        arrays = _views(raw, layout)
+        self.venv = VecEnv(**kwargs, first_env=first_env)
+        self.venv.weights = arrays["weights"]
+        self.venv._use_buffers({k: arrays[k][r0:r1] for k in _OUTPUTS})
+        self.learning = arrays["learning"][r0:r1]
+        self.learning[:] = self.venv.learning
+        self.actions = arrays["actions"][r0:r1]
+        self.first_env, self.r0, self.local = first_env, r0, local
+
+    def handle(self, msg: tuple) -> tuple:
+        """``("ok", result)`` or ``("raise", exception, traceback text)``."""
+        op = msg[0]
+        venv = self.venv
+        out: Any = None
+        try:
+            if op == "step":
+                out = venv.step(self.actions)[4]["episodes"]
+                for ep in out:
+                    ep["row"] += self.r0
+                    ep["env"] += self.first_env
+            elif op == "reset":
+                venv.reset(msg[1])
+                self.learning[:] = venv.learning
+            elif op == "opponent":
+                venv.set_opponent(msg[1], msg[2])
+            elif op == "states":
+                out = venv.game_states()
+                if self.local:
+                    out = [gs.clone() for gs in out]  # copies, as a worker's come pickled
+            elif op == "cpu":
+                out = time.process_time()
+            elif op == "close":
+                venv.close()
+            else:
+                raise ValueError(f"unknown request {op!r}")
+        except Exception as e:
+            return ("raise", _portable(e), traceback.format_exc())
+        return ("ok", out)
+
+
 def _serve(conn, raw, layout: dict, kwargs: dict, first_env: int, r0: int, r1: int) -> None:
-    """A worker's loop: a VecEnv over games ``first_env ..`` writing rows ``r0:r1`` of the shared block."""
+    """A worker process's loop: one :class:`_Slice`, one reply per request, until "close" or the pipe ends."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the main process's to handle; it closes us
     try:
-        arrays = _views(raw, layout)
-        venv = VecEnv(**kwargs, first_env=first_env)
-        venv.weights = arrays["weights"]
-        venv._use_buffers({k: arrays[k][r0:r1] for k in _OUTPUTS})
-        learning = arrays["learning"][r0:r1]
-        learning[:] = venv.learning
-        actions = arrays["actions"][r0:r1]
+        part = _Slice(raw, layout, kwargs, first_env, r0, r1, local=False)
     except BaseException as e:
         conn.send(("raise", _portable(e), traceback.format_exc()))
         conn.close()
@@ -152,38 +194,17 @@ def _serve(conn, raw, layout: dict, kwargs: dict, first_env: int, r0: int, r1: i
             msg = conn.recv()
         except (EOFError, OSError):
             break  # the main process is gone
-        op = msg[0]
-        out: Any = None
-        try:
-            if op == "step":
-                out = venv.step(actions)[4]["episodes"]
-                for ep in out:
-                    ep["row"] += r0
-                    ep["env"] += first_env
-            elif op == "reset":
-                venv.reset(msg[1])
-                learning[:] = venv.learning
-            elif op == "opponent":
-                venv.set_opponent(msg[1], msg[2])
-            elif op == "states":
-                out = venv.game_states()
-            elif op == "cpu":
-                out = time.process_time()
-            elif op == "close":
-                venv.close()
-                conn.send(("ok", None))
-                break
-            else:
-                raise ValueError(f"unknown request {op!r}")
-        except Exception as e:
-            conn.send(("raise", _portable(e), traceback.format_exc()))
-            continue
-        conn.send(("ok", out))
+        conn.send(part.handle(msg))
+        if msg[0] == "close":
+            break
     conn.close()
 
 
-def _shutdown(procs: list, conns: list) -> None:
+def _shutdown(procs: list, conns: list, local: list) -> None:
     """Ask every worker to stop, then make sure it has (terminate, then kill, what lingers)."""
+    for part in local:
+        part.handle(("close",))
+    local.clear()
     for c in conns:
         try:
             c.send(("close",))
@@ -218,8 +239,9 @@ def _check_picklable(name: str, value: Any) -> None:
 class WorkerVecEnv:
     """A :class:`~beclone.env.vector.VecEnv` whose games run in ``workers`` processes (see the module docstring).
 
-    Takes ``VecEnv``'s arguments, plus ``workers`` (1 to ``num_envs``) and
-    ``start_method`` (``"forkserver"``, ``"spawn"`` or ``"fork"``).
+    Takes ``VecEnv``'s arguments, plus ``workers`` (1 to ``num_envs`` slices
+    of games), ``start_method`` (``"forkserver"``, ``"spawn"`` or ``"fork"``)
+    and ``in_process`` (True: the last slice is stepped in this process).
     """
 
     def __init__(
@@ -239,6 +261,7 @@ class WorkerVecEnv:
         *,
         workers: int = 2,
         start_method: str = "forkserver",
+        in_process: bool = True,
     ):
         self._closed = True
         self._finalizer = None
@@ -268,6 +291,7 @@ class WorkerVecEnv:
                 _check_picklable(name, kwargs[name])
         self.workers = int(workers)
         self.start_method = start_method
+        self.in_process = bool(in_process)
         self.maps = layout_env.maps
         self.width, self.height = layout_env.width, layout_env.height
         self.num_envs = layout_env.num_envs
@@ -298,13 +322,19 @@ class WorkerVecEnv:
         raw = ctx.RawArray("b", total)
         self._arrays = _views(raw, layout)
         self._arrays["weights"][:] = weights
+        # slice k is worker process k; with in_process, the last slice (the smallest) is stepped here
+        self._remote = list(range(w - 1 if self.in_process else w))
         self._procs: list = []
         self._conns: list = []
+        self._local: list[_Slice] = []
         self._started = False
-        self._finalizer = mp_util.Finalize(self, _shutdown, args=(self._procs, self._conns), exitpriority=100)
+        self._finalizer = mp_util.Finalize(
+            self, _shutdown, args=(self._procs, self._conns, self._local), exitpriority=100
+        )
         daemon = not mp.current_process().daemon
         try:
-            for k, (e0, e1, r0, r1) in enumerate(self._slices):
+            for k in self._remote:
+                e0, e1, r0, r1 = self._slices[k]
                 mine, theirs = ctx.Pipe()
                 args = (theirs, raw, layout, kwargs | {"num_envs": e1 - e0}, e0, r0, r1)
                 p = ctx.Process(target=_serve, args=args, name=f"beclone-vecenv-{k}", daemon=daemon)
@@ -312,8 +342,11 @@ class WorkerVecEnv:
                 theirs.close()
                 self._procs.append(p)
                 self._conns.append(mine)
+            if self.in_process:
+                e0, e1, r0, r1 = self._slices[-1]
+                self._local.append(_Slice(raw, layout, kwargs | {"num_envs": e1 - e0}, e0, r0, r1, local=True))
             self._closed = False
-            self._gather("start", fatal=False)
+            self._exchange(None, "start", fatal=False)
         except BaseException:
             self.close()
             raise
@@ -321,6 +354,8 @@ class WorkerVecEnv:
     # ------------------------------------------------------------ plumbing
     def _describe(self, k: int) -> str:
         e0, e1 = self._slices[k][:2]
+        if k >= len(self._remote):
+            return f"WorkerVecEnv games {e0}..{e1 - 1} (stepped in this process)"
         return f"WorkerVecEnv worker {k} (games {e0}..{e1 - 1}, pid {self._procs[k].pid})"
 
     def _receive(self, k: int, what: str) -> tuple:
@@ -334,13 +369,34 @@ class WorkerVecEnv:
             self.close()
             raise WorkerError(f"{desc} died during {what} (exit code {code})") from None
 
-    def _gather(self, what: str, fatal: bool = True, only: int | None = None) -> list:
-        """Every worker's reply (or worker ``only``'s); an error: fatal closes the runner, else re-raised as is."""
+    def _exchange(self, msg: tuple | None, what: str, fatal: bool = True, only: int | None = None) -> list:
+        """Send ``msg`` to every slice (or slice ``only``) and return their results, in slice order.
+
+        The workers get it first, then the slice of this process handles it,
+        then the workers' replies are read (``msg`` None: only read, the
+        replies to starting). An error: ``fatal`` closes the runner and raises
+        a WorkerError; else the worker's exception is raised as it was.
+        """
         if self._closed:
             raise RuntimeError(f"WorkerVecEnv.{what}: the runner is closed")
-        ks = range(len(self._conns)) if only is None else [only]
-        replies = [self._receive(k, what) for k in ks]
-        for k, reply in zip(ks, replies):
+        ks = range(len(self._slices)) if only is None else [only]
+        nremote = len(self._remote)
+        if msg is not None:
+            for k in ks:
+                if k < nremote:
+                    try:
+                        self._conns[k].send(msg)
+                    except OSError:
+                        self._receive(k, what)  # raises: the worker is gone
+        replies = {}
+        if self._local and ks[-1] >= nremote:
+            replies[nremote] = ("ok", None) if msg is None else self._local[0].handle(msg)
+        for k in ks:
+            if k < nremote:
+                replies[k] = self._receive(k, what)
+        out = []
+        for k in ks:
+            reply = replies[k]
             if reply[0] == "raise":
                 exc, text = reply[1], reply[2]
                 if fatal:
@@ -352,16 +408,8 @@ class WorkerVecEnv:
                 if what == "start":
                     self.close()
                 raise exc from RemoteTraceback(text)
-        return [r[1] for r in replies]
-
-    def _send(self, msg: tuple, what: str, only: int | None = None) -> None:
-        if self._closed:
-            raise RuntimeError(f"WorkerVecEnv.{what}: the runner is closed")
-        for k in range(len(self._conns)) if only is None else [only]:
-            try:
-                self._conns[k].send(msg)
-            except OSError:
-                self._receive(k, what)  # raises: the worker is gone
+            out.append(reply[1])
+        return out
 
     # ------------------------------------------------------------- control
     @property
@@ -390,13 +438,11 @@ class WorkerVecEnv:
         if policy is not None and not isinstance(policy, str):
             _check_picklable("opponent", policy)
         k = max(j for j, e0 in enumerate(self._env0) if e0 <= env_index)
-        self._send(("opponent", int(env_index) - self._env0[k], policy), "set_opponent", only=k)
-        self._gather("set_opponent", fatal=False, only=k)
+        self._exchange(("opponent", int(env_index) - self._env0[k], policy), "set_opponent", fatal=False, only=k)
 
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Start every game afresh; returns ``(obs, masks)`` (the shared buffers: copy to keep)."""
-        self._send(("reset", None if seed is None else int(seed)), "reset")
-        self._gather("reset")
+        self._exchange(("reset", None if seed is None else int(seed)), "reset")
         self._started = True
         return self._arrays["obs"], self._arrays["masks"]
 
@@ -410,12 +456,15 @@ class WorkerVecEnv:
         buf = self._arrays["actions"]
         if actions.shape != buf.shape:
             raise ValueError(f"VecEnv.step: actions must have shape {buf.shape}, not {actions.shape}")
-        try:
-            np.copyto(buf, actions, casting="same_kind")
-        except TypeError:
-            raise TypeError(f"VecEnv.step: actions must be integers, not {actions.dtype}") from None
-        self._send(("step",), "step")
-        episodes = [ep for eps in self._gather("step") for ep in eps]
+        if actions.dtype.kind not in "iu":
+            raise TypeError(f"VecEnv.step: actions must be integers, not {actions.dtype}")
+        if self._remote:  # the workers' rows go through the shared block; this process's slice reads them here
+            end = self._slices[self._remote[-1]][3]
+            buf[:end] = actions[:end]
+        if self._local:
+            r0, r1 = self._slices[-1][2:]
+            self._local[0].actions = actions[r0:r1]
+        episodes = [ep for eps in self._exchange(("step",), "step") for ep in eps]
         a = self._arrays
         infos = {
             "reward_components": a["reward_components"],
@@ -428,13 +477,11 @@ class WorkerVecEnv:
 
     def game_states(self) -> list[GameState]:
         """Copies of the current game of every env (pickled from the workers; changing them changes nothing)."""
-        self._send(("states",), "game_states")
-        return [gs for part in self._gather("game_states") for gs in part]
+        return [gs for part in self._exchange(("states",), "game_states") for gs in part]
 
     def worker_cpu_seconds(self) -> list[float]:
-        """Each worker's CPU time so far (``time.process_time()`` in the worker), in worker order."""
-        self._send(("cpu",), "worker_cpu_seconds")
-        return [float(t) for t in self._gather("worker_cpu_seconds")]
+        """Each worker process's CPU time so far (``time.process_time()`` there); this process's is not in it."""
+        return [float(t) for t in self._exchange(("cpu",), "worker_cpu_seconds")[: len(self._remote)]]
 
     def close(self) -> None:
         """End every worker (idempotent); the runner cannot be used afterwards."""

@@ -48,20 +48,21 @@ def _lockstep(one, many, steps, seed, rng_seed, between=None):
 
 
 @pytest.mark.parametrize(
-    "rep, opponent, seat, workers",
+    "rep, opponent, seat, workers, in_process",
     [
-        ("gridnet", None, 0, 2),
-        ("global", None, 0, 3),
-        ("gridnet", "WorkerRush", 1, 2),
-        ("global", "object", 0, 3),
+        ("gridnet", None, 0, 2, True),
+        ("global", None, 0, 3, False),
+        ("gridnet", "WorkerRush", 1, 2, False),
+        ("global", "object", 0, 3, True),
     ],
 )
-def test_same_games_as_one_process(rep, opponent, seat, workers):
+def test_same_games_as_one_process(rep, opponent, seat, workers, in_process):
     if opponent == "object":
         opponent = make_policy("WorkerRush")  # a policy object reaches the workers pickled
     kw = dict(map=MAPS8, num_envs=5, representation=rep, opponent=opponent, max_cycles=40, learner_seat=seat)
     one = VecEnv(**kw)
-    with WorkerVecEnv(**kw, workers=workers) as many:
+    with WorkerVecEnv(**kw, workers=workers, in_process=in_process) as many:
+        assert len(many._procs) == workers - in_process
         assert many.num_rows == one.num_rows and many.num_envs == 5
         assert np.array_equal(many.seats, one.seats) and np.array_equal(many.env_index, one.env_index)
         assert many.observation_shape == one.observation_shape
@@ -126,7 +127,7 @@ def _alive(pid: int) -> bool:
 def test_close_ends_every_worker_and_the_runner():
     v = WorkerVecEnv(MAP8, num_envs=3, opponent=None, workers=3, start_method="fork")
     pids = [p.pid for p in v._procs]
-    assert len(pids) == 3 and all(_alive(p) for p in pids)
+    assert len(pids) == 2 and all(_alive(p) for p in pids)  # the third slice is stepped in this process
     v.reset(seed=0)
     v.close()
     assert not any(_alive(p) for p in pids)
@@ -148,14 +149,14 @@ def test_garbage_collection_ends_the_workers():
 
 
 def test_a_dead_worker_is_one_clear_error_not_a_hang():
-    v = WorkerVecEnv(MAP8, num_envs=4, opponent=None, workers=2, start_method="fork")
+    v = WorkerVecEnv(MAP8, num_envs=4, opponent=None, workers=3, start_method="fork")
     obs, masks = v.reset(seed=0)
     pids = [p.pid for p in v._procs]
-    os.kill(pids[1], signal.SIGKILL)
+    os.kill(pids[0], signal.SIGKILL)
     rng = np.random.default_rng(0)
-    with pytest.raises(WorkerError, match=r"worker 1 \(games 2\.\.3.*died during step"):
+    with pytest.raises(WorkerError, match=r"worker 0 \(games 0\.\.1.*died during step"):
         v.step(sample_masked(rng, masks, v.action_nvec))
-    assert not _alive(pids[0])  # the other worker was closed with it
+    assert not _alive(pids[1])  # the other worker was closed with it
     with pytest.raises(RuntimeError, match="closed"):
         v.reset(seed=0)
 
