@@ -9,6 +9,7 @@
                                      "gridnet" (gym-microrts's, ``gridnet.py``), or a user's own
                                      (``representations.py``: the protocol, base class and factory)
  ``VecEnv``                          N games batched for learning (``vector.py``)
+ ``make_vec_env``, ``WorkerVecEnv``  the same games spread over worker processes (``workers.py``)
  ``SingleAgentEnv``                  one seat as a Gymnasium env, the other a bot (``single_agent.py``)
  ``sample_masked``, ``sample_action`` random legal actions from masks in either layout
                                      (``sampling.py``)
@@ -36,6 +37,8 @@ ENV_ID = "beclone/MicroRTS-v0"
 
 _LAZY = {
     "VecEnv": "beclone.env.vector",
+    "make_vec_env": "beclone.env.workers",
+    "WorkerVecEnv": "beclone.env.workers",
     "SingleAgentEnv": "beclone.env.single_agent",
     "SeatSwappedVecEnv": "beclone.env.seats",
     "sample_masked": "beclone.env.sampling",
