@@ -29,3 +29,17 @@ def test_a_failing_reference_python_is_reported_and_gives_no_ratio(capsys):
     bench.main(["--steps", "3", "--only", "parallel-8", "--repr", "gridnet", "--gym-microrts-python", sys.executable])
     row = [line for line in capsys.readouterr().out.splitlines() if line.startswith("parallel-8")][0]
     assert "MicroRTSGrid" not in row and len(row.split()) == 9
+
+
+def test_vec_workers_rows_side_by_side_and_a_bad_count_is_refused(capsys):
+    assert bench.main(["--steps", "3", "--only", "bots-8", "--repr", "global", "--vec-workers", "1", "2"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines() if line.startswith("bots-8")]
+    assert [r[0] for r in rows] == ["bots-8", "bots-8/w2"]
+    assert all(r[2] == "8" and float(r[3]) > 0 and float(r[4]) > 0 for r in rows)
+    try:
+        bench.main(["--steps", "3", "--only", "bots-8", "--vec-workers", "9"])
+    except SystemExit as e:
+        assert e.code == 2
+    else:
+        raise AssertionError("--vec-workers 9 for 8 games was accepted")
+    assert "--vec-workers: 9 for bots-8, expected 1 to its 8 games" in capsys.readouterr().err
