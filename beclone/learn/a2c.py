@@ -102,13 +102,19 @@ def reward_weights(cfg: A2CConfig) -> dict[str, float]:
 
 
 def make_venv(cfg: A2CConfig, num_envs: int | None = None, seed: int | None = None, opponent: Any = "config"):
-    from beclone.env.vector import VecEnv
+    """The config's games: a VecEnv, or with ``env_workers`` > 1 the same games over that many processes."""
+    from beclone.env.workers import make_vec_env
 
     if opponent == "config":
         opponent = None if cfg.opponent == "self" else cfg.opponent
-    return VecEnv(
+    workers = cfg.env_workers
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"a2c: field 'env_workers' is {workers!r}, expected an integer of at least 1")
+    n = num_envs or cfg.num_envs
+    return make_vec_env(
+        workers=min(workers, n),  # an evaluation of fewer games than workers uses fewer
         map=map_path(cfg.map),
-        num_envs=num_envs or cfg.num_envs,
+        num_envs=n,
         representation=cfg.representation,
         repr_options=dict(cfg.repr_options),
         opponent=opponent,

@@ -108,7 +108,18 @@ def config_dict(config: Any) -> dict[str, Any]:
 #: Config fields that do not change what a stage writes (where it goes, how it is shown, how
 #: many processes share the work); every other field is one of the stage's settings.
 NOT_SETTINGS = frozenset(
-    {"out", "progress", "threads", "tensorboard", "resume", "force", "workers", "backend", "ray_address"}
+    {
+        "out",
+        "progress",
+        "threads",
+        "tensorboard",
+        "resume",
+        "force",
+        "workers",
+        "env_workers",
+        "backend",
+        "ray_address",
+    }
 )
 SETTINGS_FILE = "settings.json"
 

@@ -73,6 +73,9 @@ class A2CConfig:
     steps: int = 2_000_000
     #: Parallel games.
     num_envs: int = 8
+    #: Processes stepping the games (1: this one; N: beclone.env.workers, the same games
+    #: spread over N processes, which pays only with a spare core per process).
+    env_workers: int = 1
     #: Rollout horizon per update.
     n_steps: int = 5
     #: Adam learning rate.

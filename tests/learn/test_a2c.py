@@ -182,3 +182,22 @@ def test_evaluation_counts_distinct_episodes():
     model = A2CTrainer(cfg).model
     assert evaluate_model(model, cfg, episodes=3, greedy=True)["distinct_episodes"] == 1
     assert evaluate_model(model, cfg, episodes=3, greedy=False)["distinct_episodes"] == 3
+
+
+def test_env_workers_train_the_same_network_as_one_process():
+    from beclone.env.vector import VecEnv
+    from beclone.env.workers import WorkerVecEnv
+
+    cfg = dict(TINY, num_envs=3, opponent="self", seed=3, max_cycles=20)
+    one = A2CTrainer(A2CConfig(**cfg))
+    many = A2CTrainer(A2CConfig(**cfg, env_workers=2))
+    assert type(one.venv) is VecEnv and type(many.venv) is WorkerVecEnv and many.venv.workers == 2
+    for t in (one, many):
+        t.train(150)  # 50 cycles: every game through two episodes
+    for a, b in zip(one.model.parameters(), many.model.parameters()):
+        assert torch.equal(a, b)
+    assert len(one.episodes) >= 12 and one.episodes == many.episodes
+    many.venv.close()
+    one.venv.close()
+    with pytest.raises(ConfigError, match="env_workers"):
+        A2CTrainer(A2CConfig(**cfg, env_workers=0))
