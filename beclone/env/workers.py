@@ -6,21 +6,23 @@ process; ``workers=N`` gives a :class:`WorkerVecEnv`, which splits the games
 into N contiguous slices (as even as can be: 8 games over 3 workers are 3, 3
 and 2), each stepped by its own ``VecEnv``: the first N-1 slices in worker
 processes, the last in this process, which would otherwise only wait for
-them (``in_process=False`` puts it in an Nth worker too, leaving this process
-free). It has ``VecEnv``'s
-public face (``reset``, ``step``, ``set_opponent``, ``seats``,
-``env_index``, ``learning``, ``num_envs``, ``num_rows``, ``representation``,
-``action_nvec``, ``weights``, ``close``) and plays exactly the same games:
-game ``i`` keeps its global index for its seeds (``seed + i``, then
-:func:`beclone.env.common.episode_seed`), so obs, masks, rewards, dones,
-infos and episode records equal a single ``VecEnv``'s with the same seed and
-actions (``tests/env/test_workers.py``). Episode records carry the global
-``row`` and ``env``.
+them (``in_process=False`` puts it in an Nth worker too, leaving this
+process free). It has ``VecEnv``'s public face (``reset``, ``step``,
+``set_opponent``, ``seats``, ``env_index``, ``learning``, ``num_envs``,
+``num_rows``, ``representation``, ``observation_shape``, ``action_nvec``,
+``weights``, ``close``, plus ``with`` blocks) and plays exactly the same
+games: game ``i`` keeps its global index for its map and its seeds (``seed +
+i``, then :func:`beclone.env.common.episode_seed`), so obs, masks, rewards,
+dones, infos and episode records equal a single ``VecEnv``'s with the same
+seed and actions (``tests/env/test_workers.py``); episode records carry the
+global ``row`` and ``env``. ``worker_cpu_seconds()`` gives the workers' CPU
+time (benchmarks add it to this process's).
 
-It pays only where cores are spare, one per worker: one step waits for the
+It pays only where cores are spare, one per slice: a step waits for the
 slowest slice, and the learner's own work (sampling, the network) runs in
 this process while the workers wait. On a machine whose cores are already
-busy it is slower than one process (pipe round trips, context switches).
+busy it is slower than one process (pipe round trips, wake-ups, cold
+caches).
 
 How it works: obs, masks, rewards, dones, the arrays of ``infos`` and the
 workers' actions live in one block of shared memory
@@ -30,29 +32,30 @@ small pipe message, steps this process's slice, and waits for each worker's
 reply, the list of episodes that ended. As with ``VecEnv``, the arrays
 returned are the runner's own buffers, rewritten in place by the next step:
 copy what you keep and do not write into them. ``weights`` is shared too:
-changing it in place (or assigning it) reaches every worker at the next step.
+changing it in place (or assigning it) reaches every slice at the next step.
 
 Errors: a worker that raises during ``reset``/``step`` or dies closes the
 runner and raises one :class:`WorkerError` here, with the worker's traceback
-as its cause; a bad argument found while the workers build their games
-(an unknown opponent spec, say) is raised here as the worker raised it.
-``close()`` (or leaving a ``with`` block, or the runner being garbage
-collected, or the interpreter exiting) ends every worker.
-``game_states()`` returns copies of the games (pickled across), for reading.
+as its cause; a bad argument found while the workers build their games (an
+unknown opponent spec, say) or by ``set_opponent`` is raised here as the
+worker raised it. ``close()`` (or leaving a ``with`` block, the runner being
+garbage collected, or the interpreter exiting) ends every worker.
+``game_states()`` returns copies of the games, for reading.
 
 Start method: ``"forkserver"`` by default. Workers are forked from a clean
-server process started from the interpreter, so nothing of this process is
-inherited: not torch's thread pools (a learner imports torch; forking a
-process whose threads hold locks can hang the child), not its open files or
-its GPU state; after the server's start, workers start quickly. The env
-itself imports neither torch nor PettingZoo's training stack. ``"spawn"``
-is as safe and slower to start; ``"fork"`` starts fastest and needs no
-``if __name__ == "__main__":`` guard in a script, but is only safe while
-this process runs no other threads. With ``"forkserver"`` and ``"spawn"``, as
-for any multiprocessing pool, a script that makes a ``WorkerVecEnv`` at top
-level needs that guard, and an opponent or representation given as an
-object must be picklable (a spec string always is); one that is not is
-refused here with a ``TypeError`` naming the argument.
+server process that multiprocessing starts from the interpreter, so nothing
+of this process is inherited: not torch's thread pools (a learner imports
+torch; forking a process whose threads hold locks can hang the child), not
+its open files or GPU state; once the server runs, workers start quickly.
+The env imports no torch (a worker imports it only to play a
+``checkpoint:`` opponent). ``"spawn"`` is as safe and slower to start;
+``"fork"`` starts fastest and needs no ``if __name__ == "__main__":`` guard
+in a script, but is safe only while this process runs no other threads.
+With ``"forkserver"`` and ``"spawn"``, as for any multiprocessing pool, a
+script that makes a ``WorkerVecEnv`` at top level needs that guard. Whatever
+the start method, an opponent, representation or map given as an object
+must be picklable (a spec string always is): one that is not is refused
+here with a ``TypeError`` naming the argument.
 """
 
 from __future__ import annotations
@@ -375,25 +378,32 @@ class WorkerVecEnv:
         The workers get it first, then the slice of this process handles it,
         then the workers' replies are read (``msg`` None: only read, the
         replies to starting). An error: ``fatal`` closes the runner and raises
-        a WorkerError; else the worker's exception is raised as it was.
+        a WorkerError; else the worker's exception is raised as it was. An
+        interruption (Ctrl-C) half-way closes the runner too: requests and
+        replies would no longer pair up.
         """
         if self._closed:
             raise RuntimeError(f"WorkerVecEnv.{what}: the runner is closed")
-        ks = range(len(self._slices)) if only is None else [only]
+        ks = list(range(len(self._slices))) if only is None else [only]
         nremote = len(self._remote)
-        if msg is not None:
+        replies = {}
+        try:
+            if msg is not None:
+                for k in ks:
+                    if k < nremote:
+                        try:
+                            self._conns[k].send(msg)
+                        except OSError:
+                            self._receive(k, what)  # the worker is gone: raises
+                            raise
+            if self._local and ks[-1] >= nremote:
+                replies[nremote] = ("ok", None) if msg is None else self._local[0].handle(msg)
             for k in ks:
                 if k < nremote:
-                    try:
-                        self._conns[k].send(msg)
-                    except OSError:
-                        self._receive(k, what)  # raises: the worker is gone
-        replies = {}
-        if self._local and ks[-1] >= nremote:
-            replies[nremote] = ("ok", None) if msg is None else self._local[0].handle(msg)
-        for k in ks:
-            if k < nremote:
-                replies[k] = self._receive(k, what)
+                    replies[k] = self._receive(k, what)
+        except BaseException:
+            self.close()
+            raise
         out = []
         for k in ks:
             reply = replies[k]

@@ -230,3 +230,25 @@ def test_step_checks_actions():
 def test_the_workers_module_imports_no_torch():
     code = "import sys, beclone.env.workers; assert 'torch' not in sys.modules, 'torch imported'"
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+class InterruptedRepresentation(GlobalRepresentation):
+    """Global, but Ctrl-C strikes while the game at cycle 5 is decoded."""
+
+    def decode_prepared(self, gs, player, prepared, seat):
+        if gs.time >= 5:
+            raise KeyboardInterrupt
+        return super().decode_prepared(gs, player, prepared, seat)
+
+
+def test_an_interrupted_step_closes_the_runner():
+    # one slice, stepped in this process: requests and replies would no longer pair up after it
+    v = WorkerVecEnv(MAP8, num_envs=2, representation=InterruptedRepresentation, opponent=None, workers=1)
+    assert v._procs == []
+    obs, masks = v.reset(seed=0)
+    rng = np.random.default_rng(0)
+    with pytest.raises(KeyboardInterrupt):
+        for _ in range(10):
+            obs, masks, *_ = v.step(sample_masked(rng, masks, v.action_nvec))
+    with pytest.raises(RuntimeError, match="closed"):
+        v.reset(seed=0)
