@@ -1,8 +1,10 @@
+import gc
 import os
 import signal
 import subprocess
 import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -142,8 +144,6 @@ def test_garbage_collection_ends_the_workers():
     v = WorkerVecEnv(MAP8, num_envs=2, workers=2, start_method="fork")
     pids = [p.pid for p in v._procs]
     del v
-    import gc
-
     gc.collect()
     assert not any(_alive(p) for p in pids)
 
@@ -252,3 +252,27 @@ def test_an_interrupted_step_closes_the_runner():
             obs, masks, *_ = v.step(sample_masked(rng, masks, v.action_nvec))
     with pytest.raises(RuntimeError, match="closed"):
         v.reset(seed=0)
+
+
+def test_workers_end_when_the_main_process_is_killed(tmp_path):
+    script = tmp_path / "main.py"
+    script.write_text(
+        "import sys, time\n"
+        "from beclone.env.workers import WorkerVecEnv\n"
+        "if __name__ == '__main__':\n"
+        f"    v = WorkerVecEnv({MAP8!r}, num_envs=3, workers=3)\n"
+        "    v.reset(seed=0)\n"
+        "    print(' '.join(str(p.pid) for p in v._procs), flush=True)\n"
+        "    time.sleep(60)\n"
+    )
+    main = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        pids = [int(p) for p in main.stdout.readline().split()]
+        assert len(pids) == 2 and all(_alive(p) for p in pids)
+    finally:
+        main.kill()
+        main.wait()
+    deadline = time.monotonic() + 10
+    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(_alive(p) for p in pids)  # each saw its pipe end and left
