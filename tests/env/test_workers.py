@@ -260,7 +260,7 @@ def test_workers_end_when_the_main_process_is_killed(tmp_path):
         "import sys, time\n"
         "from beclone.env.workers import WorkerVecEnv\n"
         "if __name__ == '__main__':\n"
-        f"    v = WorkerVecEnv({MAP8!r}, num_envs=3, workers=3)\n"
+        f"    v = WorkerVecEnv({MAP8!r}, num_envs=2, workers=2, in_process=False)\n"
         "    v.reset(seed=0)\n"
         "    print(' '.join(str(p.pid) for p in v._procs), flush=True)\n"
         "    time.sleep(60)\n"
