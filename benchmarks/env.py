@@ -39,7 +39,7 @@ Usage::
 
     python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only parallel-16 ...] [--repr gridnet global]
                               [--repeat 1] [--profile] [--gym-microrts-python PATH] [--gm-env plain shared]
-                              [--mask-layout flat|tuple]
+                              [--mask-layout flat|tuple] [--vec-workers N [M ...]]
 
 ``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
 shared machine; ``--repeat N`` plays N rounds per workload, each round one
