@@ -39,7 +39,7 @@ Usage::
 
     python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only parallel-16 ...] [--repr gridnet global]
                               [--repeat 1] [--profile] [--gym-microrts-python PATH] [--gm-env plain shared]
-                              [--mask-layout flat|tuple] [--ss-cpus N]
+                              [--mask-layout flat|tuple] [--vec-workers N [M ...]] [--ss-cpus N [M ...]]
 
 ``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
 shared machine; ``--repeat N`` plays N rounds per workload, each round one
@@ -47,6 +47,22 @@ gym-microrts run (per ``--gm-env`` kind) then ours, and each side's fastest
 run (``rows/s``) is shown, beside the load averages when the row is printed.
 ``--profile`` prints the top functions
 by own time for each of our workloads.
+
+``--ss-cpus N [M ...]`` runs the ``supersuit-8`` workload with each of these
+SuperSuit ``num_cpus`` in turn, in every round (default ``0``:
+``concat_vec_envs_v1(num_cpus=0)`` in this process); a count above 1 goes
+through :func:`beclone.env.supersuit_vec_env` (SuperSuit's ``ProcConcatVec``
+with distinct seeds), shows as ``/cN`` after the config name, prints each
+process's CPU milliseconds per step, and its ``rows/cpu-s`` divides by this
+process's CPU time plus the workers'. Every SuperSuit row prints what
+building and resetting its vector env cost.
+
+``--vec-workers N [M ...]`` runs the ``VecEnv`` workloads (selfplay-4,
+selfplay-8, bots-8) through :func:`beclone.env.workers.make_vec_env` with
+each of these worker counts in turn, in every round (default ``1``: one
+``VecEnv`` in this process); a count other than 1 shows as ``/wN`` after the
+config name, and its ``rows/cpu-s`` divides by this process's CPU time plus
+the workers'.
 """
 
 from __future__ import annotations
@@ -68,7 +84,7 @@ if __package__ in (None, ""):
 import numpy as np
 
 import beclone.env as benv
-from beclone.env.vector import VecEnv
+from beclone.env.workers import make_vec_env
 
 try:
     from beclone.env import sample_masked
@@ -128,9 +144,11 @@ def _timed(step, sample, steps: int, profile: bool) -> tuple[float, float, float
     return wall, cpu, env_time, episodes, text
 
 
-def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool) -> dict:
+def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool, workers: int = 1) -> dict:
     _, map_name, games, opponent = CONFIGS[name]
-    venv = VecEnv(map_name, num_envs=games, representation=rep, opponent=opponent, max_cycles=2000, seed=seed)
+    venv = make_vec_env(
+        map_name, num_envs=games, representation=rep, opponent=opponent, max_cycles=2000, seed=seed, workers=workers
+    )
     rng = np.random.default_rng(seed)
     state = {}
     state["obs"], state["masks"] = venv.reset(seed=seed)
@@ -144,9 +162,13 @@ def run_vector(name: str, rep: str, steps: int, seed: int, profile: bool) -> dic
         state["obs"], state["masks"], rewards, dones, infos = venv.step(a)
         return len(infos["episodes"])
 
+    worker_cpu = getattr(venv, "worker_cpu_seconds", list)
+    before = sum(worker_cpu())
     wall, cpu, env_time, episodes, text = _timed(step, sample, steps, profile)
+    cpu += sum(worker_cpu()) - before  # the worker processes' CPU time too
     venv.close()
-    return _figures(name, rep, venv.num_rows, games, steps, wall, cpu, env_time, episodes, text)
+    label = name if workers == 1 else f"{name}/w{workers}"
+    return _figures(label, rep, venv.num_rows, games, steps, wall, cpu, env_time, episodes, text)
 
 
 def run_parallel(name: str, rep: str, steps: int, seed: int, profile: bool, layout: str | None) -> dict:
@@ -218,7 +240,7 @@ def run_supersuit(name: str, rep: str, steps: int, seed: int, profile: bool, lay
     rng = np.random.default_rng(seed)
     state = {}
     state["obs"], _ = venv.reset(seed=seed)
-    label = name if cpus <= 1 else f"{name} num_cpus={cpus}"
+    label = name if cpus <= 1 else f"{name}/c{cpus}"
     print(f"# {label}: built and reset in {time.perf_counter() - started:.3f} s", flush=True)
 
     def sample():
@@ -304,18 +326,31 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--mask-layout", choices=["flat", "tuple"], default=None, help="parallel_env's mask_layout")
     ap.add_argument(
         "--ss-cpus",
+        nargs="+",
         type=int,
-        default=0,
-        help="supersuit-8: SuperSuit's num_cpus (0: concat_vec_envs_v1 in this process; N > 1: supersuit_vec_env's N "
-        "worker processes)",
+        default=[0],
+        metavar="N",
+        help="supersuit-8: SuperSuit's num_cpus, each in turn (0: concat_vec_envs_v1 in this process; N > 1: "
+        "supersuit_vec_env's N worker processes)",
     )
     ap.add_argument("--gym-microrts-python", default="", help="a Python with gym-microrts 0.6.0, for its columns")
+    ap.add_argument(
+        "--vec-workers", nargs="+", type=int, default=[1], metavar="N", help="worker processes for the VecEnv rows"
+    )
     args = ap.parse_args(argv)
+    for name in args.only:
+        games = CONFIGS[name][2]
+        bad = [w for w in args.vec_workers if not 1 <= w <= games]
+        if CONFIGS[name][0] == "vector" and bad:
+            ap.error(f"--vec-workers: {bad[0]} for {name}, expected 1 to its {games} games")
+        bad = [c for c in args.ss_cpus if not 0 <= c <= games]
+        if CONFIGS[name][0] == "supersuit" and bad:
+            ap.error(f"--ss-cpus: {bad[0]} for {name}, expected 0 to its {games} games")
     print(
         f"load average at start (1/5/15 min): {_load()} on {os.cpu_count()} cores; steps {args.steps}, seed {args.seed}"
     )
     print(
-        f"{'config':<12} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
+        f"{'config':<13} {'repr':<8} {'rows':>4} {'rows/s':>9} {'rows/cpu-s':>10} {'cycles/s':>9} {'env %':>6} "
         f"{'episodes':>8} {'gm rows/s':>10} {'gm rows/cpu-s':>13} {'gm env rows/s':>13} {'gm env':>23} {'ratio':>6} "
         f"{'cpu':>6} {'strict':>6} {'load 1/5/15':>14}"
     )
@@ -331,18 +366,22 @@ def main(argv: list[str] | None = None) -> int:
                     refs.append(ref)
             for rep in args.repr:
                 if kind == "vector":
-                    runs[rep].append(run_vector(name, rep, args.steps, args.seed, args.profile))
+                    for w in args.vec_workers:
+                        key = rep if w == args.vec_workers[0] else f"{rep}/w{w}"
+                        runs.setdefault(key, []).append(run_vector(name, rep, args.steps, args.seed, args.profile, w))
                 elif kind == "parallel":
                     runs[rep].append(run_parallel(name, rep, args.steps, args.seed, args.profile, args.mask_layout))
                 else:
                     steps = max(1, args.steps // 4)
-                    runs[rep].append(
-                        run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout, args.ss_cpus)
-                    )
+                    for c in args.ss_cpus:
+                        key = rep if c == args.ss_cpus[0] else f"{rep}/c{c}"
+                        runs.setdefault(key, []).append(
+                            run_supersuit(name, rep, steps, args.seed, args.profile, args.mask_layout, c)
+                        )
         ref = max(refs, key=lambda x: x["rows/s"]) if refs else None
-        for rep in args.repr:
-            r = max(runs[rep], key=lambda x: x["rows/s"])
-            gm = ref if rep == "gridnet" else None
+        for key in sorted(runs, key=lambda k: (args.repr.index(runs[k][0]["repr"]), k)):
+            r = max(runs[key], key=lambda x: x["rows/s"])
+            gm = ref if r["repr"] == "gridnet" else None
             cols = ""
             ratio = ""
             if gm is not None:
@@ -352,7 +391,7 @@ def main(argv: list[str] | None = None) -> int:
                     f"{r['rows/s'] / gm['env rows/s']:>6.2f}"
                 )
             print(
-                f"{r['config']:<12} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
+                f"{r['config']:<13} {r['repr']:<8} {r['rows']:>4} {r['rows/s']:>9.0f} {r['rows/cpu-s']:>10.0f} "
                 f"{r['cycles/s']:>9.0f} {r['env %']:>6.1f} {r['episodes']:>8} {cols:>62} {ratio:>20} {_load():>14}",
                 flush=True,
             )
