@@ -23,9 +23,13 @@ it picks decides the whole game:
  goal test           on pop
 ==================  ==========================================================
 
-Here the open list is a sorted list of integer keys ``-f * M + n`` (``n`` the
-discovery counter, ``M`` larger than any counter) kept with ``bisect.insort``,
-which gives the same pop order without shifting arrays of three fields.
+Here the open list is two stacks. With unit steps and the Manhattan h, a
+neighbour's f is its parent's f or that plus 2, so the open list only ever
+holds the lowest f present, F, and F + 2: ``low`` holds the entries of f = F
+in discovery order (popping its end pops the newest among the lowest f, as
+microRTS does) and ``high`` those of F + 2; when ``low`` runs out, ``high``
+takes its place and F grows by 2. That is the reference's pop order exactly,
+in constant time per entry.
 
 BFS follows ``BFSPathFinding``: a FIFO queue, neighbours in the same order,
 goal test on pop.
@@ -33,7 +37,6 @@ goal test on pop.
 
 from __future__ import annotations
 
-from bisect import insort
 from collections import deque
 from functools import lru_cache
 
@@ -89,18 +92,20 @@ def geometry(width: int, height: int) -> Geometry:
 def astar(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
     """First step of microRTS's A* from ``start`` to within ``sqrt(sq_range)`` of ``(tx, ty)``, or -1."""
     xs, ys, nbrs = geo.xs, geo.ys, geo.nbrs
-    n = geo.n
-    m = n + 1
-    sx, sy = xs[start], ys[start]
-    parent = [-1] * n
-    cost = [0] * n
+    parent = [-1] * geo.n
+    cost = [0] * geo.n
     parent[start] = start
-    cells = [start]
-    h0 = (sx - tx if sx > tx else tx - sx) + (sy - ty if sy > ty else ty - sy)
-    open_keys = [-h0 * m]
-    counter = 1
-    while open_keys:
-        pos = cells[open_keys.pop() % m]
+    sx, sy = xs[start], ys[start]
+    f_low = (sx - tx if sx > tx else tx - sx) + (sy - ty if sy > ty else ty - sy)  # F: f of every entry of low
+    low = [start]
+    high: list[int] = []
+    while True:
+        if not low:
+            if not high:
+                return -1
+            low, high = high, low
+            f_low += 2
+        pos = low.pop()
         x, y = xs[pos], ys[pos]
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             if pos == start:
@@ -117,11 +122,10 @@ def astar(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_ra
                 parent[nb] = pos
                 cost[nb] = g
                 nx, ny = xs[nb], ys[nb]
-                f = g + (nx - tx if nx > tx else tx - nx) + (ny - ty if ny > ty else ty - ny)
-                insort(open_keys, counter - f * m)
-                cells.append(nb)
-                counter += 1
-    return -1
+                if g + (nx - tx if nx > tx else tx - nx) + (ny - ty if ny > ty else ty - ny) == f_low:
+                    low.append(nb)
+                else:
+                    high.append(nb)
 
 
 def bfs(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:

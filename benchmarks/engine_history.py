@@ -4,6 +4,17 @@ Usage::
 
     python benchmarks/engine_history.py COMMIT [COMMIT ...] [--games 20] [--rounds 3] [--seed 0]
                                         [--maps 8x8/basesWorkers8x8.xml ...]
+                                        [--bots MAP:BOT:BOT[:LIMIT] ...]
+
+``--bots`` replaces the random legal play by bot games: for each pairing,
+whole games through the match loop (``beclone.match.play_match``, unit-type
+table 2, cancel-both, cycle limit ``LIMIT``, default 3000) between fresh
+policies made by ``beclone.policy.make_policy`` (built-in names
+from the tree's own ``agents.BUILTIN``), the games of round ``r``
+seeded ``seed + r * games`` onward, as ``benchmarks/bots.py`` does; each
+tree plays them with its own match loop, engine and bots. Their outcome
+digest chains the games' :attr:`MatchResult.digest` (every command of the
+game), so ``same`` says whether the commits played the very same games.
 
 Each commit's tree is exported with ``git archive`` into a temporary folder and
 runs as it is: every measurement is a fresh process whose ``beclone`` and
@@ -35,8 +46,10 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import importlib
 import json
 import os
+import pkgutil
 import random
 import statistics
 import subprocess
@@ -59,8 +72,53 @@ import beclone, benchmarks.engine as be
 for mod in (beclone, be):
     if tree not in Path(mod.__file__).resolve().parents:
         sys.exit(f"{mod.__name__} came from {mod.__file__}, not from {tree}")
-print(json.dumps(be.play(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))))
+if sys.argv[1].startswith("bots:"):
+    BOTS_PLAY
+    print(json.dumps(bots_play(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))))
+else:
+    print(json.dumps(be.play(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))))
 """
+
+
+def bots_play(workload: str, games: int, seed: int) -> dict:
+    """``games`` bot games of the pairing ``bots:MAP:BOT:BOT:LIMIT`` with the modules imported now (see --bots)."""
+    import hashlib
+    import time
+
+    from agents import BUILTIN
+    from beclone.match import play_match
+    from beclone.policy import make_policy
+
+    _, map_name, a, b, limit = workload.split(":")
+    a, b = BUILTIN.get(a, a), BUILTIN.get(b, b)  # the tree's own bots, whatever is installed
+    make_policy(a), make_policy(b)  # import the bots before timing
+    cycles, digests = 0, []
+    c0, w0 = time.process_time(), time.perf_counter()
+    for g in range(games):
+        r = play_match(map_name, make_policy(a), make_policy(b), max_cycles=int(limit), seed=seed + g)
+        cycles += r.cycles
+        digests.append(r.digest)
+    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+    digest = hashlib.sha256(" ".join(digests).encode()).hexdigest()[:12]
+    return {"games": games, "cycles": cycles, "cpu": cpu, "wall": wall, "digest": digest}
+
+
+def bots_workload(spec: str) -> str:
+    """``MAP:BOT:BOT[:LIMIT]`` as the workload name ``bots:MAP:BOT:BOT:LIMIT``; a clear error otherwise."""
+    parts = spec.split(":")
+    if len(parts) == 3:
+        parts.append("3000")
+    if len(parts) != 4 or not all(parts) or not parts[3].isdigit():
+        raise SystemExit(f"engine_history: --bots {spec!r}: expected MAP:BOT:BOT or MAP:BOT:BOT:LIMIT")
+    return "bots:" + ":".join(parts)
+
+
+def _worker() -> str:
+    import inspect
+    import textwrap
+
+    src = textwrap.indent(inspect.getsource(bots_play), "    ").strip()
+    return WORKER.replace("BOTS_PLAY", src)
 
 
 def export(commit: str, into: Path) -> tuple[str, Path]:
@@ -73,7 +131,7 @@ def export(commit: str, into: Path) -> tuple[str, Path]:
     sha = full.stdout.strip()
     folder = Path(tempfile.mkdtemp(prefix=f"eng-{sha[:7]}-", dir=into))
     archive = subprocess.run(
-        ["git", "archive", sha, "beclone", "benchmarks", "maps"], cwd=ROOT, capture_output=True, check=True
+        ["git", "archive", sha, "beclone", "benchmarks", "maps", "agents"], cwd=ROOT, capture_output=True, check=True
     )
     with tempfile.TemporaryFile() as f:
         f.write(archive.stdout)
@@ -88,7 +146,7 @@ def measure(folder: Path, map_name: str, games: int, seed: int) -> dict:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["PYTHONDONTWRITEBYTECODE"] = "1"
     p = subprocess.run(
-        [sys.executable, "-c", WORKER, map_name, str(games), str(seed)],
+        [sys.executable, "-c", _worker(), map_name, str(games), str(seed)],
         cwd=folder,
         env=env,
         capture_output=True,
@@ -106,7 +164,7 @@ def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
     time of each call (imports made inside functions find the same tree), the
     modules there before put back after it.
     """
-    mine = ("beclone", "benchmarks")
+    mine = ("beclone", "benchmarks", "agents")
 
     def ours() -> dict:
         return {k: m for k, m in sys.modules.items() if k.split(".")[0] in mine}
@@ -119,6 +177,12 @@ def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
         import beclone
         import beclone.engine.game  # noqa: F401  (imported inside functions elsewhere)
         import benchmarks.engine as be
+        import agents
+        import beclone.match
+        import beclone.policy
+
+        for info in pkgutil.walk_packages(agents.__path__, "agents."):  # the bots, imported inside functions
+            importlib.import_module(info.name)
 
         for mod in (beclone, be):
             if folder.resolve() not in Path(mod.__file__).resolve().parents:
@@ -136,6 +200,8 @@ def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
             del sys.modules[k]
         sys.modules.update(modules)
         try:
+            if map_name.startswith("bots:"):
+                return bots_play(map_name, games, seed)
             return be.play(map_name, games, seed)
         finally:
             for k in ours():
@@ -172,6 +238,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--maps", nargs="+", default=MAPS)
+    parser.add_argument("--bots", nargs="+", metavar="MAP:BOT:BOT[:LIMIT]", help="bot games instead (see above)")
     parser.add_argument("--same-process", action="store_true", help="alternate the trees inside this process")
     parser.add_argument("--chunks", type=int, default=1, help="with --same-process: parts per round (default 1)")
     args = parser.parse_args(argv)
@@ -179,6 +246,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--chunks must be a positive divisor of --games ({args.games}), not {args.chunks}")
     if args.chunks > 1 and not args.same_process:
         parser.error("--chunks needs --same-process")
+    if args.bots:
+        args.maps = [bots_workload(b) for b in args.bots]
     print("$ python benchmarks/engine_history.py " + " ".join(argv if argv is not None else sys.argv[1:]))
     print(time.strftime("%a %b %d %H:%M:%S UTC %Y", time.gmtime()))
     print(uptime(), flush=True)
@@ -206,7 +275,7 @@ def main(argv: list[str] | None = None) -> int:
                 for i in range(n):
                     results[m][i].append(merge(parts[i]))
             print(f"round {r + 1}/{args.rounds} done; {uptime().strip()}", flush=True)
-    widths = (28, 12, 8, 6, 9, 9, 9, 9, 8, 13, 5)
+    widths = (max(28, *map(len, args.maps)), 12, 8, 6, 9, 9, 9, 9, 8, 13, 5)
     head = ("map", "commit", "sha", "games", "cpu c/s", "min", "max", "wall c/s", "vs 1st", "outcomes", "same")
     print(" ".join(f"{h:<{w}}" if j < 3 else f"{h:>{w}}" for j, (h, w) in enumerate(zip(head, widths))))
     for m in args.maps:

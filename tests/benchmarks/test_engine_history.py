@@ -71,3 +71,19 @@ def test_chunks_must_divide_the_games(capsys):
         engine_history.main(["HEAD", "--games", "3", "--chunks", "2", "--same-process"])
     assert e.value.code == 2
     assert "--chunks must be a positive divisor of --games (3)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("extra", [[], ["--same-process"]])
+def test_bot_games_of_the_same_commit_twice_are_the_same_games(capsys, extra):
+    pairing = f"{MAP}:WorkerRush:WorkerDefense:400"
+    assert engine_history.main(["HEAD", "HEAD", "--games", "1", "--rounds", "1", "--bots", pairing, *extra]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines() if line.startswith("bots:")]
+    assert [r[0] for r in rows] == [f"bots:{pairing}"] * 2
+    assert all(float(r[4]) > 0 for r in rows)
+    assert rows[0][9] == rows[1][9] and [r[10] for r in rows] == ["yes", "yes"]
+
+
+def test_a_bot_pairing_is_map_bot_bot_and_an_optional_limit():
+    assert engine_history.bots_workload(f"{MAP}:WorkerRush:LightRush") == f"bots:{MAP}:WorkerRush:LightRush:3000"
+    with pytest.raises(SystemExit, match="expected MAP:BOT:BOT or MAP:BOT:BOT:LIMIT"):
+        engine_history.bots_workload(f"{MAP}:WorkerRush")
