@@ -174,12 +174,12 @@ def load_in_process(folder: Path) -> Callable[[str, int, int], dict]:
         del sys.modules[k]
     sys.path.insert(0, str(folder))
     try:
+        import agents
         import beclone
         import beclone.engine.game  # noqa: F401  (imported inside functions elsewhere)
-        import benchmarks.engine as be
-        import agents
         import beclone.match
         import beclone.policy
+        import benchmarks.engine as be
 
         for info in pkgutil.walk_packages(agents.__path__, "agents."):  # the bots, imported inside functions
             importlib.import_module(info.name)
