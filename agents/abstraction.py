@@ -142,22 +142,17 @@ class Frame:
         self.search = search
         self.memo = memo
         me = self.player
-        if self.partial:
-            own: list[Unit] = []
-            enemies: list[Unit] = []
-            resources: list[Unit] = []
-            for u in self.units:
-                p = u.player
-                if p == me:
-                    own.append(u)
-                elif p >= 0:
-                    enemies.append(u)
-                elif u.type.is_resource:
-                    resources.append(u)
-        else:  # the same lists, from the game's per-player lists (unit-list order)
-            own = view.my_units()
-            enemies = view.enemy_units()
-            resources = view.resource_units()
+        own: list[Unit] = []
+        enemies: list[Unit] = []
+        resources: list[Unit] = []
+        for u in self.units:
+            p = u.player
+            if p == me:
+                own.append(u)
+            elif p >= 0:
+                enemies.append(u)
+            elif u.type.is_resource:
+                resources.append(u)
         self.own, self.enemies, self.resources = own, enemies, resources
         self.idle = {u.id for u in view.idle_units()}
         self._geo = None

@@ -46,7 +46,7 @@ UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 class Geometry:
     """Per-map-size tables: cell coordinates and neighbours in search order."""
 
-    __slots__ = ("width", "height", "n", "xs", "ys", "nbrs")
+    __slots__ = ("width", "height", "n", "xs", "ys", "nbrs", "around")
 
     def __init__(self, width: int, height: int):
         self.width = width
@@ -68,6 +68,16 @@ class Geometry:
                 out.append(c - 1)
             nbrs.append(tuple(out))
         self.nbrs = tuple(nbrs)
+        #: per cell, the neighbours up, right, down, left, -1 where off the map
+        self.around = tuple(
+            (
+                c - width if c >= width else -1,
+                c + 1 if c % width < width - 1 else -1,
+                c + width if c + width < self.n else -1,
+                c - 1 if c % width > 0 else -1,
+            )
+            for c in range(self.n)
+        )
 
     def direction(self, start: int, step: int) -> int:
         """The direction of a step from ``start`` to the neighbouring cell ``step`` (microRTS's test order)."""
@@ -91,41 +101,38 @@ def geometry(width: int, height: int) -> Geometry:
 
 def astar(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
     """First step of microRTS's A* from ``start`` to within ``sqrt(sq_range)`` of ``(tx, ty)``, or -1."""
-    xs, ys, nbrs = geo.xs, geo.ys, geo.nbrs
-    parent = [-1] * geo.n
-    cost = [0] * geo.n
-    parent[start] = start
-    sx, sy = xs[start], ys[start]
-    f_low = (sx - tx if sx > tx else tx - sx) + (sy - ty if sy > ty else ty - sy)  # F: f of every entry of low
-    low = [start]
-    high: list[int] = []
+    xs, ys, around = geo.xs, geo.ys, geo.around
+    # first[c]: the first step of the path to c (its discovery fixes it, as it fixes c's parent and g); -1: not seen
+    first = [-1] * geo.n
+    first[start] = start
+    low = [start]  # f = F, discovery order
+    high: list[int] = []  # f = F + 2
     while True:
         if not low:
             if not high:
                 return -1
             low, high = high, low
-            f_low += 2
         pos = low.pop()
         x, y = xs[pos], ys[pos]
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
-            if pos == start:
-                return -1
-            last = pos
-            p = parent[pos]
-            while p != start:
-                last = p
-                p = parent[p]
-            return geo.direction(start, last)
-        g = cost[pos] + 1
-        for nb in nbrs[pos]:
-            if parent[nb] == -1 and not blocked[nb]:
-                parent[nb] = pos
-                cost[nb] = g
-                nx, ny = xs[nb], ys[nb]
-                if g + (nx - tx if nx > tx else tx - nx) + (ny - ty if ny > ty else ty - ny) == f_low:
-                    low.append(nb)
-                else:
-                    high.append(nb)
+            return -1 if pos == start else geo.direction(start, first[pos])
+        step = first[pos]
+        if step == start:
+            step = -1  # children of the start are their own first step
+        # a neighbour one step nearer the target (h - 1) keeps f, any other has f + 2
+        up, right, down, left = around[pos]
+        if up >= 0 and first[up] == -1 and not blocked[up]:
+            first[up] = up if step < 0 else step
+            (low if y > ty else high).append(up)
+        if right >= 0 and first[right] == -1 and not blocked[right]:
+            first[right] = right if step < 0 else step
+            (low if x < tx else high).append(right)
+        if down >= 0 and first[down] == -1 and not blocked[down]:
+            first[down] = down if step < 0 else step
+            (low if y < ty else high).append(down)
+        if left >= 0 and first[left] == -1 and not blocked[left]:
+            first[left] = left if step < 0 else step
+            (low if x > tx else high).append(left)
 
 
 def bfs(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
