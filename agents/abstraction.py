@@ -132,29 +132,29 @@ class Frame:
 
     def __init__(self, view: View, search, memo: StepMemo | None = None):
         self.view = view
-        self.player = view.player
+        self.player = me = view.player
         self.width = view.width
         self.height = view.height
-        self.units = view.units
+        self.units = units = view.units
         self.partial = view.partial
         self.money = view.resources
         self.utt = view.utt
         self.search = search
         self.memo = memo
-        me = self.player
         own: list[Unit] = []
         enemies: list[Unit] = []
         resources: list[Unit] = []
-        for u in self.units:
+        add_own, add_enemy = own.append, enemies.append
+        for u in units:
             p = u.player
             if p == me:
-                own.append(u)
+                add_own(u)
             elif p >= 0:
-                enemies.append(u)
+                add_enemy(u)
             elif u.type.is_resource:
                 resources.append(u)
         self.own, self.enemies, self.resources = own, enemies, resources
-        self.idle = {u.id for u in view.idle_units()}
+        self.idle = {u.id for u in view.idle_units()} if view.idle_count() else set()
         self._geo = None
         self._ledger = None
         self._state_blocked = None
@@ -573,9 +573,11 @@ class AbstractionLayerAI(Policy):
         idle = fr.idle
         wanted: list[tuple[Unit, UnitAction]] = []
         gone: list[int] = []
+        exists = fr.exists
+        partial = fr.partial
         for uid, order in self.orders.items():
             u = order.unit
-            if not fr.exists(u) or order.completed(fr):
+            if ((u is None or not u.alive) if not partial else not exists(u)) or order.completed(fr):
                 gone.append(uid)
             elif uid in idle:
                 a = order.execute(fr)

@@ -40,11 +40,16 @@ from beclone.engine.view import View
 
 
 def _closest(u: Unit, candidates: list[Unit]) -> tuple[Unit | None, int]:
-    best, best_d = None, 0
+    """The candidate at the smallest Manhattan distance and that distance; ties to the first; (None, 0) if none."""
+    if not candidates:
+        return None, 0
     x, y = u.x, u.y
+    best, best_d = None, 1 << 62
     for o in candidates:
-        d = abs(o.x - x) + abs(o.y - y)
-        if best is None or d < best_d:
+        dx = o.x - x
+        dy = o.y - y
+        d = (dx if dx >= 0 else -dx) + (dy if dy >= 0 else -dy)
+        if d < best_d:
             best, best_d = o, d
     return best, best_d
 
@@ -63,12 +68,29 @@ class _Script(AbstractionLayerAI):
         self.troop_type: UnitType = utt[self.troop]
 
     def _lists(self, fr: Frame) -> None:
-        """The frame's unit lists this script needs, in unit-list order."""
-        base_type = self.base_type
+        """The frame's unit lists this script needs, in unit-list order, and own counts (one pass)."""
+        base_type, worker_type, barracks_type = self.base_type, self.worker_type, self.barracks_type
         self._enemies = fr.enemies
         self._resources = fr.resources
-        self._stockpiles = [o for o in fr.own if o.type.is_stockpile]
-        self._bases = [o for o in fr.own if o.type is base_type]
+        self._stockpiles = stockpiles = []
+        self._bases = bases = []
+        self._harvesters = harvesters = []  # own units that can harvest
+        nworkers = 0
+        has_barracks = False
+        for o in fr.own:
+            t = o.type
+            if t.is_stockpile:
+                stockpiles.append(o)
+            if t is base_type:
+                bases.append(o)
+            if t.can_harvest:
+                harvesters.append(o)
+            if t is worker_type:
+                nworkers += 1
+            elif t is barracks_type:
+                has_barracks = True
+        self._nworkers = nworkers
+        self._has_barracks = has_barracks
 
     def _rush(self, u: Unit) -> None:
         """Attack the closest enemy (no order when there is none)."""
@@ -138,7 +160,7 @@ class _WorkerScript(_Script):
         for u in idle:
             if u.type.can_attack and not u.type.can_harvest:
                 self.combat(fr, u)
-        workers = [u for u in fr.own if u.type.can_harvest]
+        workers = self._harvesters
         if workers:
             self.workers(fr, workers, money)
 
@@ -232,7 +254,7 @@ class _BarracksScript(_Script):
         idle = self._own_idle(fr)
         if idle:
             worker_type = self.worker_type
-            nworkers = sum(1 for o in fr.own if o.type is worker_type)
+            nworkers = self._nworkers
             for u in idle:
                 if u.type is self.base_type and nworkers < 1 and money >= worker_type.cost:
                     self.train(u, worker_type)
@@ -242,14 +264,13 @@ class _BarracksScript(_Script):
             for u in idle:
                 if u.type.can_attack and not u.type.can_harvest:
                     self.combat(fr, u)
-        workers = [u for u in fr.own if u.type.can_harvest]
+        workers = self._harvesters
         if workers:
             self.workers(fr, workers, money)
 
     def workers(self, fr: Frame, workers: list[Unit], money: int) -> None:
         free = list(workers)
-        barracks_type = self.barracks_type
-        has_barracks = any(o.type is barracks_type for o in fr.own)
+        has_barracks = self._has_barracks
         reserved: list[int] = []
         used = 0
         if not self._bases and free and money >= self.base_type.cost + used:

@@ -169,6 +169,10 @@ class View:
         """The player's own units that have no pending action, in unit-list order."""
         return self._gs.idle_units(self._player)
 
+    def idle_count(self) -> int:
+        """How many of the player's own units have no pending action (O(1))."""
+        return self._gs.idle_count(self._player)
+
     def legal_actions(self, unit: Unit, none_duration: int = 10) -> list[UnitAction]:
         """The unit's legal actions (:func:`beclone.engine.legal.legal_actions`).
 
