@@ -154,7 +154,7 @@ class Frame:
             elif u.type.is_resource:
                 resources.append(u)
         self.own, self.enemies, self.resources = own, enemies, resources
-        self.idle = {u.id for u in view.idle_units()} if view.idle_count() else set()
+        self.idle = view.idle_ids()
         self._geo = None
         self._ledger = None
         self._state_blocked = None
@@ -264,8 +264,22 @@ class Frame:
         return d
 
     def move_if_allowed(self, u: Unit, d: int) -> UnitAction | None:
-        a = _MOVES[d]
-        return a if self.allowed(u, a) else None
+        """The move in direction ``d`` if :meth:`allowed`, else None (the move's case of it, written out)."""
+        x2, y2 = u.x + DX[d], u.y + DY[d]
+        w = self.width
+        if not (0 <= x2 < w and 0 <= y2 < self.height):
+            return None
+        if self._occupied is None:
+            self._build_grids()
+        c = x2 + y2 * w
+        if self._occupied[c]:
+            return None
+        ledger = self.ledger
+        if c in ledger.cells:
+            return None
+        if any(ledger.money) and not ledger.admits(c, 0, u.player, self.money):
+            return None
+        return _MOVES[d]
 
 
 class StepMemo:
@@ -513,6 +527,9 @@ class AbstractionLayerAI(Policy):
         self.orders[u.id] = Harvest(u, target, base)
 
     def attack(self, u: Unit, target: Unit | None) -> None:
+        o = self.orders.get(u.id)
+        if type(o) is Attack and o.target is target and o.unit is u:
+            return  # the same order (an Attack holds nothing else): replacing it in place would change nothing
         self.orders[u.id] = Attack(u, target)
 
     def idle(self, u: Unit) -> None:
@@ -575,6 +592,7 @@ class AbstractionLayerAI(Policy):
         gone: list[int] = []
         exists = fr.exists
         partial = fr.partial
+        width = fr.width
         for uid, order in self.orders.items():
             u = order.unit
             if ((u is None or not u.alive) if not partial else not exists(u)) or order.completed(fr):
@@ -583,8 +601,12 @@ class AbstractionLayerAI(Policy):
                 a = order.execute(fr)
                 if a is not None:
                     wanted.append((u, a))
-                    if a.type == MOVE or a.type == PRODUCE:
-                        fr.claim(u, a)
+                    if a.type == MOVE or a.type == PRODUCE:  # fr.claim(u, a), written out
+                        d = a.parameter
+                        cell = u.x + DX[d] + (u.y + DY[d]) * width
+                        blocked = fr.path_blocked
+                        if 0 <= cell < len(blocked):
+                            blocked[cell] = 1
         for uid in gone:
             del self.orders[uid]
         if not idle:

@@ -141,17 +141,22 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
             player, "invalid", f"act() returned {type(raw).__name__}, expected a list of (unit_id, UnitAction)"
         )
     out = []
+    unit = gs.unit
     for item in raw:
-        if not (isinstance(item, (list, tuple)) and len(item) == 2):
-            raise _Fault(player, "invalid", f"act() returned {item!r}, expected (unit_id, UnitAction) pairs")
-        uid, action = item
-        if isinstance(uid, bool) or not isinstance(uid, int) or not isinstance(action, UnitAction):
-            raise _Fault(player, "invalid", f"act() returned {item!r}, expected (int unit_id, UnitAction)")
+        if type(item) is tuple and len(item) == 2 and type(item[0]) is int and type(item[1]) is UnitAction:
+            uid = item[0]  # the usual case, tested by exact types; anything else gets the full tests below
+        else:
+            if not (isinstance(item, (list, tuple)) and len(item) == 2):
+                raise _Fault(player, "invalid", f"act() returned {item!r}, expected (unit_id, UnitAction) pairs")
+            uid, action = item
+            if isinstance(uid, bool) or not isinstance(uid, int) or not isinstance(action, UnitAction):
+                raise _Fault(player, "invalid", f"act() returned {item!r}, expected (int unit_id, UnitAction)")
+            item = (uid, action)
         if strict:
-            u = gs.unit(uid)
+            u = unit(uid)
             if u is not None and u.player != player:
                 raise _Fault(player, "invalid", f"act() commands unit {uid}, which belongs to player {u.player}")
-        out.append((uid, action))
+        out.append(item)
     return out
 
 

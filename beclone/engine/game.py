@@ -299,6 +299,13 @@ class GameState:
         pending = self.pending
         return [u for u in self._owned[player] if u._id not in pending]
 
+    def idle_ids(self, player: int) -> set[int]:
+        """The IDs of :meth:`idle_units` (a fresh set)."""
+        if self._counts[player] == self._busy[player]:
+            return set()
+        pending = self.pending
+        return {i for u in self._owned[player] if (i := u._id) not in pending}
+
     def units_of(self, player: int) -> list[Unit]:
         """The units of ``player`` (-1: the resource piles) in unit-list order (a fresh list)."""
         return list(self._owned[player] if player >= 0 else self._neutral)

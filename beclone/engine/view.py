@@ -169,6 +169,10 @@ class View:
         """The player's own units that have no pending action, in unit-list order."""
         return self._gs.idle_units(self._player)
 
+    def idle_ids(self) -> set[int]:
+        """The IDs of :meth:`idle_units` (a fresh set)."""
+        return self._gs.idle_ids(self._player)
+
     def idle_count(self) -> int:
         """How many of the player's own units have no pending action (O(1))."""
         return self._gs.idle_count(self._player)
