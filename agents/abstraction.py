@@ -248,7 +248,10 @@ class Frame:
 
     def step(self, u: Unit, tx: int, ty: int, rng: int) -> int:
         """First step toward a cell within ``rng`` of (tx, ty), or -1."""
-        blocked = self.path_blocked
+        blocked = self._path_blocked
+        if blocked is None:
+            self._build_grids()
+            blocked = self._path_blocked
         start = u.x + u.y * self.width
         memo = self.memo
         if memo is None:
@@ -404,21 +407,14 @@ class Train(Order):
         return self.done
 
     def _score(self, fr: Frame, x: int, y: int) -> int:
-        best = None
         if self.utype.can_harvest:
-            for o in fr.units:
-                if o.type.is_resource:
-                    d = abs(o.x - x) + abs(o.y - y)
-                    if best is None or d < best:
-                        best = d
+            targets = [o for o in fr.units if o.type.is_resource]
         else:
             me = self.unit.player
-            for o in fr.units:
-                if o.player >= 0 and o.player != me:
-                    d = abs(o.x - x) + abs(o.y - y)
-                    if best is None or d < best:
-                        best = d
-        return -(best or 0)
+            targets = [o for o in fr.units if o.player >= 0 and o.player != me]
+        if not targets:
+            return 0
+        return -min([(o.x - x if o.x > x else x - o.x) + (o.y - y if o.y > y else y - o.y) for o in targets])
 
     def execute(self, fr: Frame) -> UnitAction | None:
         u = self.unit
@@ -618,11 +614,21 @@ class AbstractionLayerAI(Policy):
             try_fit = ledger.try_fit
             money = fr.money
             w, utt = fr.width, fr.utt
+            cells = ledger.cells
             for u, a in wanted:
-                cell, cost = usage_of(u, a, w, utt)
-                if try_fit(cell, cost, u.player, money):
-                    out.append((u.id, a))
-                    given.add(u.id)
+                if a.type == MOVE:  # try_fit(usage_of(u, a)), a move's case written out: a cell, no money
+                    d = a.parameter
+                    cell = u.x + DX[d] + (u.y + DY[d]) * w
+                    if cell in cells:
+                        continue
+                    cells.add(cell)
+                else:
+                    cell, cost = usage_of(u, a, w, utt)
+                    if not try_fit(cell, cost, u.player, money):
+                        continue
+                uid = u.id
+                out.append((uid, a))
+                given.add(uid)
         wait = self.idle_action
         for u in fr.own:
             uid = u.id

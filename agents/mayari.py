@@ -383,11 +383,34 @@ class _Turn:
         return eta <= attacker.type.attack_time
 
     def nearest(self, xy: tuple[int, int], units: list[Unit]) -> Unit | None:
-        return first_min(units, lambda u: manhattan(xy, at(u)))
+        """``first_min(units, key=manhattan(xy, at(u)))``, written out."""
+        if xy is None:  # every key INT_MAX: the first unit
+            return next(iter(units), None)
+        x, y = xy
+        best, best_d = None, 0
+        for u in units:
+            dx = u.x - x
+            dy = u.y - y
+            d = (dx if dx >= 0 else -dx) + (dy if dy >= 0 else -dy)
+            if best is None or d < best_d:
+                best, best_d = u, d
+        return best
 
     @staticmethod
     def min_distance(xy: tuple[int, int], cells) -> int:
-        return min((manhattan(xy, c) for c in cells), default=INT_MAX)
+        """``min(manhattan(xy, c) for c in cells)``, INT_MAX for none, written out."""
+        best = INT_MAX
+        if xy is None:
+            return best
+        x, y = xy
+        for c in cells:
+            if c is not None:
+                dx = c[0] - x
+                dy = c[1] - y
+                d = (dx if dx >= 0 else -dx) + (dy if dy >= 0 else -dy)
+                if d < best:
+                    best = d
+        return best
 
     def nearest_enemy(self, xy: tuple[int, int]) -> Unit:
         e = self.nearest(xy, self.enemies)
