@@ -68,7 +68,7 @@ class View:
 
     @property
     def my_resources(self) -> int:
-        return self._gs.res[self.player]
+        return self._gs.res[self._player]
 
     def is_wall(self, x: int, y: int) -> bool:
         return self._gs.is_wall(x, y)
@@ -83,12 +83,12 @@ class View:
         if key == self._cache_t:
             return
         self._cache_t = key
-        if not self.partial:
+        if not self._partial:
             self._cache = tuple(gs.units)
             return
         vis = self._visibility()
         w = gs.width
-        me = self.player
+        me = self._player
         self._cache = tuple(u for u in gs.units if u._player == me or vis[u._x + u._y * w])
 
     def _visibility(self) -> bytearray:
@@ -96,7 +96,7 @@ class View:
         w, h = gs.width, gs.height
         vis = bytearray(w * h)
         for u in gs.units:
-            if u._player != self.player:
+            if u._player != self._player:
                 continue
             r = u._type.sight_radius
             r2 = r * r
@@ -131,21 +131,21 @@ class View:
         players = len(self._gs.res)
         if players == 2:
             return self.units_of(1 - self._player)
-        me = self.player
+        me = self._player
         return [u for u in self.units if u._player >= 0 and u._player != me]
 
     def resource_units(self) -> list[Unit]:
         return [u for u in self.units_of(-1) if u._type.is_resource]
 
     def visible(self, x: int, y: int) -> bool:
-        if not self.partial:
+        if not self._partial:
             return True
         self._refresh()
         vis = self._vis if self._vis is not None else self._visibility()
         return self._gs.in_bounds(x, y) and bool(vis[x + y * self._gs.width])
 
     def _seen(self, u: Unit | None) -> Unit | None:
-        if u is None or not self.partial or u._player == self.player:
+        if u is None or not self._partial or u._player == self._player:
             return u
         return u if self.visible(u._x, u._y) else None
 
@@ -160,7 +160,7 @@ class View:
 
     def action_of(self, unit: Unit) -> tuple[UnitAction, int] | None:
         """The unit's pending action and its issue time, or None when idle or unseen."""
-        if self._seen(unit) is None:
+        if unit is None or (self._partial and self._seen(unit) is None):
             return None
         a = self._gs.pending.get(unit._id)
         return (a.action, a.time) if a is not None else None
@@ -228,7 +228,7 @@ class View:
     def free(self, x: int, y: int) -> bool:
         """In the map, no wall, no (visible) unit, not the target of a (visible) pending move/produce."""
         gs = self._gs
-        if not self.partial:
+        if not self._partial:
             return gs.free(x, y)
         if gs.is_wall(x, y) or self.unit_at(x, y) is not None:
             return False
@@ -261,7 +261,7 @@ class View:
         (see :func:`beclone.engine.legal.action_allowed`).
         """
         gs = self._gs
-        if not self.partial:
+        if not self._partial:
             return gs.action_allowed(unit, action)
         if action.type == MOVE:
             d = action.parameter
@@ -281,7 +281,7 @@ class View:
         sight are left out, with their pending actions), as microRTS's
         partially observable state does.
         """
-        if not self.partial:
+        if not self._partial:
             return self._gs.clone()
         self._refresh()
         vis = self._vis if self._vis is not None else self._visibility()

@@ -107,6 +107,7 @@ def _check_invariants(gs: GameState, all_units: dict, spent: list[int], total: i
     assert set(gs.pending) <= {u.id for u in gs.units}
     for p in (0, 1):
         assert gs.idle_count(p) == sum(1 for u in gs.units if u.player == p and gs.is_idle(u))
+        assert gs.idle_ids(p) == {u.id for u in gs.idle_units(p)}
     held = sum(u.resources for u in gs.units)
     lost = sum(u._res for u in all_units.values() if not u.alive)
     assert held + sum(gs.res) + spent[0] + lost == total, f"resources not conserved at t={gs.time}"

@@ -573,6 +573,17 @@ def test_idle_count_and_skipping_quiet_cycles():
     assert gs.idle_count(1) == 1
 
 
+def test_a_view_counts_and_names_its_players_idle_units():
+    gs = game("W0 W0 . B1")
+    view = View(gs, 0)
+    assert view.idle_count() == 2 and view.idle_ids() == {0, 1}
+    gs.issue(0, [(0, wait(5))])
+    assert view.idle_count() == 1 and view.idle_ids() == {1} == {u.id for u in view.idle_units()}
+    gs.issue(0, [(1, wait(5))])
+    assert view.idle_count() == 0 and view.idle_ids() == set()
+    assert View(gs, 1).idle_ids() == {2}
+
+
 def test_issue_for_a_player_that_does_not_exist_is_a_programming_error():
     import pytest
 
