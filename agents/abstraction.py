@@ -59,7 +59,9 @@ player's :class:`~beclone.engine.view.View`).
 
 from __future__ import annotations
 
-from agents.pathfinding import Geometry, geometry, pathfinder
+from operator import itemgetter
+
+from agents.pathfinding import READS, Geometry, geometry, pathfinder
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.legal import ResourceUsage, usage_of
 from beclone.engine.state import Unit
@@ -68,6 +70,13 @@ from beclone.engine.view import View
 from beclone.policy import Policy, PolicyError
 
 WAIT10 = UnitAction(NONE, 10)
+
+
+def _read_nothing(blocked) -> None:
+    """What a search that read no cell read."""
+    return None
+
+
 _MOVES = tuple(UnitAction(MOVE, d) for d in range(4))
 _HARVESTS = tuple(UnitAction(HARVEST, d) for d in range(4))
 _RETURNS = tuple(UnitAction(RETURN, d) for d in range(4))
@@ -103,9 +112,9 @@ class Frame:
     same frame, and is what the pathfinder reads.
 
     ``memo`` (a :class:`StepMemo` the policy keeps for a game, or None)
-    remembers the first steps the pathfinder found: a step depends only on the
-    board size, the blocked cells, the start and the goal, so a repeated
-    search is answered from it (exact).
+    remembers the first steps the pathfinder found with the cells each search
+    read; a repeated search whose board agrees on those cells is answered from
+    it (exact).
     """
 
     __slots__ = (
@@ -254,16 +263,25 @@ class Frame:
             blocked = self._path_blocked
         start = u.x + u.y * self.width
         memo = self.memo
-        if memo is None:
+        traced = READS.get(self.search) if memo is not None else None
+        if traced is None:
             return self.search(self.geo, blocked, start, tx, ty, rng * rng)
-        key = (bytes(blocked), start, tx, ty, rng)
-        table = memo.table
-        d = table.get(key)
         memo.asked += 1
-        if d is None:
-            d = table[key] = self.search(self.geo, blocked, start, tx, ty, rng * rng)
+        key = (self.width, self.height, start, tx, ty, rng)
+        entries = memo.table.get(key)
+        if entries is not None:
+            for read, values, d in entries:
+                if read(blocked) == values:
+                    memo.hits += 1
+                    return d
+        d, cells = traced(self.geo, blocked, start, tx, ty, rng * rng)
+        read = itemgetter(*cells) if cells else _read_nothing
+        entry = (read, read(blocked), d)
+        if entries is None:
+            memo.table[key] = [entry]
         else:
-            memo.hits += 1
+            entries.insert(0, entry)
+            del entries[StepMemo.per_key :]
         return d
 
     def move_if_allowed(self, u: Unit, d: int) -> UnitAction | None:
@@ -288,13 +306,22 @@ class Frame:
 class StepMemo:
     """The pathfinding first steps a policy found in one game (see :class:`Frame`).
 
+    A search's answer depends on the board size, the start, the target, the
+    range and the blocked state of the cells the search read, nothing else
+    (:func:`agents.pathfinding.astar_reads`). Each answer is kept under its
+    (size, start, target, range) with the cells read and what they held; a
+    later search with the same key whose board agrees on those cells is
+    answered from it (exact: the search would run the same way). The last
+    ``per_key`` answers of a key are kept.
+
     It is consulted only while it pays: after ``trial`` searches with fewer
     than ``min_hit_rate`` of them answered from it, the policy stops using it
-    for the rest of the game. The table starts afresh past ``size`` entries.
+    for the rest of the game. The table starts afresh past ``size`` keys.
     """
 
     __slots__ = ("table", "asked", "hits")
     size = 4096
+    per_key = 4
     trial = 400
     min_hit_rate = 0.1
 

@@ -101,64 +101,105 @@ def geometry(width: int, height: int) -> Geometry:
 
 def astar(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
     """First step of microRTS's A* from ``start`` to within ``sqrt(sq_range)`` of ``(tx, ty)``, or -1."""
+    return astar_reads(geo, blocked, start, tx, ty, sq_range)[0]
+
+
+def astar_reads(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> tuple[int, list]:
+    """:func:`astar`'s answer and the cells whose ``blocked`` value the search read (each once).
+
+    The answer depends on ``blocked`` only through those cells: on any board
+    that agrees with this one on them the search runs the same way.
+    """
     xs, ys, around = geo.xs, geo.ys, geo.around
-    # first[c]: the first step of the path to c (its discovery fixes it, as it fixes c's parent and g); -1: not seen
+    # first[c]: the first step of the path to c (its discovery fixes it, as it fixes c's parent and g);
+    # -1: not read yet, -2: read and blocked
     first = [-1] * geo.n
     first[start] = start
+    reads: list[int] = []
+    read = reads.append
     low = [start]  # f = F, discovery order
     high: list[int] = []  # f = F + 2
     while True:
         if not low:
             if not high:
-                return -1
+                return -1, reads
             low, high = high, low
         pos = low.pop()
         x, y = xs[pos], ys[pos]
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
-            return -1 if pos == start else geo.direction(start, first[pos])
+            return (-1 if pos == start else geo.direction(start, first[pos])), reads
         step = first[pos]
         if step == start:
             step = -1  # children of the start are their own first step
         # a neighbour one step nearer the target (h - 1) keeps f, any other has f + 2
         up, right, down, left = around[pos]
-        if up >= 0 and first[up] == -1 and not blocked[up]:
-            first[up] = up if step < 0 else step
-            (low if y > ty else high).append(up)
-        if right >= 0 and first[right] == -1 and not blocked[right]:
-            first[right] = right if step < 0 else step
-            (low if x < tx else high).append(right)
-        if down >= 0 and first[down] == -1 and not blocked[down]:
-            first[down] = down if step < 0 else step
-            (low if y < ty else high).append(down)
-        if left >= 0 and first[left] == -1 and not blocked[left]:
-            first[left] = left if step < 0 else step
-            (low if x > tx else high).append(left)
+        if up >= 0 and first[up] == -1:
+            read(up)
+            if blocked[up]:
+                first[up] = -2
+            else:
+                first[up] = up if step < 0 else step
+                (low if y > ty else high).append(up)
+        if right >= 0 and first[right] == -1:
+            read(right)
+            if blocked[right]:
+                first[right] = -2
+            else:
+                first[right] = right if step < 0 else step
+                (low if x < tx else high).append(right)
+        if down >= 0 and first[down] == -1:
+            read(down)
+            if blocked[down]:
+                first[down] = -2
+            else:
+                first[down] = down if step < 0 else step
+                (low if y < ty else high).append(down)
+        if left >= 0 and first[left] == -1:
+            read(left)
+            if blocked[left]:
+                first[left] = -2
+            else:
+                first[left] = left if step < 0 else step
+                (low if x > tx else high).append(left)
 
 
 def bfs(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
     """First step of microRTS's BFS from ``start`` to within ``sqrt(sq_range)`` of ``(tx, ty)``, or -1."""
+    return bfs_reads(geo, blocked, start, tx, ty, sq_range)[0]
+
+
+def bfs_reads(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> tuple[int, list]:
+    """:func:`bfs`'s answer and the cells whose ``blocked`` value it read (each once), as :func:`astar_reads`."""
     xs, ys, nbrs = geo.xs, geo.ys, geo.nbrs
-    parent = [-1] * geo.n
+    parent = [-1] * geo.n  # -1: not read yet, -2: read and blocked
     parent[start] = start
+    reads: list[int] = []
     queue = deque([start])
     while queue:
         pos = queue.popleft()
         x, y = xs[pos], ys[pos]
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             if pos == start:
-                return -1
+                return -1, reads
             last = pos
             p = parent[pos]
             while p != start:
                 last = p
                 p = parent[p]
-            return geo.direction(start, last)
+            return geo.direction(start, last), reads
         for nb in nbrs[pos]:
-            if parent[nb] == -1 and not blocked[nb]:
-                parent[nb] = pos
-                queue.append(nb)
-    return -1
+            if parent[nb] == -1:
+                reads.append(nb)
+                if blocked[nb]:
+                    parent[nb] = -2
+                else:
+                    parent[nb] = pos
+                    queue.append(nb)
+    return -1, reads
 
+
+#: the searches' variants that also name the cells they read (see :func:`astar_reads`)
+READS = {astar: astar_reads, bfs: bfs_reads}
 
 PATHFINDERS = {"astar": astar, "AStar": astar, "AStarPathFinding": astar, "bfs": bfs, "BFS": bfs, "BFSPathFinding": bfs}
 
