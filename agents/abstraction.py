@@ -59,6 +59,7 @@ player's :class:`~beclone.engine.view.View`).
 
 from __future__ import annotations
 
+from functools import lru_cache
 from operator import itemgetter
 
 from agents.pathfinding import READS, Geometry, geometry, pathfinder
@@ -70,6 +71,12 @@ from beclone.engine.view import View
 from beclone.policy import Policy, PolicyError
 
 WAIT10 = UnitAction(NONE, 10)
+
+
+@lru_cache(maxsize=256)
+def _produce_action(d: int, type_name: str) -> UnitAction:
+    """The (shared, immutable) action producing ``type_name`` toward direction ``d``."""
+    return UnitAction(PRODUCE, d, -1, -1, type_name)
 
 
 def _read_nothing(blocked) -> None:
@@ -433,12 +440,17 @@ class Train(Order):
     def completed(self, fr: Frame) -> bool:
         return self.done
 
-    def _score(self, fr: Frame, x: int, y: int) -> int:
+    def _targets(self, fr: Frame) -> list[Unit]:
+        """What the score measures distances to: resource piles for a harvester type, else enemy units."""
         if self.utype.can_harvest:
-            targets = [o for o in fr.units if o.type.is_resource]
-        else:
-            me = self.unit.player
-            targets = [o for o in fr.units if o.player >= 0 and o.player != me]
+            return [o for o in fr.units if o.type.is_resource]
+        me = self.unit.player
+        return [o for o in fr.units if o.player >= 0 and o.player != me]
+
+    def _score(self, fr: Frame, x: int, y: int, targets: list[Unit] | None = None) -> int:
+        """Minus the Manhattan distance from (x, y) to the nearest target (0 without targets)."""
+        if targets is None:
+            targets = self._targets(fr)
         if not targets:
             return 0
         return -min([(o.x - x if o.x > x else x - o.x) + (o.y - y if o.y > y else y - o.y) for o in targets])
@@ -447,15 +459,18 @@ class Train(Order):
         u = self.unit
         x, y = u.x, u.y
         best_d, best_score = -1, -1
+        targets = None
         for d, (cx, cy) in enumerate(((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y))):
             if fr.free(cx, cy):
-                s = self._score(fr, cx, cy)
+                if targets is None:
+                    targets = self._targets(fr)
+                s = self._score(fr, cx, cy, targets)
                 if best_d == -1 or s > best_score:
                     best_d, best_score = d, s
         self.done = True
         if best_d == -1:
             return None
-        a = UnitAction(PRODUCE, best_d, -1, -1, self.utype.name)
+        a = _produce_action(best_d, self.utype.name)
         return a if fr.allowed(u, a) else None
 
 

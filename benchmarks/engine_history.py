@@ -12,7 +12,8 @@ table 2, cancel-both, cycle limit ``LIMIT``, default 3000) between fresh
 policies made by ``beclone.policy.make_policy`` (built-in names
 from the tree's own ``agents.BUILTIN``), the games of round ``r``
 seeded ``seed + r * games`` onward, as ``benchmarks/bots.py`` does; each
-tree plays them with its own match loop, engine and bots. Their outcome
+tree plays them with its own match loop, engine and bots (each game's bots
+are fresh instances of the classes the names resolve to). Their outcome
 digest chains the games' :attr:`MatchResult.digest` (every command of the
 game), so ``same`` says whether the commits played the very same games.
 
@@ -90,12 +91,13 @@ def bots_play(workload: str, games: int, seed: int) -> dict:
     from beclone.policy import make_policy
 
     _, map_name, a, b, limit = workload.split(":")
-    a, b = BUILTIN.get(a, a), BUILTIN.get(b, b)  # the tree's own bots, whatever is installed
-    make_policy(a), make_policy(b)  # import the bots before timing
+    # the tree's own bots, whatever is installed; imported and checked once before timing, then each game
+    # gets fresh ones from their classes (resolving a module:Class spec reads every installed package's metadata)
+    a, b = (type(make_policy(BUILTIN.get(x, x))) for x in (a, b))
     cycles, digests = 0, []
     c0, w0 = time.process_time(), time.perf_counter()
     for g in range(games):
-        r = play_match(map_name, make_policy(a), make_policy(b), max_cycles=int(limit), seed=seed + g)
+        r = play_match(map_name, a(), b(), max_cycles=int(limit), seed=seed + g)
         cycles += r.cycles
         digests.append(r.digest)
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
