@@ -1,5 +1,7 @@
 """The abstraction layer: orders, their translation into actions, building positions."""
 
+import pytest
+
 from agents.abstraction import AbstractionLayerAI, Attack, Build, Frame, Harvest, MoveTo, Train, java_cell
 from beclone.engine.actions import attack, harvest, move, produce, return_, wait
 from beclone.engine.view import View
@@ -209,3 +211,25 @@ def test_harvest_completes_when_its_target_is_gone():
 def test_java_cell_truncates_like_java():
     assert java_cell(-1, 8) == (-1, 0)
     assert java_cell(17, 8) == (1, 2)
+
+
+@pytest.mark.parametrize(
+    "game_map, a, b",
+    [
+        ("16x16/basesWorkers16x16.xml", "LightRush", "LightDefense"),
+        ("8x8/basesWorkers8x8.xml", "WorkerRush", "WorkerRush"),
+    ],
+)
+def test_the_step_memo_answers_as_the_search_does(monkeypatch, game_map, a, b):
+    from agents.abstraction import StepMemo
+    from beclone.match import play_match
+    from beclone.policy import make_policy
+
+    with_memo = play_match(game_map, make_policy(a), make_policy(b), max_cycles=800)
+    memos = []
+    useful = StepMemo.useful
+    monkeypatch.setattr(StepMemo, "useful", lambda self: memos.append(self) or useful(self))
+    assert play_match(game_map, make_policy(a), make_policy(b), max_cycles=800).digest == with_memo.digest
+    assert any(m.hits for m in memos)  # the memo did answer searches
+    monkeypatch.setattr(StepMemo, "useful", lambda self: False)
+    assert play_match(game_map, make_policy(a), make_policy(b), max_cycles=800).digest == with_memo.digest

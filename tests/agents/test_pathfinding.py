@@ -4,7 +4,7 @@ import random
 
 import pytest
 
-from agents.pathfinding import DOWN, LEFT, RIGHT, UP, astar, bfs, geometry, pathfinder
+from agents.pathfinding import DOWN, LEFT, RIGHT, UP, astar, astar_reads, bfs, bfs_reads, geometry, pathfinder
 
 
 def _grid(rows: list[str]) -> tuple[int, int, bytearray]:
@@ -119,6 +119,26 @@ def test_astar_and_bfs_match_literal_versions_on_random_boards(seed):
             want = slow_astar(w, h, blocked, start, tx, ty, r * r)
             assert astar(geo, blocked, start, tx, ty, r * r) == want, (w, h, start, tx, ty, r)
             assert bfs(geo, blocked, start, tx, ty, r * r) == slow_bfs(w, h, blocked, start, tx, ty, r * r)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_search_depends_on_the_cells_it_reads_only(seed):
+    rng = random.Random(100 + seed)
+    for _ in range(80):
+        w, h = rng.randint(2, 10), rng.randint(2, 10)
+        blocked = bytearray(1 if rng.random() < 0.3 else 0 for _ in range(w * h))
+        geo = geometry(w, h)
+        start = rng.randrange(w * h)
+        tx, ty = rng.randrange(w), rng.randrange(h)
+        r2 = rng.choice((0, 1, 4))
+        for search, traced in ((astar, astar_reads), (bfs, bfs_reads)):
+            d, reads = traced(geo, blocked, start, tx, ty, r2)
+            assert d == search(geo, blocked, start, tx, ty, r2)
+            assert len(set(reads)) == len(reads) and start not in reads
+            other = bytearray(blocked)
+            for c in set(range(w * h)) - set(reads) - {start}:
+                other[c] = rng.randint(0, 1)  # anything the search did not read
+            assert traced(geo, other, start, tx, ty, r2) == (d, reads)
 
 
 def test_pathfinder_names():
