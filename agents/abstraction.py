@@ -59,7 +59,10 @@ player's :class:`~beclone.engine.view.View`).
 
 from __future__ import annotations
 
-from agents.pathfinding import Geometry, geometry, pathfinder
+from functools import lru_cache
+from operator import itemgetter
+
+from agents.pathfinding import READS, Geometry, geometry, pathfinder
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.legal import ResourceUsage, usage_of
 from beclone.engine.state import Unit
@@ -68,6 +71,19 @@ from beclone.engine.view import View
 from beclone.policy import Policy, PolicyError
 
 WAIT10 = UnitAction(NONE, 10)
+
+
+@lru_cache(maxsize=256)
+def _produce_action(d: int, type_name: str) -> UnitAction:
+    """The (shared, immutable) action producing ``type_name`` toward direction ``d``."""
+    return UnitAction(PRODUCE, d, -1, -1, type_name)
+
+
+def _read_nothing(blocked) -> None:
+    """What a search that read no cell read."""
+    return None
+
+
 _MOVES = tuple(UnitAction(MOVE, d) for d in range(4))
 _HARVESTS = tuple(UnitAction(HARVEST, d) for d in range(4))
 _RETURNS = tuple(UnitAction(RETURN, d) for d in range(4))
@@ -103,9 +119,9 @@ class Frame:
     same frame, and is what the pathfinder reads.
 
     ``memo`` (a :class:`StepMemo` the policy keeps for a game, or None)
-    remembers the first steps the pathfinder found: a step depends only on the
-    board size, the blocked cells, the start and the goal, so a repeated
-    search is answered from it (exact).
+    remembers the first steps the pathfinder found with the cells each search
+    read; a repeated search whose board agrees on those cells is answered from
+    it (exact).
     """
 
     __slots__ = (
@@ -132,29 +148,29 @@ class Frame:
 
     def __init__(self, view: View, search, memo: StepMemo | None = None):
         self.view = view
-        self.player = view.player
+        self.player = me = view.player
         self.width = view.width
         self.height = view.height
-        self.units = view.units
+        self.units = units = view.units
         self.partial = view.partial
         self.money = view.resources
         self.utt = view.utt
         self.search = search
         self.memo = memo
-        me = self.player
         own: list[Unit] = []
         enemies: list[Unit] = []
         resources: list[Unit] = []
-        for u in self.units:
+        add_own, add_enemy = own.append, enemies.append
+        for u in units:
             p = u.player
             if p == me:
-                own.append(u)
+                add_own(u)
             elif p >= 0:
-                enemies.append(u)
+                add_enemy(u)
             elif u.type.is_resource:
                 resources.append(u)
         self.own, self.enemies, self.resources = own, enemies, resources
-        self.idle = {u.id for u in view.idle_units()}
+        self.idle = view.idle_ids()
         self._geo = None
         self._ledger = None
         self._state_blocked = None
@@ -248,36 +264,71 @@ class Frame:
 
     def step(self, u: Unit, tx: int, ty: int, rng: int) -> int:
         """First step toward a cell within ``rng`` of (tx, ty), or -1."""
-        blocked = self.path_blocked
+        blocked = self._path_blocked
+        if blocked is None:
+            self._build_grids()
+            blocked = self._path_blocked
         start = u.x + u.y * self.width
         memo = self.memo
-        if memo is None:
+        traced = READS.get(self.search) if memo is not None else None
+        if traced is None:
             return self.search(self.geo, blocked, start, tx, ty, rng * rng)
-        key = (bytes(blocked), start, tx, ty, rng)
-        table = memo.table
-        d = table.get(key)
         memo.asked += 1
-        if d is None:
-            d = table[key] = self.search(self.geo, blocked, start, tx, ty, rng * rng)
+        key = (self.width, self.height, start, tx, ty, rng)
+        entries = memo.table.get(key)
+        if entries is not None:
+            for read, values, d in entries:
+                if read(blocked) == values:
+                    memo.hits += 1
+                    return d
+        d, cells = traced(self.geo, blocked, start, tx, ty, rng * rng)
+        read = itemgetter(*cells) if cells else _read_nothing
+        entry = (read, read(blocked), d)
+        if entries is None:
+            memo.table[key] = [entry]
         else:
-            memo.hits += 1
+            entries.insert(0, entry)
+            del entries[StepMemo.per_key :]
         return d
 
     def move_if_allowed(self, u: Unit, d: int) -> UnitAction | None:
-        a = _MOVES[d]
-        return a if self.allowed(u, a) else None
+        """The move in direction ``d`` if :meth:`allowed`, else None (the move's case of it, written out)."""
+        x2, y2 = u.x + DX[d], u.y + DY[d]
+        w = self.width
+        if not (0 <= x2 < w and 0 <= y2 < self.height):
+            return None
+        if self._occupied is None:
+            self._build_grids()
+        c = x2 + y2 * w
+        if self._occupied[c]:
+            return None
+        ledger = self.ledger
+        if c in ledger.cells:
+            return None
+        if any(ledger.money) and not ledger.admits(c, 0, u.player, self.money):
+            return None
+        return _MOVES[d]
 
 
 class StepMemo:
     """The pathfinding first steps a policy found in one game (see :class:`Frame`).
 
+    A search's answer depends on the board size, the start, the target, the
+    range and the blocked state of the cells the search read, nothing else
+    (:func:`agents.pathfinding.astar_reads`). Each answer is kept under its
+    (size, start, target, range) with the cells read and what they held; a
+    later search with the same key whose board agrees on those cells is
+    answered from it (exact: the search would run the same way). The last
+    ``per_key`` answers of a key are kept.
+
     It is consulted only while it pays: after ``trial`` searches with fewer
     than ``min_hit_rate`` of them answered from it, the policy stops using it
-    for the rest of the game. The table starts afresh past ``size`` entries.
+    for the rest of the game. The table starts afresh past ``size`` keys.
     """
 
     __slots__ = ("table", "asked", "hits")
     size = 4096
+    per_key = 4
     trial = 400
     min_hit_rate = 0.1
 
@@ -389,36 +440,37 @@ class Train(Order):
     def completed(self, fr: Frame) -> bool:
         return self.done
 
-    def _score(self, fr: Frame, x: int, y: int) -> int:
-        best = None
+    def _targets(self, fr: Frame) -> list[Unit]:
+        """What the score measures distances to: resource piles for a harvester type, else enemy units."""
         if self.utype.can_harvest:
-            for o in fr.units:
-                if o.type.is_resource:
-                    d = abs(o.x - x) + abs(o.y - y)
-                    if best is None or d < best:
-                        best = d
-        else:
-            me = self.unit.player
-            for o in fr.units:
-                if o.player >= 0 and o.player != me:
-                    d = abs(o.x - x) + abs(o.y - y)
-                    if best is None or d < best:
-                        best = d
-        return -(best or 0)
+            return [o for o in fr.units if o.type.is_resource]
+        me = self.unit.player
+        return [o for o in fr.units if o.player >= 0 and o.player != me]
+
+    def _score(self, fr: Frame, x: int, y: int, targets: list[Unit] | None = None) -> int:
+        """Minus the Manhattan distance from (x, y) to the nearest target (0 without targets)."""
+        if targets is None:
+            targets = self._targets(fr)
+        if not targets:
+            return 0
+        return -min([(o.x - x if o.x > x else x - o.x) + (o.y - y if o.y > y else y - o.y) for o in targets])
 
     def execute(self, fr: Frame) -> UnitAction | None:
         u = self.unit
         x, y = u.x, u.y
         best_d, best_score = -1, -1
+        targets = None
         for d, (cx, cy) in enumerate(((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y))):
             if fr.free(cx, cy):
-                s = self._score(fr, cx, cy)
+                if targets is None:
+                    targets = self._targets(fr)
+                s = self._score(fr, cx, cy, targets)
                 if best_d == -1 or s > best_score:
                     best_d, best_score = d, s
         self.done = True
         if best_d == -1:
             return None
-        a = UnitAction(PRODUCE, best_d, -1, -1, self.utype.name)
+        a = _produce_action(best_d, self.utype.name)
         return a if fr.allowed(u, a) else None
 
 
@@ -513,6 +565,9 @@ class AbstractionLayerAI(Policy):
         self.orders[u.id] = Harvest(u, target, base)
 
     def attack(self, u: Unit, target: Unit | None) -> None:
+        o = self.orders.get(u.id)
+        if type(o) is Attack and o.target is target and o.unit is u:
+            return  # the same order (an Attack holds nothing else): replacing it in place would change nothing
         self.orders[u.id] = Attack(u, target)
 
     def idle(self, u: Unit) -> None:
@@ -573,16 +628,23 @@ class AbstractionLayerAI(Policy):
         idle = fr.idle
         wanted: list[tuple[Unit, UnitAction]] = []
         gone: list[int] = []
+        exists = fr.exists
+        partial = fr.partial
+        width = fr.width
         for uid, order in self.orders.items():
             u = order.unit
-            if not fr.exists(u) or order.completed(fr):
+            if ((u is None or not u.alive) if not partial else not exists(u)) or order.completed(fr):
                 gone.append(uid)
             elif uid in idle:
                 a = order.execute(fr)
                 if a is not None:
                     wanted.append((u, a))
-                    if a.type == MOVE or a.type == PRODUCE:
-                        fr.claim(u, a)
+                    if a.type == MOVE or a.type == PRODUCE:  # fr.claim(u, a), written out
+                        d = a.parameter
+                        cell = u.x + DX[d] + (u.y + DY[d]) * width
+                        blocked = fr.path_blocked
+                        if 0 <= cell < len(blocked):
+                            blocked[cell] = 1
         for uid in gone:
             del self.orders[uid]
         if not idle:
@@ -594,11 +656,21 @@ class AbstractionLayerAI(Policy):
             try_fit = ledger.try_fit
             money = fr.money
             w, utt = fr.width, fr.utt
+            cells = ledger.cells
             for u, a in wanted:
-                cell, cost = usage_of(u, a, w, utt)
-                if try_fit(cell, cost, u.player, money):
-                    out.append((u.id, a))
-                    given.add(u.id)
+                if a.type == MOVE:  # try_fit(usage_of(u, a)), a move's case written out: a cell, no money
+                    d = a.parameter
+                    cell = u.x + DX[d] + (u.y + DY[d]) * w
+                    if cell in cells:
+                        continue
+                    cells.add(cell)
+                else:
+                    cell, cost = usage_of(u, a, w, utt)
+                    if not try_fit(cell, cost, u.player, money):
+                        continue
+                uid = u.id
+                out.append((uid, a))
+                given.add(uid)
         wait = self.idle_action
         for u in fr.own:
             uid = u.id

@@ -23,9 +23,13 @@ it picks decides the whole game:
  goal test           on pop
 ==================  ==========================================================
 
-Here the open list is a sorted list of integer keys ``-f * M + n`` (``n`` the
-discovery counter, ``M`` larger than any counter) kept with ``bisect.insort``,
-which gives the same pop order without shifting arrays of three fields.
+Here the open list is two stacks. With unit steps and the Manhattan h, a
+neighbour's f is its parent's f or that plus 2, so the open list only ever
+holds the lowest f present, F, and F + 2: ``low`` holds the entries of f = F
+in discovery order (popping its end pops the newest among the lowest f, as
+microRTS does) and ``high`` those of F + 2; when ``low`` runs out, ``high``
+takes its place and F grows by 2. That is the reference's pop order exactly,
+in constant time per entry.
 
 BFS follows ``BFSPathFinding``: a FIFO queue, neighbours in the same order,
 goal test on pop.
@@ -33,7 +37,6 @@ goal test on pop.
 
 from __future__ import annotations
 
-from bisect import insort
 from collections import deque
 from functools import lru_cache
 
@@ -43,7 +46,7 @@ UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 class Geometry:
     """Per-map-size tables: cell coordinates and neighbours in search order."""
 
-    __slots__ = ("width", "height", "n", "xs", "ys", "nbrs")
+    __slots__ = ("width", "height", "n", "xs", "ys", "nbrs", "around")
 
     def __init__(self, width: int, height: int):
         self.width = width
@@ -65,6 +68,16 @@ class Geometry:
                 out.append(c - 1)
             nbrs.append(tuple(out))
         self.nbrs = tuple(nbrs)
+        #: per cell, the neighbours up, right, down, left, -1 where off the map
+        self.around = tuple(
+            (
+                c - width if c >= width else -1,
+                c + 1 if c % width < width - 1 else -1,
+                c + width if c + width < self.n else -1,
+                c - 1 if c % width > 0 else -1,
+            )
+            for c in range(self.n)
+        )
 
     def direction(self, start: int, step: int) -> int:
         """The direction of a step from ``start`` to the neighbouring cell ``step`` (microRTS's test order)."""
@@ -88,66 +101,105 @@ def geometry(width: int, height: int) -> Geometry:
 
 def astar(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
     """First step of microRTS's A* from ``start`` to within ``sqrt(sq_range)`` of ``(tx, ty)``, or -1."""
-    xs, ys, nbrs = geo.xs, geo.ys, geo.nbrs
-    n = geo.n
-    m = n + 1
-    sx, sy = xs[start], ys[start]
-    parent = [-1] * n
-    cost = [0] * n
-    parent[start] = start
-    cells = [start]
-    h0 = (sx - tx if sx > tx else tx - sx) + (sy - ty if sy > ty else ty - sy)
-    open_keys = [-h0 * m]
-    counter = 1
-    while open_keys:
-        pos = cells[open_keys.pop() % m]
+    return astar_reads(geo, blocked, start, tx, ty, sq_range)[0]
+
+
+def astar_reads(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> tuple[int, list]:
+    """:func:`astar`'s answer and the cells whose ``blocked`` value the search read (each once).
+
+    The answer depends on ``blocked`` only through those cells: on any board
+    that agrees with this one on them the search runs the same way.
+    """
+    xs, ys, around = geo.xs, geo.ys, geo.around
+    # first[c]: the first step of the path to c (its discovery fixes it, as it fixes c's parent and g);
+    # -1: not read yet, -2: read and blocked
+    first = [-1] * geo.n
+    first[start] = start
+    reads: list[int] = []
+    read = reads.append
+    low = [start]  # f = F, discovery order
+    high: list[int] = []  # f = F + 2
+    while True:
+        if not low:
+            if not high:
+                return -1, reads
+            low, high = high, low
+        pos = low.pop()
         x, y = xs[pos], ys[pos]
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
-            if pos == start:
-                return -1
-            last = pos
-            p = parent[pos]
-            while p != start:
-                last = p
-                p = parent[p]
-            return geo.direction(start, last)
-        g = cost[pos] + 1
-        for nb in nbrs[pos]:
-            if parent[nb] == -1 and not blocked[nb]:
-                parent[nb] = pos
-                cost[nb] = g
-                nx, ny = xs[nb], ys[nb]
-                f = g + (nx - tx if nx > tx else tx - nx) + (ny - ty if ny > ty else ty - ny)
-                insort(open_keys, counter - f * m)
-                cells.append(nb)
-                counter += 1
-    return -1
+            return (-1 if pos == start else geo.direction(start, first[pos])), reads
+        step = first[pos]
+        if step == start:
+            step = -1  # children of the start are their own first step
+        # a neighbour one step nearer the target (h - 1) keeps f, any other has f + 2
+        up, right, down, left = around[pos]
+        if up >= 0 and first[up] == -1:
+            read(up)
+            if blocked[up]:
+                first[up] = -2
+            else:
+                first[up] = up if step < 0 else step
+                (low if y > ty else high).append(up)
+        if right >= 0 and first[right] == -1:
+            read(right)
+            if blocked[right]:
+                first[right] = -2
+            else:
+                first[right] = right if step < 0 else step
+                (low if x < tx else high).append(right)
+        if down >= 0 and first[down] == -1:
+            read(down)
+            if blocked[down]:
+                first[down] = -2
+            else:
+                first[down] = down if step < 0 else step
+                (low if y < ty else high).append(down)
+        if left >= 0 and first[left] == -1:
+            read(left)
+            if blocked[left]:
+                first[left] = -2
+            else:
+                first[left] = left if step < 0 else step
+                (low if x > tx else high).append(left)
 
 
 def bfs(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> int:
     """First step of microRTS's BFS from ``start`` to within ``sqrt(sq_range)`` of ``(tx, ty)``, or -1."""
+    return bfs_reads(geo, blocked, start, tx, ty, sq_range)[0]
+
+
+def bfs_reads(geo: Geometry, blocked: bytearray, start: int, tx: int, ty: int, sq_range: int) -> tuple[int, list]:
+    """:func:`bfs`'s answer and the cells whose ``blocked`` value it read (each once), as :func:`astar_reads`."""
     xs, ys, nbrs = geo.xs, geo.ys, geo.nbrs
-    parent = [-1] * geo.n
+    parent = [-1] * geo.n  # -1: not read yet, -2: read and blocked
     parent[start] = start
+    reads: list[int] = []
     queue = deque([start])
     while queue:
         pos = queue.popleft()
         x, y = xs[pos], ys[pos]
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             if pos == start:
-                return -1
+                return -1, reads
             last = pos
             p = parent[pos]
             while p != start:
                 last = p
                 p = parent[p]
-            return geo.direction(start, last)
+            return geo.direction(start, last), reads
         for nb in nbrs[pos]:
-            if parent[nb] == -1 and not blocked[nb]:
-                parent[nb] = pos
-                queue.append(nb)
-    return -1
+            if parent[nb] == -1:
+                reads.append(nb)
+                if blocked[nb]:
+                    parent[nb] = -2
+                else:
+                    parent[nb] = pos
+                    queue.append(nb)
+    return -1, reads
 
+
+#: the searches' variants that also name the cells they read (see :func:`astar_reads`)
+READS = {astar: astar_reads, bfs: bfs_reads}
 
 PATHFINDERS = {"astar": astar, "AStar": astar, "AStarPathFinding": astar, "bfs": bfs, "BFS": bfs, "BFSPathFinding": bfs}
 
