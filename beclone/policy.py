@@ -218,12 +218,23 @@ def _target_of(obj: Any) -> str:
     return f"{obj.__module__}:{obj.__qualname__}"
 
 
+#: The spec prefixes found once per process (the scan of every distribution's metadata is slow).
+_PREFIXES: dict[str, importlib.metadata.EntryPoint] | None = None
+
+
 def spec_prefixes() -> dict[str, importlib.metadata.EntryPoint]:
-    """The spec prefixes (``checkpoint``, ``socket``, ...) and the entry point of each, not loaded."""
-    out: dict[str, importlib.metadata.EntryPoint] = {}
-    for ep in entry_points(PREFIXES_GROUP):
-        out.setdefault(ep.name, ep)
-    return out
+    """The spec prefixes (``checkpoint``, ``socket``, ...) and the entry point of each, not loaded.
+
+    Found once per process, as the policy names are: a distribution installed
+    while a process runs is seen by the next process.
+    """
+    global _PREFIXES
+    if _PREFIXES is None:
+        out: dict[str, importlib.metadata.EntryPoint] = {}
+        for ep in entry_points(PREFIXES_GROUP):
+            out.setdefault(ep.name, ep)
+        _PREFIXES = out
+    return dict(_PREFIXES)
 
 
 def _split_prefix(spec: str) -> tuple[importlib.metadata.EntryPoint, str] | None:

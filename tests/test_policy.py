@@ -253,3 +253,23 @@ def test_a_plugin_that_does_not_load_hides_only_its_own_names(tmp_path):
     done = _run_with(tmp_path, "import sys\nfrom beclone.cli import main\nsys.exit(main(['bots']))\n")
     assert done.returncode == 0, done.stderr
     assert "WorkerRush" in done.stdout and "brokenplug" in done.stderr and "failed to load" in done.stderr
+
+
+def test_spec_prefixes_are_found_once_per_process(monkeypatch):
+    import beclone.policy as bp
+
+    calls = []
+    real = bp.entry_points
+
+    def counting(group):
+        calls.append(group)
+        return real(group)
+
+    monkeypatch.setattr(bp, "_PREFIXES", None)
+    monkeypatch.setattr(bp, "entry_points", counting)
+    for _ in range(3):
+        assert type(bp.make_policy("agents.rush:WorkerRush")).__name__ == "WorkerRush"
+    assert calls.count(bp.PREFIXES_GROUP) == 1
+    assert "checkpoint" in bp.spec_prefixes()
+    bp.spec_prefixes().clear()  # a copy: the cache cannot be emptied from outside
+    assert "checkpoint" in bp.spec_prefixes()
