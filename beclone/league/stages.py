@@ -67,6 +67,7 @@ from beclone.league.state import LeagueStateError
 
 if TYPE_CHECKING:
     from beclone.env.seats import SeatSwappedVecEnv
+    from beclone.learn.a2c import BoardsVecEnv
 
 # keys of the phase configs that the league fills in from the plan
 _DEMO_OWNED = {"out", "maps", "experts", "opponents", "games", "max_cycles", "seed", "representation", "repr_options"}
@@ -162,13 +163,40 @@ def a2c_config(plan: Plan, init: Path, seed: int, reference: Path | None = None)
     )
 
 
-def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVecEnv:
-    """The league's vector env: ``a2c.num_envs`` games on the league's maps, half of them from each seat."""
+def league_boards(plan: Plan) -> dict[str, list[str]]:
+    """The league's maps by board size (``"WxH" -> maps``), in the order the sizes first appear."""
+    from beclone.learn.demos import board_groups
+
+    return board_groups(plan.league.maps)
+
+
+def split_envs(n: int, boards: int) -> list[int]:
+    """``n`` envs shared between ``boards`` board sizes as evenly as they go, the first sizes taking the rest."""
+    return [n // boards + (k < n % boards) for k in range(boards)]
+
+
+def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVecEnv | BoardsVecEnv:
+    """The league's vector env: ``a2c.num_envs`` games on the league's maps, half of them from each seat.
+
+    Maps of several board sizes (an fcn network) give a :class:`~beclone.learn.a2c.BoardsVecEnv`:
+    the envs shared between the sizes (:func:`split_envs`), each size's envs on its maps, half
+    of them from each seat.
+    """
+    from beclone.learn.a2c import BoardsVecEnv
+
+    boards = league_boards(plan)
+    if len(boards) == 1:
+        return _seat_swapped(plan, list(plan.league.maps), plan.a2c.num_envs, seed, swap)
+    counts = split_envs(plan.a2c.num_envs, len(boards))
+    parts = [_seat_swapped(plan, maps, n, seed + 2 * k, swap) for k, (maps, n) in enumerate(zip(boards.values(), counts))]
+    return BoardsVecEnv(parts, list(boards))
+
+
+def _seat_swapped(plan: Plan, maps: list[str], n: int, seed: int, swap: bool) -> SeatSwappedVecEnv:
     from beclone.env.seats import SeatSwappedVecEnv
     from beclone.env.vector import VecEnv
     from beclone.learn.a2c import reward_weights
 
-    n = plan.a2c.num_envs
     n1 = n // 2 if swap else 0
     weights = reward_weights(a2c_config(plan, Path(""), seed))
 
@@ -176,7 +204,7 @@ def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVec
         if count == 0:
             return None
         return VecEnv(
-            map=list(plan.league.maps),
+            map=maps,
             num_envs=count,
             representation=plan.a2c.representation,
             repr_options=dict(plan.a2c.repr_options),
@@ -204,6 +232,28 @@ class _Live:
 def outcome_of(episode: dict[str, Any]) -> float:
     w = episode["winner"]
     return 0.5 if w == -1 else (1.0 if w == episode["seat"] else 0.0)
+
+
+def check_board_sizes(plan: Plan, sizes: set[tuple[int, int]]) -> None:
+    """Maps of several board sizes need a network that reads any board: the fcn encoder on GridNet."""
+    labels = ", ".join(f"{w}x{h}" for w, h in sorted(sizes))
+    encoder = plan.bc.options.get("encoder", "mlp")
+    fix = 'set bc.options.encoder = "fcn" with a2c.representation = "gridnet", or keep league.maps to one size'
+    if encoder != "fcn":
+        raise PlanError(
+            f"{plan.source}: league.maps mixes board sizes ({labels}), but bc.options.encoder is {encoder!r}, "
+            f"a network that reads one board size; {fix}"
+        )
+    if plan.a2c.representation != "gridnet":
+        raise PlanError(
+            f"{plan.source}: league.maps mixes board sizes ({labels}), but a2c.representation is "
+            f"{plan.a2c.representation!r}, whose action layout depends on the board size; {fix}"
+        )
+    if plan.a2c.num_envs < len(sizes):
+        raise PlanError(
+            f"{plan.source}: a2c.num_envs is {plan.a2c.num_envs}, fewer than the {len(sizes)} board sizes of "
+            "league.maps; every size needs at least one env"
+        )
 
 
 class LocalBackend:
@@ -235,7 +285,7 @@ class LocalBackend:
                 raise PlanError(f"{plan.source}: league.maps[{i}]: {e}") from None
             sizes.add((gm.width, gm.height))
         if len(sizes) > 1:
-            raise PlanError(f"{plan.source}: league.maps mixes board sizes {sorted(sizes)}; one network plays one size")
+            check_board_sizes(plan, sizes)
         check_unseen_maps(plan, plan.evaluation.unseen_maps)
         problem = opening_problem(plan)
         if problem:
@@ -370,6 +420,11 @@ class LocalBackend:
                 mine = [e["returned"] for e in eps if e["seat"] == seat]
                 if mine:
                     stats[f"returned_seat{seat}"] = float(np.mean(mine))
+        for label in getattr(trainer.venv, "labels", []):  # several board sizes: the chunk's games on each
+            mine = [e for e in eps if e.get("board") == label]
+            stats[f"games_{label}"] = float(len(mine))
+            if mine:
+                stats[f"score_{label}"] = float(np.mean([outcome_of(e) for e in mine]))
         return TrainResult(steps=trainer.global_step - step0, games=games, stats=stats)
 
     # ---------------------------------------------------------------- evaluation and ratings

@@ -118,14 +118,67 @@ def make_venv(cfg: A2CConfig, num_envs: int | None = None, seed: int | None = No
     )
 
 
+class BoardsVecEnv:
+    """Vector envs of several board sizes side by side, their envs numbered as one (envs of ``boards[0]`` first).
+
+    :class:`A2CTrainer` steps each board's env on its own (observations of different
+    sizes do not stack) and makes every update of the rows of all of them; only a
+    network that reads any board (the ``fcn`` encoder) can learn this way. Each of
+    ``boards`` is a :class:`~beclone.env.vector.VecEnv` or a
+    :class:`~beclone.env.seats.SeatSwappedVecEnv` of maps of one size; ``labels``
+    name the sizes (``"9x8"``), and episode records gain ``board`` and env numbers
+    across all boards.
+    """
+
+    def __init__(self, boards: list[Any], labels: list[str]):
+        if not boards or len(boards) != len(labels):
+            raise ValueError("BoardsVecEnv: needs one label per board, and at least one board")
+        self.boards = list(boards)
+        self.labels = list(labels)
+        first = self.boards[0]
+        self.representation = first.representation
+        self.observation_shape = first.observation_shape
+        self.action_nvec = first.action_nvec
+        self.num_envs = sum(b.num_envs for b in self.boards)
+        self.num_rows = sum(b.num_rows for b in self.boards)
+        self.env0 = [int(x) for x in np.cumsum([0] + [b.num_envs for b in self.boards[:-1]])]
+
+    def board_of(self, env_index: int) -> tuple[int, int]:
+        """``(board, env within that board)`` of an env number."""
+        for k in reversed(range(len(self.boards))):
+            if env_index >= self.env0[k]:
+                if env_index - self.env0[k] >= self.boards[k].num_envs:
+                    break
+                return k, env_index - self.env0[k]
+        raise IndexError(env_index)
+
+    def set_opponent(self, env_index: int, policy: Any) -> None:
+        k, i = self.board_of(env_index)
+        self.boards[k].set_opponent(i, policy)
+
+    def game_states(self) -> list[Any]:
+        return [gs for b in self.boards for gs in b.game_states()]
+
+    def close(self) -> None:
+        for b in self.boards:
+            b.close()
+
+
 class A2CTrainer:
-    """The learner: a network, its optimizer and a VecEnv, trained ``k`` steps at a time."""
+    """The learner: a network, its optimizer and a VecEnv, trained ``k`` steps at a time.
+
+    ``venv`` may be a :class:`BoardsVecEnv` (several board sizes, a network of the
+    ``fcn`` encoder): each update then gathers ``n_steps`` steps of every board's envs.
+    """
 
     def __init__(self, cfg: A2CConfig, model: ActorCritic | None = None, venv=None):
         if cfg.n_steps < 1 or cfg.num_envs < 1 or cfg.steps < 0:
             raise ConfigError("a2c: fields 'n_steps' and 'num_envs' must be positive and 'steps' not negative")
         self.cfg = cfg
         self.venv = venv if venv is not None else make_venv(cfg)
+        self._boards = list(getattr(self.venv, "boards", [self.venv]))
+        self._env0 = list(getattr(self.venv, "env0", [0]))
+        self._labels = list(getattr(self.venv, "labels", [""]))
         rep = self.venv.representation
         self.rep_desc = rep.describe()
         if model is None:
@@ -135,7 +188,13 @@ class A2CTrainer:
                 torch.manual_seed(cfg.seed)
                 model = build_network(rep.observation_shape, rep.action_nvec, cfg.encoder, cfg.hidden)
         self.model = model
-        self.nvec = tuple(int(n) for n in np.asarray(rep.action_nvec).ravel())
+        self._nvecs = [tuple(int(n) for n in np.asarray(b.representation.action_nvec).ravel()) for b in self._boards]
+        self.nvec = self._nvecs[0]
+        if len(self._boards) > 1 and not model.reads_any_board:
+            raise ConfigError(
+                f"a2c: a {model.config.encoder} network reads one board size, not {', '.join(self._labels)}; "
+                "train on several sizes with the fcn encoder"
+            )
         self.reference: ActorCritic | None = None
         if cfg.kl_coef < 0 or not math.isfinite(cfg.kl_coef):
             raise ConfigError(f"a2c: field 'kl_coef' is {cfg.kl_coef}, expected a number >= 0")
@@ -158,92 +217,112 @@ class A2CTrainer:
 
     # ----------------------------------------------------------- rollouts
     def _reset(self) -> None:
-        obs, masks = self.venv.reset(seed=self.cfg.seed * 1_000_003 + self.global_step)
-        self._obs = torch.from_numpy(obs.copy())
-        self._masks = torch.from_numpy(masks.copy())
+        self._obs, self._masks = [], []
+        for k, board in enumerate(self._boards):
+            obs, masks = board.reset(seed=self.cfg.seed * 1_000_003 + self.global_step + 104_729 * k)
+            self._obs.append(torch.from_numpy(obs.copy()))
+            self._masks.append(torch.from_numpy(masks.copy()))
 
-    def _dist(self, logits: torch.Tensor, masks: torch.Tensor) -> MaskedCategorical:
-        return MaskedCategorical(logits, self.nvec, masks if (self.cfg.masking or self.cfg.unit_masks) else None)
+    def _dist(self, logits: torch.Tensor, masks: torch.Tensor, k: int = 0) -> MaskedCategorical:
+        return MaskedCategorical(logits, self._nvecs[k], masks if (self.cfg.masking or self.cfg.unit_masks) else None)
 
-    def _act(self, logits: torch.Tensor) -> torch.Tensor:
-        """Sample the rows' actions (unit masks replace the env's in ``self._masks``)."""
+    def _act(self, logits: torch.Tensor, k: int) -> torch.Tensor:
+        """Sample board ``k``'s rows' actions (unit masks replace the env's in ``self._masks[k]``)."""
         if not self.cfg.unit_masks:
-            return self._dist(logits, self._masks).sample(self._gen)
-        venv = self.venv
+            return self._dist(logits, self._masks[k], k).sample(self._gen)
+        venv = self._boards[k]
         states = venv.game_states()
         acts, masks = unitmask.sample(
             venv.representation, [states[e] for e in venv.env_index], venv.seats, logits.numpy(), self._np_rng
         )
-        self._masks = torch.from_numpy(masks)
+        self._masks[k] = torch.from_numpy(masks)
         return torch.from_numpy(acts)
 
     def train(self, steps: int, on_update=None) -> dict[str, float]:
         """Train for at least ``steps`` more env steps; returns the last update's losses."""
-        cfg = self.cfg
         if self._obs is None:
             self._reset()
-        venv = self.venv
-        rows = venv.num_rows
-        T = cfg.n_steps
-        b_obs = torch.zeros((T, rows, *venv.observation_shape))
-        b_masks = torch.zeros((T, rows, int(sum(self.nvec))), dtype=torch.bool)
-        b_actions = torch.zeros((T, rows, len(self.nvec)), dtype=torch.int64)
-        b_rewards = torch.zeros((T, rows))
-        b_dones = torch.zeros((T, rows))
-        b_learn = torch.zeros((T, rows), dtype=torch.bool)
         target = self.global_step + steps
         stats: dict[str, float] = {}
         while self.global_step < target:
-            with torch.no_grad():
-                for t in range(T):
-                    b_obs[t] = self._obs
-                    logits = self.model.logits(self._obs)
-                    action = self._act(logits)
-                    b_masks[t] = self._masks
-                    b_actions[t] = action
-                    obs, masks, rewards, dones, infos = venv.step(action.numpy())
-                    b_rewards[t] = torch.from_numpy(rewards)
-                    b_dones[t] = torch.from_numpy(dones.astype(np.float32))
-                    b_learn[t] = torch.from_numpy(np.asarray(infos["learning"]))
-                    self._obs = torch.from_numpy(obs.copy())
-                    self._masks = torch.from_numpy(masks.copy())
-                    for ep in infos["episodes"]:
-                        if ep.get("learner", True):
-                            self.episodes.append(ep)
-                    self.global_step += venv.num_envs
-                next_value = self.model.value(self._obs)
-                returns = torch.zeros((T, rows))
-                running = next_value
-                for t in reversed(range(T)):
-                    running = b_rewards[t] + cfg.gamma * running * (1.0 - b_dones[t])
-                    returns[t] = running
-            stats = self._update(b_obs, b_masks, b_actions, returns, b_learn)
+            batches = [self._rollout(k) for k in range(len(self._boards))]
+            stats = self._update(batches)
             self.updates += 1
             if on_update is not None:
                 on_update(self, stats)
         return stats
 
-    def _update(self, b_obs, b_masks, b_actions, returns, b_learn) -> dict[str, float]:
+    def _rollout(self, k: int) -> tuple:
+        """``n_steps`` steps of board ``k``'s envs: observations, masks, actions, returns, learner rows."""
         cfg = self.cfg
-        keep = b_learn.reshape(-1)
-        obs = b_obs.reshape(-1, *b_obs.shape[2:])[keep]
-        masks = b_masks.reshape(-1, b_masks.shape[-1])[keep]
-        actions = b_actions.reshape(-1, b_actions.shape[-1])[keep]
-        ret = returns.reshape(-1)[keep]
-        if len(obs) == 0:
+        venv = self._boards[k]
+        rows = venv.num_rows
+        T = cfg.n_steps
+        nvec = self._nvecs[k]
+        b_obs = torch.zeros((T, rows, *venv.observation_shape))
+        b_masks = torch.zeros((T, rows, int(sum(nvec))), dtype=torch.bool)
+        b_actions = torch.zeros((T, rows, len(nvec)), dtype=torch.int64)
+        b_rewards = torch.zeros((T, rows))
+        b_dones = torch.zeros((T, rows))
+        b_learn = torch.zeros((T, rows), dtype=torch.bool)
+        several = len(self._boards) > 1
+        with torch.no_grad():
+            for t in range(T):
+                b_obs[t] = self._obs[k]
+                logits = self.model.logits(self._obs[k])
+                action = self._act(logits, k)
+                b_masks[t] = self._masks[k]
+                b_actions[t] = action
+                obs, masks, rewards, dones, infos = venv.step(action.numpy())
+                b_rewards[t] = torch.from_numpy(rewards)
+                b_dones[t] = torch.from_numpy(dones.astype(np.float32))
+                b_learn[t] = torch.from_numpy(np.asarray(infos["learning"]))
+                self._obs[k] = torch.from_numpy(obs.copy())
+                self._masks[k] = torch.from_numpy(masks.copy())
+                for ep in infos["episodes"]:
+                    if ep.get("learner", True):
+                        if several:
+                            ep = ep | {"env": ep["env"] + self._env0[k], "board": self._labels[k]}
+                        self.episodes.append(ep)
+                self.global_step += venv.num_envs
+            next_value = self.model.value(self._obs[k])
+            returns = torch.zeros((T, rows))
+            running = next_value
+            for t in reversed(range(T)):
+                running = b_rewards[t] + cfg.gamma * running * (1.0 - b_dones[t])
+                returns[t] = running
+        return b_obs, b_masks, b_actions, returns, b_learn
+
+    def _update(self, batches: list[tuple]) -> dict[str, float]:
+        """One gradient step on the learner rows of every board's rollout (each board's rows through the network
+        apart, the loss a mean over all rows)."""
+        cfg = self.cfg
+        logps, ents, advs, values_all, kls = [], [], [], [], []
+        for k, (b_obs, b_masks, b_actions, returns, b_learn) in enumerate(batches):
+            keep = b_learn.reshape(-1)
+            obs = b_obs.reshape(-1, *b_obs.shape[2:])[keep]
+            if len(obs) == 0:
+                continue
+            masks = b_masks.reshape(-1, b_masks.shape[-1])[keep]
+            actions = b_actions.reshape(-1, b_actions.shape[-1])[keep]
+            ret = returns.reshape(-1)[keep]
+            logits, values = self.model(obs)
+            dist = self._dist(logits, masks, k)
+            logps.append(dist.log_prob(actions))
+            ents.append(dist.entropy())
+            advs.append(ret - values)
+            values_all.append(values)
+            if self.reference is not None:
+                with torch.no_grad():
+                    ref = self._dist(self.reference.logits(obs), masks, k)
+                kls.append(dist.kl_from(ref))
+        if not logps:
             return {}
-        logits, values = self.model(obs)
-        dist = self._dist(logits, masks)
-        logp = dist.log_prob(actions)
-        entropy = dist.entropy().mean()
-        advantages = ret - values
+        logp, advantages, values = torch.cat(logps), torch.cat(advs), torch.cat(values_all)
+        entropy = torch.cat(ents).mean()
         pg_loss = -(advantages.detach() * logp).mean()
         v_loss = 0.5 * advantages.pow(2).mean()
-        kl = None
-        if self.reference is not None:
-            with torch.no_grad():
-                ref = self._dist(self.reference.logits(obs), masks)
-            kl = dist.kl_from(ref).mean()
+        kl = torch.cat(kls).mean() if kls else None
         if self.global_step <= cfg.value_warmup:
             loss = cfg.value_coef * v_loss
         else:

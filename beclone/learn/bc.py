@@ -40,6 +40,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -63,6 +64,7 @@ from beclone.learn.demos import (
     DatasetError,
     gridnet_loss_weights,
     load_dataset,
+    load_datasets,
     merge_datasets,
     read_manifest,
     representation_nvec,
@@ -93,54 +95,74 @@ def _sample_loss(dist: MaskedCategorical, acts: torch.Tensor, weights: torch.Ten
     return -(lp * weights).sum(dim=1) if weights is not None else -lp.sum(dim=1)
 
 
-def _evaluate(
-    forward, nvec, tensors, idx: np.ndarray, mask_logits: bool, batch: int, groups: list[np.ndarray] | None = None
-) -> dict[str, float | None]:
-    """Mean loss and accuracies of ``forward`` on the rows ``idx``.
+@dataclass
+class _Part:
+    """The samples of one board size: tensors, the action layout, the train and validation rows.
 
-    ``acc_<i>`` is the accuracy of the components in ``groups[i]`` (default: one
-    group per component) over the entries that carry a label (weight > 0), None
-    where no entry does; ``acc`` counts a sample right when all its labelled
-    components are.
+    ``groups[i]`` lists the action components that accuracy ``i`` is over.
     """
-    if len(idx) == 0:
+
+    board: str
+    tensors: dict[str, torch.Tensor]
+    nvec: tuple[int, ...]
+    train_idx: np.ndarray
+    val_idx: np.ndarray
+    groups: list[np.ndarray]
+
+
+def _evaluate(forward, parts: list[_Part], rows: str, mask_logits: bool, batch: int) -> dict[str, float | None]:
+    """Mean loss and accuracies of ``forward`` on the ``rows`` ("train_idx" or "val_idx") of every part.
+
+    ``acc_<i>`` is the accuracy of the components in ``groups[i]`` over the entries
+    that carry a label (weight > 0), None where no entry does; ``acc`` counts a
+    sample right when all its labelled components are. Parts (board sizes) count
+    by their samples.
+    """
+    n_groups = len(parts[0].groups)
+    loss_sum, exact, n = 0.0, 0, 0
+    correct, counted = np.zeros(n_groups), np.zeros(n_groups)
+    for part in parts:
+        idx = getattr(part, rows)
+        if len(idx) == 0:
+            continue
+        tensors, nvec = part.tensors, part.nvec
+        n_comp = len(nvec)
+        c_comp, n_of = np.zeros(n_comp), np.zeros(n_comp)
+        weighted = "weights" in tensors
+        with torch.no_grad():
+            for s in range(0, len(idx), batch):
+                b = torch.as_tensor(idx[s : s + batch])
+                logits = forward(tensors, b)
+                dist = MaskedCategorical(logits, nvec, tensors["masks"][b] if mask_logits else None)
+                acts = tensors["actions"][b]
+                w = tensors["weights"][b] if weighted else None
+                loss_sum += float(_sample_loss(dist, acts, w).sum())
+                hit = dist.mode() == acts
+                if w is None:
+                    c_comp += hit.sum(dim=0).numpy()
+                    n_of += len(b)
+                    exact += int(hit.all(dim=1).sum())
+                else:
+                    live = w > 0
+                    c_comp += (hit & live).sum(dim=0).numpy()
+                    n_of += live.sum(dim=0).numpy()
+                    exact += int((hit | ~live).all(dim=1).sum())
+        for i, g in enumerate(part.groups):
+            correct[i] += c_comp[g].sum()
+            counted[i] += n_of[g].sum()
+        n += len(idx)
+    if n == 0:
         return {}
-    n_comp = len(nvec)
-    groups = groups if groups is not None else [np.array([i]) for i in range(n_comp)]
-    loss_sum, correct, counted, exact = 0.0, np.zeros(n_comp), np.zeros(n_comp), 0
-    weighted = "weights" in tensors
-    with torch.no_grad():
-        for s in range(0, len(idx), batch):
-            b = torch.as_tensor(idx[s : s + batch])
-            logits = forward(tensors, b)
-            dist = MaskedCategorical(logits, nvec, tensors["masks"][b] if mask_logits else None)
-            acts = tensors["actions"][b]
-            w = tensors["weights"][b] if weighted else None
-            loss_sum += float(_sample_loss(dist, acts, w).sum())
-            hit = dist.mode() == acts
-            if w is None:
-                correct += hit.sum(dim=0).numpy()
-                counted += len(b)
-                exact += int(hit.all(dim=1).sum())
-            else:
-                live = w > 0
-                correct += (hit & live).sum(dim=0).numpy()
-                counted += live.sum(dim=0).numpy()
-                exact += int((hit | ~live).all(dim=1).sum())
-    n = len(idx)
     out: dict[str, float | None] = {"loss": loss_sum / n, "acc": exact / n}
-    for i, g in enumerate(groups):
-        c = float(counted[g].sum())
-        out[f"acc_{i}"] = float(correct[g].sum() / c) if c > 0 else None
+    for i in range(n_groups):
+        out[f"acc_{i}"] = float(correct[i] / counted[i]) if counted[i] > 0 else None
     return out
 
 
 def _fit(
     module: torch.nn.Module,
     forward,
-    tensors: dict[str, torch.Tensor],
-    train_idx: np.ndarray,
-    val_idx: np.ndarray,
+    parts: list[_Part],
     cfg: BCConfig,
     epochs: int,
     phase: str,
@@ -150,16 +172,17 @@ def _fit(
     start_epoch: int = 0,
     optimizer: torch.optim.Optimizer | None = None,
     progress: dict[str, Any] | None = None,
-    groups: list[np.ndarray] | None = None,
 ) -> dict[str, Any]:
     """Mini-batch Adam with early stopping on the validation loss; returns the best epoch's figures.
+
+    Every mini-batch holds samples of one part (one board size); with several parts an
+    epoch goes through all of them, the batches of the different sizes in a shuffled order.
 
     ``on_epoch(epoch, optimizer, progress)`` is called after every epoch with what a resumed
     run needs to go on exactly as an uninterrupted one (``progress``: the best loss, weights
     and figures so far, the epochs without improvement, the shuffling generator's state);
     passing that ``progress`` back with ``start_epoch`` resumes.
     """
-    nvec = module.nvec
     opt = optimizer or torch.optim.Adam(module.parameters(), lr=cfg.lr)
     gen = torch.Generator().manual_seed(cfg.seed + 7919 * (phase == "idm"))
     best_loss, best_state, best_row, stale = math.inf, None, {}, 0
@@ -178,14 +201,19 @@ def _fit(
         from tqdm import tqdm
 
         bar = tqdm(total=epochs, initial=start_epoch, desc=phase, unit="epoch")
-    train_t = torch.as_tensor(train_idx)
+    train_ts = [torch.as_tensor(p.train_idx) for p in parts]
     for epoch in range(start_epoch, epochs):
         t0 = time.perf_counter()
         module.train()
-        perm = train_t[torch.randperm(len(train_t), generator=gen)]
+        batches = []
+        for k, train_t in enumerate(train_ts):
+            perm = train_t[torch.randperm(len(train_t), generator=gen)]
+            batches += [(k, perm[s : s + cfg.batch_size]) for s in range(0, len(perm), cfg.batch_size)]
+        if len(parts) > 1:
+            batches = [batches[i] for i in torch.randperm(len(batches), generator=gen).tolist()]
         total, seen = 0.0, 0
-        for s in range(0, len(perm), cfg.batch_size):
-            b = perm[s : s + cfg.batch_size]
+        for k, b in batches:
+            tensors, nvec = parts[k].tensors, parts[k].nvec
             logits = forward(tensors, b)
             dist = MaskedCategorical(logits, nvec, tensors["masks"][b] if cfg.mask_logits else None)
             w = tensors["weights"][b] if "weights" in tensors else None
@@ -196,8 +224,8 @@ def _fit(
             total += loss.item() * len(b)
             seen += len(b)
         module.eval()
-        tr = _evaluate(forward, nvec, tensors, train_idx, cfg.mask_logits, 4096, groups)
-        va = _evaluate(forward, nvec, tensors, val_idx, cfg.mask_logits, 4096, groups) or tr
+        tr = _evaluate(forward, parts, "train_idx", cfg.mask_logits, 4096)
+        va = _evaluate(forward, parts, "val_idx", cfg.mask_logits, 4096) or tr
         row = {"phase": phase, "epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": va["loss"]}
         row["val_acc"] = va["acc"]
         for i, name in enumerate(names):
@@ -275,13 +303,14 @@ def train_inverse_dynamics(
     net_cfg = NetConfig("mlp", tuple(cfg.hidden), tuple(rep["observation_shape"]), tuple(rep["action_nvec"]))
     torch.manual_seed(cfg.seed + 1)
     idm = InverseDynamics(net_cfg)
-    tensors = _tensors(ds, ds.actions)
     train_idx, val_idx = _split(ds, cfg.val_fraction, cfg.seed)
+    groups = [np.array([i]) for i in range(len(idm.nvec))]
+    part = _Part("", _tensors(ds, ds.actions), tuple(idm.nvec), train_idx, val_idx, groups)
 
     def forward(t, b):
         return idm(t["obs"][b], t["next_obs"][b])
 
-    best = _fit(idm, forward, tensors, train_idx, val_idx, cfg, cfg.idm_epochs, "idm", log, names)
+    best = _fit(idm, forward, [part], cfg, cfg.idm_epochs, "idm", log, names)
     idm.eval()
     return idm, best
 
@@ -292,7 +321,55 @@ RUN_OUTPUTS = ("checkpoints", "final.pt", "summary.json", "metrics.csv")
 
 def dataset_digest(manifest: dict[str, Any]) -> str:
     """A dataset's content digest: the sha256 of its shards' checksums (part of BC's settings)."""
-    return settings_hash({"shards": manifest.get("shards", []), "representation": manifest.get("representation")})
+    content = {"shards": manifest.get("shards", []), "representation": manifest.get("representation")}
+    if "boards" in manifest:  # one dataset per board size
+        content["boards"] = [{"representation": b["representation"], "shards": b["shards"]} for b in manifest["boards"]]
+    return settings_hash(content)
+
+
+def _board(ds: Dataset) -> str:
+    h, w = ds.manifest["representation"]["observation_shape"][:2]
+    return f"{w}x{h}"
+
+
+def _by_board(cfg: BCConfig) -> list[Dataset]:
+    """``data`` and ``extra_data``, one dataset per board size (each size's datasets merged), first size first.
+
+    Datasets of one size must share the representation (as DAgger's aggregation
+    always has); datasets of several sizes need the fcn encoder, the one network
+    that reads boards of any size, and the same representation and cell layout.
+    """
+    found: dict[str, list[tuple[str, Dataset]]] = {}
+    for name in (cfg.data, *cfg.extra_data):
+        for ds in load_datasets(name):
+            found.setdefault(_board(ds), []).append((name, ds))
+    merged = []
+    for items in found.values():
+        (_, first), rest = items[0], items[1:]
+        merged.append(merge_datasets(first, [d for _, d in rest], [n for n, _ in rest]))
+    if len(merged) > 1:
+        sizes = ", ".join(found)
+        encoder = cfg.encoder
+        if cfg.init:
+            encoder = read_checkpoint(cfg.init)["net"].get("encoder", encoder)
+        if encoder != "fcn":
+            where = f"the network of init {cfg.init}" if cfg.init else "field 'encoder'"
+            raise ConfigError(
+                f"bc: the datasets hold boards of several sizes ({sizes}), but {where} is {encoder!r}, which "
+                "reads one board size; use encoder 'fcn' (fully convolutional, GridNet) or maps of one size"
+            )
+        rep0 = merged[0].manifest["representation"]
+        for ds in merged[1:]:
+            rep = ds.manifest["representation"]
+            for key in ("name", "version", "cell_nvec", "options"):
+                if rep.get(key) != rep0.get(key):
+                    raise DatasetError(
+                        f"dataset {cfg.data}: its {_board(ds)} boards were recorded with representation "
+                        f"{key}={rep.get(key)!r}, its {_board(merged[0])} boards with {rep0.get(key)!r}"
+                    )
+        if cfg.inverse_dynamics:
+            raise ConfigError(f"bc: field 'inverse_dynamics' needs a dataset of one board size, not {sizes}")
+    return merged
 
 
 def run(cfg: BCConfig) -> dict[str, Any]:
@@ -301,28 +378,29 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         raise ConfigError("bc: fields 'epochs' and 'batch_size' must be positive and 'val_fraction' in [0, 1)")
     torch_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
-    ds = load_dataset(cfg.data)
-    if cfg.extra_data:
-        rep0 = ds.manifest["representation"]
-        ds = merge_datasets(ds, [load_dataset(d, rep0) for d in cfg.extra_data], list(cfg.extra_data))
-    if len(ds) == 0:
+    boards = _by_board(cfg)
+    ds = boards[0]
+    if sum(len(d) for d in boards) == 0:
         raise DatasetError(f"dataset {cfg.data}: holds no samples; record more games or keep more action types")
     rep = ds.manifest["representation"]
     nvec = representation_nvec(rep)
-    groups = None
+    gridnet = rep.get("name") == "gridnet"
     if rep.get("name") == "global":
         names = ["x", "y", "action", "parameter"]
-    elif rep.get("name") == "gridnet":
+    elif gridnet:
         # one accuracy per kind of cell component, over the cells that carry a label
         names = list(GRIDNET_COMPONENTS)
-        groups = [np.arange(k, len(nvec), len(names)) for k in range(len(names))]
     else:
         names = [str(i) for i in range(len(nvec))]
-    if len(names) > 8 and groups is None:
-        names = [str(i) for i in range(len(nvec))]
-    if rep.get("name") == "gridnet" and cfg.inverse_dynamics:
+
+    def groups_of(nvec: list[int]) -> list[np.ndarray]:
+        if gridnet:
+            return [np.arange(k, len(nvec), len(names)) for k in range(len(names))]
+        return [np.array([i]) for i in range(len(nvec))]
+
+    if gridnet and cfg.inverse_dynamics:
         raise ConfigError("bc: field 'inverse_dynamics' is not supported for gridnet datasets")
-    inputs = {"data": dataset_digest(ds.manifest)}
+    inputs = {"data": dataset_digest(read_manifest(cfg.data))}
     for i, d in enumerate(cfg.extra_data):
         inputs[f"extra_data[{i}]"] = dataset_digest(read_manifest(d))
     if cfg.init:
@@ -335,7 +413,11 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     last = folder / "checkpoints" / "last.pt"
     resume_state = read_checkpoint(last) if (cfg.resume and last.is_file()) else None
     log = MetricsLog(folder / "metrics.csv", resume=resume_state is not None)
-    summary: dict[str, Any] = {"samples": len(ds), "data": cfg.data, "extra_data": list(cfg.extra_data)}
+    summary: dict[str, Any] = {
+        "samples": sum(len(d) for d in boards),
+        "data": cfg.data,
+        "extra_data": list(cfg.extra_data),
+    }
     labels = ds.actions
     if cfg.inverse_dynamics:
         idm_ds = load_dataset(cfg.idm_data, rep) if cfg.idm_data else ds
@@ -352,10 +434,15 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         model, _ = load_model(cfg.init, rep)
     else:
         model = build_network(rep["observation_shape"], nvec, cfg.encoder, cfg.hidden)
-    tensors = _tensors(ds, labels)
-    if rep.get("name") == "gridnet":
-        tensors["weights"] = torch.as_tensor(gridnet_loss_weights(labels, ds.masks, int(rep["n_cells"])))
-    train_idx, val_idx = _split(ds, cfg.val_fraction, cfg.seed)
+    parts = []
+    for k, d in enumerate(boards):
+        d_rep = d.manifest["representation"]
+        d_labels = labels if k == 0 else d.actions
+        tensors = _tensors(d, d_labels)
+        if gridnet:
+            tensors["weights"] = torch.as_tensor(gridnet_loss_weights(d_labels, d.masks, int(d_rep["n_cells"])))
+        d_nvec = tuple(representation_nvec(d_rep))
+        parts.append(_Part(_board(d), tensors, d_nvec, *_split(d, cfg.val_fraction, cfg.seed), groups_of(d_nvec)))
     optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     start_epoch, progress = 0, None
     if resume_state is not None and resume_state["meta"].get("phase") == "bc":
@@ -377,23 +464,7 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         meta["best_row"] = json.dumps(now["best_row"])
         save_checkpoint(last, model, rep, optimizer=opt, meta=meta)
 
-    best_row = _fit(
-        model,
-        forward,
-        tensors,
-        train_idx,
-        val_idx,
-        cfg,
-        cfg.epochs,
-        "bc",
-        log,
-        names,
-        on_epoch,
-        start_epoch,
-        optimizer,
-        progress,
-        groups,
-    )
+    best_row = _fit(model, forward, parts, cfg, cfg.epochs, "bc", log, names, on_epoch, start_epoch, optimizer, progress)
     log.close()
     final = save_checkpoint(
         folder / "final.pt",
@@ -401,7 +472,29 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         rep,
         meta={"method": "bc", "data": cfg.data, "seed": cfg.seed, "mask_logits": cfg.mask_logits, "best": best_row},
     )
-    summary.update({"best": best_row, "checkpoint": str(final), "train": len(train_idx), "val": len(val_idx)})
+    summary.update(
+        {
+            "best": best_row,
+            "checkpoint": str(final),
+            "train": sum(len(p.train_idx) for p in parts),
+            "val": sum(len(p.val_idx) for p in parts),
+        }
+    )
+    if len(parts) > 1:
+        # the best network's figures on each board size apart
+        model.eval()
+        summary["boards"] = {}
+        for p in parts:
+            va = _evaluate(forward, [p], "val_idx", cfg.mask_logits, 4096) or _evaluate(
+                forward, [p], "train_idx", cfg.mask_logits, 4096
+            )
+            summary["boards"][p.board] = {
+                "samples": len(p.train_idx) + len(p.val_idx),
+                "train": len(p.train_idx),
+                "val": len(p.val_idx),
+                "val_loss": va.get("loss"),
+                "val_acc": va.get("acc"),
+            }
     write_json(Path(folder) / "summary.json", summary)
     return summary
 

@@ -15,6 +15,15 @@ Manifest fields: ``format`` ("beclone-demos"), ``format_version``, ``representat
 reason), ``shards`` (file, samples, sha256), ``expert_scores`` (with a ``driver``:
 the driver's games), ``opponents``, ``seats``, ``driver``.
 
+**Several board sizes.** Demonstrations recorded on maps of several sizes are kept
+apart by size: the folder holds one dataset (as above) per size in a subfolder named
+``WxH`` (``9x8`` is 9 wide, 8 high), and its own ``manifest.json`` lists them in
+``boards`` (board, folder, maps, samples, representation, shards), sums the counts,
+and has no shards of its own. :func:`load_datasets` returns one :class:`Dataset` per
+size; :func:`load_dataset` loads one size and refuses such a folder. Keeping sizes
+apart (rather than padding boards to the largest) lets every sample be seen on its
+own board, as the fully convolutional (``fcn``) network that plays several sizes reads it.
+
 The folder is written under a temporary name next to the target and renamed at the
 end, so an interrupted run leaves nothing that looks like a dataset. Loading checks
 every shard's checksum and sample count, and the representation, against the manifest.
@@ -215,10 +224,35 @@ def read_manifest(folder: str | os.PathLike) -> dict[str, Any]:
     return manifest
 
 
-def load_dataset(folder: str | os.PathLike, representation: dict[str, Any] | None = None) -> Dataset:
-    """Load and check a dataset; with ``representation``, refuse one recorded for another."""
+def load_datasets(folder: str | os.PathLike) -> list[Dataset]:
+    """The datasets of a folder, one per board size: a folder recorded on maps of one size gives one.
+
+    A folder recorded on maps of several sizes (its manifest's ``boards``) holds one
+    dataset per size in a subfolder; each is loaded and checked as :func:`load_dataset`
+    does, against the representation the top manifest lists for it.
+    """
     folder = Path(folder)
     manifest = read_manifest(folder)
+    if "boards" not in manifest:
+        return [load_dataset(folder)]
+    out = []
+    for i, b in enumerate(manifest["boards"]):
+        if not isinstance(b, dict) or not all(k in b for k in ("board", "folder", "representation")):
+            raise DatasetError(f"dataset {folder}/manifest.json: field 'boards[{i}]' needs board, folder, representation")
+        out.append(load_dataset(folder / b["folder"], b["representation"]))
+    return out
+
+
+def load_dataset(folder: str | os.PathLike, representation: dict[str, Any] | None = None) -> Dataset:
+    """Load and check a dataset of one board size; with ``representation``, refuse one recorded for another."""
+    folder = Path(folder)
+    manifest = read_manifest(folder)
+    if "boards" in manifest:
+        sizes = ", ".join(str(b.get("board")) for b in manifest["boards"])
+        raise DatasetError(
+            f"dataset {folder}: holds one dataset per board size ({sizes}) in subfolders; "
+            "load them with load_datasets, or name one subfolder"
+        )
     if representation is not None:
         found = manifest["representation"]
         for key in ("name", "version", "observation_shape", "action_nvec"):

@@ -82,6 +82,7 @@ from beclone.learn.datasets import (  # noqa: F401
     action_type_names,
     gridnet_loss_weights,
     load_dataset,
+    load_datasets,
     merge_datasets,
     read_manifest,
     representation_nvec,
@@ -98,7 +99,8 @@ class DemoConfig:
 
     #: Folder of the dataset to write.
     out: str = "runs/demos"
-    #: Maps (paper short names 4x4/6x6/8x8 or map files); all of one size.
+    #: Maps (paper short names 4x4/6x6/8x8 or map files). Maps of several board sizes give one
+    #: dataset per size, in ``out/<WxH>/`` (see :func:`record`).
     maps: tuple[str, ...] = ("4x4",)
     #: Expert policy specs, each plays ``games`` games per map, opponent and seat.
     experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
@@ -414,10 +416,10 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
     gmaps = [load_map(map_path(m)) for m in cfg.maps]
-    sizes = {(g.width, g.height) for g in gmaps}
-    if len(sizes) != 1:
-        raise DatasetError(f"demos: field 'maps' mixes board sizes {sorted(sizes)}; one dataset needs one size")
-    (w, h) = sizes.pop()
+    groups = board_groups(cfg.maps, gmaps)
+    if len(groups) > 1:
+        return _record_boards(cfg, groups, progress)
+    (w, h) = gmaps[0].width, gmaps[0].height
     rep = make_representation(cfg.representation, w, h, cfg.repr_options)
     gridnet = rep.per_cell
     if gridnet:
@@ -533,6 +535,84 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return out
+
+
+def board_groups(maps: tuple[str, ...] | list[str], gmaps: list | None = None) -> dict[str, list[str]]:
+    """The maps grouped by board size, ``"WxH" -> maps``, the sizes in the order they first appear."""
+    gmaps = gmaps if gmaps is not None else [load_map(map_path(m)) for m in maps]
+    groups: dict[str, list[str]] = {}
+    for m, g in zip(maps, gmaps):
+        groups.setdefault(board_label(g.width, g.height), []).append(m)
+    return groups
+
+
+def board_label(width: int, height: int) -> str:
+    """A board size as dataset folders and reports name it: ``"9x8"`` is 9 wide and 8 high."""
+    return f"{width}x{height}"
+
+
+def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool) -> Path:
+    """Maps of several board sizes: one dataset per size in ``out/<WxH>/``, and a manifest over them.
+
+    Each size's dataset is what :func:`record` writes for that size's maps alone
+    (same experts, opponents, seats, games and seeds); the top ``manifest.json``
+    lists them under ``boards`` and sums their counts, and its ``representation``
+    is the first size's (the size of the first map).
+    """
+    out = Path(cfg.out)
+    if out.exists() and not cfg.force:
+        raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+    try:
+        boards, parts = [], []
+        for label, maps in groups.items():
+            sub = record(replace(cfg, out=str(tmp / label), maps=tuple(maps), force=False), progress=progress)
+            part = read_manifest(sub)
+            parts.append(part)
+            boards.append(
+                {
+                    "board": label,
+                    "folder": label,
+                    "maps": part["maps"],
+                    "samples": part["samples"],
+                    "representation": part["representation"],
+                    "shards": part["shards"],
+                }
+            )
+        manifest = dict(parts[0])
+        manifest.update(
+            {
+                "maps": [map_path(m) for m in cfg.maps],
+                "samples": sum(p["samples"] for p in parts),
+                "shards": [],
+                "boards": boards,
+                "samples_by_action_type": _sum_counts(p["samples_by_action_type"] for p in parts),
+                "skipped": dict(sorted(_sum_counts(p["skipped"] for p in parts).items())),
+                "expert_scores": {k: v for p in parts for k, v in p["expert_scores"].items()},
+            }
+        )
+        write_json(tmp / "manifest.json", manifest)
+        write_settings(tmp, "demos", settings_of(cfg))
+        if out.exists():
+            old = out.with_name(f".{out.name}.old-{os.getpid()}")
+            os.replace(out, old)
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
+
+
+def _sum_counts(dicts) -> dict[str, int]:
+    total: dict[str, int] = {}
+    for d in dicts:
+        for k, v in d.items():
+            total[k] = total.get(k, 0) + int(v)
+    return total
 
 
 def ensure_dataset(cfg: DemoConfig, progress: bool = False) -> Path:

@@ -100,7 +100,7 @@ def test_update_moves_towards_rewarded_actions(sign):
     batch = _update_batch(tr, sign)
     before = _log_prob(tr, *batch[:3])
     for _ in range(5):
-        stats = tr._update(*batch)
+        stats = tr._update([batch])
     after = _log_prob(tr, *batch[:3])
     assert set(stats) >= {"pg_loss", "value_loss", "entropy", "grad_norm"}
     assert (after - before) * sign > 0.05, (before, after)
@@ -172,7 +172,7 @@ def test_kl_to_the_reference_keeps_a_fine_tuned_policy_near_it(tmp_path):
         if coef:
             assert stats["kl"] == pytest.approx(0.0, abs=1e-6)  # the first update starts at the reference
         tr.train(600)
-        kls[coef] = float(_kl_to(tr, start, tr._obs))
+        kls[coef] = float(_kl_to(tr, start, tr._obs[0]))
     assert kls[5.0] < 0.5 * kls[0.0]
 
 
