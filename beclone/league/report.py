@@ -16,6 +16,8 @@ refits them from the games).
                     score, resources returned per game), each member's W-D-L and score
                     against every scripted bot, the ratings after each gauntlet, the
                     main agent's training curve by chunk, the current opponent mix,
+                    each learned member's score per map and opponent (when the league
+                    has several maps),
                     and the evaluation protocol of every member ``league evaluate``
                     played (greedy and sampled, per seat, trained and unseen maps,
                     distinct games; :mod:`beclone.league.evaluation`)
@@ -76,6 +78,7 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
         unknown = 0
         vs_keys: dict[str, set[tuple[str, str, str]]] = {b: set() for b in vs}
         vs_unknown: dict[str, int] = dict.fromkeys(vs, 0)
+        by_map: dict[str, dict[str, list[int]]] = {}  # map -> opponent -> [w, d, l]
         for r in records:
             for seat in (0, 1):
                 if r[f"p{seat}"] != m.name or r[f"p{1 - seat}"] == m.name:
@@ -94,6 +97,8 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                 if len(players) == 2:
                     returned.append(float(players[seat].get("returned", 0)))
                 other = r[f"p{1 - seat}"]
+                cell = by_map.setdefault(str(r.get("map", "")), {}).setdefault(other, [0, 0, 0])
+                cell[0 if s == 1.0 else (1 if s == 0.5 else 2)] += 1
                 if other in vs:
                     vs[other][0 if s == 1.0 else (1 if s == 0.5 else 2)] += 1
                     if key is None:
@@ -127,9 +132,32 @@ def member_rows(folder: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]
                 "returned_vs_scripted_seat": [sum(x) / len(x) if x else None for x in by_seat],
                 "vs_scripted": {b: {"w": c[0], "d": c[1], "l": c[2]} for b, c in vs.items()},
                 "vs_scripted_distinct": {b: [len(vs_keys[b]), vs_unknown[b]] for b in vs},
+                "by_map": {
+                    mp: {o: {"w": c[0], "d": c[1], "l": c[2]} for o, c in sorted(opps.items())}
+                    for mp, opps in sorted(by_map.items())
+                },
             }
         )
     return rows, records
+
+
+def map_table(row: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """A member's evaluation games by map: header (opponent, then one column per map) and rows.
+
+    A cell is the score (wins + half the draws) against that opponent on that map,
+    with W-D-L; ``-`` where they did not meet there.
+    """
+    maps = sorted(row["by_map"])
+    opponents = sorted({o for per in row["by_map"].values() for o in per})
+    rows = []
+    for o in opponents:
+        cells = [o]
+        for mp in maps:
+            c = row["by_map"][mp].get(o)
+            n = sum(c.values()) if c else 0
+            cells.append(f"{100 * (c['w'] + 0.5 * c['d']) / n:.0f}% ({c['w']}-{c['d']}-{c['l']})" if n else "-")
+        rows.append(cells)
+    return ["vs", *maps], rows
 
 
 def worst_scripted_score(row: dict[str, Any]) -> float | None:
@@ -283,6 +311,10 @@ def status_text(folder: Path) -> str:
         "not repeating another move for move, ?: without a digest; train: decayed counts of the main agent)"
     )
     lines.append(_champion_line(rows))
+    best = champion(rows)
+    if best is not None and len(best["by_map"]) > 1:
+        header, table = map_table(best)
+        lines += ["", f"{best['name']} by map (score, W-D-L):", *("  " + x for x in _table(header, table))]
     for role, mix in current_mixes(folder).items():
         lines.append("")
         lines.append(f"opponent mix of {role}:")
@@ -479,6 +511,17 @@ def write_report(folder: Path) -> list[Path]:
             "Score (wins + half the draws), W-D-L and how many distinct games they are (games repeated move for "
             "move count once there). The " + _champion_line(rows) + ".",
         ]
+    learned = [r for r in rows if r["kind"] != "scripted" and r["by_map"]]
+    if learned and len({mp for r in learned for mp in r["by_map"]}) > 1:
+        md += ["", "## By map", ""]
+        md.append(
+            "Each learned member's evaluation games on each map: score (wins + half the draws) and W-D-L "
+            "against every opponent it met there."
+        )
+        for r in learned:
+            header, table = map_table(r)
+            md += ["", f"`{r['name']}`:", "", "| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
+            md += ["| " + " | ".join(cells) + " |" for cells in table]
     ev = plan.evaluation
     md += [
         "",

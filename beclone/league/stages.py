@@ -188,7 +188,9 @@ def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVec
     if len(boards) == 1:
         return _seat_swapped(plan, list(plan.league.maps), plan.a2c.num_envs, seed, swap)
     counts = split_envs(plan.a2c.num_envs, len(boards))
-    parts = [_seat_swapped(plan, maps, n, seed + 2 * k, swap) for k, (maps, n) in enumerate(zip(boards.values(), counts))]
+    parts = [
+        _seat_swapped(plan, maps, n, seed + 2 * k, swap) for k, (maps, n) in enumerate(zip(boards.values(), counts))
+    ]
     return BoardsVecEnv(parts, list(boards))
 
 

@@ -464,7 +464,9 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         meta["best_row"] = json.dumps(now["best_row"])
         save_checkpoint(last, model, rep, optimizer=opt, meta=meta)
 
-    best_row = _fit(model, forward, parts, cfg, cfg.epochs, "bc", log, names, on_epoch, start_epoch, optimizer, progress)
+    best_row = _fit(
+        model, forward, parts, cfg, cfg.epochs, "bc", log, names, on_epoch, start_epoch, optimizer, progress
+    )
     log.close()
     final = save_checkpoint(
         folder / "final.pt",

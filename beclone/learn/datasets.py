@@ -238,7 +238,9 @@ def load_datasets(folder: str | os.PathLike) -> list[Dataset]:
     out = []
     for i, b in enumerate(manifest["boards"]):
         if not isinstance(b, dict) or not all(k in b for k in ("board", "folder", "representation")):
-            raise DatasetError(f"dataset {folder}/manifest.json: field 'boards[{i}]' needs board, folder, representation")
+            raise DatasetError(
+                f"dataset {folder}/manifest.json: field 'boards[{i}]' needs board, folder, representation"
+            )
         out.append(load_dataset(folder / b["folder"], b["representation"]))
     return out
 

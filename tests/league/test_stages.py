@@ -343,3 +343,111 @@ def test_greedy_evaluation_applies_to_learned_members_only(plan_file, tmp_path):
     greedy_file.write_text(TINY.replace("workers = 0\n", "workers = 0\ngreedy = true\n"))
     greedy = gauntlet_participants(load_plan(greedy_file), ("bc", "checkpoint:/x/bc.pt"), opponents)
     assert [p.kwargs for p in greedy] == [{"greedy": True}, {}, {"greedy": True}]
+
+
+TWO_SIZES = """
+[league]
+name = "two"
+maps = ["4x4/basesWorkers4x4.xml", "NoWhereToRun9x8.xml"]
+max_cycles = 60
+generations = 1
+seed = 7
+[demos]
+experts = ["WorkerSwarm"]
+opponents = ["Idle"]
+games = 1
+options = { seats = [0, 1] }
+[bc]
+options = { epochs = 1, encoder = "fcn", hidden = [8] }
+dagger_rounds = 1
+dagger_games = 1
+[a2c]
+representation = "gridnet"
+repr_options = { rotate = true }
+num_envs = 4
+chunk_steps = 240
+options = { masking = true, n_steps = 8 }
+[pool]
+scripted = ["Idle", "WorkerRush"]
+[snapshots]
+every_steps = 240
+[evaluation]
+games = 2
+workers = 0
+greedy = true
+[exploiter]
+enabled = false
+"""
+
+
+def test_a_league_on_maps_of_two_board_sizes(tmp_path, capsys):
+    plan_file = tmp_path / "two.toml"
+    plan_file.write_text(TWO_SIZES)
+    folder = tmp_path / "T"
+    assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 0
+    state = load_state(folder)
+    assert state.stage == "done"
+    assert [m["name"] for m in state.members] == ["Idle", "WorkerRush", "bc", "bc-d1", "main-g1"]
+    # demonstrations (and the DAgger round's) kept apart by board size
+    for demos in (folder / "demos", folder / "bc-dagger-1" / "demos"):
+        manifest = json.loads((demos / "manifest.json").read_text())
+        assert [b["board"] for b in manifest["boards"]] == ["4x4", "9x8"]
+        assert all(b["samples"] > 0 for b in manifest["boards"])
+        assert json.loads((demos / "9x8" / "manifest.json").read_text())["representation"]["width"] == 9
+    # BC, and DAgger on all the data so far, trained on both sizes
+    bc = json.loads((folder / "bc" / "summary.json").read_text())
+    dagger = json.loads((folder / "bc-dagger-1" / "bc" / "summary.json").read_text())
+    assert set(bc["boards"]) == set(dagger["boards"]) == {"4x4", "9x8"}
+    assert dagger["boards"]["9x8"]["samples"] > bc["boards"]["9x8"]["samples"]
+    # the learner's chunk played games on both sizes
+    chunk = next(h for h in state.history if h["role"] == "main")
+    assert (
+        chunk["games_4x4"] > 0 and chunk["games_9x8"] > 0 and chunk["games_4x4"] + chunk["games_9x8"] == chunk["games"]
+    )
+    # every gauntlet played every map
+    for name in ("bc", "bc-d1", "main-g1"):
+        recs = [json.loads(x) for x in (folder / "games" / name / "results.jsonl").read_text().splitlines()]
+        assert {r["map"] for r in recs} == {"basesWorkers4x4", "NoWhereToRun9x8"}
+    # a matching dataset is recognised (a resumed league reuses it)
+    assert LocalBackend().dataset_matches(load_plan(plan_file), folder / "demos")
+    capsys.readouterr()
+    assert main(["league", "status", str(folder)]) == 0
+    out = capsys.readouterr().out
+    assert "by map (score, W-D-L)" in out and "NoWhereToRun9x8" in out and "basesWorkers4x4" in out
+    assert main(["league", "report", str(folder)]) == 0
+    md = (folder / "report" / "report.md").read_text()
+    assert "## By map" in md and "| vs | NoWhereToRun9x8 | basesWorkers4x4 |" in md
+    summary = json.loads((folder / "report" / "summary.json").read_text())
+    main_row = next(r for r in summary["members"] if r["name"] == "main-g1")
+    assert set(main_row["by_map"]) == {"basesWorkers4x4", "NoWhereToRun9x8"}
+    assert sum(sum(c.values()) for c in main_row["by_map"]["NoWhereToRun9x8"].values()) == 8
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            ('encoder = "fcn"', 'encoder = "conv"'),
+            r"two.toml: league.maps mixes board sizes \(4x4, 9x8\), but bc.options.encoder is 'conv'.*"
+            r'set bc.options.encoder = "fcn"',
+        ),
+        (
+            ('options = { epochs = 1, encoder = "fcn", hidden = [8] }', "options = { epochs = 1 }"),
+            r"bc.options.encoder is 'mlp'",
+        ),
+        (
+            ('representation = "gridnet"\nrepr_options = { rotate = true }', 'representation = "global"'),
+            r"league.maps mixes board sizes \(4x4, 9x8\), but a2c.representation is 'global'",
+        ),
+        (("num_envs = 4", "num_envs = 1"), r"a2c.num_envs is 1, fewer than the 2 board sizes of league.maps"),
+    ],
+)
+def test_several_board_sizes_need_an_fcn_gridnet_plan(tmp_path, capsys, change, message):
+    plan_file = tmp_path / "two.toml"
+    plan_file.write_text(TWO_SIZES.replace(*change))
+    with pytest.raises(PlanError, match=message):
+        LocalBackend().check_plan(load_plan(plan_file))
+    folder = tmp_path / "T"
+    assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 2
+    assert not (folder / "demos").exists()
+    assert "league.maps mixes board sizes" in capsys.readouterr().err or "num_envs" in message

@@ -1,3 +1,4 @@
+import copy
 import csv
 
 import pytest
@@ -182,3 +183,49 @@ def test_evaluation_counts_distinct_episodes():
     model = A2CTrainer(cfg).model
     assert evaluate_model(model, cfg, episodes=3, greedy=True)["distinct_episodes"] == 1
     assert evaluate_model(model, cfg, episodes=3, greedy=False)["distinct_episodes"] == 3
+
+
+def _boards(num_envs=(2, 2), max_cycles=40):
+    from beclone.env.vector import VecEnv
+    from beclone.learn.a2c import BoardsVecEnv
+
+    envs = [
+        VecEnv(map=m, num_envs=n, representation="gridnet", opponent="Idle", max_cycles=max_cycles, seed=k)
+        for k, (m, n) in enumerate(zip(("4x4/basesWorkers4x4.xml", "NoWhereToRun9x8.xml"), num_envs))
+    ]
+    return BoardsVecEnv(envs, ["4x4", "9x8"])
+
+
+def test_an_fcn_learner_trains_on_boards_of_several_sizes():
+    cfg = A2CConfig(
+        representation="gridnet", encoder="fcn", hidden=(8,), masking=True, num_envs=5, n_steps=4, max_cycles=40
+    )
+    venv = _boards((3, 2))
+    assert venv.board_of(0) == (0, 0) and venv.board_of(3) == (1, 0) and venv.board_of(4) == (1, 1)
+    with pytest.raises(IndexError):
+        venv.board_of(5)
+    tr = A2CTrainer(cfg, venv=venv)
+    tr.train(5 * 40)
+    assert tr.global_step == 200
+    # every env finished a game, numbered across the boards, each with its board's name
+    boards = {ep["env"]: ep["board"] for ep in tr.episodes}
+    assert boards == {0: "4x4", 1: "4x4", 2: "4x4", 3: "9x8", 4: "9x8"}
+    # one update is made of the rows of both boards: leaving the 9x8 rows out changes it
+    batches = [tr._rollout(0), tr._rollout(1)]
+    start = {k: v.clone() for k, v in tr.model.state_dict().items()}
+    opt = copy.deepcopy(tr.optimizer.state_dict())
+    tr._update(batches[:1])
+    first_only = [p.detach().clone() for p in tr.model.parameters()]
+    tr.model.load_state_dict(start)
+    tr.optimizer.load_state_dict(opt)
+    tr._update(batches)
+    assert any(not torch.equal(a, b) for a, b in zip(first_only, tr.model.parameters()))
+    venv.close()
+
+
+def test_a_network_of_one_board_size_is_refused_several():
+    cfg = A2CConfig(representation="gridnet", encoder="conv", hidden=(8,), num_envs=4)
+    venv = _boards()
+    with pytest.raises(ConfigError, match="conv network reads one board size, not 4x4, 9x8.*fcn"):
+        A2CTrainer(cfg, venv=venv)
+    venv.close()

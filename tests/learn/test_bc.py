@@ -2,6 +2,7 @@ import csv
 from dataclasses import replace
 
 import pytest
+import torch
 
 from beclone.learn.bc import BCConfig, run
 from beclone.learn.checkpoint import load_model, read_checkpoint
@@ -174,3 +175,65 @@ def test_a_killed_bc_run_resumes_to_the_same_weights_as_an_uninterrupted_one(dat
     whole = [r["val_loss"] for r in csv.DictReader(open(root / "whole" / "metrics.csv"))]
     killed = [r["val_loss"] for r in csv.DictReader(open(root / "killed" / "metrics.csv"))]
     assert killed == whole
+
+
+@pytest.fixture(scope="module")
+def two_sizes(tmp_path_factory):
+    root = tmp_path_factory.mktemp("sizes")
+    return record(
+        DemoConfig(
+            out=str(root / "d"),
+            maps=("4x4", "NoWhereToRun9x8.xml"),
+            experts=("WorkerRush",),
+            opponents=("Idle",),
+            games=2,
+            max_cycles=80,
+            representation="gridnet",
+        )
+    )
+
+
+def test_a_clone_trains_on_boards_of_several_sizes(two_sizes, tmp_path):
+    from beclone.match import play_match
+    from beclone.policy import make_policy
+
+    m = read_manifest(two_sizes)
+    s = run(BCConfig(data=str(two_sizes), out=str(tmp_path / "bc"), epochs=2, encoder="fcn", hidden=(8,)))
+    assert s["samples"] == m["samples"]
+    assert set(s["boards"]) == {"4x4", "9x8"}
+    for b in m["boards"]:
+        got = s["boards"][b["board"]]
+        assert got["samples"] == b["samples"] and got["train"] > 0 and got["val_loss"] is not None
+    rows = list(csv.DictReader(open(tmp_path / "bc" / "metrics.csv")))
+    assert [int(r["epoch"]) for r in rows] == [1, 2]
+    # the checkpoint describes the first map's board and plays both sizes
+    ckpt = read_checkpoint(tmp_path / "bc" / "final.pt")
+    assert ckpt["representation"]["observation_shape"][:2] == [4, 4]
+    for board in ("4x4/baseTwoWorkersMaxResources4x4.xml", "NoWhereToRun9x8.xml"):
+        r = play_match(board, make_policy(f"checkpoint:{s['checkpoint']}"), make_policy("Idle"), max_cycles=30)
+        assert r.fault == "" and r.players[0].decisions > 0
+
+
+def test_several_sizes_without_the_fcn_encoder_are_refused(two_sizes, tmp_path):
+    from beclone.learn.common import ConfigError
+
+    with pytest.raises(ConfigError, match=r"several sizes \(4x4, 9x8\).*'conv'.*fcn"):
+        run(BCConfig(data=str(two_sizes), out=str(tmp_path / "bc"), epochs=1, encoder="conv"))
+    assert not (tmp_path / "bc").exists()
+
+
+def test_an_update_draws_batches_of_one_size_from_every_size(two_sizes, tmp_path, monkeypatch):
+    import beclone.learn.bc as bc
+
+    shapes = []
+    real = bc.MaskedCategorical
+
+    def spy(logits, nvec, masks=None):
+        if torch.is_grad_enabled():  # a training batch, not an evaluation
+            shapes.append(len(nvec))
+        return real(logits, nvec, masks)
+
+    monkeypatch.setattr(bc, "MaskedCategorical", spy)
+    run(BCConfig(data=str(two_sizes), out=str(tmp_path / "bc"), epochs=1, encoder="fcn", hidden=(8,), batch_size=4))
+    # every batch is of one size (its nvec is that board's), and both sizes were trained on
+    assert set(shapes) == {16 * 7, 72 * 7}

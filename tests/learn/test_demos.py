@@ -259,3 +259,35 @@ def test_a_dataset_is_reused_only_for_the_same_settings(tmp_path):
     (out / "settings.json").unlink()
     with pytest.raises(RunFolderError, match="no settings.json"):
         ensure_dataset(replace(cfg, games=2))
+
+
+def test_maps_of_several_sizes_give_one_dataset_per_size(tmp_path):
+    from beclone.learn.demos import load_datasets
+
+    cfg = DemoConfig(
+        out=str(tmp_path / "d"),
+        maps=("4x4", "NoWhereToRun9x8.xml"),
+        experts=("WorkerRush",),
+        opponents=("Idle",),
+        games=1,
+        max_cycles=60,
+        representation="gridnet",
+    )
+    out = record(cfg)
+    m = read_manifest(out)
+    assert [b["board"] for b in m["boards"]] == ["4x4", "9x8"]  # 9 wide, 8 high
+    assert m["shards"] == [] and m["samples"] == sum(b["samples"] for b in m["boards"])
+    assert all(b["samples"] > 0 for b in m["boards"])
+    assert m["representation"] == m["boards"][0]["representation"]  # the first map's size
+    assert len(m["expert_scores"]) == 2
+    parts = load_datasets(out)
+    assert [p.obs.shape[1:3] for p in parts] == [(4, 4), (8, 9)]
+    assert [len(p) for p in parts] == [b["samples"] for b in m["boards"]]
+    assert read_manifest(out / "9x8")["maps"] == ["NoWhereToRun9x8.xml"]
+    assert parts[1].masks.shape[1] == 72 * parts[0].masks.shape[1] // 16  # each size's own mask layout
+    # one size's loader refuses the folder and says what to do
+    with pytest.raises(DatasetError, match="load_datasets"):
+        load_dataset(out)
+    # a folder of one size loads as one dataset either way
+    single = record(DemoConfig(**{**cfg.__dict__, "out": str(tmp_path / "s"), "maps": ("4x4",)}))
+    assert len(load_datasets(single)) == 1 and len(load_datasets(single)[0]) == len(parts[0])
