@@ -13,6 +13,13 @@ taken on a copy of the state in which commands ``1..j-1`` are already issued (so
 those units show their new action and are no longer selectable in the mask). The
 real game then issues all ``k`` together, as the expert did.
 
+A unit given two commands in one cycle (Mayari does this) is labelled with the later
+one, which replaces the earlier in the engine; the manifest counts the earlier ones
+under ``skipped.replaced``.
+
+**Several board sizes.** With maps of several sizes, ``record`` writes one dataset
+per size in ``out/<WxH>/`` and a manifest over them (:mod:`beclone.learn.datasets`).
+
 Commands that the representation cannot express (``encode`` returns ``None``: a
 produce or an attack without ``full_actions``) and commands the engine would refuse
 (illegal for the unit, or for a unit that is busy) are not samples; the manifest
@@ -235,7 +242,7 @@ def _record_game(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts:
         state = gs
         commands: list[tuple[int, Any]] = []
         accepted = []
-        for uid, action in a0:
+        for uid, action in _last_per_unit(a0, skipped):
             if not game.usable(uid, action, accepted, skipped):
                 continue
             if cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob:
@@ -325,7 +332,7 @@ def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int,
         labelled: list[int] = []
         played: list[tuple[int, Any]] = []
         seen: set[int] = set()
-        for uid, action in a0:
+        for uid, action in _last_per_unit(a0, skipped):
             if not game.usable(uid, action, seen, skipped):
                 continue
             seen.add(uid)
@@ -372,6 +379,24 @@ def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int,
         if game.step(played, a0):
             break
     return samples, game.score()
+
+
+def _last_per_unit(a0: list, skipped: dict) -> list:
+    """An expert's commands with one per unit: the last one given, in the place of the first.
+
+    A bot may give one unit two commands in a cycle (Mayari does: a ranged unit that
+    finds no path steps aside, then toward its target); the engine lets the later one
+    replace the earlier in its place of the issue order, so the later one is the
+    command the unit carries out and the one its sample is labelled with. The
+    earlier ones are counted as ``replaced``.
+    """
+    last = {}
+    for uid, action in a0:
+        last[uid] = action  # a dict keeps the first place and the last value
+    if len(last) == len(a0):
+        return a0
+    skipped["replaced"] = skipped.get("replaced", 0) + len(a0) - len(last)
+    return list(last.items())
 
 
 # the components a GridNet cell's type reads, by type: none, move, harvest, return, produce, attack

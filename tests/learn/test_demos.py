@@ -291,3 +291,59 @@ def test_maps_of_several_sizes_give_one_dataset_per_size(tmp_path):
     # a folder of one size loads as one dataset either way
     single = record(DemoConfig(**{**cfg.__dict__, "out": str(tmp_path / "s"), "maps": ("4x4",)}))
     assert len(load_datasets(single)) == 1 and len(load_datasets(single)[0]) == len(parts[0])
+
+
+class TwoMovesPerUnit:
+    """A bot that gives each idle mobile unit two commands in one cycle (as Mayari sometimes does), the later a move."""
+
+    def __new__(cls, **kw):
+        from beclone.engine.actions import MOVE
+        from beclone.policy import Policy
+
+        class _Bot(Policy):
+            name = "TwoMovesPerUnit"
+            acts_only_when_idle = True
+
+            def act(self, view):
+                out = []
+                for u in view.idle_units():
+                    legal = view.legal_actions(u)
+                    moves = [a for a in legal if a.type == MOVE]
+                    if moves and legal[0] != moves[-1]:
+                        out += [(u.id, legal[0]), (u.id, moves[-1])]  # e.g. a harvest, then a move
+                return out
+
+        return _Bot(**kw)
+
+
+@pytest.mark.parametrize("representation", ["global", "gridnet"])
+def test_a_unit_given_two_commands_is_labelled_with_the_later(tmp_path, representation):
+    from beclone.learn.common import make_representation
+    from beclone.match import Match
+    from beclone.policy import make_policy
+
+    out = _record(
+        tmp_path,
+        experts=("tests.learn.test_demos:TwoMovesPerUnit",),
+        games=1,
+        max_cycles=3,
+        representation=representation,
+    )
+    m = read_manifest(out)
+    assert m["skipped"]["replaced"] > 0 and m["samples"] > 0
+    ds = load_dataset(out)
+    match = Match(load_map("4x4/baseTwoWorkersMaxResources4x4.xml"), [TwoMovesPerUnit(), make_policy("Idle")], seed=0)
+    gs, given = match.gs, match.decide(0)
+    assert len(given) == 4 and len(dict(given)) == 2  # two workers, two commands each
+    rep = make_representation(representation, 4, 4, {})
+    if representation == "gridnet":
+        label = ds.actions[0].reshape(16, 7)
+        for uid, later in dict(given).items():
+            cell = rep.unit_cells(gs, 0, [gs.unit(uid)])[0]
+            assert tuple(label[cell]) == tuple(rep.encode(gs, 0, uid, later).reshape(16, 7)[cell])
+    else:
+        # the first cycle's samples: one per worker, each its later move (the second seen with the first issued)
+        first = ds.actions[ds.time == 0]
+        assert len(first) == 2
+        for (uid, later), got in zip(dict(given).items(), first):
+            assert tuple(got)[2:] == tuple(rep.encode(gs, 0, uid, later))[2:]
