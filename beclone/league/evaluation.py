@@ -43,6 +43,7 @@ from pathlib import Path
 from typing import Any
 
 from beclone.league.plan import Plan, PlanError
+from beclone.league.pool import split_spec
 from beclone.tournament.results import game_key, read_results, score
 
 MODES = ("greedy", "sampled")
@@ -62,7 +63,9 @@ def gauntlet_participants(
 
     def entrant(name: str, spec: str) -> Participant:
         learned = spec.startswith("checkpoint:")
-        return Participant(name, spec, {"greedy": greedy} if learned and greedy else {})
+        if learned:
+            return Participant(name, spec, {"greedy": greedy} if greedy else {})
+        return Participant(name, *split_spec(spec))
 
     return (entrant(*challenger), *(entrant(n, s) for n, s in opponents))
 

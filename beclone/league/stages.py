@@ -273,6 +273,7 @@ class LocalBackend:
         there stops the league before any work.
         """
         from beclone.engine.maps import load_map
+        from beclone.league.pool import split_spec
         from beclone.learn.evaluate import map_path
         from beclone.policy import make_policy
 
@@ -299,7 +300,8 @@ class LocalBackend:
         ):
             for i, spec in enumerate(specs):
                 try:
-                    bot = make_policy(spec)
+                    spec_, kw = split_spec(spec) if where == "pool.scripted" else (spec, {})
+                    bot = make_policy(spec_, **kw)
                 except BecloneError as e:
                     raise PlanError(f"{plan.source}: {where}[{i}]: {e}") from None
                 except Exception as e:
@@ -370,6 +372,7 @@ class LocalBackend:
     # ---------------------------------------------------------------- A2C
 
     def train(self, plan: Plan, request: TrainRequest) -> TrainResult:
+        from beclone.league.pool import split_spec
         from beclone.learn.a2c import A2CTrainer
         from beclone.learn.common import torch_threads
         from beclone.policy import make_policy
@@ -385,7 +388,10 @@ class LocalBackend:
             live = _Live(trainer, Path(request.init), list(request.opponents))
             self._live[request.role] = live
         trainer = live.trainer
-        policies = {name: make_policy(spec) for name, spec in request.specs.items()}
+        policies = {}
+        for name, spec in request.specs.items():
+            base, kwargs = (spec, {}) if spec.startswith("checkpoint:") else split_spec(spec)
+            policies[name] = make_policy(base, **kwargs)
         for i, name in enumerate(request.opponents):
             trainer.venv.set_opponent(i, policies[name])  # from each env's next game on
         seen = len(trainer.episodes)

@@ -368,7 +368,7 @@ num_envs = 4
 chunk_steps = 240
 options = { masking = true, n_steps = 8 }
 [pool]
-scripted = ["Idle", "WorkerRush"]
+scripted = ["Idle", "WorkerRush", "NaiveMCTS(iterations=2, time_budget=0)"]
 [snapshots]
 every_steps = 240
 [evaluation]
@@ -387,7 +387,8 @@ def test_a_league_on_maps_of_two_board_sizes(tmp_path, capsys):
     assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 0
     state = load_state(folder)
     assert state.stage == "done"
-    assert [m["name"] for m in state.members] == ["Idle", "WorkerRush", "bc", "bc-d1", "main-g1"]
+    mcts = "NaiveMCTS(iterations=2, time_budget=0)"
+    assert [m["name"] for m in state.members] == ["Idle", "WorkerRush", mcts, "bc", "bc-d1", "main-g1"]
     # demonstrations (and the DAgger round's) kept apart by board size
     for demos in (folder / "demos", folder / "bc-dagger-1" / "demos"):
         manifest = json.loads((demos / "manifest.json").read_text())
@@ -420,7 +421,11 @@ def test_a_league_on_maps_of_two_board_sizes(tmp_path, capsys):
     summary = json.loads((folder / "report" / "summary.json").read_text())
     main_row = next(r for r in summary["members"] if r["name"] == "main-g1")
     assert set(main_row["by_map"]) == {"basesWorkers4x4", "NoWhereToRun9x8"}
-    assert sum(sum(c.values()) for c in main_row["by_map"]["NoWhereToRun9x8"].values()) == 8
+    assert sum(sum(c.values()) for c in main_row["by_map"]["NoWhereToRun9x8"].values()) == 10
+    # the search bot played on its iteration budget
+    config = json.loads((folder / "games" / "main-g1" / "config.json").read_text())
+    entry = next(p for p in config["config"]["participants"] if p["name"] == mcts)
+    assert entry["spec"] == "NaiveMCTS" and entry["kwargs"] == {"iterations": 2, "time_budget": 0}
 
 
 @pytest.mark.parametrize(
@@ -451,3 +456,13 @@ def test_several_board_sizes_need_an_fcn_gridnet_plan(tmp_path, capsys, change, 
     assert main(["league", "run", str(plan_file), "--dir", str(folder), "--quiet"]) == 2
     assert not (folder / "demos").exists()
     assert "league.maps mixes board sizes" in capsys.readouterr().err or "num_envs" in message
+
+
+def test_a_scripted_member_with_bad_arguments_stops_the_plan_check(tmp_path):
+    plan_file = tmp_path / "two.toml"
+    plan_file.write_text(TWO_SIZES.replace("NaiveMCTS(iterations=2, time_budget=0)", "NaiveMCTS(2)"))
+    with pytest.raises(PlanError, match=r"two.toml: pool.scripted\[2\]: .*keywords with literal values"):
+        LocalBackend().check_plan(load_plan(plan_file))
+    plan_file.write_text(TWO_SIZES.replace("NaiveMCTS(iterations=2, time_budget=0)", "NaiveMCTS(iterationz=2)"))
+    with pytest.raises(PlanError, match=r"pool.scripted\[2\]: .*iterationz"):
+        LocalBackend().check_plan(load_plan(plan_file))
