@@ -48,6 +48,16 @@ file, the field and what was expected.
                            ``weighting`` ("var")
 ========================  ==========================================================================
 
+**Maps of several board sizes** (``league.maps``) need a network that reads any
+board: ``[bc] options.encoder = "fcn"`` with ``a2c.representation = "gridnet"``, and
+at least one env per size (the plan check refuses anything else, naming the field).
+The demonstrations are then kept apart by size, BC batches within a size, and the
+A2C envs are shared between the sizes (:func:`beclone.league.stages.make_league_venv`).
+
+A ``pool.scripted`` entry may give the bot keyword arguments with literal values,
+``"NaiveMCTS(iterations=20, time_budget=0)"`` (the whole string is the member's name;
+:func:`beclone.league.pool.split_spec`).
+
 Step counts are the A2C trainer's: game cycles summed over all envs of the
 vector env (8 envs stepped once = 8 steps). The shares of ``[mix]`` are normalised; a branch without
 candidates (no snapshot yet, for example) hands its share to the others.

@@ -30,6 +30,13 @@ config of the phase it calls:
                     stored game, anchored at the first scripted member (rating 0)
 =================  =====================================================================
 
+With maps of several board sizes (an fcn GridNet plan, see :func:`check_board_sizes`)
+the demonstrations hold one dataset per size, BC and each DAgger round train on all
+of them in batches of one size, and the A2C chunk's vector env is a
+:class:`~beclone.learn.a2c.BoardsVecEnv` of one seat-swapped env per size, the
+envs shared between the sizes (:func:`split_envs`); the chunk's stats count its
+games and score on each size (``games_<WxH>``, ``score_<WxH>``).
+
 Between chunks of one role the trainer (network, optimizer, vector env) stays
 alive, so games in progress carry over a chunk boundary and a new opponent
 takes an env over at that env's next game; the games that finish are credited
