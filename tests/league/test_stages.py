@@ -466,3 +466,30 @@ def test_a_scripted_member_with_bad_arguments_stops_the_plan_check(tmp_path):
     plan_file.write_text(TWO_SIZES.replace("NaiveMCTS(iterations=2, time_budget=0)", "NaiveMCTS(iterationz=2)"))
     with pytest.raises(PlanError, match=r"pool.scripted\[2\]: .*iterationz"):
         LocalBackend().check_plan(load_plan(plan_file))
+
+
+def test_the_shipped_competition_plan_passes_the_plan_check():
+    from beclone.league.stages import league_boards
+
+    plan = load_plan("tournaments/league-competition.toml")
+    LocalBackend(verbose=False).check_plan(plan)  # maps load, every bot builds, the sizes suit the network
+    assert league_boards(plan) == {
+        "8x8": ["8x8/basesWorkers8x8A.xml", "8x8/FourBasesWorkers8x8.xml"],
+        "9x8": ["NoWhereToRun9x8.xml"],
+    }
+    assert plan.bc.options["encoder"] == "fcn" and plan.a2c.representation == "gridnet"
+    assert set(plan.demos.experts) == {"Mayari", "CoacAI"}
+    assert set(plan.pool.scripted) == {
+        "WorkerRush",
+        "LightRush",
+        "HeavyRush",
+        "RangedRush",
+        "WorkerDefense",
+        "LightDefense",
+        "RandomBiased",
+        "Idle",
+        "CoacAI",
+        "Mayari",
+        "NaiveMCTS(iterations=20, time_budget=0)",
+    }
+    assert plan.league.time_limit_s > 0
