@@ -4,7 +4,9 @@ By default WorkerRush and WorkerDefense each play 100 games against Idle on the
 4x4 harvest map, cycle limit 2000, and every command they give is kept. The
 paper's data keeps only the harvesting workers' moves, harvests and returns:
 ``--keep-types move,harvest,return --units harvesters``. Several maps of one
-size go into one dataset with ``--maps``.
+size go into one dataset with ``--maps``; maps of several board sizes give one
+dataset per size, in ``OUT/<WxH>/`` under one manifest (``beclone bc`` trains
+an ``fcn`` network on all of them).
 """
 
 from __future__ import annotations
