@@ -13,6 +13,13 @@ taken on a copy of the state in which commands ``1..j-1`` are already issued (so
 those units show their new action and are no longer selectable in the mask). The
 real game then issues all ``k`` together, as the expert did.
 
+A unit given two commands in one cycle (Mayari does this) is labelled with the later
+one, which replaces the earlier in the engine; the manifest counts the earlier ones
+under ``skipped.replaced``.
+
+**Several board sizes.** With maps of several sizes, ``record`` writes one dataset
+per size in ``out/<WxH>/`` and a manifest over them (:mod:`beclone.learn.datasets`).
+
 Commands that the representation cannot express (``encode`` returns ``None``: a
 produce or an attack without ``full_actions``) and commands the engine would refuse
 (illegal for the unit, or for a unit that is busy) are not samples; the manifest
@@ -82,6 +89,7 @@ from beclone.learn.datasets import (  # noqa: F401
     action_type_names,
     gridnet_loss_weights,
     load_dataset,
+    load_datasets,
     merge_datasets,
     read_manifest,
     representation_nvec,
@@ -98,7 +106,8 @@ class DemoConfig:
 
     #: Folder of the dataset to write.
     out: str = "runs/demos"
-    #: Maps (paper short names 4x4/6x6/8x8 or map files); all of one size.
+    #: Maps (paper short names 4x4/6x6/8x8 or map files). Maps of several board sizes give one
+    #: dataset per size, in ``out/<WxH>/`` (see :func:`record`).
     maps: tuple[str, ...] = ("4x4",)
     #: Expert policy specs, each plays ``games`` games per map, opponent and seat.
     experts: tuple[str, ...] = ("WorkerRush", "WorkerDefense")
@@ -233,7 +242,7 @@ def _record_game(cfg: DemoConfig, rep, game: _DemoGame, game_index: int, counts:
         state = gs
         commands: list[tuple[int, Any]] = []
         accepted = []
-        for uid, action in a0:
+        for uid, action in _last_per_unit(a0, skipped):
             if not game.usable(uid, action, accepted, skipped):
                 continue
             if cfg.skip_prob > 0 and skip_rng.random() < cfg.skip_prob:
@@ -323,7 +332,7 @@ def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int,
         labelled: list[int] = []
         played: list[tuple[int, Any]] = []
         seen: set[int] = set()
-        for uid, action in a0:
+        for uid, action in _last_per_unit(a0, skipped):
             if not game.usable(uid, action, seen, skipped):
                 continue
             seen.add(uid)
@@ -372,6 +381,24 @@ def _record_game_gridnet(cfg: DemoConfig, rep, game: _DemoGame, game_index: int,
     return samples, game.score()
 
 
+def _last_per_unit(a0: list, skipped: dict) -> list:
+    """An expert's commands with one per unit: the last one given, in the place of the first.
+
+    A bot may give one unit two commands in a cycle (Mayari does: a ranged unit that
+    finds no path steps aside, then toward its target); the engine lets the later one
+    replace the earlier in its place of the issue order, so the later one is the
+    command the unit carries out and the one its sample is labelled with. The
+    earlier ones are counted as ``replaced``.
+    """
+    last = {}
+    for uid, action in a0:
+        last[uid] = action  # a dict keeps the first place and the last value
+    if len(last) == len(a0):
+        return a0
+    skipped["replaced"] = skipped.get("replaced", 0) + len(a0) - len(last)
+    return list(last.items())
+
+
 # the components a GridNet cell's type reads, by type: none, move, harvest, return, produce, attack
 _CELL_READS = ((0,), (0, 1), (0, 2), (0, 3), (0, 4, 5), (0, 6))
 _CELL_OFFSETS = tuple(int(v) for v in np.cumsum((0, *CELL_NVEC[:-1])))
@@ -414,10 +441,10 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
     gmaps = [load_map(map_path(m)) for m in cfg.maps]
-    sizes = {(g.width, g.height) for g in gmaps}
-    if len(sizes) != 1:
-        raise DatasetError(f"demos: field 'maps' mixes board sizes {sorted(sizes)}; one dataset needs one size")
-    (w, h) = sizes.pop()
+    groups = board_groups(cfg.maps, gmaps)
+    if len(groups) > 1:
+        return _record_boards(cfg, groups, progress)
+    (w, h) = gmaps[0].width, gmaps[0].height
     rep = make_representation(cfg.representation, w, h, cfg.repr_options)
     gridnet = rep.per_cell
     if gridnet:
@@ -533,6 +560,84 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return out
+
+
+def board_groups(maps: tuple[str, ...] | list[str], gmaps: list | None = None) -> dict[str, list[str]]:
+    """The maps grouped by board size, ``"WxH" -> maps``, the sizes in the order they first appear."""
+    gmaps = gmaps if gmaps is not None else [load_map(map_path(m)) for m in maps]
+    groups: dict[str, list[str]] = {}
+    for m, g in zip(maps, gmaps):
+        groups.setdefault(board_label(g.width, g.height), []).append(m)
+    return groups
+
+
+def board_label(width: int, height: int) -> str:
+    """A board size as dataset folders and reports name it: ``"9x8"`` is 9 wide and 8 high."""
+    return f"{width}x{height}"
+
+
+def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool) -> Path:
+    """Maps of several board sizes: one dataset per size in ``out/<WxH>/``, and a manifest over them.
+
+    Each size's dataset is what :func:`record` writes for that size's maps alone
+    (same experts, opponents, seats, games and seeds); the top ``manifest.json``
+    lists them under ``boards`` and sums their counts, and its ``representation``
+    is the first size's (the size of the first map).
+    """
+    out = Path(cfg.out)
+    if out.exists() and not cfg.force:
+        raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+    try:
+        boards, parts = [], []
+        for label, maps in groups.items():
+            sub = record(replace(cfg, out=str(tmp / label), maps=tuple(maps), force=False), progress=progress)
+            part = read_manifest(sub)
+            parts.append(part)
+            boards.append(
+                {
+                    "board": label,
+                    "folder": label,
+                    "maps": part["maps"],
+                    "samples": part["samples"],
+                    "representation": part["representation"],
+                    "shards": part["shards"],
+                }
+            )
+        manifest = dict(parts[0])
+        manifest.update(
+            {
+                "maps": [map_path(m) for m in cfg.maps],
+                "samples": sum(p["samples"] for p in parts),
+                "shards": [],
+                "boards": boards,
+                "samples_by_action_type": _sum_counts(p["samples_by_action_type"] for p in parts),
+                "skipped": dict(sorted(_sum_counts(p["skipped"] for p in parts).items())),
+                "expert_scores": {k: v for p in parts for k, v in p["expert_scores"].items()},
+            }
+        )
+        write_json(tmp / "manifest.json", manifest)
+        write_settings(tmp, "demos", settings_of(cfg))
+        if out.exists():
+            old = out.with_name(f".{out.name}.old-{os.getpid()}")
+            os.replace(out, old)
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
+
+
+def _sum_counts(dicts) -> dict[str, int]:
+    total: dict[str, int] = {}
+    for d in dicts:
+        for k, v in d.items():
+            total[k] = total.get(k, 0) + int(v)
+    return total
 
 
 def ensure_dataset(cfg: DemoConfig, progress: bool = False) -> Path:
