@@ -3,13 +3,15 @@
 :func:`atomic_file` hands out a file object on a temporary file beside the target;
 when the ``with`` block ends without an exception it is flushed to disk and moved
 into place (``os.replace``), otherwise it is removed. :func:`write_atomic` writes
-bytes or text that way. Every writer of run folders and reports goes through here.
+bytes or text that way; :func:`replace_dir` puts a finished folder in
+place of an older one. Every writer of run folders and reports goes through here.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -39,3 +41,15 @@ def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:
     raw = data.encode("utf-8") if isinstance(data, str) else data
     with atomic_file(path) as f:
         f.write(raw)
+
+
+def replace_dir(tmp: str | os.PathLike, out: str | os.PathLike) -> None:
+    """Move the finished folder ``tmp`` to ``out``, replacing an older ``out`` only once ``tmp`` is in place."""
+    tmp, out = Path(tmp), Path(out)
+    if out.exists():
+        old = out.with_name(f".{out.name}.old-{os.getpid()}")
+        os.replace(out, old)
+        os.replace(tmp, out)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.replace(tmp, out)

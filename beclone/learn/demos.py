@@ -56,7 +56,6 @@ this module.
 
 from __future__ import annotations
 
-import os
 import random
 import shutil
 import tempfile
@@ -68,6 +67,7 @@ import numpy as np
 
 from beclone.engine.maps import load_map, map_path
 from beclone.env.gridnet import CELL_MASK, CELL_NVEC
+from beclone.fsutil import replace_dir
 from beclone.learn.common import (
     check_folder,
     code_version,
@@ -549,13 +549,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         }
         write_json(tmp / "manifest.json", manifest)
         write_settings(tmp, "demos", settings_of(cfg))
-        if out.exists():
-            old = out.with_name(f".{out.name}.old-{os.getpid()}")
-            os.replace(out, old)
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
+        replace_dir(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
@@ -619,13 +613,7 @@ def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool
         )
         write_json(tmp / "manifest.json", manifest)
         write_settings(tmp, "demos", settings_of(cfg))
-        if out.exists():
-            old = out.with_name(f".{out.name}.old-{os.getpid()}")
-            os.replace(out, old)
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
+        replace_dir(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

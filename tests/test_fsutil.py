@@ -1,0 +1,28 @@
+import pytest
+
+from beclone.fsutil import replace_dir, write_atomic
+
+
+def test_replace_dir_puts_the_new_folder_in_place_of_the_old_and_leaves_nothing_behind(tmp_path):
+    out = tmp_path / "data"
+    first = tmp_path / ".data.tmp1"
+    first.mkdir()
+    write_atomic(first / "a.txt", "one")
+    replace_dir(first, out)
+    assert (out / "a.txt").read_text() == "one" and not first.exists()
+
+    second = tmp_path / ".data.tmp2"
+    second.mkdir()
+    write_atomic(second / "b.txt", "two")
+    replace_dir(second, out)
+    assert sorted(p.name for p in out.iterdir()) == ["b.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data"]
+
+
+def test_write_atomic_leaves_no_temporary_file_when_the_write_fails(tmp_path):
+    target = tmp_path / "x.json"
+    write_atomic(target, "old")
+    with pytest.raises(TypeError):
+        write_atomic(target, object())  # reaches the write, which refuses it
+    assert target.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
