@@ -21,7 +21,8 @@
 Underneath: ``rows.py`` keeps agent rows' observations and masks up to date
 incrementally, for ``parallel_env`` and ``VecEnv`` alike; ``features.py``
 writes the one-hot planes; ``rewards.py`` turns engine events into reward
-components; ``common.py`` holds what the faces share (agent names, episode
+components; ``spaces.py`` is the observation space, with batching fast
+paths for SuperSuit and gymnasium; ``common.py`` holds what the faces share (agent names, episode
 seeds, opponents). Every game is played by :class:`beclone.match.Match`.
 
 Importing this package registers ``beclone/MicroRTS-v0`` with PettingZoo's
