@@ -62,7 +62,8 @@ so a run is reproducible from its seed and a bot plays the same game here as
 there. With ``first_env=k`` game ``i`` is seeded, and takes its map from a
 list of maps, as game ``k + i`` (a worker process of :mod:`beclone.env.workers`
 runs games ``k, k+1, ...`` of a larger batch; rows, ``env_index`` and the
-records' ``row`` and ``env`` stay its own). A bot that crashes (or returns garbage) ends its game as a fault, as
+records' ``row`` and ``env`` stay its own). ``map_cycles`` gives each map of the list its own
+cycle limit (in the list's order; default ``max_cycles`` for every map). A bot that crashes (or returns garbage) ends its game as a fault, as
 in a tournament: the episode record then has a ``fault`` entry.
 """
 
@@ -102,6 +103,7 @@ class _Game:
         "learners",
         "index",
         "map",
+        "max_cycles",
         "match",
         "episode",
         "seed",
@@ -135,6 +137,7 @@ class VecEnv:
         seed: int = 0,
         learner_seat: int = 0,
         first_env: int = 0,
+        map_cycles: Sequence[int] | None = None,
     ):
         if num_envs < 1:
             raise ValueError(f"VecEnv: num_envs must be at least 1, not {num_envs}")
@@ -156,6 +159,12 @@ class VecEnv:
         self.width, self.height = w, h
         self.num_envs = int(num_envs)
         self.max_cycles = int(max_cycles)
+        # the cycle limit of each map (``map_cycles``: one per map of ``map``, in order)
+        limits = [self.max_cycles] * len(self.maps) if map_cycles is None else [int(c) for c in map_cycles]
+        if len(limits) != len(self.maps) or min(limits) < 1:
+            raise ValueError(
+                f"VecEnv: map_cycles must give one cycle limit of at least 1 per map ({len(self.maps)}), not {map_cycles}"
+            )
         self.utt = utt
         self.conflicts = conflicts
         self.partial = bool(partial)
@@ -181,6 +190,7 @@ class VecEnv:
             g = _Game()
             g.index = i
             g.map = self.maps[(self.first_env + i) % len(self.maps)]
+            g.max_cycles = limits[(self.first_env + i) % len(self.maps)]
             g.match = None
             g.episode = 0
             g.seed = 0
@@ -269,7 +279,7 @@ class VecEnv:
         g.match = Match(
             g.map,
             g.controllers,
-            max_cycles=self.max_cycles,
+            max_cycles=g.max_cycles,
             utt=self.utt,
             conflicts=self.conflicts,
             seed=g.seed,

@@ -212,7 +212,7 @@ def play_protocol(
         cfg = TournamentConfig(
             name=f"{plan.league.name}:{member}:{mode}",
             participants=gauntlet_participants(plan, (member, spec), bots, greedy=mode == "greedy"),
-            maps=tuple(MapEntry(m, plan.eval_max_cycles) for m in (*plan.league.maps, *unseen)),
+            maps=tuple(MapEntry(m, plan.eval_map_max_cycles(m)) for m in (*plan.league.maps, *unseen)),
             format="gauntlet",
             gauntlet=member,
             games=games,

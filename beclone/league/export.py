@@ -140,6 +140,7 @@ def export_agent(
         },
         "maps": maps,
         "max_cycles": plan.eval_max_cycles,
+        **({"map_max_cycles": {m: plan.eval_map_max_cycles(m) for m in maps}} if plan.league.map_cycles else {}),
         "utt": plan.league.utt,
         "conflicts": plan.league.conflicts,
         "board": board,

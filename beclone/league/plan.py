@@ -8,7 +8,9 @@ file, the field and what was expected.
 ========================  ==========================================================================
  table                     keys (defaults)
 ========================  ==========================================================================
- ``[league]``              ``name`` (required), ``maps`` (required, list), ``seed`` (0), ``utt`` (2),
+ ``[league]``              ``name`` (required), ``maps`` (required, list of map paths or
+                           ``{ path = "...", max_cycles = N }`` tables: a map with its own
+                           cycle limit), ``seed`` (0), ``utt`` (2),
                            ``conflicts`` ("cancel-both"), ``max_cycles`` (2000), ``generations`` (3),
                            ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
                            ``payoff_decay`` (0.99)
@@ -43,10 +45,17 @@ file, the field and what was expected.
                            training games and deterministic players play one game per seed;
                            needed with greedy evaluation and DAgger's greedy games),
                            ``unseen_maps`` ([]: maps of the league's board size the agents never
-                           train on; the evaluation protocol reports them apart)
+                           train on; the evaluation protocol reports them apart; entries as
+                           ``league.maps``'s)
  ``[exploiter]``           ``enabled`` (false), ``steps`` (per generation), ``vs_main`` (0.5),
                            ``weighting`` ("var")
 ========================  ==========================================================================
+
+**Cycle limits.** A map given as ``{ path = "...", max_cycles = N }`` plays every game
+to its own limit: demonstrations, DAgger games, the A2C envs on it, gauntlets and the
+evaluation protocol (:meth:`Plan.map_max_cycles`, :meth:`Plan.eval_map_max_cycles`);
+a map given as a path plays to ``league.max_cycles`` (in evaluation games to
+``evaluation.max_cycles`` when that is set). The limits are part of the plan's identity.
 
 **Maps of several board sizes** (``league.maps``) need a network that reads any
 board: ``[bc] options.encoder = "fcn"`` with ``a2c.representation = "gridnet"``, and
@@ -87,6 +96,8 @@ class PlanError(ConfigError):
 class LeagueSettings:
     name: str
     maps: tuple[str, ...]
+    #: per map of ``maps``, its own cycle limit (0: ``max_cycles``); empty: ``max_cycles`` for all
+    map_cycles: tuple[int, ...] = ()
     seed: int = 0
     utt: int = 2
     conflicts: str = "cancel-both"
@@ -161,6 +172,8 @@ class EvaluationSettings:
     greedy: bool = False
     opening: int = 0
     unseen_maps: tuple[str, ...] = ()
+    #: per map of ``unseen_maps``, its own cycle limit (0: the evaluation's); empty: none has one
+    unseen_cycles: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -187,8 +200,13 @@ class Plan:
     source: str = ""
 
     def to_dict(self) -> dict[str, Any]:
+        """The plan as its TOML would say it (a map with its own limit as a ``{path, max_cycles}`` table)."""
         d = asdict(self)
         d.pop("source")
+        for section, key, limits in (("league", "maps", "map_cycles"), ("evaluation", "unseen_maps", "unseen_cycles")):
+            own = d[section].pop(limits)
+            if any(own):
+                d[section][key] = [{"path": m, "max_cycles": c} if c else m for m, c in zip(d[section][key], own)]
         return json.loads(json.dumps(d))  # tuples -> lists
 
     def identity(self) -> str:
@@ -200,7 +218,31 @@ class Plan:
 
     @property
     def eval_max_cycles(self) -> int:
+        """The evaluation's cycle limit of a map without its own: ``evaluation.max_cycles`` or the league's."""
         return self.evaluation.max_cycles or self.league.max_cycles
+
+    def map_max_cycles(self, map: str) -> int:
+        """The cycle limit of a league map's training games (demonstrations, DAgger, A2C): its own or the league's."""
+        lg = self.league
+        own = dict(zip(lg.maps, lg.map_cycles))
+        if map not in lg.maps:
+            raise KeyError(f"{map!r} is not one of league.maps")
+        return own.get(map) or lg.max_cycles
+
+    def maps_max_cycles(self) -> tuple[int, ...]:
+        """The cycle limit of each league map, in the order of ``league.maps``."""
+        return tuple(self.map_max_cycles(m) for m in self.league.maps)
+
+    def eval_map_max_cycles(self, map: str) -> int:
+        """The cycle limit of an evaluation game on ``map`` (a league or an unseen map).
+
+        A map's own limit (its ``{ path, max_cycles }`` table), else ``evaluation.max_cycles``,
+        else the league's ``max_cycles``: as a tournament's ``[[maps]]`` limit beats its
+        top-level one.
+        """
+        lg, ev = self.league, self.evaluation
+        own = dict(zip(lg.maps, lg.map_cycles)) | dict(zip(ev.unseen_maps, ev.unseen_cycles))
+        return own.get(map) or self.eval_max_cycles
 
 
 _SECTIONS: dict[str, type] = {
@@ -252,16 +294,59 @@ def _convert(value: Any, annotation: str, where: str) -> Any:
     raise AssertionError(f"unhandled annotation {annotation}")  # pragma: no cover
 
 
+# the list keys whose entries may be a map path or a ``{ path, max_cycles }`` table, and the
+# hidden field that keeps each entry's own limit
+_MAP_LISTS = {("league", "maps"): "map_cycles", ("evaluation", "unseen_maps"): "unseen_cycles"}
+
+
+def _map_list(value: Any, where: str, default: str) -> tuple[tuple[str, ...], tuple[int, ...]]:
+    """A list of maps, each a path or a ``{ path = ..., max_cycles = ... }`` table: ``(paths, own limits)``."""
+    expected = f'a list of map paths or {{ path = "...", max_cycles = N }} tables (a path plays to {default})'
+    if isinstance(value, str | dict):
+        value = [value]
+    if not isinstance(value, list):
+        raise PlanError(f"{where}: expected {expected}, got {value!r}")
+    paths: list[str] = []
+    limits: list[int] = []
+    for i, item in enumerate(value):
+        at = f"{where}[{i}]"
+        if isinstance(item, str):
+            item = {"path": item}
+        if not isinstance(item, dict):
+            raise PlanError(f"{at}: expected a map path or a {{ path, max_cycles }} table, got {item!r}")
+        unknown = sorted(set(item) - {"path", "max_cycles"})
+        if unknown:
+            raise PlanError(f"{at}.{unknown[0]}: unknown key; a map table has only path and max_cycles")
+        path = item.get("path")
+        if not isinstance(path, str) or not path.strip():
+            raise PlanError(f"{at}.path: expected a map name or file path, got {path!r}")
+        cycles = item.get("max_cycles", 0)
+        if "max_cycles" in item and (isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1):
+            raise PlanError(f"{at}.max_cycles: expected a positive number of cycles, got {cycles!r}")
+        if path.strip() in paths:
+            raise PlanError(f"{at}.path: {path.strip()!r} is listed twice; name each map once")
+        paths.append(path.strip())
+        limits.append(cycles)
+    return tuple(paths), tuple(limits) if any(limits) else ()
+
+
 def _section(cls: type, data: Any, source: str, name: str) -> Any:
     if not isinstance(data, dict):
         raise PlanError(f"{source}: [{name}] must be a table")
-    known = {f.name: f for f in fields(cls)}
+    hidden = {v for (sec, _), v in _MAP_LISTS.items() if sec == name}
+    known = {f.name: f for f in fields(cls) if f.name not in hidden}
     unknown = sorted(set(data) - set(known))
     if unknown:
         raise PlanError(f"{source}: [{name}] has unknown key {unknown[0]!r}; expected one of {', '.join(known)}")
     kwargs = {}
     for f in fields(cls):
-        if f.name in data:
+        limits = _MAP_LISTS.get((name, f.name))
+        if limits is not None and f.name in data:
+            default = "the league's max_cycles" if name == "league" else "the evaluation's limit"
+            kwargs[f.name], kwargs[limits] = _map_list(data[f.name], f"{source}: {name}.{f.name}", default)
+        elif f.name in hidden:
+            continue
+        elif f.name in data:
             kwargs[f.name] = _convert(data[f.name], str(f.type), f"{source}: {name}.{f.name}")
         elif f.default is MISSING and f.default_factory is MISSING:
             raise PlanError(f"{source}: [{name}] needs {f.name!r}")

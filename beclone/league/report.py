@@ -447,6 +447,14 @@ def _training_png(history: list[dict[str, Any]]) -> bytes:
     return buf.getvalue()
 
 
+def maps_text(plan) -> str:
+    """The league's maps, each with its cycle limit when the maps do not all play to one."""
+    limits = plan.maps_max_cycles()
+    if len(set(limits)) == 1:
+        return f"{', '.join(plan.league.maps)} (games to {limits[0]} cycles)"
+    return ", ".join(f"{m} ({c} cycles)" for m, c in zip(plan.league.maps, limits))
+
+
 def write_report(folder: Path) -> list[Path]:
     """Write ``DIR/report/`` (see the module docstring) and return the files written."""
     from beclone.tournament.report import heatmap_png
@@ -463,7 +471,7 @@ def write_report(folder: Path) -> list[Path]:
     md = [f"# League {plan.league.name}", ""]
     md.append(
         f"Stage `{state.stage}`, generation {state.generation} of {plan.league.generations}; "
-        f"{state.elapsed_s:.0f} s of running; maps {', '.join(plan.league.maps)}; "
+        f"{state.elapsed_s:.0f} s of running; maps {maps_text(plan)}; "
         f"representation `{plan.a2c.representation}`; {len(records)} evaluation games "
         f"({plan.evaluation.games} per pairing and map, seats swapped), {_distinct_text(*distinct(records))}."
     )

@@ -78,7 +78,7 @@ if TYPE_CHECKING:
 
 # keys of the phase configs that the league fills in from the plan
 _DEMO_OWNED = {"out", "maps", "experts", "opponents", "games", "max_cycles", "seed", "representation", "repr_options"}
-_DEMO_OWNED |= {"utt", "conflicts", "force"}
+_DEMO_OWNED |= {"utt", "conflicts", "force", "map_cycles"}
 _BC_OWNED = {"data", "out", "seed", "resume", "init"}
 _A2C_OWNED = {"map", "out", "steps", "num_envs", "seed", "init", "opponent", "max_cycles", "representation"}
 _A2C_OWNED |= {"repr_options", "reward_weights", "resume", "progress", "tensorboard", "log_every", "checkpoint_every"}
@@ -112,6 +112,7 @@ def demo_config(plan: Plan, out: Path):
         opponents=plan.demos.opponents,
         games=plan.demos.games,
         max_cycles=plan.league.max_cycles,
+        map_cycles=plan.maps_max_cycles() if plan.league.map_cycles else (),
         seed=plan.league.seed,
         representation=plan.a2c.representation,
         repr_options=dict(plan.a2c.repr_options),
@@ -144,6 +145,7 @@ def _expected_manifest(plan: Plan) -> dict[str, Any]:
         "opponents": list(cfg.opponents),
         "games_per_expert": cfg.games,
         "max_cycles": cfg.max_cycles,
+        "map_cycles": list(cfg.map_cycles) if cfg.map_cycles else None,
         "keep_types": list(cfg.keep_types),
         "units": cfg.units,
         "seeds": {"first": cfg.seed, "count": cfg.games},
@@ -219,6 +221,7 @@ def _seat_swapped(plan: Plan, maps: list[str], n: int, seed: int, swap: bool) ->
             repr_options=dict(plan.a2c.repr_options),
             opponent="Idle",  # replaced per env by set_opponent before the first game
             max_cycles=plan.league.max_cycles,
+            map_cycles=[plan.map_max_cycles(m) for m in maps],
             reward_weights=weights,
             utt=plan.league.utt,
             conflicts=plan.league.conflicts,
@@ -454,7 +457,7 @@ class LocalBackend:
         cfg = TournamentConfig(
             name=f"{plan.league.name}:{name}",
             participants=gauntlet_participants(plan, challenger, opponents),
-            maps=tuple(MapEntry(m, plan.eval_max_cycles) for m in plan.league.maps),
+            maps=tuple(MapEntry(m, plan.eval_map_max_cycles(m)) for m in plan.league.maps),
             format="gauntlet",
             gauntlet=name,
             games=plan.evaluation.games,

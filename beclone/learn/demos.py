@@ -125,6 +125,9 @@ class DemoConfig:
     games: int = 100
     #: Cycle limit of a game.
     max_cycles: int = 2000
+    #: The cycle limit of each map of ``maps``, in order, where maps have limits of their own;
+    #: empty: ``max_cycles`` on every map.
+    map_cycles: tuple[int, ...] = ()
     #: Seed of game 0; game i uses seed + i.
     seed: int = 0
     #: Representation name and its options.
@@ -166,12 +169,12 @@ class _DemoGame:
     else by the expert's commands as the recorder passes them on.
     """
 
-    def __init__(self, cfg: DemoConfig, gmap, expert, opponent, seed: int, me: int, driver):
+    def __init__(self, cfg: DemoConfig, gmap, expert, opponent, seed: int, me: int, driver, cycles: int):
         self.cfg, self.me, self.expert, self.opponent, self.driver = cfg, me, expert, opponent, driver
         policies: list = [None, None]
         policies[me] = driver if driver is not None else expert
         policies[1 - me] = opponent
-        self.match = Match(gmap, policies, max_cycles=cfg.max_cycles, utt=cfg.utt, conflicts=cfg.conflicts, seed=seed)
+        self.match = Match(gmap, policies, max_cycles=cycles, utt=cfg.utt, conflicts=cfg.conflicts, seed=seed)
         self._check()
         self.gs = self.match.gs
         self.views = self.match.views
@@ -440,6 +443,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     out = Path(cfg.out)
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
+    limits = map_limits(cfg)
     gmaps = [load_map(map_path(m)) for m in cfg.maps]
     groups = board_groups(cfg.maps, gmaps)
     if len(groups) > 1:
@@ -495,7 +499,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                 key += f"|seat {me}"
             for g in range(cfg.games):
                 driver = greedy if g < cfg.driver_greedy_games else sampled
-                game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver)
+                game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver, limits[mi])
                 samples, score = record_game(cfg, rep, game, game_index, counts, skipped)
                 game_index += 1
                 for s in samples:
@@ -526,6 +530,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "games_per_expert": cfg.games,
             "seeds": {"first": cfg.seed, "count": cfg.games},
             "max_cycles": cfg.max_cycles,
+            **({"map_cycles": list(limits)} if cfg.map_cycles else {}),
             "keep_types": list(cfg.keep_types),
             "units": cfg.units,
             "restrict": cfg.restrict,
@@ -548,11 +553,33 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "code_version": code_version(),
         }
         write_json(tmp / "manifest.json", manifest)
-        write_settings(tmp, "demos", settings_of(cfg))
+        write_settings(tmp, "demos", _settings(cfg))
         replace_dir(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    return out
+
+
+def map_limits(cfg: DemoConfig) -> tuple[int, ...]:
+    """The cycle limit of each map of ``cfg.maps``: ``cfg.map_cycles``, or ``cfg.max_cycles`` for all."""
+    if not cfg.map_cycles:
+        return (cfg.max_cycles,) * len(cfg.maps)
+    if len(cfg.map_cycles) != len(cfg.maps) or any(
+        isinstance(c, bool) or not isinstance(c, int) or c < 1 for c in cfg.map_cycles
+    ):
+        raise DatasetError(
+            f"demos: field 'map_cycles' is {list(cfg.map_cycles)!r}, expected one positive cycle limit per map "
+            f"({len(cfg.maps)}), or none"
+        )
+    return tuple(cfg.map_cycles)
+
+
+def _settings(cfg: DemoConfig) -> dict[str, Any]:
+    """The dataset's settings; ``map_cycles`` only when maps have limits of their own (older folders lack it)."""
+    out = settings_of(cfg)
+    if not cfg.map_cycles:
+        out.pop("map_cycles", None)
     return out
 
 
@@ -586,7 +613,11 @@ def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool
     try:
         boards, parts = [], []
         for label, maps in groups.items():
-            sub = record(replace(cfg, out=str(tmp / label), maps=tuple(maps), force=False), progress=progress)
+            own = dict(zip(cfg.maps, map_limits(cfg))) if cfg.map_cycles else {}
+            sub_cfg = replace(
+                cfg, out=str(tmp / label), maps=tuple(maps), map_cycles=tuple(own[m] for m in maps) if own else ()
+            )
+            sub = record(replace(sub_cfg, force=False), progress=progress)
             part = read_manifest(sub)
             parts.append(part)
             boards.append(
@@ -603,6 +634,7 @@ def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool
         manifest.update(
             {
                 "maps": [map_path(m) for m in cfg.maps],
+                **({"map_cycles": list(map_limits(cfg))} if cfg.map_cycles else {}),
                 "samples": sum(p["samples"] for p in parts),
                 "shards": [],
                 "boards": boards,
@@ -612,7 +644,7 @@ def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool
             }
         )
         write_json(tmp / "manifest.json", manifest)
-        write_settings(tmp, "demos", settings_of(cfg))
+        write_settings(tmp, "demos", _settings(cfg))
         replace_dir(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -633,7 +665,7 @@ def ensure_dataset(cfg: DemoConfig, progress: bool = False) -> Path:
     recorded when there is none; one of other settings is refused, or re-recorded with ``cfg.force``."""
     out = Path(cfg.out)
     outputs = tuple(p.name for p in out.iterdir()) if out.is_dir() else ()
-    state = check_folder(out, "demos", settings_of(cfg), force=cfg.force, outputs=outputs, remove=False)
+    state = check_folder(out, "demos", _settings(cfg), force=cfg.force, outputs=outputs, remove=False)
     if state == "same" and (out / "manifest.json").is_file():
         read_manifest(out)
         return out
