@@ -1,3 +1,5 @@
+import dataclasses
+
 import pytest
 
 from beclone.errors import BecloneError
@@ -91,3 +93,100 @@ def test_missing_file_and_bad_toml(tmp_path):
         load_plan(write(tmp_path, "[league\n"))
     with pytest.raises(PlanError, match=r"missing table \[pool\]"):
         load_plan(write(tmp_path, MINIMAL.replace('[pool]\nscripted = ["Idle", "WorkerRush"]', "")))
+
+
+MAPS_LINE = 'maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]'
+TWO_MAPS = 'maps = ["4x4/baseTwoWorkersMaxResources4x4.xml", { path = "4x4/basesWorkers4x4.xml", max_cycles = 4000 }]'
+
+
+def test_a_map_may_carry_its_own_cycle_limit(tmp_path):
+    plan = load_plan(write(tmp_path, MINIMAL.replace(MAPS_LINE, TWO_MAPS)))
+    assert plan.league.maps == ("4x4/baseTwoWorkersMaxResources4x4.xml", "4x4/basesWorkers4x4.xml")
+    assert plan.maps_max_cycles() == (2000, 4000)
+    assert plan.map_max_cycles("4x4/basesWorkers4x4.xml") == 4000
+    assert plan.eval_map_max_cycles("4x4/baseTwoWorkersMaxResources4x4.xml") == 2000
+    assert plan.eval_map_max_cycles("4x4/basesWorkers4x4.xml") == 4000
+    # the stored form is the TOML's: a string, or a table for a map with its own limit
+    assert plan.to_dict()["league"]["maps"] == [
+        "4x4/baseTwoWorkersMaxResources4x4.xml",
+        {"path": "4x4/basesWorkers4x4.xml", "max_cycles": 4000},
+    ]
+    again = parse_plan(plan.to_dict(), "stored")
+    assert again == dataclasses.replace(plan, source="stored")
+    # evaluation.max_cycles is the limit of the maps without their own, as a tournament's top-level max_cycles
+    ev = MINIMAL.replace(MAPS_LINE, TWO_MAPS) + (
+        '[evaluation]\nmax_cycles = 500\nunseen_maps = ["4x4/base4x4.xml", '
+        '{ path = "4x4/baseTwoWorkers4x4.xml", max_cycles = 300 }]\n'
+    )
+    plan = load_plan(write(tmp_path, ev))
+    assert plan.maps_max_cycles() == (2000, 4000)  # training games keep the league's limits
+    assert [plan.eval_map_max_cycles(m) for m in (*plan.league.maps, *plan.evaluation.unseen_maps)] == [
+        500,
+        4000,
+        500,
+        300,
+    ]
+    assert parse_plan(plan.to_dict(), "stored").to_dict() == plan.to_dict()
+
+
+def test_a_plan_without_own_limits_keeps_its_identity(tmp_path):
+    plain = load_plan(write(tmp_path, MINIMAL))
+    assert "map_cycles" not in plain.to_dict()["league"] and "unseen_cycles" not in plain.to_dict()["evaluation"]
+    as_table = load_plan(
+        write(tmp_path, MINIMAL.replace(MAPS_LINE, 'maps = [{ path = "4x4/baseTwoWorkersMaxResources4x4.xml" }]'))
+    )
+    assert as_table.identity() == plain.identity()  # a table without max_cycles is the plain path
+    own = load_plan(
+        write(
+            tmp_path,
+            MINIMAL.replace(
+                MAPS_LINE, 'maps = [{ path = "4x4/baseTwoWorkersMaxResources4x4.xml", max_cycles = 3000 }]'
+            ),
+        )
+    )
+    other = load_plan(
+        write(
+            tmp_path,
+            MINIMAL.replace(
+                MAPS_LINE, 'maps = [{ path = "4x4/baseTwoWorkersMaxResources4x4.xml", max_cycles = 4000 }]'
+            ),
+        )
+    )
+    assert len({plain.identity(), own.identity(), other.identity()}) == 3
+
+
+@pytest.mark.parametrize(
+    "maps, message",
+    [
+        ('["a.xml", "b.xml", { path = "c.xml", max_cycles = 0 }]', "league.maps[2].max_cycles: expected a positive"),
+        ('["a.xml", { path = "c.xml", max_cycles = "4000" }]', "league.maps[1].max_cycles: expected a positive"),
+        ('["a.xml", { path = "c.xml", max_cycles = true }]', "league.maps[1].max_cycles: expected a positive"),
+        ("[{ max_cycles = 4000 }]", "league.maps[0].path: expected a map name or file path"),
+        ('[{ path = "", max_cycles = 4000 }]', "league.maps[0].path: expected a map name or file path"),
+        ('[{ path = "a.xml", cycles = 4000 }]', "league.maps[0].cycles: unknown key"),
+        ('["a.xml", 3]', "league.maps[1]: expected a map path or a { path, max_cycles } table"),
+        ('["a.xml", { path = "a.xml", max_cycles = 10 }]', "league.maps[1].path: 'a.xml' is listed twice"),
+        ("3", "league.maps: expected a list of map paths or"),
+    ],
+)
+def test_bad_map_entries_name_file_field_and_expectation(tmp_path, maps, message):
+    path = write(tmp_path, MINIMAL.replace(MAPS_LINE, f"maps = {maps}"))
+    with pytest.raises(PlanError) as e:
+        load_plan(path)
+    assert f"{path}: " in str(e.value) and message in str(e.value)
+
+
+def test_bad_unseen_map_entries_are_refused_too(tmp_path):
+    text = (
+        MINIMAL
+        + '[evaluation]\nunseen_maps = ["4x4/base4x4.xml", { path = "4x4/baseTwoWorkers4x4.xml", max_cycles = -5 }]\n'
+    )
+    path = write(tmp_path, text)
+    with pytest.raises(
+        PlanError, match=r"evaluation.unseen_maps\[1\].max_cycles: expected a positive number of cycles, got -5"
+    ):
+        load_plan(path)
+    # and the hidden fields are no keys of the plan
+    path = write(tmp_path, MINIMAL.replace(MAPS_LINE, MAPS_LINE + "\nmap_cycles = [5]"))
+    with pytest.raises(PlanError, match="unknown key 'map_cycles'"):
+        load_plan(path)

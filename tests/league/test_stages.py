@@ -493,3 +493,122 @@ def test_the_shipped_competition_plan_passes_the_plan_check():
         "NaiveMCTS(iterations=20, time_budget=0)",
     }
     assert plan.league.time_limit_s > 0
+
+
+LIMITS = """
+[league]
+name = "limits"
+maps = ["4x4/baseTwoWorkersMaxResources4x4.xml", { path = "4x4/basesWorkers4x4.xml", max_cycles = 90 }]
+max_cycles = 40
+generations = 1
+seed = 2
+[demos]
+experts = ["beclone.learn.evaluate:CeilingHarvester"]
+games = 1
+options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }
+[bc]
+options = { epochs = 1, hidden = [16] }
+[a2c]
+num_envs = 4
+chunk_steps = 400
+options = { masking = true, reward = "completed" }
+[pool]
+scripted = ["Idle"]
+[snapshots]
+every_steps = 400
+[evaluation]
+games = 2
+workers = 0
+unseen_maps = [{ path = "4x4/baseTwoWorkers4x4.xml", max_cycles = 25 }]
+[exploiter]
+enabled = false
+"""
+
+
+def test_each_map_plays_to_its_own_cycle_limit(tmp_path, monkeypatch):
+    from beclone.env.vector import VecEnv
+    from beclone.league.evaluation import play_protocol
+    from beclone.learn.datasets import load_dataset
+
+    episodes = []
+    real_step = VecEnv.step
+
+    def step(self, actions):
+        out = real_step(self, actions)
+        episodes.extend(out[4]["episodes"])
+        return out
+
+    monkeypatch.setattr(VecEnv, "step", step)
+    plan_file = tmp_path / "limits.toml"
+    plan_file.write_text(LIMITS)
+    plan = load_plan(plan_file)
+    assert plan.maps_max_cycles() == (40, 90)
+    folder = tmp_path / "L"
+    run(LeagueConfig(plan=str(plan_file), dir=str(folder), verbose=False))
+    assert load_state(folder).stage == "done"
+    limit = {"baseTwoWorkersMaxResources4x4": 40, "basesWorkers4x4": 90}
+    # demonstrations: the harvester's game on the first map is cut at 40 cycles, the second map's runs past it
+    manifest = json.loads((folder / "demos" / "manifest.json").read_text())
+    assert manifest["max_cycles"] == 40 and manifest["map_cycles"] == [40, 90]
+    data = load_dataset(folder / "demos")
+    times = {g: int(data.time[data.game == g].max()) for g in (0, 1)}  # game 0 on the first map, 1 on the second
+    assert times[0] < 40 < times[1] < 90
+    # A2C: every env's games end at their map's limit (Idle never loses in 90 cycles of a random learner)
+    for ep in episodes:
+        ep["map"] = ep["map"].removeprefix("4x4/").removesuffix(".xml")
+    assert {ep["map"] for ep in episodes} == set(limit)
+    for ep in episodes:
+        assert ep["length"] <= limit[ep["map"]]
+    for name, cycles in limit.items():
+        assert max(ep["length"] for ep in episodes if ep["map"] == name) == cycles
+    # gauntlets: each map's games scheduled with, and ended by, its own limit
+    recs = [json.loads(x) for x in (folder / "games" / "bc" / "results.jsonl").read_text().splitlines()]
+    assert {r["map"] for r in recs} == set(limit)
+    for r in recs:
+        assert r["max_cycles"] == limit[r["map"]] and r["cycles"] <= limit[r["map"]]
+        assert r["cycles"] == limit[r["map"]]  # a harvester's clone against Idle: nobody wins
+    # the evaluation protocol: the unseen map plays to its own limit too
+    bc = next(m for m in load_state(folder).members if m["name"] == "bc")
+    out = play_protocol(
+        folder,
+        plan,
+        "bc",
+        f"checkpoint:{folder / bc['checkpoint']}",
+        [("Idle", "Idle")],
+        games=2,
+        workers=0,
+        seed=1,
+        modes=("sampled",),
+    )
+    got = {(r["map"], r["max_cycles"]) for r in out["sampled"]}
+    assert got == {
+        ("baseTwoWorkersMaxResources4x4", 40),
+        ("basesWorkers4x4", 90),
+        ("baseTwoWorkers4x4", 25),
+    }
+    # the report names each map's limit
+    assert main(["league", "report", str(folder)]) == 0
+    md = (folder / "report" / "report.md").read_text()
+    assert "4x4/baseTwoWorkersMaxResources4x4.xml (40 cycles), 4x4/basesWorkers4x4.xml (90 cycles)" in md
+
+
+def test_a_changed_map_limit_is_another_plan_and_another_dataset(tmp_path):
+    plan_file = tmp_path / "limits.toml"
+    plan_file.write_text(LIMITS)
+    folder = tmp_path / "L"
+    a = load_plan(plan_file)
+    LocalBackend(verbose=False).collect_demos(a, folder / "demos")
+    assert LocalBackend().dataset_matches(a, folder / "demos")
+    plan_file.write_text(LIMITS.replace("max_cycles = 90", "max_cycles = 80"))
+    b = load_plan(plan_file)
+    assert a.identity() != b.identity()
+    assert not LocalBackend().dataset_matches(b, folder / "demos")  # recorded to other limits: not reused
+    plain = tmp_path / "plain.toml"
+    plain.write_text(
+        LIMITS.replace(
+            '{ path = "4x4/basesWorkers4x4.xml", max_cycles = 90 }',
+            '"4x4/basesWorkers4x4.xml"',
+        )
+    )
+    assert load_plan(plain).identity() not in (a.identity(), b.identity())
+    assert not LocalBackend().dataset_matches(load_plan(plain), folder / "demos")
