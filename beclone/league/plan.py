@@ -36,7 +36,7 @@ file, the field and what was expected.
  ``[snapshots]``           ``every_steps`` (0 = off), ``win_rate`` (0 = off), ``window`` (100),
                            ``min_steps`` (0), ``max_steps`` (0 = none)
  ``[evaluation]``          ``games`` (20 per opponent, even: seats swapped), ``max_cycles``
-                           (0 = the league's), ``opponents`` ([] = the whole pool), ``bc`` (true:
+                           (0 = the league's; the limit of maps without their own), ``opponents`` ([] = the whole pool), ``bc`` (true:
                            rate the BC start as a member), ``workers`` (1 game
                            process; 0 = in this process), ``greedy`` (false: learned
                            members sample their actions; true: they play the most likely one),

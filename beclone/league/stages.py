@@ -7,11 +7,11 @@ config of the phase it calls:
 =================  =====================================================================
  method             calls
 =================  =====================================================================
- collect_demos      :func:`beclone.learn.demos.record` with the league's maps, cycle limit,
+ collect_demos      :func:`beclone.learn.demos.record` with the league's maps, cycle limits,
                     rules and representation, plus ``[demos].options``
  dataset_matches    :func:`beclone.learn.demos.read_manifest`: a dataset is reused when its
                     manifest records the same representation, maps, experts, opponent,
-                    games, cycle limit, action types and unit filter
+                    games, cycle limits (each map's), action types and unit filter
  train_bc           :func:`beclone.learn.bc.run` into ``DIR/bc`` (resumable by epoch), plus
                     ``[bc].options``
  train_dagger       a DAgger round: :func:`beclone.learn.demos.record` with the previous

@@ -30,6 +30,22 @@ def _flat_index(nvec, a):
     return a + offsets
 
 
+def test_each_map_of_a_list_may_have_its_own_cycle_limit():
+    v = VecEnv([MAP4, "4x4/basesWorkers4x4.xml"], num_envs=3, opponent="Idle", max_cycles=50, map_cycles=[10, 25])
+    v.reset(seed=0)
+    noop = np.zeros((3, 4), dtype=np.int64)
+    lengths: dict[int, list[int]] = {}
+    for _ in range(50):
+        for ep in v.step(noop)[4]["episodes"]:
+            lengths.setdefault(ep["env"], []).append(ep["length"])
+    # envs 0 and 2 play the first map (10 cycles), env 1 the second (25)
+    assert lengths == {0: [10] * 5, 1: [25, 25], 2: [10] * 5}
+    with pytest.raises(ValueError, match="one cycle limit of at least 1 per map"):
+        VecEnv([MAP4, "4x4/basesWorkers4x4.xml"], num_envs=2, map_cycles=[10])
+    with pytest.raises(ValueError, match="one cycle limit of at least 1 per map"):
+        VecEnv(MAP4, num_envs=2, map_cycles=[0])
+
+
 @pytest.mark.parametrize("rep", ["global", "gridnet"])
 def test_shapes_and_seat_bookkeeping(rep):
     v = VecEnv(MAP8, num_envs=3, representation=rep, opponent=None, max_cycles=50)

@@ -306,3 +306,28 @@ def test_resume_after_a_kill_in_a_dagger_round(dagger_plan, tmp_path, kill_at):
 )
 def test_best_start(scores, ratings, expected):
     assert best_start(["a", "b"], scores, ["X", "Y"], ratings) == expected
+
+
+def test_a_changed_map_limit_in_the_same_folder_is_refused(tmp_path):
+    own = PLAN.replace(
+        'maps = ["4x4/baseTwoWorkersMaxResources4x4.xml"]',
+        'maps = ["4x4/baseTwoWorkersMaxResources4x4.xml", { path = "4x4/basesWorkers4x4.xml", max_cycles = 900 }]',
+    )
+    first = tmp_path / "own.toml"
+    first.write_text(own)
+    folder = tmp_path / "L"
+    run(LeagueConfig(str(first), str(folder), verbose=False), FakeBackend())
+    # the stored plan keeps the map's limit
+    assert load_state(folder).plan["league"]["maps"][1] == {"path": "4x4/basesWorkers4x4.xml", "max_cycles": 900}
+    for changed in (
+        own.replace("max_cycles = 900", "max_cycles = 800"),
+        own.replace('{ path = "4x4/basesWorkers4x4.xml", max_cycles = 900 }', '"4x4/basesWorkers4x4.xml"'),
+    ):
+        other = tmp_path / "other.toml"
+        other.write_text(changed)
+        with pytest.raises(LeagueStateError, match="another plan"):
+            run(LeagueConfig(str(other), str(folder), verbose=False), FakeBackend())
+    # the same limits again: nothing to do
+    backend = FakeBackend()
+    run(LeagueConfig(str(first), str(folder), verbose=False), backend)
+    assert backend.calls == {}

@@ -347,3 +347,41 @@ def test_a_unit_given_two_commands_is_labelled_with_the_later(tmp_path, represen
         assert len(first) == 2
         for (uid, later), got in zip(dict(given).items(), first):
             assert tuple(got)[2:] == tuple(rep.encode(gs, 0, uid, later))[2:]
+
+
+def test_each_map_may_have_its_own_cycle_limit(tmp_path):
+    from dataclasses import replace
+
+    from beclone.learn.common import RunFolderError, read_settings
+    from beclone.learn.demos import ensure_dataset
+
+    maps = ("4x4/baseTwoWorkersMaxResources4x4.xml", "4x4/basesWorkers4x4.xml", "NoWhereToRun9x8.xml")
+    cfg = DemoConfig(
+        out=str(tmp_path / "d"),
+        maps=maps,
+        experts=(HARVESTER,),
+        games=1,
+        max_cycles=40,
+        map_cycles=(40, 90, 70),
+        representation="gridnet",
+    )
+    out = ensure_dataset(cfg)
+    m = read_manifest(out)
+    assert m["map_cycles"] == [40, 90, 70] and read_manifest(out / "4x4")["map_cycles"] == [40, 90]
+    assert read_manifest(out / "9x8")["map_cycles"] == [70]
+    four = load_dataset(out / "4x4")
+    last = [int(four.time[four.game == g].max()) for g in (0, 1)]  # the harvester's last command in each game
+    assert last[0] < 40 < last[1] < 90
+    nine = load_dataset(out / "9x8")
+    assert 40 < int(nine.time.max()) < 70
+    # the limits are settings: a dataset of other limits is not taken for this one
+    assert read_settings(out)["settings"]["map_cycles"] == [40, 90, 70]
+    with pytest.raises(RunFolderError, match=r"map_cycles \[40, 90, 70\] there, \[40, 80, 70\] asked"):
+        ensure_dataset(replace(cfg, map_cycles=(40, 80, 70)))
+    # without limits of their own the settings are what they were before maps could have them
+    plain = ensure_dataset(replace(cfg, out=str(tmp_path / "p"), map_cycles=()))
+    assert "map_cycles" not in read_settings(plain)["settings"] and "map_cycles" not in read_manifest(plain)
+    with pytest.raises(DatasetError, match="one positive cycle limit per map"):
+        record(replace(cfg, out=str(tmp_path / "x"), map_cycles=(40, 90)))
+    with pytest.raises(DatasetError, match="one positive cycle limit per map"):
+        record(replace(cfg, out=str(tmp_path / "x"), map_cycles=(40, 0, 70)))
