@@ -493,6 +493,9 @@ def test_the_shipped_competition_plan_passes_the_plan_check():
         "NaiveMCTS(iterations=20, time_budget=0)",
     }
     assert plan.league.time_limit_s > 0
+    # the competition's cycle limits: 3000 on the 8x8 maps, 4000 on NoWhereToRun9x8, in training and evaluation
+    assert plan.maps_max_cycles() == (3000, 3000, 4000)
+    assert [plan.eval_map_max_cycles(m) for m in plan.league.maps] == [3000, 3000, 4000]
 
 
 LIMITS = """
@@ -590,6 +593,14 @@ def test_each_map_plays_to_its_own_cycle_limit(tmp_path, monkeypatch):
     assert main(["league", "report", str(folder)]) == 0
     md = (folder / "report" / "report.md").read_text()
     assert "4x4/baseTwoWorkersMaxResources4x4.xml (40 cycles), 4x4/basesWorkers4x4.xml (90 cycles)" in md
+    # an exported agent says each map's limit
+    from beclone.league.export import export_agent
+
+    agent = json.loads((export_agent(folder, "Limits-4x4", "0123abc", out=tmp_path / "x") / "agent.json").read_text())
+    assert agent["map_max_cycles"] == {
+        "4x4/baseTwoWorkersMaxResources4x4.xml": 40,
+        "4x4/basesWorkers4x4.xml": 90,
+    }
 
 
 def test_a_changed_map_limit_is_another_plan_and_another_dataset(tmp_path):
