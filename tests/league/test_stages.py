@@ -511,6 +511,8 @@ games = 1
 options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }
 [bc]
 options = { epochs = 1, hidden = [16] }
+dagger_rounds = 1
+dagger_games = 1
 [a2c]
 num_envs = 4
 chunk_steps = 400
@@ -556,6 +558,12 @@ def test_each_map_plays_to_its_own_cycle_limit(tmp_path, monkeypatch):
     data = load_dataset(folder / "demos")
     times = {g: int(data.time[data.game == g].max()) for g in (0, 1)}  # game 0 on the first map, 1 on the second
     assert times[0] < 40 < times[1] < 90
+    # DAgger's games too (the clone plays, the harvester labels)
+    dagger = folder / "bc-dagger-1" / "demos"
+    assert json.loads((dagger / "manifest.json").read_text())["map_cycles"] == [40, 90]
+    data = load_dataset(dagger)
+    times = {g: int(data.time[data.game == g].max()) for g in (0, 1)}
+    assert times[0] < 40 < times[1] < 90
     # A2C: every env's games end at their map's limit (Idle never loses in 90 cycles of a random learner)
     for ep in episodes:
         ep["map"] = ep["map"].removeprefix("4x4/").removesuffix(".xml")
@@ -565,11 +573,18 @@ def test_each_map_plays_to_its_own_cycle_limit(tmp_path, monkeypatch):
     for name, cycles in limit.items():
         assert max(ep["length"] for ep in episodes if ep["map"] == name) == cycles
     # gauntlets: each map's games scheduled with, and ended by, its own limit
-    recs = [json.loads(x) for x in (folder / "games" / "bc" / "results.jsonl").read_text().splitlines()]
+    recs = [
+        json.loads(x)
+        for m in ("bc", "bc-d1")
+        for x in (folder / "games" / m / "results.jsonl").read_text().splitlines()
+    ]
     assert {r["map"] for r in recs} == set(limit)
     for r in recs:
         assert r["max_cycles"] == limit[r["map"]] and r["cycles"] <= limit[r["map"]]
         assert r["cycles"] == limit[r["map"]]  # a harvester's clone against Idle: nobody wins
+    snap = [json.loads(x) for x in (folder / "games" / "main-g1" / "results.jsonl").read_text().splitlines()]
+    assert {r["map"] for r in snap} == set(limit)
+    assert all(r["max_cycles"] == limit[r["map"]] and r["cycles"] <= limit[r["map"]] for r in snap)
     # the evaluation protocol: the unseen map plays to its own limit too
     bc = next(m for m in load_state(folder).members if m["name"] == "bc")
     out = play_protocol(
