@@ -261,6 +261,7 @@ class WorkerVecEnv:
         partial: bool = False,
         seed: int = 0,
         learner_seat: int = 0,
+        map_cycles: Sequence[int] | None = None,
         *,
         workers: int = 2,
         start_method: str = "forkserver",
@@ -285,6 +286,7 @@ class WorkerVecEnv:
             partial=partial,
             seed=seed,
             learner_seat=learner_seat,
+            map_cycles=None if map_cycles is None else [int(c) for c in map_cycles],
         )
         # this process's VecEnv builds no game: it checks the arguments and gives the layout (rows, seats, spaces)
         layout_env = VecEnv(**(kwargs | {"opponent": None if opponent is None else "Idle"}))

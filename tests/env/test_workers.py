@@ -276,3 +276,15 @@ def test_workers_end_when_the_main_process_is_killed(tmp_path):
     while any(_alive(p) for p in pids) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not any(_alive(p) for p in pids)  # each saw its pipe end and left
+
+
+def test_each_map_keeps_its_own_cycle_limit_across_workers():
+    kw = dict(map=MAPS8, num_envs=3, representation="global", opponent="Idle", max_cycles=40, map_cycles=[12, 30])
+    one = VecEnv(**kw)
+    with make_vec_env(**kw, workers=2, start_method="spawn") as many:
+        episodes = _lockstep(one, many, 40, seed=0, rng_seed=1)
+    # games 0 and 2 play the first map (12 cycles at most), game 1 the second (30)
+    assert {ep["env"] for ep in episodes} == {0, 1, 2}
+    for ep in episodes:
+        assert ep["length"] <= (30 if ep["env"] == 1 else 12)
+    assert any(ep["env"] == 1 and ep["length"] > 12 for ep in episodes)
