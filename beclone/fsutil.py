@@ -3,8 +3,8 @@
 :func:`atomic_file` hands out a file object on a temporary file beside the target;
 when the ``with`` block ends without an exception it is flushed to disk and moved
 into place (``os.replace``), otherwise it is removed. :func:`write_atomic` writes
-bytes or text that way; :func:`replace_dir` puts a finished folder in
-place of an older one. Every writer of run folders and reports goes through here.
+bytes or text that way; :func:`staged_dir` stages a folder that replaces an older one only once it is
+complete (:func:`replace_dir`). Every writer of run folders and reports goes through here.
 """
 
 from __future__ import annotations
@@ -41,6 +41,23 @@ def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:
     raw = data.encode("utf-8") if isinstance(data, str) else data
     with atomic_file(path) as f:
         f.write(raw)
+
+
+@contextlib.contextmanager
+def staged_dir(out: str | os.PathLike) -> Iterator[Path]:
+    """A fresh folder beside ``out`` to fill; it replaces ``out`` (:func:`replace_dir`) only once the block has finished.
+
+    On an exception the staged folder is removed and ``out`` is left as it was.
+    """
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+    try:
+        yield tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    replace_dir(tmp, out)
 
 
 def replace_dir(tmp: str | os.PathLike, out: str | os.PathLike) -> None:

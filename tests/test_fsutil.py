@@ -1,6 +1,6 @@
 import pytest
 
-from beclone.fsutil import replace_dir, write_atomic
+from beclone.fsutil import replace_dir, staged_dir, write_atomic
 
 
 def test_replace_dir_puts_the_new_folder_in_place_of_the_old_and_leaves_nothing_behind(tmp_path):
@@ -26,3 +26,17 @@ def test_write_atomic_leaves_no_temporary_file_when_the_write_fails(tmp_path):
         write_atomic(target, object())  # reaches the write, which refuses it
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
+
+
+def test_staged_dir_replaces_the_folder_only_when_the_block_finishes(tmp_path):
+    out = tmp_path / "runs" / "demos"
+    with staged_dir(out) as tmp:
+        write_atomic(tmp / "manifest.json", "{}")
+        assert not out.exists()
+    assert [p.name for p in out.iterdir()] == ["manifest.json"]
+
+    with pytest.raises(RuntimeError), staged_dir(out) as tmp:
+        write_atomic(tmp / "half.json", "{")
+        raise RuntimeError("stopped half-way")
+    assert [p.name for p in out.iterdir()] == ["manifest.json"]
+    assert [p.name for p in out.parent.iterdir()] == ["demos"]

@@ -57,8 +57,6 @@ this module.
 from __future__ import annotations
 
 import random
-import shutil
-import tempfile
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -67,7 +65,7 @@ import numpy as np
 
 from beclone.engine.maps import load_map, map_path
 from beclone.env.gridnet import CELL_MASK, CELL_NVEC
-from beclone.fsutil import replace_dir
+from beclone.fsutil import staged_dir
 from beclone.learn.common import (
     check_folder,
     code_version,
@@ -475,9 +473,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             f"{list(names)}"
         )
     record_game = _record_game_gridnet if gridnet else _record_game
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
-    try:
+    with staged_dir(out) as tmp:
         writer = ShardWriter(tmp, cfg.shard_size, not cfg.state_only, cfg.next_obs)
         counts: dict[str, int] = {}
         skipped: dict[str, int] = {}
@@ -554,10 +550,6 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         }
         write_json(tmp / "manifest.json", manifest)
         write_settings(tmp, "demos", _settings(cfg))
-        replace_dir(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out
 
 
@@ -608,9 +600,7 @@ def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool
     out = Path(cfg.out)
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
-    try:
+    with staged_dir(out) as tmp:
         boards, parts = [], []
         for label, maps in groups.items():
             own = dict(zip(cfg.maps, map_limits(cfg))) if cfg.map_cycles else {}
@@ -645,10 +635,6 @@ def _record_boards(cfg: DemoConfig, groups: dict[str, list[str]], progress: bool
         )
         write_json(tmp / "manifest.json", manifest)
         write_settings(tmp, "demos", _settings(cfg))
-        replace_dir(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out
 
 
