@@ -190,3 +190,89 @@ def test_bad_unseen_map_entries_are_refused_too(tmp_path):
     path = write(tmp_path, MINIMAL.replace(MAPS_LINE, MAPS_LINE + "\nmap_cycles = [5]"))
     with pytest.raises(PlanError, match="unknown key 'map_cycles'"):
         load_plan(path)
+
+
+# ------------------------------------------------------------ map lists, pinned word for word
+def _plan_with(league_maps=None, unseen=None):
+    import tomllib
+
+    data = tomllib.loads(MINIMAL)
+    if league_maps is not None:
+        data["league"]["maps"] = league_maps
+    if unseen is not None:
+        data["evaluation"] = {"unseen_maps": unseen}
+    return parse_plan(data, "p.toml")
+
+
+LIST_EXPECTED = 'a list of map paths or { path = "...", max_cycles = N } tables'
+
+
+@pytest.mark.parametrize(
+    "maps, message",
+    [
+        (3, f"p.toml: league.maps: expected {LIST_EXPECTED} (a path plays to the league's max_cycles), got 3"),
+        ([], "p.toml: league.maps must name at least one map"),
+        ([3], "p.toml: league.maps[0]: expected a map path or a { path, max_cycles } table, got 3"),
+        (
+            [{"path": "a.xml", "z": 1, "cycles": 2}],
+            "p.toml: league.maps[0].cycles: unknown key; a map table has only path and max_cycles",
+        ),
+        ([{"max_cycles": 4}], "p.toml: league.maps[0].path: expected a map name or file path, got None"),
+        ([{"path": " "}], "p.toml: league.maps[0].path: expected a map name or file path, got ' '"),
+        (
+            ["a.xml", {"path": "b.xml", "max_cycles": 0}],
+            "p.toml: league.maps[1].max_cycles: expected a positive number of cycles, got 0",
+        ),
+        (
+            [{"path": "b.xml", "max_cycles": "9"}],
+            "p.toml: league.maps[0].max_cycles: expected a positive number of cycles, got '9'",
+        ),
+        (
+            [{"path": "b.xml", "max_cycles": True}],
+            "p.toml: league.maps[0].max_cycles: expected a positive number of cycles, got True",
+        ),
+        (["a.xml", " a.xml "], "p.toml: league.maps[1].path: 'a.xml' is listed twice; name each map once"),
+        (["b", "a", "b", "a"], "p.toml: league.maps[2].path: 'b' is listed twice; name each map once"),
+        # a repeat is refused where it stands, before a later bad entry
+        (["a", "a", 3], "p.toml: league.maps[1].path: 'a' is listed twice; name each map once"),
+    ],
+)
+def test_league_map_list_errors_word_for_word(maps, message):
+    with pytest.raises(PlanError) as e:
+        _plan_with(league_maps=maps)
+    assert str(e.value) == message
+
+
+def test_unseen_map_list_errors_word_for_word():
+    with pytest.raises(PlanError) as e:
+        _plan_with(unseen=3)
+    assert (
+        str(e.value)
+        == f"p.toml: evaluation.unseen_maps: expected {LIST_EXPECTED} (a path plays to the evaluation's limit), got 3"
+    )
+    with pytest.raises(PlanError) as e:
+        _plan_with(unseen=["u.xml", "u.xml"])
+    assert str(e.value) == "p.toml: evaluation.unseen_maps[1].path: 'u.xml' is listed twice; name each map once"
+
+
+def test_map_list_results():
+    plan = _plan_with(league_maps=[" a.xml ", {"path": "b.xml", "max_cycles": 7}], unseen=[])
+    assert plan.league.maps == ("a.xml", "b.xml") and plan.league.map_cycles == (0, 7)
+    assert plan.evaluation.unseen_maps == () and plan.evaluation.unseen_cycles == ()
+    # a map without its own limit keeps none (0): it plays to the league's
+    plan = _plan_with(league_maps=["a.xml", {"path": "b.xml"}])
+    assert plan.league.map_cycles == () and plan.maps_max_cycles() == (2000, 2000)
+    # one path or one table stand for a list of one
+    assert _plan_with(league_maps="a.xml").league.maps == ("a.xml",)
+    one = _plan_with(league_maps={"path": "a.xml", "max_cycles": 5}).league
+    assert one.maps == ("a.xml",) and one.map_cycles == (5,)
+    unseen = _plan_with(unseen=["u.xml", {"path": "v.xml", "max_cycles": 9}]).evaluation
+    assert unseen.unseen_maps == ("u.xml", "v.xml") and unseen.unseen_cycles == (0, 9)
+
+
+def test_map_paths_are_kept_as_written(tmp_path):
+    # a plan names maps as written (shipped names or paths from the current folder), even
+    # when a file of that name lies beside the plan
+    (tmp_path / "a.xml").write_text("<x/>")
+    plan = load_plan(write(tmp_path, MINIMAL.replace(MAPS_LINE, 'maps = ["a.xml"]')))
+    assert plan.league.maps == ("a.xml",)

@@ -98,3 +98,58 @@ def test_roundtrip_dict():
 def test_shipped_files_parse(name):
     cfg = load_config(ROOT / "tournaments" / name)
     assert len(cfg.participants) >= 3 and cfg.maps
+
+
+# ------------------------------------------------------------ map lists, pinned word for word
+
+
+@pytest.mark.parametrize(
+    "maps, message",
+    [
+        (None, "t.toml: field 'maps': expected a non-empty list of map paths or [[maps]] tables"),
+        (3, "t.toml: field 'maps': expected a non-empty list of map paths or [[maps]] tables, got 3"),
+        ([], "t.toml: field 'maps': expected a non-empty list of map paths or [[maps]] tables, got []"),
+        (
+            {"path": "a.xml"},
+            "t.toml: field 'maps': expected a non-empty list of map paths or [[maps]] tables, got {'path': 'a.xml'}",
+        ),
+        ([3], "t.toml: field 'maps[0]': expected a map path or a table with path (and optional max_cycles), got 3"),
+        (
+            [{"path": "a.xml", "z": 1, "cycles": 2}],
+            "t.toml: field 'maps[0].cycles': expected only the keys path and max_cycles",
+        ),
+        ([{"max_cycles": 4}], "t.toml: field 'maps[0].path': expected a map name or file path"),
+        ([{"path": " "}], "t.toml: field 'maps[0].path': expected a map name or file path, got ' '"),
+        (["a.xml", {"path": "b.xml", "max_cycles": 0}], "t.toml: field 'max_cycles': expected an integer >= 1, got 0"),
+        ([{"path": "b.xml", "max_cycles": "9"}], "t.toml: field 'max_cycles': expected an integer, got '9'"),
+        ([{"path": "b.xml", "max_cycles": True}], "t.toml: field 'max_cycles': expected an integer, got True"),
+        (["a.xml", " a.xml "], "t.toml: field 'maps': expected each map once; 'a.xml' repeats"),
+        (["b", "a", "b", "a"], "t.toml: field 'maps': expected each map once; 'a' repeats"),
+        # repeats are looked for once every entry is read
+        (
+            ["a", "a", 3],
+            "t.toml: field 'maps[2]': expected a map path or a table with path (and optional max_cycles), got 3",
+        ),
+    ],
+)
+def test_map_list_errors_word_for_word(maps, message):
+    raw = _raw(maps=maps)
+    if maps is None:
+        del raw["maps"]
+    with pytest.raises(ConfigError) as e:
+        parse_config(raw, "t.toml")
+    assert str(e.value) == message
+
+
+def test_map_list_results(tmp_path):
+    cfg = parse_config(_raw(maps=[" a.xml ", {"path": "b.xml", "max_cycles": 7}], max_cycles=500), "t.toml")
+    assert [(m.path, m.max_cycles) for m in cfg.maps] == [("a.xml", 500), ("b.xml", 7)]
+    assert [(m.path, m.max_cycles) for m in parse_config(_raw(maps="a.xml"), "t.toml").maps] == [("a.xml", 3000)]
+    # a relative path is the tournament file's neighbour when that file exists, else kept as written
+    (tmp_path / "here.xml").write_text("<x/>")
+    cfg = parse_config(_raw(maps=["here.xml", "8x8/basesWorkers8x8.xml"]), "t.toml", tmp_path)
+    assert [m.path for m in cfg.maps] == [str(tmp_path / "here.xml"), "8x8/basesWorkers8x8.xml"]
+    # repeats are found among the resolved paths
+    with pytest.raises(ConfigError) as e:
+        parse_config(_raw(maps=["here.xml", str(tmp_path / "here.xml")]), "t.toml", tmp_path)
+    assert str(e.value) == f"t.toml: field 'maps': expected each map once; {str(tmp_path / 'here.xml')!r} repeats"
