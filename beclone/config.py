@@ -17,7 +17,10 @@ From such a class this module builds:
 * a checked config from a TOML table (:func:`load_toml`, :func:`from_table`;
   ``--config FILE`` on the command line, :func:`add_config_file_argument`):
   unknown fields and values of the wrong kind are refused with one
-  :class:`ConfigError` naming the file, the field and what was expected.
+  :class:`ConfigError` naming the file, the field and what was expected;
+* a checked list of maps, each a path or a ``{ path, max_cycles }`` table
+  (:func:`parse_map_list`, :class:`MapEntry`), as league plans and tournament
+  files write them.
 
 :class:`ConfigError` is the one error class for bad settings, whatever reads them.
 """
@@ -31,9 +34,11 @@ import os
 import textwrap
 import tomllib
 import typing
+from collections.abc import Callable
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from beclone.errors import BecloneError
 
@@ -319,3 +324,83 @@ def from_table(cls: type, table: dict[str, Any], where: str):
         return cls(**values)
     except (TypeError, ValueError) as e:
         raise ConfigError(f"{where}: {e}") from None
+
+
+# ---------------------------------------------------------------- map lists
+@dataclass(frozen=True)
+class MapEntry:
+    """One map of a list of maps and its cycle limit (``0``: none of its own)."""
+
+    path: str
+    max_cycles: int
+
+    @property
+    def label(self) -> str:
+        """The short name shown in reports (the file name without ``.xml``)."""
+        name = self.path.replace("\\", "/").rsplit("/", 1)[-1]
+        return name[:-4] if name.endswith(".xml") else name
+
+
+#: What :func:`parse_map_list` can find wrong, each handed to the file's own reporter with
+#: the field below the list (``""``, ``"[2]"``, ``"[2].path"``, ...) and the value at fault:
+#: ``"list"`` (not a list, or empty where a map is needed), ``"entry"`` (neither a path nor a
+#: table), ``"key"`` (a table key other than path and max_cycles; the value is the key),
+#: ``"path"`` (no path, or an empty one), ``"cycles"`` (max_cycles not a positive integer),
+#: ``"twice"`` (a map listed twice; the value is its path).
+MapProblem = Literal["list", "entry", "key", "path", "cycles", "twice"]
+
+
+def parse_map_list(
+    value: Any,
+    fail: Callable[[MapProblem, str, Any], Exception],
+    *,
+    default_cycles: int = 0,
+    base: Path | None = None,
+    one_table: bool = False,
+    allow_empty: bool = False,
+    repeats: Literal["entry", "list"] = "list",
+) -> tuple[MapEntry, ...]:
+    """A list of maps, each a path or a ``{ path = "...", max_cycles = N }`` table.
+
+    A single path stands for a list of one (with ``one_table``, a single table too).
+    Paths are stripped; with ``base``, a relative path that names a file in ``base``
+    becomes that file's path. A map without its own ``max_cycles`` gets
+    ``default_cycles``. A map listed twice (after ``base``) is refused: with
+    ``repeats="entry"`` at its second entry, as soon as it is read; with ``"list"``
+    once every entry is read, naming the first repeated path in sorted order.
+
+    Each problem is ``raise fail(problem, field, value)`` (:data:`MapProblem`): the
+    file words its own errors and chooses their class.
+    """
+    if isinstance(value, str) or (one_table and isinstance(value, dict)):
+        value = [value]
+    if not isinstance(value, list) or not (value or allow_empty):
+        raise fail("list", "", value)
+    out: list[MapEntry] = []
+    seen: set[str] = set()
+    for i, item in enumerate(value):
+        at = f"[{i}]"
+        if isinstance(item, str):
+            item = {"path": item}
+        if not isinstance(item, dict):
+            raise fail("entry", at, item)
+        unknown = sorted(set(item) - {"path", "max_cycles"})
+        if unknown:
+            raise fail("key", f"{at}.{unknown[0]}", unknown[0])
+        path = item.get("path")
+        if not isinstance(path, str) or not path.strip():
+            raise fail("path", f"{at}.path", path)
+        path = path.strip()
+        if base is not None and not Path(path).is_absolute() and (base / path).is_file():
+            path = str(base / path)
+        cycles = item.get("max_cycles", default_cycles)
+        if "max_cycles" in item and (isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1):
+            raise fail("cycles", f"{at}.max_cycles", cycles)
+        if repeats == "entry" and path in seen:
+            raise fail("twice", f"{at}.path", path)
+        seen.add(path)
+        out.append(MapEntry(path, cycles))
+    if len(seen) < len(out):
+        paths = [m.path for m in out]
+        raise fail("twice", "", min(p for p in seen if paths.count(p) > 1))
+    return tuple(out)

@@ -5,12 +5,14 @@ import pytest
 
 from beclone.config import (
     ConfigError,
+    MapEntry,
     add_config_arguments,
     add_config_file_argument,
     config_from_args,
     field_docs,
     from_table,
     load_toml,
+    parse_map_list,
 )
 
 
@@ -85,3 +87,56 @@ def test_the_learning_commands_take_a_config_file(tmp_path, capsys):
     f.write_text('steps = "many"\n')
     assert main(["a2c", "--config", str(f), "--out", str(tmp_path / "a")]) == 2
     assert "a2c.toml: field 'steps' is 'many', expected an integer" in capsys.readouterr().err
+
+
+class Refused(Exception):
+    pass
+
+
+def _fail(problem, at, got):
+    return Refused(problem, at, got)
+
+
+def _problem(value, **kw):
+    with pytest.raises(Refused) as e:
+        parse_map_list(value, _fail, **kw)
+    return e.value.args
+
+
+def test_map_lists_read_paths_and_tables():
+    assert parse_map_list([" a.xml ", {"path": "b.xml", "max_cycles": 7}, {"path": "c.xml"}], _fail) == (
+        MapEntry("a.xml", 0),
+        MapEntry("b.xml", 7),
+        MapEntry("c.xml", 0),
+    )
+    assert parse_map_list("8x8/x.xml", _fail, default_cycles=300) == (MapEntry("8x8/x.xml", 300),)
+    assert MapEntry("8x8/x.xml", 0).label == "x"
+
+
+def test_map_list_problems_name_the_field_below_the_list():
+    assert _problem(3) == ("list", "", 3)
+    assert _problem([]) == ("list", "", [])
+    assert _problem({"path": "a"}) == ("list", "", {"path": "a"})
+    assert _problem(["a", 4]) == ("entry", "[1]", 4)
+    assert _problem([{"path": "a", "y": 1, "x": 2}]) == ("key", "[0].x", "x")
+    assert _problem([{"max_cycles": 3}]) == ("path", "[0].path", None)
+    assert _problem([{"path": "  "}]) == ("path", "[0].path", "  ")
+    for bad in (0, -1, True, "9", 2.5):
+        assert _problem(["a", {"path": "b", "max_cycles": bad}]) == ("cycles", "[1].max_cycles", bad)
+
+
+def test_map_list_options_are_where_files_differ(tmp_path):
+    # one table, an empty list
+    assert parse_map_list({"path": "a", "max_cycles": 2}, _fail, one_table=True) == (MapEntry("a", 2),)
+    assert parse_map_list([], _fail, allow_empty=True) == ()
+    # repeats: at the second entry as it is read, or once all are read (the first in sorted order)
+    assert _problem(["b", "a", "b", "a"], repeats="entry") == ("twice", "[2].path", "b")
+    assert _problem(["b", "a", "b", "a"]) == ("twice", "", "a")
+    assert _problem(["a", "a", 3], repeats="entry") == ("twice", "[1].path", "a")
+    assert _problem(["a", "a", 3]) == ("entry", "[2]", 3)
+    # base: a relative path naming a file there becomes that file's path; others stay as written
+    (tmp_path / "m.xml").write_text("<x/>")
+    got = parse_map_list(["m.xml", "8x8/none.xml", str(tmp_path / "m2.xml")], _fail, base=tmp_path)
+    assert [m.path for m in got] == [str(tmp_path / "m.xml"), "8x8/none.xml", str(tmp_path / "m2.xml")]
+    assert parse_map_list(["m.xml"], _fail)[0].path == "m.xml"
+    assert _problem(["m.xml", str(tmp_path / "m.xml")], base=tmp_path) == ("twice", "", str(tmp_path / "m.xml"))

@@ -81,7 +81,7 @@ from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from beclone.config import ConfigError, load_toml
+from beclone.config import ConfigError, MapProblem, load_toml, parse_map_list
 from beclone.engine.game import CONFLICT_POLICIES
 
 WEIGHTINGS = ("hard", "var", "linear", "linear_capped")
@@ -300,34 +300,26 @@ _MAP_LISTS = {("league", "maps"): "map_cycles", ("evaluation", "unseen_maps"): "
 
 
 def _map_list(value: Any, where: str, default: str) -> tuple[tuple[str, ...], tuple[int, ...]]:
-    """A list of maps, each a path or a ``{ path = ..., max_cycles = ... }`` table: ``(paths, own limits)``."""
-    expected = f'a list of map paths or {{ path = "...", max_cycles = N }} tables (a path plays to {default})'
-    if isinstance(value, str | dict):
-        value = [value]
-    if not isinstance(value, list):
-        raise PlanError(f"{where}: expected {expected}, got {value!r}")
-    paths: list[str] = []
-    limits: list[int] = []
-    for i, item in enumerate(value):
-        at = f"{where}[{i}]"
-        if isinstance(item, str):
-            item = {"path": item}
-        if not isinstance(item, dict):
-            raise PlanError(f"{at}: expected a map path or a {{ path, max_cycles }} table, got {item!r}")
-        unknown = sorted(set(item) - {"path", "max_cycles"})
-        if unknown:
-            raise PlanError(f"{at}.{unknown[0]}: unknown key; a map table has only path and max_cycles")
-        path = item.get("path")
-        if not isinstance(path, str) or not path.strip():
-            raise PlanError(f"{at}.path: expected a map name or file path, got {path!r}")
-        cycles = item.get("max_cycles", 0)
-        if "max_cycles" in item and (isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1):
-            raise PlanError(f"{at}.max_cycles: expected a positive number of cycles, got {cycles!r}")
-        if path.strip() in paths:
-            raise PlanError(f"{at}.path: {path.strip()!r} is listed twice; name each map once")
-        paths.append(path.strip())
-        limits.append(cycles)
-    return tuple(paths), tuple(limits) if any(limits) else ()
+    """A list of maps, each a path or a ``{ path = ..., max_cycles = ... }`` table: ``(paths, own limits)``.
+
+    Paths stay as written; a map without its own limit keeps 0 (it plays to ``default``).
+    """
+
+    def fail(problem: MapProblem, at: str, got: Any) -> PlanError:
+        text = {
+            "list": "expected a list of map paths or "
+            f'{{ path = "...", max_cycles = N }} tables (a path plays to {default}), got {got!r}',
+            "entry": f"expected a map path or a {{ path, max_cycles }} table, got {got!r}",
+            "key": "unknown key; a map table has only path and max_cycles",
+            "path": f"expected a map name or file path, got {got!r}",
+            "cycles": f"expected a positive number of cycles, got {got!r}",
+            "twice": f"{got!r} is listed twice; name each map once",
+        }[problem]
+        return PlanError(f"{where}{at}: {text}")
+
+    entries = parse_map_list(value, fail, one_table=True, allow_empty=True, repeats="entry")
+    limits = tuple(m.max_cycles for m in entries)
+    return tuple(m.path for m in entries), limits if any(limits) else ()
 
 
 def _section(cls: type, data: Any, source: str, name: str) -> Any:

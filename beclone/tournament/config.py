@@ -43,7 +43,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from beclone.config import ConfigError, load_toml  # the one config error and TOML loader
+# the one config error, TOML loader and map-list parser
+from beclone.config import ConfigError, MapEntry, MapProblem, load_toml, parse_map_list
 from beclone.engine.game import CONFLICT_POLICIES
 
 FORMATS = ("round-robin", "gauntlet")
@@ -80,20 +81,6 @@ class Participant:
 
     def identity(self) -> dict[str, Any]:
         return {"name": self.name, "spec": self.spec, "kwargs": self.kwargs}
-
-
-@dataclass(frozen=True)
-class MapEntry:
-    """One map of the tournament and its cycle limit."""
-
-    path: str
-    max_cycles: int
-
-    @property
-    def label(self) -> str:
-        """The short name shown in reports (the file name without ``.xml``)."""
-        name = self.path.replace("\\", "/").rsplit("/", 1)[-1]
-        return name[:-4] if name.endswith(".xml") else name
 
 
 @dataclass(frozen=True)
@@ -234,33 +221,21 @@ def _participants(raw: Any, source: str, base: Path | None) -> tuple[Participant
 
 
 def _maps(raw: Any, default_cycles: int, source: str, base: Path | None) -> tuple[MapEntry, ...]:
-    if isinstance(raw, str):
-        raw = [raw]
-    if not isinstance(raw, list) or not raw:
-        raise _fail(source, "maps", "a non-empty list of map paths or [[maps]] tables", raw)
-    out: list[MapEntry] = []
-    for i, item in enumerate(raw):
-        where = f"maps[{i}]"
-        if isinstance(item, str):
-            item = {"path": item}
-        if not isinstance(item, dict):
-            raise _fail(source, where, "a map path or a table with path (and optional max_cycles)", item)
-        unknown = set(item) - {"path", "max_cycles"}
-        if unknown:
-            raise _fail(source, f"{where}.{sorted(unknown)[0]}", "only the keys path and max_cycles")
-        path = item.get("path")
-        if not isinstance(path, str) or not path.strip():
-            raise _fail(source, f"{where}.path", "a map name or file path", path)
-        path = path.strip()
-        if base is not None and not Path(path).is_absolute() and (base / path).is_file():
-            path = str(base / path)
-        cycles = _int(item, "max_cycles", default_cycles, source, minimum=1)
-        out.append(MapEntry(path, cycles))
-    labels = [m.path for m in out]
-    dupes = sorted({n for n in labels if labels.count(n) > 1})
-    if dupes:
-        raise _fail(source, "maps", f"each map once; {dupes[0]!r} repeats")
-    return tuple(out)
+    def fail(problem: MapProblem, at: str, got: Any) -> ConfigError:
+        if problem == "list":
+            return _fail(source, "maps", "a non-empty list of map paths or [[maps]] tables", got)
+        if problem == "entry":
+            return _fail(source, f"maps{at}", "a map path or a table with path (and optional max_cycles)", got)
+        if problem == "key":
+            return _fail(source, f"maps{at}", "only the keys path and max_cycles")
+        if problem == "path":
+            return _fail(source, f"maps{at}", "a map name or file path", got)
+        if problem == "cycles":
+            whole = isinstance(got, int) and not isinstance(got, bool)
+            return _fail(source, "max_cycles", "an integer >= 1" if whole else "an integer", got)
+        return _fail(source, "maps", f"each map once; {got!r} repeats")
+
+    return parse_map_list(raw, fail, default_cycles=default_cycles, base=base)
 
 
 def parse_config(raw: dict[str, Any], source: str = "", base: Path | None = None) -> TournamentConfig:
