@@ -60,19 +60,18 @@ here with a ``TypeError`` naming the argument.
 
 from __future__ import annotations
 
+import inspect
 import multiprocessing as mp
 import pickle
 import signal
 import time
 import traceback
-from collections.abc import Sequence
 from multiprocessing import util as mp_util
 from typing import Any
 
 import numpy as np
 
 from beclone.engine.game import GameState
-from beclone.engine.maps import GameMap
 from beclone.env import rewards as R
 from beclone.env.vector import VecEnv
 from beclone.policy import PolicyLike
@@ -239,33 +238,51 @@ def _check_picklable(name: str, value: Any) -> None:
         ) from None
 
 
+#: ``VecEnv``'s public attributes that a ``WorkerVecEnv`` does not copy from its probe: the live
+#: games (they are in the slices; :meth:`WorkerVecEnv.game_states` gives copies) and the reward
+#: weights (a property over shared memory)
+_NOT_LAYOUT = ("games", "weights")
+
+#: ``VecEnv``'s parameters but ``first_env`` (a ``WorkerVecEnv`` gives every slice its own)
+_VEC_ENV_SIGNATURE = inspect.signature(VecEnv.__init__).replace(
+    parameters=[p for p in inspect.signature(VecEnv.__init__).parameters.values() if p.name != "first_env"]
+)
+
+
+def vec_env_arguments(*args: Any, **kwargs: Any) -> dict[str, Any]:
+    """``VecEnv``'s arguments, as a ``WorkerVecEnv`` takes them (all but ``first_env``), by name with defaults.
+
+    A wrong argument is the ``TypeError`` that calling ``VecEnv`` would raise.
+    """
+    try:
+        bound = _VEC_ENV_SIGNATURE.bind(None, *args, **kwargs)
+    except TypeError as e:
+        raise TypeError(f"WorkerVecEnv: {e}") from None
+    bound.apply_defaults()
+    out = dict(bound.arguments)
+    del out["self"]
+    if out["map_cycles"] is not None:
+        out["map_cycles"] = [int(c) for c in out["map_cycles"]]
+    return out
+
+
 class WorkerVecEnv:
     """A :class:`~beclone.env.vector.VecEnv` whose games run in ``workers`` processes (see the module docstring).
 
-    Takes ``VecEnv``'s arguments, plus ``workers`` (1 to ``num_envs`` slices
-    of games), ``start_method`` (``"forkserver"``, ``"spawn"`` or ``"fork"``)
-    and ``in_process`` (True: the last slice is stepped in this process).
+    Takes ``VecEnv``'s arguments (but ``first_env``; :func:`vec_env_arguments`), plus
+    ``workers`` (1 to ``num_envs`` slices of games), ``start_method`` (``"forkserver"``,
+    ``"spawn"`` or ``"fork"``) and ``in_process`` (True: the last slice is stepped in this
+    process). Its layout attributes (``maps``, ``seats``, ``num_rows``, ...) are those of a
+    ``VecEnv`` made with the same arguments: every public attribute a ``VecEnv`` sets.
     """
 
     def __init__(
         self,
-        map: str | GameMap | Sequence[str | GameMap] = "4x4/baseTwoWorkersMaxResources4x4.xml",
-        num_envs: int = 8,
-        representation="global",
-        repr_options: dict | None = None,
-        opponent: str | PolicyLike | None = "Idle",
-        max_cycles: int = 2000,
-        reward_weights: dict[str, float] | None = None,
-        utt: int = 2,
-        conflicts: str = "cancel-both",
-        partial: bool = False,
-        seed: int = 0,
-        learner_seat: int = 0,
-        map_cycles: Sequence[int] | None = None,
-        *,
+        *args: Any,
         workers: int = 2,
         start_method: str = "forkserver",
         in_process: bool = True,
+        **kwargs: Any,
     ):
         self._closed = True
         self._finalizer = None
@@ -273,21 +290,8 @@ class WorkerVecEnv:
             raise ValueError(
                 f"WorkerVecEnv: start_method must be one of {', '.join(START_METHODS)}, not {start_method!r}"
             )
-        kwargs = dict(
-            map=map,
-            num_envs=num_envs,
-            representation=representation,
-            repr_options=repr_options,
-            opponent=opponent,
-            max_cycles=max_cycles,
-            reward_weights=reward_weights,
-            utt=utt,
-            conflicts=conflicts,
-            partial=partial,
-            seed=seed,
-            learner_seat=learner_seat,
-            map_cycles=None if map_cycles is None else [int(c) for c in map_cycles],
-        )
+        kwargs = vec_env_arguments(*args, **kwargs)
+        opponent = kwargs["opponent"]
         # this process's VecEnv builds no game: it checks the arguments and gives the layout (rows, seats, spaces)
         layout_env = VecEnv(**(kwargs | {"opponent": None if opponent is None else "Idle"}))
         check_workers(workers, layout_env.num_envs)
@@ -297,20 +301,11 @@ class WorkerVecEnv:
         self.workers = int(workers)
         self.start_method = start_method
         self.in_process = bool(in_process)
-        self.maps = layout_env.maps
-        self.width, self.height = layout_env.width, layout_env.height
-        self.num_envs = layout_env.num_envs
-        self.max_cycles = layout_env.max_cycles
-        self.utt, self.conflicts, self.partial = utt, conflicts, layout_env.partial
-        self.self_play = layout_env.self_play
-        self.learner_seat = learner_seat
-        self.representation = layout_env.representation
-        self.observation_shape = layout_env.observation_shape
-        self.action_nvec = layout_env.action_nvec
-        self.reward_names = layout_env.reward_names
-        self.seats = layout_env.seats
-        self.env_index = layout_env.env_index
-        self.num_rows = layout_env.num_rows
+        # every public attribute of a VecEnv is fixed when it is made, but its games (they live in the
+        # slices) and its weights (shared memory here): the layout is the probe's, whatever VecEnv grows
+        for name, value in vars(layout_env).items():
+            if not name.startswith("_") and name not in _NOT_LAYOUT:
+                setattr(self, name, value)
         weights = layout_env.weights
         layout_env.close()
 
@@ -507,6 +502,15 @@ class WorkerVecEnv:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+# help() and the docs show VecEnv's parameters, then the workers' own
+WorkerVecEnv.__init__.__signature__ = _VEC_ENV_SIGNATURE.replace(  # type: ignore[attr-defined]
+    parameters=[
+        *_VEC_ENV_SIGNATURE.parameters.values(),
+        *(p for p in inspect.signature(WorkerVecEnv.__init__).parameters.values() if p.kind is p.KEYWORD_ONLY),
+    ]
+)
 
 
 def check_workers(workers: Any, num_envs: int) -> int:

@@ -288,3 +288,42 @@ def test_each_map_keeps_its_own_cycle_limit_across_workers():
     for ep in episodes:
         assert ep["length"] <= (30 if ep["env"] == 1 else 12)
     assert any(ep["env"] == 1 and ep["length"] > 12 for ep in episodes)
+
+
+# what a VecEnv has that a WorkerVecEnv cannot: its live games (they are in the workers; game_states() copies them)
+NOT_EXPOSED = {"games"}
+
+
+def test_every_public_attribute_of_a_vec_env_is_exposed_and_equal():
+    kw = dict(map=MAPS8, num_envs=3, representation="gridnet", opponent=None, max_cycles=50, map_cycles=[40, 60])
+    one = VecEnv(**kw)
+    with WorkerVecEnv(**kw, workers=2, start_method="fork") as many:
+        public = {n for n in dir(one) if not n.startswith("_")}
+        missing = sorted(public - NOT_EXPOSED - set(dir(many)))
+        assert not missing, f"WorkerVecEnv does not expose VecEnv's {missing}"
+        for name, value in vars(one).items():
+            if name.startswith("_") or name in NOT_EXPOSED:
+                continue
+            theirs = getattr(many, name)
+            if isinstance(value, np.ndarray):
+                assert value.dtype == theirs.dtype and np.array_equal(value, theirs), name
+            elif name == "maps":
+                assert [m.name for m in value] == [m.name for m in theirs]
+            elif name == "representation":
+                assert type(value) is type(theirs)
+            else:
+                assert value == theirs, name
+    one.close()
+
+
+def test_a_worker_vec_env_takes_every_vec_env_argument_but_first_env():
+    import inspect
+
+    vec = [p for p in inspect.signature(VecEnv).parameters.values() if p.name != "first_env"]
+    worker = list(inspect.signature(WorkerVecEnv).parameters.values())
+    assert worker[: len(vec)] == vec
+    assert [p.name for p in worker[len(vec) :]] == ["workers", "start_method", "in_process"]
+    with pytest.raises(TypeError, match="first_env"):
+        WorkerVecEnv(MAP8, num_envs=2, first_env=1, workers=2, start_method="fork")
+    with pytest.raises(TypeError, match="WorkerVecEnv: .*num_envz"):
+        WorkerVecEnv(MAP8, num_envz=2, workers=2, start_method="fork")
