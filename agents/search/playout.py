@@ -49,7 +49,35 @@ class PlayoutPolicy(Protocol):
 _BIASED = tuple(t in (ATTACK, HARVEST, RETURN) for t in range(6))  # by action type
 
 
-class RandomBiasedPlayout:
+class _RandomDraws:
+    """What the random playouts share: the search's generator, and a cycle's frame for a player.
+
+    :meth:`actions` hands :meth:`_choose` the player's idle units (none: no call),
+    a fresh ledger of pending reservations and the game's money and usage functions.
+    """
+
+    name = ""
+
+    def __init__(self) -> None:
+        self.begin(None, random.Random(0))
+
+    def begin(self, gs: GameState | None, rng: random.Random) -> None:
+        self._rng = rng
+
+    def actions(self, gs: GameState, player: int) -> list[tuple[int, UnitAction]]:
+        idle = gs.idle_units(player)
+        if not idle:
+            return []
+        return self._choose(gs, player, idle, gs.resource_usage(), gs.res, gs.usage)
+
+    def _choose(self, gs: GameState, player: int, idle: list, ledger, money, usage) -> list[tuple[int, UnitAction]]:
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return self.name
+
+
+class RandomBiasedPlayout(_RandomDraws):
     """RandomBiasedAI on the search's copy: attack, harvest and return weigh 5, the rest 1.
 
     One weighted draw per idle unit in unit-list order; a draw the ledger of
@@ -58,21 +86,9 @@ class RandomBiasedPlayout:
 
     name = "RandomBiased"
 
-    def __init__(self) -> None:
-        self._random = random.Random(0).random
-
-    def begin(self, gs: GameState, rng: random.Random) -> None:
-        self._random = rng.random
-
-    def actions(self, gs: GameState, player: int) -> list[tuple[int, UnitAction]]:
-        idle = gs.idle_units(player)
-        if not idle:
-            return []
-        ledger = gs.resource_usage()
-        money = gs.res
+    def _choose(self, gs: GameState, player: int, idle: list, ledger, money, usage) -> list[tuple[int, UnitAction]]:
         legal = gs.legal_actions
-        usage = gs.usage
-        draw = self._random
+        draw = self._rng.random
         out = []
         for u in idle:
             choices = legal(u)
@@ -108,29 +124,14 @@ class RandomBiasedPlayout:
                 out.append((u.id, WAIT10))
         return out
 
-    def __repr__(self) -> str:
-        return self.name
 
-
-class RandomPlayout:
+class RandomPlayout(_RandomDraws):
     """RandomAI on the search's copy: uniform draws without replacement until the ledger fits one."""
 
     name = "Random"
 
-    def __init__(self) -> None:
-        self._randrange = random.Random(0).randrange
-
-    def begin(self, gs: GameState, rng: random.Random) -> None:
-        self._randrange = rng.randrange
-
-    def actions(self, gs: GameState, player: int) -> list[tuple[int, UnitAction]]:
-        idle = gs.idle_units(player)
-        if not idle:
-            return []
-        ledger = gs.resource_usage()
-        money = gs.res
-        usage = gs.usage
-        randrange = self._randrange
+    def _choose(self, gs: GameState, player: int, idle: list, ledger, money, usage) -> list[tuple[int, UnitAction]]:
+        randrange = self._rng.randrange
         out = []
         for u in idle:
             choices = gs.legal_actions(u)
@@ -140,9 +141,6 @@ class RandomPlayout:
                     out.append((u.id, a))
                     break
         return out
-
-    def __repr__(self) -> str:
-        return self.name
 
 
 class PolicyPlayout:
