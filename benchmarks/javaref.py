@@ -55,11 +55,12 @@ def jars() -> list[Path]:
 
 
 def compile_harness(*names: str) -> Path:
-    """Compile ``benchmarks/java/<name>.java`` (all given) and return the folder with the classes."""
+    """Compile ``benchmarks/java/<name>.java`` (all given, and ``Harness.java``, which every harness
+    uses) and return the folder with the classes."""
     reason = unavailable_reason()
     if reason:
         raise JavaUnavailable(reason)
-    files = [SOURCES / f"{n}.java" for n in names]
+    files = [SOURCES / f"{n}.java" for n in dict.fromkeys((*names, "Harness"))]
     digest = hashlib.sha256()
     for f in files:
         digest.update(f.name.encode() + b"\0" + f.read_bytes())

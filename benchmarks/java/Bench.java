@@ -18,11 +18,9 @@
 // Errors are answered as {"error":"..."} and the server goes on.
 import ai.RandomBiasedAI;
 import ai.core.AI;
-import java.io.BufferedReader;
-import java.io.InputStreamReader;
 import java.lang.management.ManagementFactory;
 import java.lang.management.ThreadMXBean;
-import java.lang.reflect.Constructor;
+import java.util.Map;
 import rts.GameState;
 import rts.PhysicalGameState;
 import rts.PlayerAction;
@@ -34,16 +32,6 @@ public class Bench {
     static final com.sun.management.OperatingSystemMXBean OS =
             (com.sun.management.OperatingSystemMXBean) ManagementFactory.getOperatingSystemMXBean();
 
-    static AI build(String cls, UnitTypeTable utt) throws Exception {
-        Class<?> c = Class.forName(cls);
-        try {
-            Constructor<?> k = c.getConstructor(UnitTypeTable.class);
-            return (AI) k.newInstance(utt);
-        } catch (NoSuchMethodException e) {
-            return (AI) c.getConstructor().newInstance();
-        }
-    }
-
     static String games(String[] w) throws Exception {
         String map = w[1], ai0 = w[2], ai1 = w[3];
         int games = Integer.parseInt(w[4]), maxCycles = Integer.parseInt(w[5]);
@@ -53,7 +41,7 @@ public class Bench {
         for (int g = 0; g < games; g++) {
             Unit.next_ID = 0;
             GameState gs = new GameState(PhysicalGameState.load(map, utt), utt);
-            AI a0 = build(ai0, utt), a1 = build(ai1, utt);
+            AI a0 = Harness.build(ai0, utt), a1 = Harness.build(ai1, utt);
             a0.reset();
             a1.reset();
             long c0 = THREADS.getCurrentThreadCpuTime(), t0 = System.nanoTime();
@@ -100,22 +88,6 @@ public class Bench {
     }
 
     public static void main(String[] args) throws Exception {
-        BufferedReader in = new BufferedReader(new InputStreamReader(System.in));
-        String line;
-        while ((line = in.readLine()) != null) {
-            String[] w = line.trim().split("\\s+");
-            if (w.length == 0 || w[0].isEmpty()) continue;
-            if (w[0].equals("quit")) break;
-            String out;
-            try {
-                if (w[0].equals("games")) out = games(w);
-                else if (w[0].equals("clone")) out = clone(w);
-                else out = "{\"error\":\"unknown command " + w[0] + "\"}";
-            } catch (Exception e) {
-                out = "{\"error\":\"" + e.toString().replace("\\", "\\\\").replace("\"", "'") + "\"}";
-            }
-            System.out.println(out);
-            System.out.flush();
-        }
+        Harness.serve(Map.of("games", Bench::games, "clone", Bench::clone));
     }
 }

@@ -15,12 +15,10 @@
 //   quit
 // Errors are answered as {"error":"..."} and the server goes on.
 import ai.core.AI;
-import java.io.BufferedReader;
-import java.io.InputStreamReader;
 import java.lang.management.ManagementFactory;
 import java.lang.management.ThreadMXBean;
-import java.lang.reflect.Constructor;
 import java.nio.charset.StandardCharsets;
+import java.util.Map;
 import java.util.zip.CRC32;
 import rts.GameState;
 import rts.PhysicalGameState;
@@ -30,16 +28,6 @@ import rts.units.UnitTypeTable;
 
 public class DigestGames {
     static final ThreadMXBean THREADS = ManagementFactory.getThreadMXBean();
-
-    static AI build(String cls, UnitTypeTable utt) throws Exception {
-        Class<?> c = Class.forName(cls);
-        try {
-            Constructor<?> k = c.getConstructor(UnitTypeTable.class);
-            return (AI) k.newInstance(utt);
-        } catch (NoSuchMethodException e) {
-            return (AI) c.getConstructor().newInstance();
-        }
-    }
 
     static String line(GameState gs) {
         StringBuilder b = new StringBuilder();
@@ -60,7 +48,7 @@ public class DigestGames {
         for (int g = 0; g < games; g++) {
             Unit.next_ID = 0;
             GameState gs = new GameState(PhysicalGameState.load(map, utt), utt);
-            AI a0 = build(ai0, utt), a1 = build(ai1, utt);
+            AI a0 = Harness.build(ai0, utt), a1 = Harness.build(ai1, utt);
             a0.reset();
             a1.reset();
             CRC32 crc = new CRC32();
@@ -93,21 +81,6 @@ public class DigestGames {
     }
 
     public static void main(String[] args) throws Exception {
-        BufferedReader in = new BufferedReader(new InputStreamReader(System.in));
-        String line;
-        while ((line = in.readLine()) != null) {
-            String[] w = line.trim().split("\\s+");
-            if (w.length == 0 || w[0].isEmpty()) continue;
-            if (w[0].equals("quit")) break;
-            String out;
-            try {
-                if (w[0].equals("games")) out = games(w);
-                else out = "{\"error\":\"unknown command " + w[0] + "\"}";
-            } catch (Exception e) {
-                out = "{\"error\":\"" + e.toString().replace("\\", "\\\\").replace("\"", "'") + "\"}";
-            }
-            System.out.println(out);
-            System.out.flush();
-        }
+        Harness.serve(Map.of("games", DigestGames::games));
     }
 }

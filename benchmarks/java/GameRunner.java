@@ -13,9 +13,7 @@
 import ai.core.AI;
 import java.io.FileWriter;
 import java.io.PrintWriter;
-import java.lang.reflect.Constructor;
-import java.util.ArrayList;
-import java.util.List;
+import java.util.Map;
 import rts.GameState;
 import rts.PhysicalGameState;
 import rts.PlayerAction;
@@ -25,16 +23,6 @@ import rts.units.UnitTypeTable;
 import util.Pair;
 
 public class GameRunner {
-    static AI build(String cls, UnitTypeTable utt) throws Exception {
-        Class<?> c = Class.forName(cls);
-        try {
-            Constructor<?> k = c.getConstructor(UnitTypeTable.class);
-            return (AI) k.newInstance(utt);
-        } catch (NoSuchMethodException e) {
-            return (AI) c.getConstructor().newInstance();
-        }
-    }
-
     static String quote(String s) {
         return "\"" + s.replace("\\", "\\\\").replace("\"", "\\\"") + "\"";
     }
@@ -71,23 +59,12 @@ public class GameRunner {
     }
 
     public static void main(String[] args) throws Exception {
-        String map = null, ai0 = null, ai1 = null, trace = null;
-        int games = 1, warmup = 0, maxCycles = 3000, version = 2, conflict = 1;
-        for (int i = 0; i < args.length; i += 2) {
-            String k = args[i], v = args[i + 1];
-            switch (k) {
-                case "--map": map = v; break;
-                case "--ai0": ai0 = v; break;
-                case "--ai1": ai1 = v; break;
-                case "--games": games = Integer.parseInt(v); break;
-                case "--warmup": warmup = Integer.parseInt(v); break;
-                case "--max-cycles": maxCycles = Integer.parseInt(v); break;
-                case "--utt": version = Integer.parseInt(v); break;
-                case "--conflict": conflict = Integer.parseInt(v); break;
-                case "--trace": trace = v; break;
-                default: throw new IllegalArgumentException("unknown option " + k);
-            }
-        }
+        Map<String, String> o = Harness.options(args, "--map", "--ai0", "--ai1", "--games", "--warmup", "--max-cycles",
+                "--utt", "--conflict", "--trace");
+        String map = o.get("--map"), ai0 = o.get("--ai0"), ai1 = o.get("--ai1"), trace = o.get("--trace");
+        int games = Harness.option(o, "--games", 1), warmup = Harness.option(o, "--warmup", 0);
+        int maxCycles = Harness.option(o, "--max-cycles", 3000);
+        int version = Harness.option(o, "--utt", 2), conflict = Harness.option(o, "--conflict", 1);
         UnitTypeTable utt = new UnitTypeTable(version, conflict);
         long totalNs = 0, totalCycles = 0;
         for (int g = 0; g < warmup + games; g++) {
@@ -96,7 +73,7 @@ public class GameRunner {
             Unit.next_ID = 0;
             PhysicalGameState pgs = PhysicalGameState.load(map, utt);
             GameState gs = new GameState(pgs, utt);
-            AI a0 = build(ai0, utt), a1 = build(ai1, utt);
+            AI a0 = Harness.build(ai0, utt), a1 = Harness.build(ai1, utt);
             a0.reset();
             a1.reset();
             if (tw != null) tw.println(state(gs, "init"));

@@ -30,10 +30,9 @@ import ai.core.AI;
 import ai.evaluation.SimpleSqrtEvaluationFunction3;
 import ai.mcts.naivemcts.NaiveMCTS;
 import ai.montecarlo.MonteCarlo;
-import java.io.BufferedReader;
-import java.io.InputStreamReader;
 import java.lang.management.ManagementFactory;
 import java.lang.management.ThreadMXBean;
+import java.util.Map;
 import rts.GameState;
 import rts.PhysicalGameState;
 import rts.PlayerAction;
@@ -165,27 +164,11 @@ public class SearchBench {
     }
 
     public static void main(String[] args) throws Exception {
-        BufferedReader in = new BufferedReader(new InputStreamReader(System.in));
-        String line;
-        while ((line = in.readLine()) != null) {
-            String[] w = line.trim().split("\\s+");
-            if (w.length == 0 || w[0].isEmpty()) continue;
-            if (w[0].equals("quit")) break;
-            String out;
-            try {
-                if (w[0].equals("state")) out = state(w);
-                else if (w[0].equals("search"))
-                    out = decide(w[1], -1, Integer.parseInt(w[2]), Integer.parseInt(w[3]));
-                else if (w[0].equals("timed")) out = decide(w[1], 100, -1, Integer.parseInt(w[2]));
-                else if (w[0].equals("games")) out = games(w);
-                else if (w[0].equals("choose"))
-                    out = choose(w[1], Integer.parseInt(w[2]), Integer.parseInt(w[3]));
-                else out = "{\"error\":\"unknown command " + w[0] + "\"}";
-            } catch (Exception e) {
-                out = "{\"error\":\"" + e.toString().replace("\\", "\\\\").replace("\"", "'") + "\"}";
-            }
-            System.out.println(out);
-            System.out.flush();
-        }
+        Harness.serve(Map.of(
+                "state", SearchBench::state,
+                "search", w -> decide(w[1], -1, Integer.parseInt(w[2]), Integer.parseInt(w[3])),
+                "timed", w -> decide(w[1], 100, -1, Integer.parseInt(w[2])),
+                "games", SearchBench::games,
+                "choose", w -> choose(w[1], Integer.parseInt(w[2]), Integer.parseInt(w[3]))));
     }
 }

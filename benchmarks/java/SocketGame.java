@@ -3,7 +3,7 @@
 // Usage: java -cp <classes>:<microRTS jars> SocketGame --map PATH --ai0 SPEC --ai1 SPEC
 //            [--max-cycles N] [--utt 2] [--conflict 1] [--trace PATH] [--pre-game MS] [--budget MS]
 //
-// SPEC is an AI class (built as GameRunner builds it) or socket:HOST:PORT[:json|xml], which is
+// SPEC is an AI class (built as every harness builds it, Harness.build) or socket:HOST:PORT[:json|xml], which is
 // new SocketAI(budget, -1, HOST, PORT, language, utt): microRTS's client of the socket protocol.
 // The loop is GameRunner's (microRTS's): reset() both AIs, optionally preGameAnalysis(gs, MS), then
 // each cycle getAction for both on the same state, issueSafe player 0's then player 1's, cycle();
@@ -14,6 +14,7 @@ import ai.core.AI;
 import ai.socket.SocketAI;
 import java.io.FileWriter;
 import java.io.PrintWriter;
+import java.util.Map;
 import rts.GameState;
 import rts.PhysicalGameState;
 import rts.PlayerAction;
@@ -27,28 +28,16 @@ public class SocketGame {
             int language = p.length > 3 && p[3].equals("xml") ? SocketAI.LANGUAGE_XML : SocketAI.LANGUAGE_JSON;
             return new SocketAI(budget, -1, p[1], Integer.parseInt(p[2]), language, utt);
         }
-        return GameRunner.build(spec, utt);
+        return Harness.build(spec, utt);
     }
 
     public static void main(String[] args) throws Exception {
-        String map = null, ai0 = null, ai1 = null, trace = null;
-        int maxCycles = 3000, version = 2, conflict = 1, budget = 100;
-        long preGame = -1;
-        for (int i = 0; i < args.length; i += 2) {
-            String k = args[i], v = args[i + 1];
-            switch (k) {
-                case "--map": map = v; break;
-                case "--ai0": ai0 = v; break;
-                case "--ai1": ai1 = v; break;
-                case "--max-cycles": maxCycles = Integer.parseInt(v); break;
-                case "--utt": version = Integer.parseInt(v); break;
-                case "--conflict": conflict = Integer.parseInt(v); break;
-                case "--trace": trace = v; break;
-                case "--pre-game": preGame = Long.parseLong(v); break;
-                case "--budget": budget = Integer.parseInt(v); break;
-                default: throw new IllegalArgumentException("unknown option " + k);
-            }
-        }
+        Map<String, String> o = Harness.options(args, "--map", "--ai0", "--ai1", "--max-cycles", "--utt", "--conflict",
+                "--trace", "--pre-game", "--budget");
+        String map = o.get("--map"), ai0 = o.get("--ai0"), ai1 = o.get("--ai1"), trace = o.get("--trace");
+        int maxCycles = Harness.option(o, "--max-cycles", 3000), budget = Harness.option(o, "--budget", 100);
+        int version = Harness.option(o, "--utt", 2), conflict = Harness.option(o, "--conflict", 1);
+        long preGame = Harness.option(o, "--pre-game", -1);
         UnitTypeTable utt = new UnitTypeTable(version, conflict);
         Unit.next_ID = 0;
         PhysicalGameState pgs = PhysicalGameState.load(map, utt);
