@@ -1,5 +1,6 @@
 """The game loop: results, faults recorded against the faulty player, and a read-only view."""
 
+import json
 import time
 
 import pytest
@@ -195,9 +196,9 @@ def _first(streams: dict) -> list:
 
 
 @pytest.mark.parametrize("seed", [3, 4])
-def test_the_same_seed_plays_the_same_game_through_every_face(monkeypatch, tmp_path, seed):
-    """``beclone play``, parallel_env with a built-in opponent, VecEnv and a demonstration recording
-    play the seeded random bot's game command for command, and end in the same state."""
+def test_the_same_seed_plays_the_same_game_through_every_face(monkeypatch, tmp_path, capsys, seed):
+    """``beclone play`` (its command line and play_match), parallel_env with a built-in opponent, VecEnv and a
+    demonstration recording play the seeded random bot's game command for command, and end in the same state."""
     import numpy as np
 
     import beclone.env as benv
@@ -209,6 +210,15 @@ def test_the_same_seed_plays_the_same_game_through_every_face(monkeypatch, tmp_p
     played = _first(streams)
     assert sum(len(c) for _, s, c in played if s == 0) > 20  # the bot really plays
     finals = {"play": (r.cycles, r.players[0].harvested, r.players[0].produced, r.players[0].illegal)}
+
+    # the command line, ``beclone play --seed``, is that very game
+    from beclone.cli import main
+
+    streams.clear()
+    args = ["play", MAP8, "--p0", "RandomBiased", "--p1", "tests.test_match:Nothing", "--seed", str(seed)]
+    assert main([*args, "--max-cycles", str(cycles), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["digest"] == r.digest
+    assert _first(streams) == played
 
     streams.clear()
     env = benv.parallel_env(map=MAP8, representation="gridnet", opponent="RandomBiased", opponent_seat=0)

@@ -20,8 +20,8 @@ started with (one per player, for a client that asks for both), and its own :cla
 states of one game update one game state, so units, their pending actions and
 issue times keep their identity from cycle to cycle and the policy plays as
 it does in-process. The policy is reset at the first ``getAction`` of every
-game, with the view seed ``seed * 2 + 1 + player`` that ``beclone play
---seed`` gives it.
+game, with the view seed that ``beclone play --seed`` gives it
+(:func:`beclone.match.player_seed`, the one rule of every face).
 
 Failures (a malformed or unknown message, a message before the unit-type
 table, a policy that raises or returns something that is not a list of
@@ -59,6 +59,7 @@ from beclone.engine.serialize import (
     read_state,
     read_utt,
 )
+from beclone.match import player_seed
 from beclone.policy import PolicyLike, policy_name
 from beclone.socket.channel import Channel, ChannelError
 
@@ -299,7 +300,7 @@ class _Session(threading.Thread):
         except MessageError as e:
             raise _Failure(str(e)) from None
         seed = self.server.seed
-        view = mirror.view(player, seed * 2 + 1 + player)
+        view = mirror.view(player, player_seed(seed, player))
         if new_game:
             self.started.clear()
         policy = self._policy(player)
