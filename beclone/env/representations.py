@@ -56,6 +56,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from beclone.config import ConfigError
 from beclone.engine.game import GameState
 from beclone.env.features import empty_template, update_observations, write_observation
 
@@ -92,8 +93,8 @@ MEMBERS = (
 )
 
 
-class RepresentationError(ValueError):
-    """A representation spec that does not resolve, or an object that is not a representation."""
+class RepresentationError(ConfigError):
+    """A representation spec that does not resolve, or an object that is not a representation (a bad setting)."""
 
 
 @runtime_checkable

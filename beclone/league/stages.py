@@ -132,12 +132,12 @@ def bc_config(plan: Plan, dataset: Path, out: Path):
 
 def _expected_manifest(plan: Plan) -> dict[str, Any]:
     from beclone.engine.maps import load_map
-    from beclone.learn.common import make_representation
+    from beclone.env.representations import make_representation
     from beclone.learn.evaluate import map_path
 
     cfg = demo_config(plan, Path("unused"))
     gm = load_map(map_path(cfg.maps[0]))
-    rep = make_representation(cfg.representation, gm.width, gm.height, cfg.repr_options)
+    rep = make_representation(cfg.representation, gm.width, gm.height, **cfg.repr_options)
     return {
         "representation": rep.describe(),
         "maps": [map_path(m) for m in cfg.maps],

@@ -370,28 +370,6 @@ def _cell(v: Any) -> Any:
     return "" if v is None else v
 
 
-def make_representation(name: str, width: int, height: int, options: dict[str, Any] | None = None):
-    """A representation object by name (``global`` or ``gridnet``) for a board size."""
-    options = dict(options or {})
-    import beclone.env as env
-
-    factory = getattr(env, "representation", None)
-    try:
-        if factory is not None:
-            return factory(name, width, height, **options)
-        if name == "global":
-            from beclone.env.global_repr import GlobalRepresentation
-
-            return GlobalRepresentation(width, height, **options)
-        if name == "gridnet":
-            from beclone.env.gridnet import GridnetRepresentation
-
-            return GridnetRepresentation(width, height, **options)
-    except TypeError as e:
-        raise ConfigError(f"representation {name!r}: bad options {options} ({e})") from None
-    raise ConfigError(f"representation {name!r} is unknown; expected 'global' or 'gridnet'")
-
-
 def torch_threads(n: int = 1) -> None:
     import torch
 

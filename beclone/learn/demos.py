@@ -65,11 +65,11 @@ import numpy as np
 
 from beclone.engine.maps import load_map, map_path
 from beclone.env.gridnet import CELL_MASK, CELL_NVEC
+from beclone.env.representations import make_representation
 from beclone.fsutil import staged_dir
 from beclone.learn.common import (
     check_folder,
     code_version,
-    make_representation,
     settings_of,
     write_json,
     write_settings,
@@ -447,7 +447,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     if len(groups) > 1:
         return _record_boards(cfg, groups, progress)
     (w, h) = gmaps[0].width, gmaps[0].height
-    rep = make_representation(cfg.representation, w, h, cfg.repr_options)
+    rep = make_representation(cfg.representation, w, h, **cfg.repr_options)
     gridnet = rep.per_cell
     if gridnet:
         for name, bad in (

@@ -18,9 +18,9 @@ import torch
 
 from beclone.engine.actions import UnitAction
 from beclone.engine.view import View
+from beclone.env.representations import make_representation
 from beclone.learn import unitmask
 from beclone.learn.checkpoint import CheckpointError, load_model
-from beclone.learn.common import make_representation
 from beclone.learn.model import MaskedCategorical
 from beclone.policy import Policy, PolicyError
 
@@ -68,7 +68,7 @@ class CheckpointPolicy(Policy):
             w, h = view.width, view.height
         options = dict(d.get("options", {}))
         options["partial"] = bool(view.partial)
-        self._rep = make_representation(d["name"], w, h, options)
+        self._rep = make_representation(d["name"], w, h, **options)
         if self.model.reads_any_board:
             self.nvec = tuple(int(n) for n in np.asarray(self._rep.action_nvec).ravel())
             if self.nvec != self.model.cell_block() * (w * h):

@@ -318,7 +318,7 @@ class TwoMovesPerUnit:
 
 @pytest.mark.parametrize("representation", ["global", "gridnet"])
 def test_a_unit_given_two_commands_is_labelled_with_the_later(tmp_path, representation):
-    from beclone.learn.common import make_representation
+    from beclone.env.representations import make_representation
     from beclone.match import Match
     from beclone.policy import make_policy
 
@@ -335,7 +335,7 @@ def test_a_unit_given_two_commands_is_labelled_with_the_later(tmp_path, represen
     match = Match(load_map("4x4/baseTwoWorkersMaxResources4x4.xml"), [TwoMovesPerUnit(), make_policy("Idle")], seed=0)
     gs, given = match.gs, match.decide(0)
     assert len(given) == 4 and len(dict(given)) == 2  # two workers, two commands each
-    rep = make_representation(representation, 4, 4, {})
+    rep = make_representation(representation, 4, 4)
     if representation == "gridnet":
         label = ds.actions[0].reshape(16, 7)
         for uid, later in dict(given).items():
