@@ -3,8 +3,10 @@
 :func:`atomic_file` hands out a file object on a temporary file beside the target;
 when the ``with`` block ends without an exception it is flushed to disk and moved
 into place (``os.replace``), otherwise it is removed. :func:`write_atomic` writes
-bytes or text that way; :func:`staged_dir` stages a folder that replaces an older one only once it is
-complete (:func:`replace_dir`). Every writer of run folders and reports goes through here.
+bytes or text that way; :class:`PendingFile` is the same for a file written over a longer time
+(a game's trace, line by line), put in place by :meth:`PendingFile.commit`; :func:`staged_dir` stages
+a folder that replaces an older one only once it is complete (:func:`replace_dir`). Every writer of
+run folders, traces, pictures and reports goes through here.
 """
 
 from __future__ import annotations
@@ -18,22 +20,46 @@ from pathlib import Path
 from typing import BinaryIO
 
 
+class PendingFile:
+    """A binary file (:attr:`file`) on a temporary file beside ``path``: :meth:`commit` flushes it to
+    disk and moves it into place, :meth:`abort` removes it; until then ``path`` is as it was."""
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.", suffix=".tmp")
+        self.tmp = Path(tmp)
+        self.file: BinaryIO = os.fdopen(fd, "wb")
+
+    def commit(self) -> None:
+        """Flush the file to disk and move it to ``path`` (once; an error removes it)."""
+        if self.file.closed:
+            return
+        try:
+            self.file.flush()
+            os.fsync(self.file.fileno())
+            self.file.close()
+            os.replace(self.tmp, self.path)
+        except BaseException:
+            self.abort()
+            raise
+
+    def abort(self) -> None:
+        """Remove the temporary file; ``path`` stays as it was."""
+        self.file.close()
+        self.tmp.unlink(missing_ok=True)
+
+
 @contextlib.contextmanager
 def atomic_file(path: str | os.PathLike) -> Iterator[BinaryIO]:
     """A binary file object whose content replaces ``path`` only once the block has finished."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    pending = PendingFile(path)
     try:
-        with os.fdopen(fd, "wb") as f:
-            yield f
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        yield pending.file
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        pending.abort()
         raise
+    pending.commit()
 
 
 def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:

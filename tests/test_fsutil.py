@@ -1,6 +1,6 @@
 import pytest
 
-from beclone.fsutil import replace_dir, staged_dir, write_atomic
+from beclone.fsutil import PendingFile, replace_dir, staged_dir, write_atomic
 
 
 def test_replace_dir_puts_the_new_folder_in_place_of_the_old_and_leaves_nothing_behind(tmp_path):
@@ -40,3 +40,21 @@ def test_staged_dir_replaces_the_folder_only_when_the_block_finishes(tmp_path):
         raise RuntimeError("stopped half-way")
     assert [p.name for p in out.iterdir()] == ["manifest.json"]
     assert [p.name for p in out.parent.iterdir()] == ["demos"]
+
+
+def test_a_pending_file_appears_only_when_committed(tmp_path):
+    target = tmp_path / "trace.jsonl"
+    target.write_bytes(b"old")
+    pending = PendingFile(target)
+    pending.file.write(b"new, ")
+    pending.file.write(b"line by line")
+    assert target.read_bytes() == b"old"  # nothing changes before the commit
+    pending.commit()
+    pending.commit()  # once
+    assert target.read_bytes() == b"new, line by line"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["trace.jsonl"]
+    dropped = PendingFile(target)
+    dropped.file.write(b"half")
+    dropped.abort()
+    assert target.read_bytes() == b"new, line by line"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["trace.jsonl"]

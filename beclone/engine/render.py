@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from beclone.engine.game import GameState
+from beclone.fsutil import atomic_file
 
 if TYPE_CHECKING:
     import numpy as np
@@ -198,19 +199,15 @@ def save_gif(frames: Iterable[np.ndarray], path: str | os.PathLike, fps: float =
     if fps <= 0:
         raise ValueError(f"fps must be positive, got {fps}")
     path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    try:
+    with atomic_file(path) as f:
         images[0].save(
-            tmp,
+            f,
             format="GIF",
             save_all=True,
             append_images=images[1:],
             duration=max(20, round(1000 / fps)),
             loop=0,
         )
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
     return path
 
 

@@ -21,6 +21,7 @@ complete.
 from __future__ import annotations
 
 import gzip
+import io
 import json
 import os
 from collections.abc import Callable, Iterator
@@ -31,6 +32,7 @@ from typing import IO
 from beclone.engine.actions import UnitAction, parse_action
 from beclone.engine.game import GameState
 from beclone.errors import BecloneError
+from beclone.fsutil import PendingFile
 
 
 def unit_records(gs: GameState) -> list[list]:
@@ -58,11 +60,11 @@ class TraceWriter:
 
     def __init__(self, path: str | os.PathLike):
         self.path = Path(path)
-        self._tmp = self.path.with_name(self.path.name + ".part")
+        self._file = PendingFile(self.path)  # beside the trace, put in place by close()
+        raw: IO[bytes] = self._file.file
         if self.path.name.endswith(".gz"):
-            self._fh = gzip.open(self._tmp, "wt", encoding="utf-8")
-        else:
-            self._fh = open(self._tmp, "w", encoding="utf-8")
+            raw = gzip.GzipFile(filename=self.path.name, mode="wb", fileobj=raw)
+        self._fh: io.TextIOWrapper | None = io.TextIOWrapper(raw, encoding="utf-8")
 
     def _line(self, obj: dict) -> None:
         self._fh.write(json.dumps(obj, separators=(",", ":")) + "\n")
@@ -76,17 +78,28 @@ class TraceWriter:
     def after_cycle(self, gs: GameState) -> None:
         self._line(state_record(gs, "after_cycle"))
 
+    def _detach(self) -> None:
+        fh, self._fh = self._fh, None
+        fh.flush()
+        inner = fh.detach()
+        if inner is not self._file.file:
+            inner.close()  # the gzip stream: its trailer (the file beneath stays open)
+
     def close(self) -> None:
         if self._fh is not None:
-            self._fh.close()
-            self._fh = None
-            os.replace(self._tmp, self.path)
+            try:
+                self._detach()
+            except BaseException:
+                self._file.abort()
+                raise
+            self._file.commit()
 
     def abort(self) -> None:
         if self._fh is not None:
-            self._fh.close()
-            self._fh = None
-            self._tmp.unlink(missing_ok=True)
+            try:
+                self._detach()
+            finally:
+                self._file.abort()
 
     def __enter__(self) -> TraceWriter:
         return self

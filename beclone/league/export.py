@@ -31,11 +31,11 @@ from __future__ import annotations
 import json
 import re
 import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from beclone.errors import BecloneError
+from beclone.fsutil import staged_dir
 
 COMMIT_RE = re.compile(r"^[0-9a-f]{7,40}$")
 #: How the packaged weights may be stored.
@@ -150,9 +150,9 @@ def export_agent(
         "weights_dtype": precision,
     }
     root = Path(out) if out is not None else agents_dir()
-    root.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{name}.", dir=root))
-    try:
+    dst = root / name
+    # filled beside the agent's folder, which it replaces only once complete (an error leaves the old one)
+    with staged_dir(dst) as tmp:
         meta = {**payload["meta"], "agent": name, "league_member": member}
         dtype = getattr(torch, precision)
         save_checkpoint(tmp / MODEL, model.to(dtype), rep, meta=meta | {"weights_dtype": precision})
@@ -174,11 +174,4 @@ def export_agent(
         tmp.chmod(0o755)
         for f in tmp.iterdir():
             f.chmod(0o644)
-        dst = root / name
-        if dst.exists():
-            shutil.rmtree(dst)
-        tmp.rename(dst)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return dst
