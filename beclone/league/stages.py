@@ -131,9 +131,8 @@ def bc_config(plan: Plan, dataset: Path, out: Path):
 
 
 def _expected_manifest(plan: Plan) -> dict[str, Any]:
-    from beclone.engine.maps import load_map
+    from beclone.engine.maps import load_map, map_path
     from beclone.env.representations import make_representation
-    from beclone.learn.evaluate import map_path
 
     cfg = demo_config(plan, Path("unused"))
     gm = load_map(map_path(cfg.maps[0]))
@@ -282,9 +281,8 @@ class LocalBackend:
         ``socket:HOST:PORT`` member connects here, so a server that is not
         there stops the league before any work.
         """
-        from beclone.engine.maps import load_map
+        from beclone.engine.maps import load_map, map_path
         from beclone.league.pool import split_spec
-        from beclone.learn.evaluate import map_path
         from beclone.policy import make_policy
 
         demo_config(plan, Path("unused"))

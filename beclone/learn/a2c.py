@@ -55,6 +55,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from beclone.engine.maps import map_path
 from beclone.learn import unitmask
 from beclone.learn.checkpoint import (
     CheckpointError,
@@ -73,7 +74,7 @@ from beclone.learn.common import (
     write_json,
 )
 from beclone.learn.configs import PLAY_MODES, A2CConfig
-from beclone.learn.evaluate import map_path, summarise
+from beclone.learn.evaluate import summarise
 from beclone.learn.model import ActorCritic, MaskedCategorical, build_network
 
 REWARD_PRESETS: dict[str, dict[str, float]] = {

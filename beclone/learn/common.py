@@ -51,12 +51,8 @@ class RunFolderError(BecloneError, ValueError):
     """A run folder that holds the output of other settings, or that cannot be read."""
 
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    write_atomic(path, text)
-
-
 def write_json(path: str | os.PathLike, obj: Any) -> None:
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, default=_jsonable) + "\n")
+    write_atomic(path, json.dumps(obj, indent=2, sort_keys=True, default=_jsonable) + "\n")
 
 
 def _jsonable(o: Any) -> Any:
@@ -351,7 +347,7 @@ class MetricsLog:
         writer.writeheader()
         for r in self.rows:
             writer.writerow({k: _cell(r.get(k, "")) for k in fields})
-        atomic_write_text(self.path, buf.getvalue())
+        write_atomic(self.path, buf.getvalue())
         if self._tb is not None:
             step = int(float(row.get(step_key, len(self.rows))))
             for k, v in row.items():

@@ -36,7 +36,7 @@ from typing import Any
 from agents.ceiling import CeilingHarvester  # (the bot lives in agents/; its old spec here still resolves)
 from beclone.engine.actions import DX, DY, HARVEST, RETURN
 from beclone.engine.game import GameState
-from beclone.engine.maps import PAPER_MAPS, load_map, map_path  # noqa: F401 - map_path moved to the engine's maps
+from beclone.engine.maps import load_map, map_path
 from beclone.match import Match
 
 PAPER_TABLE3 = {

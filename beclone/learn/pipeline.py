@@ -29,7 +29,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from beclone.learn.common import atomic_write_text, start_run, write_json
+from beclone.fsutil import write_atomic
+from beclone.learn.common import start_run, write_json
 from beclone.learn.evaluate import PAPER_TABLE3, ceiling, expert_scores, fmt
 
 
@@ -155,7 +156,7 @@ def run(cfg: PipelineConfig) -> dict[str, Any]:
         "timings": timings,
     }
     write_json(root / "report.json", report)
-    atomic_write_text(root / "report.md", _markdown(cfg, report))
+    write_atomic(root / "report.md", _markdown(cfg, report))
     return report
 
 

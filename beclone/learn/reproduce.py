@@ -42,11 +42,10 @@ from pathlib import Path
 from typing import Any
 
 from beclone.errors import BecloneError
-from beclone.fsutil import atomic_file
+from beclone.fsutil import atomic_file, write_atomic
 from beclone.learn.common import (
     ConfigError,
     RunFolderError,
-    atomic_write_text,
     read_json,
     read_metrics,
     read_settings,
@@ -602,7 +601,7 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
                     )
                 ]
             )
-    atomic_write_text(out / "table3.csv", buf.getvalue())
+    write_atomic(out / "table3.csv", buf.getvalue())
     maps = cfg.maps
     experts = ", ".join(_expert_name(e) for e in cfg.experts)
     lines = [
@@ -696,7 +695,7 @@ def build_reports(out: str | os.PathLike, maps: tuple[str, ...] | None = None) -
         f"Wall time over all invocations: {timing.get('total_wall_seconds', 0) / 60:.1f} min "
         f"(last: {timing.get('wall_seconds', 0) / 60:.1f} min).",
     ]
-    atomic_write_text(out / "table3.md", "\n".join(lines) + "\n")
+    write_atomic(out / "table3.md", "\n".join(lines) + "\n")
     curves = _plot_curves(out, results, maps)
     return {
         "table_md": str(out / "table3.md"),

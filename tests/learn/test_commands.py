@@ -237,3 +237,16 @@ def test_help_comes_from_the_config_fields_docs(capsys):
         main(["reproduce", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "--beclone-lr" in text and "--ha-entropy-coef" in text and "Adam learning rate" in text
+
+
+@pytest.mark.parametrize("command", ["bc", "a2c"])
+def test_help_names_every_encoder(capsys, command):
+    import re
+
+    from beclone.learn.model import ENCODERS
+
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    encoder_help = text[text.index("--encoder ENCODER ") :].split(" --", 1)[0]
+    assert all(re.search(rf"\b{e}\b", encoder_help) for e in ENCODERS), (ENCODERS, encoder_help)
