@@ -66,11 +66,11 @@ def _figures(ms: list[float]) -> str:
 
 
 def _checkpoint(path: Path, width: int, height: int, hidden: int, encoder: str = "fcn") -> Path:
+    from beclone.env.representations import make_representation
     from beclone.learn.checkpoint import save_checkpoint
-    from beclone.learn.common import make_representation
     from beclone.learn.model import build_network
 
-    rep = make_representation("gridnet", width, height, {})
+    rep = make_representation("gridnet", width, height)
     net = build_network(rep.observation_shape, rep.action_nvec, encoder, (hidden,))
     return save_checkpoint(path, net, rep.describe())
 

@@ -55,6 +55,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from beclone.config import ConfigError
 from beclone.engine.maps import map_path
 from beclone.learn import unitmask
 from beclone.learn.checkpoint import (
@@ -65,7 +66,6 @@ from beclone.learn.checkpoint import (
     save_checkpoint,
 )
 from beclone.learn.common import (
-    ConfigError,
     MetricsLog,
     RunFolderError,
     read_json,

@@ -47,9 +47,9 @@ from typing import Any
 import numpy as np
 import torch
 
+from beclone.config import ConfigError
 from beclone.learn.checkpoint import load_model, read_checkpoint, save_checkpoint
 from beclone.learn.common import (
-    ConfigError,
     MetricsLog,
     read_json,
     settings_hash,

@@ -1,4 +1,4 @@
-"""What the pipeline phases share: run folders, saved configs, representations by name, seeding.
+"""What the pipeline phases share: run folders, saved configs, metrics logs, seeding.
 
 Every run writes one folder:
 
@@ -38,11 +38,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-from beclone.config import (  # noqa: F401 - the command line's helpers, for this module's callers
-    ConfigError,
-    add_config_arguments,
-    config_from_args,
-)
 from beclone.errors import BecloneError
 from beclone.fsutil import write_atomic
 

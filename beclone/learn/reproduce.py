@@ -41,10 +41,10 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
+from beclone.config import ConfigError
 from beclone.errors import BecloneError
 from beclone.fsutil import atomic_file, write_atomic
 from beclone.learn.common import (
-    ConfigError,
     RunFolderError,
     read_json,
     read_metrics,

@@ -4,9 +4,9 @@ import csv
 import pytest
 import torch
 
+from beclone.config import ConfigError
 from beclone.learn.a2c import A2CConfig, A2CTrainer, evaluate_model, reward_weights, run
 from beclone.learn.checkpoint import read_checkpoint
-from beclone.learn.common import ConfigError
 from beclone.learn.model import build_network
 
 TINY = dict(

@@ -215,7 +215,7 @@ def test_a_clone_trains_on_boards_of_several_sizes(two_sizes, tmp_path):
 
 
 def test_several_sizes_without_the_fcn_encoder_are_refused(two_sizes, tmp_path):
-    from beclone.learn.common import ConfigError
+    from beclone.config import ConfigError
 
     with pytest.raises(ConfigError, match=r"several sizes \(4x4, 9x8\).*'conv'.*fcn"):
         run(BCConfig(data=str(two_sizes), out=str(tmp_path / "bc"), epochs=1, encoder="conv"))
