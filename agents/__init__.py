@@ -1,4 +1,20 @@
-"""BeClone's policy classes: microRTS's scripted AIs, random players and the example bot.
+"""BeClone's policy classes: microRTS's scripted AIs, random players, CoacAI, Mayari, the searches,
+our own bots and the example bot.
+
+==================  ===============================================================
+ module              what it holds
+==================  ===============================================================
+ ``abstraction``     ``AbstractionLayerAI``, microRTS's layer of unit orders (move,
+                     attack, harvest, train, build) that the scripted bots build on
+ ``pathfinding``     microRTS's A* and BFS, as the abstraction layer uses them
+ ``rush``            the rushes and defences (WorkerRush, LightRush, WorkerDefense, ...)
+ ``passive``         PassiveAI (Idle)
+ ``random_ai``       RandomAI and RandomBiasedAI, seeded
+ ``coac``            CoacAI          ``mayari``          Mayari
+ ``swarm``           WorkerSwarm     ``ceiling``         CeilingHarvester
+ ``example_bot``     ExampleBot, a bot to copy
+ ``search``          NaiveMCTS and MonteCarlo and what they share (see :mod:`agents.search`)
+==================  ===============================================================
 
 :data:`BUILTIN` names them for :mod:`beclone.policy` (through the ``beclone.policies``
 entry point in ``pyproject.toml``):

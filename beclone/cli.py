@@ -43,7 +43,7 @@ def _available() -> dict[str, tuple[str, str]]:
 def build_parser() -> argparse.ArgumentParser:
     import beclone
 
-    parser = argparse.ArgumentParser(prog="beclone", description=beclone.__doc__)
+    parser = argparse.ArgumentParser(prog="beclone", description=(beclone.__doc__ or "").split("\n\n")[0])
     parser.add_argument("--version", action="version", version=f"beclone {beclone.__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (mod, help_) in _available().items():
