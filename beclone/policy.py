@@ -148,9 +148,9 @@ def _entry_points(group: str) -> tuple[list[importlib.metadata.EntryPoint], list
     own: list[importlib.metadata.EntryPoint] = []
     pyproject = _checkout_pyproject()
     if pyproject is not None:
-        import tomllib
+        from beclone.config import load_toml
 
-        table = tomllib.loads(pyproject.read_text(encoding="utf-8")).get("project", {}).get("entry-points", {})
+        table = load_toml(pyproject, "project").get("project", {}).get("entry-points", {})
         for name, value in table.get(group, {}).items():
             own.append(importlib.metadata.EntryPoint(name, value, group))
     others = []
