@@ -1,5 +1,6 @@
 """The README's Python examples run as written (from a temporary folder); its tour names every module where it is."""
 
+import ast
 import re
 from pathlib import Path
 
@@ -69,6 +70,9 @@ def test_the_tour_names_every_module_where_it_is():
     packages = {
         str(p.parent.relative_to(ROOT)) for pkg in ("beclone", "agents") for p in (ROOT / pkg).rglob("__init__.py")
     }
-    # the tour names commands/ as "one module per `beclone` subcommand"
-    unnamed = sorted(m for m in (modules | packages) - named if not m.startswith("beclone/commands/"))
+    # the tour names commands/ as "one module per `beclone` subcommand"; a bot's module may be named
+    # by the agents package's own table instead (``agents.<module>:Class``)
+    table = ast.get_docstring(ast.parse((ROOT / "agents" / "__init__.py").read_text())) or ""
+    in_table = {f"agents/{m}.py" for m in re.findall(r"agents\.(\w+)[:`]", table)}
+    unnamed = sorted(m for m in (modules | packages) - named - in_table if not m.startswith("beclone/commands/"))
     assert not unnamed, f"the README's tour does not name {unnamed}"
