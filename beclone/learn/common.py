@@ -1,4 +1,4 @@
-"""What the pipeline phases share: run folders, saved configs, representations by name, seeding.
+"""What the pipeline phases share: run folders, saved configs, metrics logs, seeding.
 
 Every run writes one folder:
 
@@ -38,11 +38,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-from beclone.config import (  # noqa: F401 - the command line's helpers, for this module's callers
-    ConfigError,
-    add_config_arguments,
-    config_from_args,
-)
 from beclone.errors import BecloneError
 from beclone.fsutil import write_atomic
 
@@ -51,12 +46,8 @@ class RunFolderError(BecloneError, ValueError):
     """A run folder that holds the output of other settings, or that cannot be read."""
 
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    write_atomic(path, text)
-
-
 def write_json(path: str | os.PathLike, obj: Any) -> None:
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, default=_jsonable) + "\n")
+    write_atomic(path, json.dumps(obj, indent=2, sort_keys=True, default=_jsonable) + "\n")
 
 
 def _jsonable(o: Any) -> Any:
@@ -351,7 +342,7 @@ class MetricsLog:
         writer.writeheader()
         for r in self.rows:
             writer.writerow({k: _cell(r.get(k, "")) for k in fields})
-        atomic_write_text(self.path, buf.getvalue())
+        write_atomic(self.path, buf.getvalue())
         if self._tb is not None:
             step = int(float(row.get(step_key, len(self.rows))))
             for k, v in row.items():
@@ -368,28 +359,6 @@ def _cell(v: Any) -> Any:
     if isinstance(v, float):
         return f"{v:.6g}"
     return "" if v is None else v
-
-
-def make_representation(name: str, width: int, height: int, options: dict[str, Any] | None = None):
-    """A representation object by name (``global`` or ``gridnet``) for a board size."""
-    options = dict(options or {})
-    import beclone.env as env
-
-    factory = getattr(env, "representation", None)
-    try:
-        if factory is not None:
-            return factory(name, width, height, **options)
-        if name == "global":
-            from beclone.env.global_repr import GlobalRepresentation
-
-            return GlobalRepresentation(width, height, **options)
-        if name == "gridnet":
-            from beclone.env.gridnet import GridnetRepresentation
-
-            return GridnetRepresentation(width, height, **options)
-    except TypeError as e:
-        raise ConfigError(f"representation {name!r}: bad options {options} ({e})") from None
-    raise ConfigError(f"representation {name!r} is unknown; expected 'global' or 'gridnet'")
 
 
 def torch_threads(n: int = 1) -> None:
