@@ -48,8 +48,9 @@ actions, actions for dead or busy units are not faults: the engine handles
 them as the reference does and they are counted per player.
 
 **The game's digest.** Every command that enters the game passes through one
-method, :meth:`Match.record`, with the cycle and the seat, and is folded there
-into an incremental hash (BLAKE2b, 128 bits): the map, the unit-type version
+method, :meth:`Match.record`, with the cycle and the seat, and is kept there
+for an incremental hash (BLAKE2b, 128 bits; folded in bulk when the digest is
+read or enough cycles have gathered, which hashes the same bytes): the map, the unit-type version
 and the conflict policy, then per cycle in which a seat issued anything the
 cycle, the seat and its ``(unit_id, action)`` list in order (as fixed-width
 integers: cheap enough for the envs' hot path), and at the end
@@ -166,7 +167,11 @@ _COMMAND = struct.Struct("<qqqqqq").pack
 _TYPE_CODE = {None: 0, "Resource": 1, "Base": 2, "Barracks": 3, "Worker": 4, "Light": 5, "Heavy": 6, "Ranged": 7}
 
 
-def _encode(time: int, seat: int, commands: list) -> bytes:
+#: recorded cycles kept before they are folded into the hash (bounds what a long game holds)
+_FOLD_EVERY = 1024
+
+
+def _encode(time: int, seat: int, commands: list | tuple) -> bytes:
     """One seat's commands of one cycle as digest bytes: fixed-width integers, or their text when they are not."""
     try:
         return _HEAD(time, seat, len(commands)) + b"".join(
@@ -255,6 +260,7 @@ class Match:
         self._writer = TraceWriter(trace) if trace else None
         self._hash = hashlib.blake2b(digest_size=16)
         self._hash.update(f"{self.map.name}|utt {utt}|conflicts {conflicts}\n".encode())
+        self._unhashed: list[tuple[int, int, tuple]] = []  # recorded commands not yet folded into the hash
         watched = self._writer is not None or on_cycle is not None
         self._jump = not watched and all(
             p is not None and bool(getattr(p, "acts_only_when_idle", False)) for p in self.policies
@@ -298,9 +304,21 @@ class Match:
     def record(self, seat: int, commands: list) -> None:
         """Every command entering the game passes here, once, before it is issued (see the module doc)."""
         if commands:
-            self._hash.update(_encode(self.gs.time, seat, commands))
+            # kept as they are (a copy of the list) and folded into the hash in bulk, when the digest is asked for
+            # or enough have gathered: the bytes hashed, and so the digest, are those of one update per record
+            pending = self._unhashed
+            pending.append((self.gs.time, seat, tuple(commands)))
+            if len(pending) >= _FOLD_EVERY:
+                self._fold()
         if self._writer:
             self._writer.actions(self.gs.time, seat, commands)
+
+    def _fold(self) -> None:
+        """Fold the recorded commands not hashed yet into the digest's hash."""
+        pending = self._unhashed
+        if pending:
+            self._hash.update(b"".join([_encode(t, seat, commands) for t, seat, commands in pending]))
+            pending.clear()
 
     def cycle_step(self, orders: tuple[Orders, Orders] = (None, None)) -> bool:
         """Play one cycle; return whether the game has ended (game over, the cycle limit or a fault).
@@ -397,6 +415,7 @@ class Match:
         for p in (0, 1):
             st = gs.stats[p]
             end += f" | {gs.res[p]} {st.harvested} {st.returned} {st.produced} {st.lost} {st.killed} {st.damage_dealt}"
+        self._fold()
         h = self._hash.copy()
         h.update(end.encode())
         return h.hexdigest()

@@ -27,6 +27,8 @@ changed are written, each as one row of a table of every possible cell
 from __future__ import annotations
 
 from collections.abc import Iterable
+from itertools import compress
+from operator import ne
 
 import numpy as np
 
@@ -64,6 +66,14 @@ def table_and_idle(gs: GameState) -> tuple[list[tuple[int, int, int, int, int, i
         else:
             add((c, u.hp, u.resources, p, u.type.id, a.action.type))
     return table, idle
+
+
+def byte_view(arr: np.ndarray) -> memoryview | None:
+    """``arr``'s bytes as a writable ``memoryview`` (writing a slice of it costs less than writing a numpy row),
+    or None when ``arr`` is not one C-contiguous writable block. Made per use: nothing keeps ``arr`` exported."""
+    if not (arr.flags.c_contiguous and arr.flags.writeable):
+        return None
+    return memoryview(arr).cast("B")
 
 
 def empty_template(n_cells: int, n_planes: int, zero_planes) -> np.ndarray:
@@ -173,8 +183,8 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
             got = diffs.get(key)
             if got is None or got[0] is not old or got[1] is not table:
                 if len(old) == len(table):
-                    changed = [i for i, (a, b) in enumerate(zip(old, table)) if a != b]
-                    got = (old, table, [table[i] for i in changed], [old[i] for i in changed])
+                    changed = list(map(ne, old, table))
+                    got = (old, table, list(compress(table, changed)), list(compress(old, changed)))
                 else:
                     a, b = set(old), set(table)
                     got = (old, table, b - a, a - b)
@@ -211,9 +221,15 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
         out.reshape(n_total, per_row)[whole] = rep._template
     if writes:
         if patterns is not None:
-            if len(writes) <= _FEW:  # one by one: cheaper than a fancy index for a few cells
+            mv = byte_view(out) if len(writes) <= _FEW and out.dtype == np.float32 else None
+            if mv is not None:  # one by one: cheaper than a fancy index for a few cells
+                size = n_planes * 4
                 for c, k in writes.items():
-                    cells2d[c] = pattern_rows[k]
+                    b = c * size
+                    mv[b : b + size] = pattern_rows[k]
+            elif len(writes) <= _FEW:
+                for c, k in writes.items():
+                    cells2d[c] = patterns[k]
             else:
                 cells2d[list(writes)] = patterns[list(writes.values())]
         else:
@@ -234,7 +250,7 @@ def _cell_codes(rep) -> tuple:
     ``patterns[k]`` is the planes of one cell whose codes ``(c0..c4)`` give
     ``k = c0*s0 + c1*s1 + c2*s2 + c3*s3 + c4`` (``strides = (s0, s1, s2, s3)``);
     ``None`` when there would be more than :data:`_MAX_PATTERNS` of them.
-    ``rows`` is ``list(patterns)``, its rows as views (cheaper to write from), or None.
+    ``rows`` holds the bytes of each of ``patterns``' rows (written into a :func:`byte_view`), or None.
     """
     got = rep.__dict__.get("_cell_code_cache")
     if got is not None:
@@ -253,7 +269,7 @@ def _cell_codes(rep) -> tuple:
         codes = np.indices(sizes).reshape(5, -1).T
         patterns = np.zeros((n, n_planes), dtype=np.float32)
         patterns[np.arange(n)[:, None], codes + np.array(offsets)] = 1
-    got = (offsets, tops, (s0, s1, s2, s3), patterns, None if patterns is None else list(patterns))
+    got = (offsets, tops, (s0, s1, s2, s3), patterns, None if patterns is None else [r.tobytes() for r in patterns])
     rep._cell_code_cache = got
     return got
 

@@ -73,6 +73,7 @@ import numpy as np
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
 from beclone.engine.units import TYPE_NAMES
+from beclone.env.features import byte_view
 from beclone.env.representations import BaseRepresentation
 
 CELL_NVEC = (6, 4, 4, 4, 4, 7, 49)
@@ -93,6 +94,7 @@ _PLANE_OFFSETS = np.array([0, 5, 10, 13, 21], dtype=np.int64)
 _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
 #: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
 _FEW = 16
+_NO_ENTRIES = bytes(CELL_MASK)  # a cell's mask without any entry set
 
 
 def _entries_of(o, flip: bool) -> list[int]:
@@ -158,8 +160,7 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_ids: dict[tuple[int, ...], int] = {}
         self._pattern_of_options: dict[tuple, int] = {}  # (flip, the unit's options) -> its pattern
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
-        self._pattern_rows: list[np.ndarray] = []  # row i of the table, as a view (writing a view is cheaper)
-        self._no_entries = np.zeros(CELL_MASK, dtype=bool)
+        self._pattern_rows: list[bytes] = []  # row i of the table as bytes (written into the masks' byte view)
         self._generation = 0  # bumped whenever the pattern table starts afresh (seat caches then empty)
 
     def describe(self) -> dict:
@@ -275,9 +276,8 @@ class GridnetRepresentation(BaseRepresentation):
                         grown = np.zeros((2 * len(self._patterns), CELL_MASK), dtype=bool)
                         grown[:i] = self._patterns[:i]
                         self._patterns = grown
-                        self._pattern_rows = list(grown[:i])
                     self._patterns[i, list(entries)] = True
-                    self._pattern_rows.append(self._patterns[i])
+                    self._pattern_rows.append(self._patterns[i].tobytes())
                 by_options[okey] = i
             if key is not None:
                 cache[u] = (key, i)
@@ -474,19 +474,23 @@ class GridnetRepresentation(BaseRepresentation):
         cells2d = masks.reshape(-1, CELL_MASK)
         if whole:
             masks[whole] = False
+        few = len(clear) <= _FEW and len(sets) <= _FEW
+        mv = byte_view(masks) if few and (clear or sets) and masks.dtype == np.bool_ else None
         if clear:
-            if len(clear) <= _FEW:
-                nothing = self._no_entries
+            if mv is not None:  # one by one: cheaper than a fancy index for a few cells
+                nothing = _NO_ENTRIES
                 for c in clear:
-                    cells2d[c] = nothing
+                    b = c * CELL_MASK
+                    mv[b : b + CELL_MASK] = nothing
             else:
                 cells2d[clear] = False
         if sets:
             table = self._patterns  # (read after mask_patterns, which may grow it)
-            if len(sets) <= _FEW:
+            if mv is not None:
                 pattern_rows = self._pattern_rows
                 for c, i in sets:
-                    cells2d[c] = pattern_rows[i]
+                    b = c * CELL_MASK
+                    mv[b : b + CELL_MASK] = pattern_rows[i]
             else:
                 cells2d[[c for c, _ in sets]] = table[[i for _, i in sets]]
 

@@ -204,6 +204,8 @@ class MicroRTSParallelEnv(ParallelEnv):
         self._state_repr = GridnetRepresentation(self.map.width, self.map.height, egocentric=False)
         self.weights = R.weight_vector(opts["reward_weights"])
         self._zero_reward = float(np.zeros(R.N_COMPONENTS, dtype=np.float32) @ self.weights)
+        self._dots: dict[tuple, float] = {}  # component values -> reward, for these weights
+        self._dots_weights = b""
         self.opponent = None if opponent is None else as_policy(opponent)
         self.opponent_seat = opponent_seat if opponent is not None else -1
         self.possible_agents = [a for i, a in enumerate(AGENTS) if i != self.opponent_seat]
@@ -281,8 +283,9 @@ class MicroRTSParallelEnv(ParallelEnv):
         infos = {a: {"reward_components": zeros.copy(), "invalid": 0, "cycle": 0} for a in self.agents}
         return {a: self._observe(a) for a in self.agents}, infos
 
-    def _mask_out(self, row: int) -> Any:
-        flat = self._rows.masks[row].view(np.int8).copy()
+    def _mask_out(self, row: int, masks: np.ndarray | None = None) -> Any:
+        """Row ``row``'s mask in the env's layout, from ``masks`` (int8 copies of every row) or copied now."""
+        flat = self._rows.masks[row].view(np.int8).copy() if masks is None else masks[row]
         if self.mask_layout == "flat":
             return flat
         block = self._tuple_block
@@ -301,6 +304,19 @@ class MicroRTSParallelEnv(ParallelEnv):
     def _observe(self, agent: str) -> dict:
         row = self._seat_rows[self._seat[agent]].row
         return {"observation": self._rows.obs[row].copy(), "action_mask": self._mask_out(row)}
+
+    def _reward(self, values: list[float]) -> float:
+        """``values @ weights`` as a float32 vector product, remembered per vector (few distinct ones occur)."""
+        wkey = self.weights.tobytes()
+        dots = self._dots
+        if len(dots) > 4096 or self._dots_weights != wkey:  # (weights changed in place)
+            dots.clear()
+            self._dots_weights = wkey
+        key = tuple(values)
+        r = dots.get(key)
+        if r is None:
+            r = dots[key] = float(np.array(values, dtype=np.float32) @ self.weights)
+        return r
 
     # ------------------------------------------------------------------ step
     def step(self, actions: dict):
@@ -345,14 +361,20 @@ class MicroRTSParallelEnv(ParallelEnv):
                 mine[ev[1]].append(ev)
         reports = m.reports
         cycle = gs.time
-        for agent in self.agents:
+        # every row copied at once; each agent gets views of these copies, which no later step writes
+        rows = self._rows
+        all_obs = rows.obs.copy()
+        all_masks = rows.masks.view(np.int8).copy()
+        agents = self.agents
+        comps = np.zeros((len(agents), R.N_COMPONENTS), dtype=np.float32)
+        for i, agent in enumerate(agents):
             seat = self._seat[agent]
             values = R.components(mine[seat], seat, gs) if mine[seat] or over else None
+            comp = comps[i]
             if values is not None and any(values):
-                comp = np.array(values, dtype=np.float32)
-                reward = float(comp @ self.weights)
+                comp[:] = values
+                reward = self._reward(values)
             else:  # nothing happened to this player: every component is 0
-                comp = np.zeros(R.N_COMPONENTS, dtype=np.float32)
                 reward = self._zero_reward
             report = reports[seat]
             rewards[agent] = reward
@@ -366,7 +388,8 @@ class MicroRTSParallelEnv(ParallelEnv):
             if fault_text is not None:
                 info["fault"] = fault_text
             infos[agent] = info
-            obs[agent] = self._observe(agent)
+            row = self._seat_rows[seat].row
+            obs[agent] = {"observation": all_obs[row], "action_mask": self._mask_out(row, all_masks)}
         if ended:
             self.agents = []
         if self.render_mode == "human":
