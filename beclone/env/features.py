@@ -71,9 +71,11 @@ def table_and_idle(gs: GameState) -> tuple[list[tuple[int, int, int, int, int, i
 def byte_view(arr: np.ndarray) -> memoryview | None:
     """``arr``'s bytes as a writable ``memoryview`` (writing a slice of it costs less than writing a numpy row),
     or None when ``arr`` is not one C-contiguous writable block. Made per use: nothing keeps ``arr`` exported."""
-    if not (arr.flags.c_contiguous and arr.flags.writeable):
+    try:
+        mv = arr.data.cast("B")
+    except (TypeError, ValueError, AttributeError):
         return None
-    return memoryview(arr).cast("B")
+    return None if mv.readonly else mv
 
 
 def empty_template(n_cells: int, n_planes: int, zero_planes) -> np.ndarray:
@@ -163,7 +165,9 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
     per_row = rep._template.size
     hw = per_row // n_planes
     cells2d = out.reshape(n_total * hw, n_planes)
-    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns, pattern_rows = _cell_codes(rep)
+    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns, pattern_rows, pattern_bytes = _cell_codes(
+        rep
+    )
     ego = rep.egocentric
     pile_seat = rep.pile_self_seat
     whole: list[int] = []
@@ -221,15 +225,15 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
         out.reshape(n_total, per_row)[whole] = rep._template
     if writes:
         if patterns is not None:
-            mv = byte_view(out) if len(writes) <= _FEW and out.dtype == np.float32 else None
+            mv = byte_view(out) if _VIEW_FROM <= len(writes) <= _FEW and out.dtype is _FLOAT32 else None
             if mv is not None:  # one by one: cheaper than a fancy index for a few cells
                 size = n_planes * 4
                 for c, k in writes.items():
                     b = c * size
-                    mv[b : b + size] = pattern_rows[k]
+                    mv[b : b + size] = pattern_bytes[k]
             elif len(writes) <= _FEW:
                 for c, k in writes.items():
-                    cells2d[c] = patterns[k]
+                    cells2d[c] = pattern_rows[k]
             else:
                 cells2d[list(writes)] = patterns[list(writes.values())]
         else:
@@ -242,15 +246,19 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
 _MAX_PATTERNS = 1 << 15
 #: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
 _FEW = 16
+#: from this many cells on, writing them through a byte view (:func:`byte_view`) beats numpy's row writes
+_VIEW_FROM = 3
+_FLOAT32 = np.dtype(np.float32)
 
 
 def _cell_codes(rep) -> tuple:
-    """``(offsets, tops, strides, patterns, rows)`` of a representation's five groups, built once per representation.
+    """``(offsets, tops, strides, patterns, rows, row_bytes)`` of a representation's five groups, built once per representation.
 
     ``patterns[k]`` is the planes of one cell whose codes ``(c0..c4)`` give
     ``k = c0*s0 + c1*s1 + c2*s2 + c3*s3 + c4`` (``strides = (s0, s1, s2, s3)``);
     ``None`` when there would be more than :data:`_MAX_PATTERNS` of them.
-    ``rows`` holds the bytes of each of ``patterns``' rows (written into a :func:`byte_view`), or None.
+    ``rows`` is ``list(patterns)``, its rows as views (cheaper to write from), and ``row_bytes`` their bytes
+    (written into a :func:`byte_view`), or both None.
     """
     got = rep.__dict__.get("_cell_code_cache")
     if got is not None:
@@ -269,7 +277,8 @@ def _cell_codes(rep) -> tuple:
         codes = np.indices(sizes).reshape(5, -1).T
         patterns = np.zeros((n, n_planes), dtype=np.float32)
         patterns[np.arange(n)[:, None], codes + np.array(offsets)] = 1
-    got = (offsets, tops, (s0, s1, s2, s3), patterns, None if patterns is None else [r.tobytes() for r in patterns])
+    rows = None if patterns is None else list(patterns)
+    got = (offsets, tops, (s0, s1, s2, s3), patterns, rows, None if rows is None else [r.tobytes() for r in rows])
     rep._cell_code_cache = got
     return got
 

@@ -73,7 +73,7 @@ import numpy as np
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
 from beclone.engine.units import TYPE_NAMES
-from beclone.env.features import byte_view
+from beclone.env.features import _VIEW_FROM, byte_view
 from beclone.env.representations import BaseRepresentation
 
 CELL_NVEC = (6, 4, 4, 4, 4, 7, 49)
@@ -95,6 +95,7 @@ _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
 #: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
 _FEW = 16
 _NO_ENTRIES = bytes(CELL_MASK)  # a cell's mask without any entry set
+_BOOL = np.dtype(bool)
 
 
 def _entries_of(o, flip: bool) -> list[int]:
@@ -160,7 +161,9 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_ids: dict[tuple[int, ...], int] = {}
         self._pattern_of_options: dict[tuple, int] = {}  # (flip, the unit's options) -> its pattern
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
-        self._pattern_rows: list[bytes] = []  # row i of the table as bytes (written into the masks' byte view)
+        self._pattern_rows: list[np.ndarray] = []  # row i of the table, as a view (writing a view is cheaper)
+        self._pattern_bytes: list[bytes] = []  # row i of the table, its bytes (written into a byte view)
+        self._no_entries = np.zeros(CELL_MASK, dtype=bool)
         self._generation = 0  # bumped whenever the pattern table starts afresh (seat caches then empty)
 
     def describe(self) -> dict:
@@ -276,8 +279,10 @@ class GridnetRepresentation(BaseRepresentation):
                         grown = np.zeros((2 * len(self._patterns), CELL_MASK), dtype=bool)
                         grown[:i] = self._patterns[:i]
                         self._patterns = grown
+                        self._pattern_rows = list(grown[:i])
                     self._patterns[i, list(entries)] = True
-                    self._pattern_rows.append(self._patterns[i].tobytes())
+                    self._pattern_rows.append(self._patterns[i])
+                    self._pattern_bytes.append(self._patterns[i].tobytes())
                 by_options[okey] = i
             if key is not None:
                 cache[u] = (key, i)
@@ -295,6 +300,7 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_of_options = {}
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
         self._pattern_rows = []
+        self._pattern_bytes = []
         return True
 
     @property
@@ -354,9 +360,13 @@ class GridnetRepresentation(BaseRepresentation):
                 if a[0] != NONE:
                     break
             else:  # waits only: no cell, no cost; each is dropped alone if some player's reserved money is short
-                money = gs.res
-                short = any(m > 0 and m > money[i] for i, m in enumerate(gs.reserved_money_by_player()))
-                return [], len(rows) if short else 0
+                used = gs.reserved_money_by_player()
+                if any(used):
+                    money = gs.res
+                    for i, m in enumerate(used):
+                        if m > 0 and m > money[i]:
+                            return [], len(rows)
+                return [], 0
         w = gs.width
         flip = self._flipped(player)
         utt = gs.utt
@@ -474,23 +484,33 @@ class GridnetRepresentation(BaseRepresentation):
         cells2d = masks.reshape(-1, CELL_MASK)
         if whole:
             masks[whole] = False
-        few = len(clear) <= _FEW and len(sets) <= _FEW
-        mv = byte_view(masks) if few and (clear or sets) and masks.dtype == np.bool_ else None
+        n_clear, n_sets = len(clear), len(sets)
+        mv = None
+        if _VIEW_FROM <= n_clear + n_sets and n_clear <= _FEW and n_sets <= _FEW and masks.dtype is _BOOL:
+            mv = byte_view(masks)
+        if mv is not None:  # cell by cell through the bytes: cheaper than numpy's row writes
+            nothing = _NO_ENTRIES
+            for c in clear:
+                b = c * CELL_MASK
+                mv[b : b + CELL_MASK] = nothing
+            pattern_bytes = self._pattern_bytes
+            for c, i in sets:
+                b = c * CELL_MASK
+                mv[b : b + CELL_MASK] = pattern_bytes[i]
+            return
         if clear:
-            if mv is not None:  # one by one: cheaper than a fancy index for a few cells
-                nothing = _NO_ENTRIES
+            if n_clear <= _FEW:
+                nothing = self._no_entries
                 for c in clear:
-                    b = c * CELL_MASK
-                    mv[b : b + CELL_MASK] = nothing
+                    cells2d[c] = nothing
             else:
                 cells2d[clear] = False
         if sets:
             table = self._patterns  # (read after mask_patterns, which may grow it)
-            if mv is not None:
+            if n_sets <= _FEW:
                 pattern_rows = self._pattern_rows
                 for c, i in sets:
-                    b = c * CELL_MASK
-                    mv[b : b + CELL_MASK] = pattern_rows[i]
+                    cells2d[c] = pattern_rows[i]
             else:
                 cells2d[[c for c, _ in sets]] = table[[i for _, i in sets]]
 
