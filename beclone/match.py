@@ -371,8 +371,10 @@ class Match:
             c1 = c1(1) or []
         self.record(1, c1)
         reports[1] = gs.issue(1, c1) if c1 else None
-        nxt = gs.next_completion()
-        self.quiet = reports[0] is None and reports[1] is None and (nxt is None or nxt > gs.time + 1)
+        # (the next completion is only looked up when nothing was issued)
+        self.quiet = (
+            reports[0] is None and reports[1] is None and ((nxt := gs.next_completion()) is None or nxt > gs.time + 1)
+        )
         self.finished = over = gs.cycle()
         if events:
             gs.events = None

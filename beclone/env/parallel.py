@@ -57,7 +57,7 @@ reshapes to gym-microrts's ``(h*w, 78)``), the layout of PettingZoo's classic
 envs and the one that batches at no cost (SuperSuit, ``np.stack``). With
 ``mask_layout="tuple"`` it is one int8 array per action component, the layout
 gymnasium's own ``MultiDiscrete.sample(mask=...)`` takes; the arrays are views
-of one buffer made for that observation. Either way, what an observation holds
+of one buffer made for that step. Either way, what an observation holds
 is never written again by a later step. The action space
 (:class:`beclone.env.sampling.MaskedMultiDiscrete`) samples from both layouts:
 ``env.action_space(agent).sample(mask=obs[agent]["action_mask"])``.
@@ -219,6 +219,7 @@ class MicroRTSParallelEnv(ParallelEnv):
             live.append(s)
         self._live = live
         self._agent_rows = [(a, self._seat[a], self._seat_rows[self._seat[a]]) for a in self.possible_agents]
+        self._where = {a: (seat, rec.row) for a, seat, rec in self._agent_rows}  # agent -> (seat, row)
         self._rows = Rows(rep, live)
         self.match: Match | None = None
         self._base_seed: int | None = None
@@ -367,8 +368,10 @@ class MicroRTSParallelEnv(ParallelEnv):
         all_masks = rows.masks.view(np.int8).copy()
         agents = self.agents
         comps = np.zeros((len(agents), R.N_COMPONENTS), dtype=np.float32)
+        where = self._where
+        flat = self.mask_layout == "flat"
         for i, agent in enumerate(agents):
-            seat = self._seat[agent]
+            seat, row = where[agent]
             values = R.components(mine[seat], seat, gs) if mine[seat] or over else None
             comp = comps[i]
             if values is not None and any(values):
@@ -388,8 +391,10 @@ class MicroRTSParallelEnv(ParallelEnv):
             if fault_text is not None:
                 info["fault"] = fault_text
             infos[agent] = info
-            row = self._seat_rows[seat].row
-            obs[agent] = {"observation": all_obs[row], "action_mask": self._mask_out(row, all_masks)}
+            obs[agent] = {
+                "observation": all_obs[row],
+                "action_mask": all_masks[row] if flat else self._mask_out(row, all_masks),
+            }
         if ended:
             self.agents = []
         if self.render_mode == "human":
