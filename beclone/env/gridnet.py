@@ -96,6 +96,9 @@ _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
 _FEW = 16
 _NO_ENTRIES = bytes(CELL_MASK)  # a cell's mask without any entry set
 _BOOL = np.dtype(bool)
+#: situations a seat's mask cache remembers before it starts afresh
+_MAX_CACHED = 1 << 14
+_NO_MARK = object()
 
 
 def _entries_of(o, flip: bool) -> list[int]:
@@ -243,11 +246,14 @@ class GridnetRepresentation(BaseRepresentation):
         """Per idle unit, the row of :attr:`mask_pattern_table` that is its cell's 78 mask entries.
 
         ``cache`` (one dict per game and player, emptied with the game and
-        whenever :meth:`forget_mask_patterns` forgets) remembers each unit's
-        pattern with what it was read from: the unit's cell and carried
-        resources, the objects on its neighbouring cells (a unit's owner and
-        type never change) and, for a producer, the player's money. A ranged
-        attacker's entries depend on every enemy, so it is always read afresh.
+        whenever :meth:`forget_mask_patterns` forgets) remembers the pattern
+        of every situation met: a unit type with the engine's options key (the
+        unit's cell and carried resources, the objects on its neighbouring
+        cells, whose owner and type never change, and, for a producer, the
+        player's money), which decides the options of any of the player's units
+        of that type (the key holds the neighbours, so none is mistaken for a
+        later object). A ranged attacker's entries depend on every enemy, so it
+        is always read afresh.
         """
         flip = self._flipped(player)
         ids = self._pattern_ids
@@ -262,9 +268,10 @@ class GridnetRepresentation(BaseRepresentation):
             get = cache.get
         for u, key in zip(units, keys):
             if key is not None:
-                hit = get(u)
-                if hit is not None and hit[0] == key:
-                    add(hit[1])
+                key = (u.type.id, key)  # the player's units of one type, in one situation, have the same options
+                i = get(key)
+                if i is not None:
+                    add(i)
                     continue
             o = gs.unit_options(u)
             # equal options give equal entries: the options (produced types by id) name the pattern
@@ -285,7 +292,12 @@ class GridnetRepresentation(BaseRepresentation):
                     self._pattern_bytes.append(self._patterns[i].tobytes())
                 by_options[okey] = i
             if key is not None:
-                cache[u] = (key, i)
+                if len(cache) > _MAX_CACHED:  # (a long game: start afresh, keeping the generation's mark)
+                    mark = cache.get(None, _NO_MARK)
+                    cache.clear()
+                    if mark is not _NO_MARK:
+                        cache[None] = mark
+                cache[key] = i
             add(i)
         return got
 

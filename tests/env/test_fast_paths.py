@@ -164,6 +164,23 @@ def test_incremental_masks_stay_exact_when_the_pattern_table_restarts():
     assert rep._generation > generations + 10
 
 
+def test_incremental_masks_stay_exact_when_the_seat_caches_start_afresh(monkeypatch):
+    """A seat's cache of situations is emptied when it grows past its bound, the generation's mark kept."""
+    import beclone.env.gridnet as gridnet
+
+    monkeypatch.setattr(gridnet, "_MAX_CACHED", 4)
+    v = VecEnv(MAP8, num_envs=2, representation="gridnet", opponent=None, max_cycles=150)
+    rep = v.representation
+    rng = np.random.default_rng(4)
+    obs, masks = v.reset(seed=4)
+    for _ in range(150):
+        obs, masks, *_ = v.step(sample_masked(rng, masks, v.action_nvec))
+        for row in range(v.num_rows):
+            gs = v.game_states()[int(v.env_index[row])]
+            assert np.array_equal(masks[row], gridnet_mask_from_legal_actions(rep, gs, int(v.seats[row])))
+            assert len(v._seat_rows[row].cache) <= 4 + 2  # the bound, the mark and the entry that crossed it
+
+
 def sample_by_blocks(rng, masks, period):
     """The sampler's contract, written block by block: one draw of a block's width per sampled block."""
     rows, size = masks.shape
