@@ -282,7 +282,11 @@ class GameState:
 
     def reserved_money_by_player(self) -> list[int]:
         """:meth:`reserved_money` of every player, in player order (a fresh list)."""
-        return [sum(map(_cost_of, d.values())) if d else 0 for d in self._producing]
+        producing = self._producing
+        if len(producing) == 2:  # two players, written out (no comprehension to call)
+            a, b = producing
+            return [sum(map(_cost_of, a.values())) if a else 0, sum(map(_cost_of, b.values())) if b else 0]
+        return [sum(map(_cost_of, d.values())) if d else 0 for d in producing]
 
     def unit_counts(self) -> tuple[int, ...]:
         return tuple(self._counts)
