@@ -174,6 +174,7 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
     writes: dict[int, int] = {}  # cell of out -> its new content (a pattern id, or the planes' flat index)
     ones: list[int] = []
     diffs: dict[tuple[int, int], tuple] = {}  # the rows of one game share both tables
+    coded: dict[int, tuple] = {}  # id(arrived entries) -> (them, their (cell, owner, code but the owner's))
     left: Iterable = ()
     for rec, table in rows:
         row, seat = rec.row, rec.seat
@@ -201,6 +202,29 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
         if old is not None:
             for t in left:
                 writes[rb + (last - t[0] if last >= 0 else t[0])] = 0  # the empty cell: every code 0
+        if patterns is not None:
+            # the codes but the owner's, clipped once for the rows that share these entries (one game's seats)
+            pre = coded.get(id(arrived))
+            if pre is None or pre[0] is not arrived:
+                part = []
+                for cell, hp, res, owner, tid, act in arrived:
+                    hp = hp if 0 <= hp <= t0 else (0 if hp < 0 else t0)
+                    res = res if 0 <= res <= t1 else (0 if res < 0 else t1)
+                    ty = tid + 1 if 0 <= tid + 1 <= t3 else (0 if tid < -1 else t3)
+                    act = act if 0 <= act <= t4 else (0 if act < 0 else t4)
+                    part.append((cell, owner, hp * s0 + res * s1 + ty * s3 + act))
+                pre = coded[id(arrived)] = (arrived, part)
+            for cell, owner, k in pre[1]:
+                if owner < 0:
+                    own = 1 if seat == pile_seat else 0
+                elif ego:
+                    own = 1 if owner == seat else 2
+                else:
+                    own = owner + 1
+                if own > t2:
+                    own = t2
+                writes[rb + (last - cell if last >= 0 else cell)] = k + own * s2
+            continue
         for cell, hp, res, owner, tid, act in arrived:
             if owner < 0:
                 own = 1 if seat == pile_seat else 0
@@ -215,12 +239,9 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
             ty = tid + 1 if 0 <= tid + 1 <= t3 else (0 if tid < -1 else t3)
             act = act if 0 <= act <= t4 else (0 if act < 0 else t4)
             c = rb + (last - cell if last >= 0 else cell)
-            if patterns is not None:
-                writes[c] = hp * s0 + res * s1 + own * s2 + ty * s3 + act
-            else:
-                writes[c] = -1
-                b = c * n_planes
-                ones += (b + o0 + hp, b + o1 + res, b + o2 + own, b + o3 + ty, b + o4 + act)
+            writes[c] = -1
+            b = c * n_planes
+            ones += (b + o0 + hp, b + o1 + res, b + o2 + own, b + o3 + ty, b + o4 + act)
     if whole:
         out.reshape(n_total, per_row)[whole] = rep._template
     if writes:
