@@ -168,7 +168,7 @@ _TYPE_CODE = {None: 0, "Resource": 1, "Base": 2, "Barracks": 3, "Worker": 4, "Li
 
 
 #: recorded cycles kept before they are folded into the hash (bounds what a long game holds)
-_FOLD_EVERY = 1024
+_FOLD_EVERY = 64
 
 
 def _encode(time: int, seat: int, commands: list | tuple) -> bytes:

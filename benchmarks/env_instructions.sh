@@ -7,7 +7,8 @@
 # the count of one step, start-up cancelled. Needs valgrind.
 # Each tree is run once before it is counted (Python compiles its modules then, not in a counted run);
 # the counted runs fix PYTHONHASHSEED, and glibc is told not to copy or fill with `rep movsb`/`rep stosb`
-# (valgrind counts every byte of those as one instruction: one 14 kB copy counted more than two of 7 kB).
+# (valgrind counts every byte of those as one instruction: one 14 kB copy counted more than two of 7 kB)
+# and OpenBLAS to use one thread (its idle threads spin, and valgrind counts the spinning).
 set -euo pipefail
 rev=$1
 short=$2
@@ -25,7 +26,7 @@ git -C "$here" worktree add -q --detach "$base/tree" "$rev"
 echo "# $rev is $(git -C "$base/tree" rev-parse --short HEAD); this tree is $(git -C "$here" rev-parse --short HEAD)"
 tunables=glibc.cpu.x86_rep_movsb_threshold=10000000:glibc.cpu.x86_rep_stosb_threshold=10000000
 count() {  # tree config steps -> instructions
-    (cd "$1" && GLIBC_TUNABLES="$tunables" PYTHONHASHSEED=0 PYTHONPATH="$1" valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file=/dev/null \
+    (cd "$1" && GLIBC_TUNABLES="$tunables" OPENBLAS_NUM_THREADS=1 PYTHONHASHSEED=0 PYTHONPATH="$1" valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file=/dev/null \
         "$py" benchmarks/env.py --only "$2" --steps "$3" --repeat 1 "${@:4}" 2>&1 >/dev/null |
         sed -n 's/.*I *refs: *//p' | tr -d ',')
 }

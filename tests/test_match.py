@@ -269,6 +269,25 @@ def test_the_digest_names_the_game_not_the_seed():
     assert len(rnd) == 2
 
 
+def test_the_digest_does_not_depend_on_when_recorded_commands_are_hashed(monkeypatch):
+    """Commands are folded into the hash in bulk: folding after every record (one update each), every few
+    records or only when the digest is read hashes the same bytes; a digest read midway changes nothing."""
+    import beclone.match as match_module
+    from beclone.match import Match
+
+    def digests(every: int) -> tuple[str, str]:
+        monkeypatch.setattr(match_module, "_FOLD_EVERY", every)
+        m = Match(MAP8, (make_policy("Random"), make_policy("Random")), seed=5, max_cycles=400)
+        while m.gs.time < 120:
+            m.cycle_step()
+        midway = m.digest()
+        return midway, m.play().digest
+
+    eager, every_7, at_the_end = digests(1), digests(7), digests(10**9)
+    assert eager == every_7 == at_the_end
+    assert eager[0] != eager[1]
+
+
 def test_the_digest_does_not_depend_on_skipping_quiet_cycles(tmp_path):
     """Skipped cycles (nobody idle) add nothing, so a watched game (no skipping) has the same digest."""
     a = play_match(MAP8, make_policy("WorkerRush"), make_policy("WorkerDefense"), max_cycles=800)
