@@ -151,7 +151,7 @@ def _add_events(r: list[float], events: list, player: int, gs: GameState) -> Non
                     else:
                         ox, oy = u.x - DX[d], u.y - DY[d]
                     if piles is None:
-                        piles = [(p.x, p.y) for p in gs.units if p.type.is_resource]
+                        piles = [(p.x, p.y) for p in gs.units_of(-1) if p.type.is_resource]  # (neutral units)
                     before = _nearest_resource(piles, ox, oy)
                     after = _nearest_resource(piles, ox + DX[d], oy + DY[d])
                     if before < 0 or after >= before:
