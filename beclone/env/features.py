@@ -27,6 +27,8 @@ changed are written, each as one row of a table of every possible cell
 from __future__ import annotations
 
 from collections.abc import Iterable
+from itertools import compress
+from operator import ne
 
 import numpy as np
 
@@ -64,6 +66,16 @@ def table_and_idle(gs: GameState) -> tuple[list[tuple[int, int, int, int, int, i
         else:
             add((c, u.hp, u.resources, p, u.type.id, a.action.type))
     return table, idle
+
+
+def byte_view(arr: np.ndarray) -> memoryview | None:
+    """``arr``'s bytes as a writable ``memoryview`` (writing a slice of it costs less than writing a numpy row),
+    or None when ``arr`` is not one C-contiguous writable block. Made per use: nothing keeps ``arr`` exported."""
+    try:
+        mv = arr.data.cast("B")
+    except (TypeError, ValueError, AttributeError):
+        return None
+    return None if mv.readonly else mv
 
 
 def empty_template(n_cells: int, n_planes: int, zero_planes) -> np.ndarray:
@@ -153,13 +165,16 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
     per_row = rep._template.size
     hw = per_row // n_planes
     cells2d = out.reshape(n_total * hw, n_planes)
-    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns, pattern_rows = _cell_codes(rep)
+    (o0, o1, o2, o3, o4), (t0, t1, t2, t3, t4), (s0, s1, s2, s3), patterns, pattern_rows, pattern_bytes = _cell_codes(
+        rep
+    )
     ego = rep.egocentric
     pile_seat = rep.pile_self_seat
     whole: list[int] = []
     writes: dict[int, int] = {}  # cell of out -> its new content (a pattern id, or the planes' flat index)
     ones: list[int] = []
     diffs: dict[tuple[int, int], tuple] = {}  # the rows of one game share both tables
+    coded: dict[int, tuple] = {}  # id(arrived entries) -> (them, their (cell, owner, code but the owner's))
     left: Iterable = ()
     for rec, table in rows:
         row, seat = rec.row, rec.seat
@@ -173,8 +188,8 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
             got = diffs.get(key)
             if got is None or got[0] is not old or got[1] is not table:
                 if len(old) == len(table):
-                    changed = [i for i, (a, b) in enumerate(zip(old, table)) if a != b]
-                    got = (old, table, [table[i] for i in changed], [old[i] for i in changed])
+                    changed = list(map(ne, old, table))
+                    got = (old, table, list(compress(table, changed)), list(compress(old, changed)))
                 else:
                     a, b = set(old), set(table)
                     got = (old, table, b - a, a - b)
@@ -187,6 +202,29 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
         if old is not None:
             for t in left:
                 writes[rb + (last - t[0] if last >= 0 else t[0])] = 0  # the empty cell: every code 0
+        if patterns is not None:
+            # the codes but the owner's, clipped once for the rows that share these entries (one game's seats)
+            pre = coded.get(id(arrived))
+            if pre is None or pre[0] is not arrived:
+                part = []
+                for cell, hp, res, owner, tid, act in arrived:
+                    hp = hp if 0 <= hp <= t0 else (0 if hp < 0 else t0)
+                    res = res if 0 <= res <= t1 else (0 if res < 0 else t1)
+                    ty = tid + 1 if 0 <= tid + 1 <= t3 else (0 if tid < -1 else t3)
+                    act = act if 0 <= act <= t4 else (0 if act < 0 else t4)
+                    part.append((cell, owner, hp * s0 + res * s1 + ty * s3 + act))
+                pre = coded[id(arrived)] = (arrived, part)
+            for cell, owner, k in pre[1]:
+                if owner < 0:
+                    own = 1 if seat == pile_seat else 0
+                elif ego:
+                    own = 1 if owner == seat else 2
+                else:
+                    own = owner + 1
+                if own > t2:
+                    own = t2
+                writes[rb + (last - cell if last >= 0 else cell)] = k + own * s2
+            continue
         for cell, hp, res, owner, tid, act in arrived:
             if owner < 0:
                 own = 1 if seat == pile_seat else 0
@@ -201,17 +239,20 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
             ty = tid + 1 if 0 <= tid + 1 <= t3 else (0 if tid < -1 else t3)
             act = act if 0 <= act <= t4 else (0 if act < 0 else t4)
             c = rb + (last - cell if last >= 0 else cell)
-            if patterns is not None:
-                writes[c] = hp * s0 + res * s1 + own * s2 + ty * s3 + act
-            else:
-                writes[c] = -1
-                b = c * n_planes
-                ones += (b + o0 + hp, b + o1 + res, b + o2 + own, b + o3 + ty, b + o4 + act)
+            writes[c] = -1
+            b = c * n_planes
+            ones += (b + o0 + hp, b + o1 + res, b + o2 + own, b + o3 + ty, b + o4 + act)
     if whole:
         out.reshape(n_total, per_row)[whole] = rep._template
     if writes:
         if patterns is not None:
-            if len(writes) <= _FEW:  # one by one: cheaper than a fancy index for a few cells
+            mv = byte_view(out) if _VIEW_FROM <= len(writes) <= _FEW and out.dtype is _FLOAT32 else None
+            if mv is not None:  # one by one: cheaper than a fancy index for a few cells
+                size = n_planes * 4
+                for c, k in writes.items():
+                    b = c * size
+                    mv[b : b + size] = pattern_bytes[k]
+            elif len(writes) <= _FEW:
                 for c, k in writes.items():
                     cells2d[c] = pattern_rows[k]
             else:
@@ -226,15 +267,19 @@ def update_observations(rep, out: np.ndarray, rows: list[tuple]) -> None:
 _MAX_PATTERNS = 1 << 15
 #: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
 _FEW = 16
+#: from this many cells on, writing them through a byte view (:func:`byte_view`) beats numpy's row writes
+_VIEW_FROM = 3
+_FLOAT32 = np.dtype(np.float32)
 
 
 def _cell_codes(rep) -> tuple:
-    """``(offsets, tops, strides, patterns, rows)`` of a representation's five groups, built once per representation.
+    """``(offsets, tops, strides, patterns, rows, row_bytes)`` of a representation's five groups, built once per representation.
 
     ``patterns[k]`` is the planes of one cell whose codes ``(c0..c4)`` give
     ``k = c0*s0 + c1*s1 + c2*s2 + c3*s3 + c4`` (``strides = (s0, s1, s2, s3)``);
     ``None`` when there would be more than :data:`_MAX_PATTERNS` of them.
-    ``rows`` is ``list(patterns)``, its rows as views (cheaper to write from), or None.
+    ``rows`` is ``list(patterns)``, its rows as views (cheaper to write from), and ``row_bytes`` their bytes
+    (written into a :func:`byte_view`), or both None.
     """
     got = rep.__dict__.get("_cell_code_cache")
     if got is not None:
@@ -253,7 +298,8 @@ def _cell_codes(rep) -> tuple:
         codes = np.indices(sizes).reshape(5, -1).T
         patterns = np.zeros((n, n_planes), dtype=np.float32)
         patterns[np.arange(n)[:, None], codes + np.array(offsets)] = 1
-    got = (offsets, tops, (s0, s1, s2, s3), patterns, None if patterns is None else list(patterns))
+    rows = None if patterns is None else list(patterns)
+    got = (offsets, tops, (s0, s1, s2, s3), patterns, rows, None if rows is None else [r.tobytes() for r in rows])
     rep._cell_code_cache = got
     return got
 

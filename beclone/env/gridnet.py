@@ -73,6 +73,7 @@ import numpy as np
 from beclone.engine.actions import ATTACK, DX, DY, HARVEST, MOVE, NONE, PRODUCE, RETURN, UnitAction
 from beclone.engine.game import GameState
 from beclone.engine.units import TYPE_NAMES
+from beclone.env.features import _VIEW_FROM, byte_view
 from beclone.env.representations import BaseRepresentation
 
 CELL_NVEC = (6, 4, 4, 4, 4, 7, 49)
@@ -93,6 +94,11 @@ _PLANE_OFFSETS = np.array([0, 5, 10, 13, 21], dtype=np.int64)
 _PLANE_TOPS = np.array([4, 4, 2, 7, 5], dtype=np.int64)
 #: up to this many cells, writing them one by one beats one fancy index (numpy's fixed cost per call)
 _FEW = 16
+_NO_ENTRIES = bytes(CELL_MASK)  # a cell's mask without any entry set
+_BOOL = np.dtype(bool)
+#: situations a seat's mask cache remembers before it starts afresh
+_MAX_CACHED = 1 << 14
+_NO_MARK = object()
 
 
 def _entries_of(o, flip: bool) -> list[int]:
@@ -159,6 +165,7 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_of_options: dict[tuple, int] = {}  # (flip, the unit's options) -> its pattern
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
         self._pattern_rows: list[np.ndarray] = []  # row i of the table, as a view (writing a view is cheaper)
+        self._pattern_bytes: list[bytes] = []  # row i of the table, its bytes (written into a byte view)
         self._no_entries = np.zeros(CELL_MASK, dtype=bool)
         self._generation = 0  # bumped whenever the pattern table starts afresh (seat caches then empty)
 
@@ -239,11 +246,14 @@ class GridnetRepresentation(BaseRepresentation):
         """Per idle unit, the row of :attr:`mask_pattern_table` that is its cell's 78 mask entries.
 
         ``cache`` (one dict per game and player, emptied with the game and
-        whenever :meth:`forget_mask_patterns` forgets) remembers each unit's
-        pattern with what it was read from: the unit's cell and carried
-        resources, the objects on its neighbouring cells (a unit's owner and
-        type never change) and, for a producer, the player's money. A ranged
-        attacker's entries depend on every enemy, so it is always read afresh.
+        whenever :meth:`forget_mask_patterns` forgets) remembers the pattern
+        of every situation met: a unit type with the engine's options key (the
+        unit's cell and carried resources, the objects on its neighbouring
+        cells, whose owner and type never change, and, for a producer, the
+        player's money), which decides the options of any of the player's units
+        of that type (the key holds the neighbours, so none is mistaken for a
+        later object). A ranged attacker's entries depend on every enemy, so it
+        is always read afresh.
         """
         flip = self._flipped(player)
         ids = self._pattern_ids
@@ -258,9 +268,10 @@ class GridnetRepresentation(BaseRepresentation):
             get = cache.get
         for u, key in zip(units, keys):
             if key is not None:
-                hit = get(u)
-                if hit is not None and hit[0] == key:
-                    add(hit[1])
+                key = (u.type.id, key)  # the player's units of one type, in one situation, have the same options
+                i = get(key)
+                if i is not None:
+                    add(i)
                     continue
             o = gs.unit_options(u)
             # equal options give equal entries: the options (produced types by id) name the pattern
@@ -278,9 +289,15 @@ class GridnetRepresentation(BaseRepresentation):
                         self._pattern_rows = list(grown[:i])
                     self._patterns[i, list(entries)] = True
                     self._pattern_rows.append(self._patterns[i])
+                    self._pattern_bytes.append(self._patterns[i].tobytes())
                 by_options[okey] = i
             if key is not None:
-                cache[u] = (key, i)
+                if len(cache) > _MAX_CACHED:  # (a long game: start afresh, keeping the generation's mark)
+                    mark = cache.get(None, _NO_MARK)
+                    cache.clear()
+                    if mark is not _NO_MARK:
+                        cache[None] = mark
+                cache[key] = i
             add(i)
         return got
 
@@ -295,6 +312,7 @@ class GridnetRepresentation(BaseRepresentation):
         self._pattern_of_options = {}
         self._patterns = np.zeros((64, CELL_MASK), dtype=bool)
         self._pattern_rows = []
+        self._pattern_bytes = []
         return True
 
     @property
@@ -354,9 +372,13 @@ class GridnetRepresentation(BaseRepresentation):
                 if a[0] != NONE:
                     break
             else:  # waits only: no cell, no cost; each is dropped alone if some player's reserved money is short
-                money = gs.res
-                short = any(m > 0 and m > money[i] for i, m in enumerate(gs.reserved_money_by_player()))
-                return [], len(rows) if short else 0
+                used = gs.reserved_money_by_player()
+                if any(used):
+                    money = gs.res
+                    for i, m in enumerate(used):
+                        if m > 0 and m > money[i]:
+                            return [], len(rows)
+                return [], 0
         w = gs.width
         flip = self._flipped(player)
         utt = gs.utt
@@ -474,8 +496,22 @@ class GridnetRepresentation(BaseRepresentation):
         cells2d = masks.reshape(-1, CELL_MASK)
         if whole:
             masks[whole] = False
+        n_clear, n_sets = len(clear), len(sets)
+        mv = None
+        if _VIEW_FROM <= n_clear + n_sets and n_clear <= _FEW and n_sets <= _FEW and masks.dtype is _BOOL:
+            mv = byte_view(masks)
+        if mv is not None:  # cell by cell through the bytes: cheaper than numpy's row writes
+            nothing = _NO_ENTRIES
+            for c in clear:
+                b = c * CELL_MASK
+                mv[b : b + CELL_MASK] = nothing
+            pattern_bytes = self._pattern_bytes
+            for c, i in sets:
+                b = c * CELL_MASK
+                mv[b : b + CELL_MASK] = pattern_bytes[i]
+            return
         if clear:
-            if len(clear) <= _FEW:
+            if n_clear <= _FEW:
                 nothing = self._no_entries
                 for c in clear:
                     cells2d[c] = nothing
@@ -483,7 +519,7 @@ class GridnetRepresentation(BaseRepresentation):
                 cells2d[clear] = False
         if sets:
             table = self._patterns  # (read after mask_patterns, which may grow it)
-            if len(sets) <= _FEW:
+            if n_sets <= _FEW:
                 pattern_rows = self._pattern_rows
                 for c, i in sets:
                     cells2d[c] = pattern_rows[i]

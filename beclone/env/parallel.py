@@ -57,7 +57,7 @@ reshapes to gym-microrts's ``(h*w, 78)``), the layout of PettingZoo's classic
 envs and the one that batches at no cost (SuperSuit, ``np.stack``). With
 ``mask_layout="tuple"`` it is one int8 array per action component, the layout
 gymnasium's own ``MultiDiscrete.sample(mask=...)`` takes; the arrays are views
-of one buffer made for that observation. Either way, what an observation holds
+of one buffer made for that step. Either way, what an observation holds
 is never written again by a later step. The action space
 (:class:`beclone.env.sampling.MaskedMultiDiscrete`) samples from both layouts:
 ``env.action_space(agent).sample(mask=obs[agent]["action_mask"])``.
@@ -204,6 +204,8 @@ class MicroRTSParallelEnv(ParallelEnv):
         self._state_repr = GridnetRepresentation(self.map.width, self.map.height, egocentric=False)
         self.weights = R.weight_vector(opts["reward_weights"])
         self._zero_reward = float(np.zeros(R.N_COMPONENTS, dtype=np.float32) @ self.weights)
+        self._dots: dict[tuple, float] = {}  # component values -> reward, for these weights
+        self._dots_weights = b""
         self.opponent = None if opponent is None else as_policy(opponent)
         self.opponent_seat = opponent_seat if opponent is not None else -1
         self.possible_agents = [a for i, a in enumerate(AGENTS) if i != self.opponent_seat]
@@ -217,6 +219,7 @@ class MicroRTSParallelEnv(ParallelEnv):
             live.append(s)
         self._live = live
         self._agent_rows = [(a, self._seat[a], self._seat_rows[self._seat[a]]) for a in self.possible_agents]
+        self._where = {a: (seat, rec.row) for a, seat, rec in self._agent_rows}  # agent -> (seat, row)
         self._rows = Rows(rep, live)
         self.match: Match | None = None
         self._base_seed: int | None = None
@@ -281,8 +284,9 @@ class MicroRTSParallelEnv(ParallelEnv):
         infos = {a: {"reward_components": zeros.copy(), "invalid": 0, "cycle": 0} for a in self.agents}
         return {a: self._observe(a) for a in self.agents}, infos
 
-    def _mask_out(self, row: int) -> Any:
-        flat = self._rows.masks[row].view(np.int8).copy()
+    def _mask_out(self, row: int, masks: np.ndarray | None = None) -> Any:
+        """Row ``row``'s mask in the env's layout, from ``masks`` (int8 copies of every row) or copied now."""
+        flat = self._rows.masks[row].view(np.int8).copy() if masks is None else masks[row]
         if self.mask_layout == "flat":
             return flat
         block = self._tuple_block
@@ -301,6 +305,19 @@ class MicroRTSParallelEnv(ParallelEnv):
     def _observe(self, agent: str) -> dict:
         row = self._seat_rows[self._seat[agent]].row
         return {"observation": self._rows.obs[row].copy(), "action_mask": self._mask_out(row)}
+
+    def _reward(self, values: list[float]) -> float:
+        """``values @ weights`` as a float32 vector product, remembered per vector (few distinct ones occur)."""
+        wkey = self.weights.tobytes()
+        dots = self._dots
+        if len(dots) > 4096 or self._dots_weights != wkey:  # (weights changed in place)
+            dots.clear()
+            self._dots_weights = wkey
+        key = tuple(values)
+        r = dots.get(key)
+        if r is None:
+            r = dots[key] = float(np.array(values, dtype=np.float32) @ self.weights)
+        return r
 
     # ------------------------------------------------------------------ step
     def step(self, actions: dict):
@@ -345,14 +362,22 @@ class MicroRTSParallelEnv(ParallelEnv):
                 mine[ev[1]].append(ev)
         reports = m.reports
         cycle = gs.time
-        for agent in self.agents:
-            seat = self._seat[agent]
+        # every row copied at once; each agent gets views of these copies, which no later step writes
+        rows = self._rows
+        all_obs = rows.obs.copy()
+        all_masks = rows.masks.view(np.int8).copy()
+        agents = self.agents
+        comps = np.zeros((len(agents), R.N_COMPONENTS), dtype=np.float32)
+        where = self._where
+        flat = self.mask_layout == "flat"
+        for i, agent in enumerate(agents):
+            seat, row = where[agent]
             values = R.components(mine[seat], seat, gs) if mine[seat] or over else None
+            comp = comps[i]
             if values is not None and any(values):
-                comp = np.array(values, dtype=np.float32)
-                reward = float(comp @ self.weights)
+                comp[:] = values
+                reward = self._reward(values)
             else:  # nothing happened to this player: every component is 0
-                comp = np.zeros(R.N_COMPONENTS, dtype=np.float32)
                 reward = self._zero_reward
             report = reports[seat]
             rewards[agent] = reward
@@ -366,7 +391,10 @@ class MicroRTSParallelEnv(ParallelEnv):
             if fault_text is not None:
                 info["fault"] = fault_text
             infos[agent] = info
-            obs[agent] = self._observe(agent)
+            obs[agent] = {
+                "observation": all_obs[row],
+                "action_mask": all_masks[row] if flat else self._mask_out(row, all_masks),
+            }
         if ended:
             self.agents = []
         if self.render_mode == "human":
