@@ -21,6 +21,8 @@ entry point in ``pyproject.toml``):
  RandomBiased             ``agents.random_ai:RandomBiasedAI``         seeded, same rules
  Mayari                   ``agents.mayari:Mayari``                    exact (golden traces)
  WorkerSwarm              ``agents.swarm:WorkerSwarm``                ours (league expert)
+ CompetitionExpert        ``agents.competition_expert:                ours (expert of the
+                          CompetitionExpert``                         competition's small maps)
  NaiveMCTS                ``agents.search:NaiveMCTS``                 microRTS's defaults, seeded
  MonteCarlo               ``agents.search:MonteCarlo``                microRTS's defaults, seeded
  CeilingHarvester         ``agents.ceiling:CeilingHarvester``         ours (harvest benchmark)
@@ -51,6 +53,7 @@ BUILTIN: dict[str, str] = {
     "RandomBiasedAI": "agents.random_ai:RandomBiasedAI",
     "Mayari": "agents.mayari:Mayari",
     "WorkerSwarm": "agents.swarm:WorkerSwarm",
+    "CompetitionExpert": "agents.competition_expert:CompetitionExpert",
     "CeilingHarvester": "agents.ceiling:CeilingHarvester",
     "ExampleBot": "agents.example_bot:ExampleBot",
     "CoacAI": "agents.coac:CoacAI",

@@ -1,0 +1,462 @@
+"""CompetitionExpert: a scripted bot for the 2023 competition's small maps, on the abstraction layer.
+
+It reads the map once, at reset, and picks one of two plans:
+
+* **open** (an enemy unit can be reached from one of our bases over free
+  ground, resource piles counted as obstacles): a worker war. Bases train
+  workers whenever money allows; ``harvesters`` workers per base (the ones
+  closest to it) gather; every other worker is in the army.
+* **walled** (resource piles cut every path to the enemy): a barracks as soon
+  as it is affordable, ranged units from it; workers harvest (which also opens
+  the wall) and the ranged units shoot across.
+
+Fighting, for every idle unit that can attack (army workers, combat units,
+and harvesters an enemy walks up to):
+
+1. An enemy within reach is hit at once: an armed one before a building, the
+   one the blow kills before a sturdier one, never one our blows already under
+   way will kill.
+2. Otherwise an armed enemy within ``guard`` of one of our buildings is
+   attacked (the closest to the unit).
+3. Otherwise, once the army counts ``wave`` units (and until it falls below
+   ``regroup``), every army unit attacks: the closest armed enemy when one is
+   within ``chase``, else the closest enemy (busy harvesters and buildings
+   stand still and do not hit back).
+4. Otherwise it waits at the rally point, the free cell next to our base on
+   the side of the enemy.
+
+Idle units without an action wait one cycle (not ten), so a unit next to an
+arriving enemy strikes the cycle it arrives. The bot reads no clock and no
+randomness; it is asked every cycle.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+from agents.abstraction import AbstractionLayerAI, Attack, Build, Frame, Harvest, MoveTo
+from beclone.engine.actions import ATTACK, NONE, UnitAction
+from beclone.engine.state import Unit
+from beclone.engine.units import UnitType
+from beclone.engine.view import View
+from beclone.policy import PolicyError
+
+WAIT1 = UnitAction(NONE, 1)
+
+
+def _dist(a: Unit, b: Unit) -> int:
+    return abs(a.x - b.x) + abs(a.y - b.y)
+
+
+def _closest(u: Unit, candidates: list[Unit]) -> tuple[Unit | None, int]:
+    """The candidate at the smallest Manhattan distance (ties to the first) and that distance."""
+    best, best_d = None, 1 << 30
+    for o in candidates:
+        d = abs(o.x - u.x) + abs(o.y - u.y)
+        if d < best_d:
+            best, best_d = o, d
+    return best, best_d
+
+
+class CompetitionExpert(AbstractionLayerAI):
+    """A worker war on open small maps, ranged units across a wall of resources (see the module doc)."""
+
+    name = "CompetitionExpert"
+    acts_only_when_idle = False
+    idle_action = WAIT1
+
+    def __init__(
+        self,
+        seed: int | None = None,
+        pathfinding: str = "astar",
+        harvesters: int = 2,
+        wave: int = 3,
+        regroup: int = 1,
+        guard: int = 4,
+        chase: int = 3,
+        max_workers: int = 30,
+        barracks: int = 0,
+        troop: str = "Light",
+        workers_join: int = 0,
+        tech_at: int = 2,
+        spare: int = 2,
+        alarm: int = 1,
+    ):
+        super().__init__(seed, pathfinding)
+        for field, value in (
+            ("harvesters", harvesters),
+            ("wave", wave),
+            ("regroup", regroup),
+            ("guard", guard),
+            ("chase", chase),
+            ("max_workers", max_workers),
+            ("barracks", barracks),
+            ("workers_join", workers_join),
+            ("tech_at", tech_at),
+            ("spare", spare),
+            ("alarm", alarm),
+        ):
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise PolicyError(f"CompetitionExpert: argument {field} is {value!r}, expected an integer >= 0")
+        self.harvesters = harvesters
+        self.wave = wave
+        self.regroup = regroup
+        self.guard = guard
+        self.chase = chase
+        self.max_workers = max_workers
+        self.barracks = barracks
+        self.workers_join = workers_join
+        self.tech_at = tech_at
+        self.spare = spare
+        self.alarm = alarm
+        if troop not in ("Light", "Heavy", "Ranged"):
+            raise PolicyError(f"CompetitionExpert: argument troop is {troop!r}, expected Light, Heavy or Ranged")
+        self.troop = troop
+        self.attacking = False
+        self.walled = False
+        self.gatherers: set[int] = set()
+
+    # ------------------------------------------------------------ set-up
+    def reset(self, player: int, view: View) -> None:
+        super().reset(player, view)
+        utt = view.utt
+        self.worker_type: UnitType = utt["Worker"]
+        self.base_type: UnitType = utt["Base"]
+        self.barracks_type: UnitType = utt["Barracks"]
+        self.ranged_type: UnitType = utt["Ranged"]
+        self.troop_type: UnitType = utt[self.troop]
+        self.attacking = False
+        self.gatherers = set()
+        self.walled = not self._reachable(view)
+
+    def _reachable(self, view: View) -> bool:
+        """Whether a flood fill from our units over free ground (resources block) reaches an enemy unit."""
+        w, h = view.width, view.height
+        blocked = bytearray(w * h)
+        for y in range(h):
+            for x in range(w):
+                if view.is_wall(x, y):
+                    blocked[x + y * w] = 1
+        enemy_cells = set()
+        starts = []
+        for u in view.units:
+            if u.player < 0:
+                blocked[u.x + u.y * w] = 1
+            elif u.player == self.player:
+                starts.append(u.x + u.y * w)
+            else:
+                enemy_cells.add(u.x + u.y * w)
+        if not starts or not enemy_cells:
+            return True
+        seen = set(starts)
+        todo = deque(starts)
+        while todo:
+            c = todo.popleft()
+            x, y = c % w, c // w
+            for nx, ny in ((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y)):
+                if 0 <= nx < w and 0 <= ny < h:
+                    n = nx + ny * w
+                    if n in enemy_cells:
+                        return True
+                    if n not in seen and not blocked[n]:
+                        seen.add(n)
+                        todo.append(n)
+        return False
+
+    # ------------------------------------------------------------ the cycle
+    def decide(self, fr: Frame) -> None:
+        me = self.player
+        view = fr.view
+        own, enemies = fr.own, fr.enemies
+        self._enemies = enemies
+        self._armed = [e for e in enemies if e.type.can_attack]
+        self._resources = fr.resources
+        bases = [u for u in own if u.type is self.base_type]
+        self._stockpiles = [u for u in own if u.type.is_stockpile]
+        self._buildings = [u for u in own if not u.type.can_move]
+        barracks = [u for u in own if u.type is self.barracks_type]
+        workers = [u for u in own if u.type is self.worker_type]
+        fighters = [u for u in own if u.type.can_attack and not u.type.can_harvest]
+        money = fr.money[me]
+        idle = fr.idle
+
+        self._region = self._flood(fr) if self.walled else None
+        self._cut = self._region is not None and not any(self._touches(fr, e.x, e.y) for e in enemies)
+
+        # damage already on its way to each enemy (blows under way)
+        self._incoming: dict[int, int] = {}
+        for u in own:
+            pa = view.action_of(u)
+            if pa is not None and pa[0].type == ATTACK:
+                t = view.unit_at(pa[0].x, pa[0].y)
+                if t is not None and t.player >= 0 and t.player != me:
+                    self._incoming[t.id] = self._incoming.get(t.id, 0) + u.type.min_damage
+
+        # who gathers: per base the workers closest to it, kept between cycles while alive
+        per_base = self.harvesters + (1 if self.walled else 0)
+        alive = {u.id for u in workers}
+        self.gatherers &= alive
+        if not self._resources:
+            self.gatherers = set()
+        else:
+            for b in bases:
+                mine = [u for u in workers if u.id in self.gatherers and _closest(u, bases)[0] is b]
+                free = sorted((u for u in workers if u.id not in self.gatherers), key=lambda u: _dist(u, b))
+                while len(mine) < per_base and free:
+                    u = free.pop(0)
+                    self.gatherers.add(u.id)
+                    mine.append(u)
+        builders = [u for u in workers if u.id in self.gatherers]
+        defenders = [u for u in workers if u.id not in self.gatherers]
+
+        # build: a base if we have none, else barracks
+        danger = any(_dist(e, b) <= self.guard for e in self._armed for b in self._buildings)
+        reserve = 0
+        building = [u for u in workers if type(self.orders.get(u.id)) is Build]
+        if not bases and workers and money >= self.base_type.cost:
+            builder = workers[0]
+            self.build_if_not_already_building(fr, builder, self.base_type, [])
+            reserve = self.base_type.cost
+            building = [builder]
+        elif (
+            bases
+            and len(barracks) < (max(self.barracks, 1) if self.walled else self.barracks)
+            and workers
+            and len(workers) >= self.tech_at
+            and not danger
+        ):
+            if building:
+                reserve = self.barracks_type.cost
+            elif money >= self.barracks_type.cost + (0 if self.walled else self.spare):
+                b = bases[0]
+                builder = min(defenders or builders, key=lambda u: _dist(u, b))
+                self._build_barracks(fr, builder, b)
+                building = [builder]
+                reserve = self.barracks_type.cost
+        building_ids = {u.id for u in building}
+
+        # production
+        troop = self.ranged_type if self.walled else self.troop_type
+        for b in barracks:
+            if b.id in idle and money - reserve >= troop.cost:
+                self.train(b, troop)
+                money -= troop.cost
+        nworkers = len(workers)
+        cap = 4 if self.walled else self.max_workers
+        for b in bases:
+            if b.id in idle and money - reserve >= self.worker_type.cost and nworkers < cap:
+                self.train(b, self.worker_type)
+                money -= self.worker_type.cost
+                nworkers += 1
+
+        # gatherers
+        self._dug: set[int] = set()
+        self._keep_clear: set[tuple[int, int]] = set()
+        raiders = [e for e in self._armed if any(_dist(e, b) <= self.alarm for b in self._buildings)]
+        for u in builders:
+            if u.id in building_ids:
+                continue
+            threat = self._threat_next_to(u)
+            if threat is None and raiders:
+                near, d = _closest(u, raiders)
+                if d <= self.alarm + 1:
+                    threat = near
+            if threat is not None:
+                self.attack(u, threat)
+            elif not self._harvest_or_return(fr, u):
+                defenders.append(u)
+
+        # the army
+        army = [u for u in defenders if u.id not in building_ids] + fighters
+        if len(army) >= max(self.wave, 1):
+            self.attacking = True
+        elif len(army) < self.regroup:
+            self.attacking = False
+        spots = self._posts(fr, bases)
+        for u in army:
+            post = spots.pop(0) if spots and u.type.can_harvest else None
+            self._fight(fr, u, post, self.attacking)
+
+    # ------------------------------------------------------------ pieces
+    def _flood(self, fr: Frame) -> bytearray:
+        """Cells our units can walk to: free ground (mobile units do not block), from every own unit."""
+        w, h = fr.width, fr.height
+        view = fr.view
+        block = bytearray(w * h)
+        for y in range(h):
+            for x in range(w):
+                if view.is_wall(x, y):
+                    block[x + y * w] = 1
+        for u in fr.units:
+            if not u.type.can_move:
+                block[u.x + u.y * w] = 1
+        seen = bytearray(w * h)
+        todo = deque()
+        for u in fr.own:
+            for x, y in ((u.x, u.y), (u.x, u.y - 1), (u.x + 1, u.y), (u.x, u.y + 1), (u.x - 1, u.y)):
+                if 0 <= x < w and 0 <= y < h and not block[x + y * w] and not seen[x + y * w]:
+                    seen[x + y * w] = 1
+                    todo.append((x, y))
+        while todo:
+            x, y = todo.popleft()
+            for nx, ny in ((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y)):
+                if 0 <= nx < w and 0 <= ny < h:
+                    n = nx + ny * w
+                    if not block[n] and not seen[n]:
+                        seen[n] = 1
+                        todo.append((nx, ny))
+        return seen
+
+    def _touches(self, fr: Frame, x: int, y: int) -> bool:
+        """Whether the cell is in our region or next to it."""
+        w, reg = fr.width, self._region
+        for nx, ny in ((x, y), (x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y)):
+            if 0 <= nx < w and 0 <= ny < fr.height and reg[nx + ny * w]:
+                return True
+        return False
+
+    def _best_reach(self, fr: Frame, u: Unit) -> tuple[int, int] | None:
+        """The cell of our region from which the unit gets closest to an enemy (straight line), nearest first."""
+        w, reg = fr.width, self._region
+        best, best_s = None, None
+        for c in range(len(reg)):
+            if not reg[c]:
+                continue
+            x, y = c % w, c // w
+            if (x, y) in self._keep_clear:
+                continue
+            d2 = min((e.x - x) ** 2 + (e.y - y) ** 2 for e in self._enemies)
+            s = (d2, abs(x - u.x) + abs(y - u.y))
+            if best_s is None or s < best_s:
+                best, best_s = (x, y), s
+        return best
+
+    def _threat_next_to(self, u: Unit) -> Unit | None:
+        for e in self._armed:
+            dx, dy = e.x - u.x, e.y - u.y
+            r = u.type.attack_range
+            if dx * dx + dy * dy <= r * r and self._incoming.get(e.id, 0) < e.hp:
+                return e
+        return None
+
+    def _harvest_or_return(self, fr: Frame, u: Unit) -> bool:
+        base, _ = _closest(u, self._stockpiles)
+        if base is None:
+            return False
+        o = self.orders.get(u.id)
+        if u.resources > 0:
+            if not isinstance(o, Harvest) or o.base is not base:
+                self.harvest(u, None, base)
+            return True
+        if self._cut:
+            piles = [r for r in self._resources if self._touches(fr, r.x, r.y) and r.id not in self._dug]
+            if not piles:
+                piles = [r for r in self._resources if self._touches(fr, r.x, r.y)]
+            res = min(piles, key=lambda r: (_dist(r, u), min(_dist(r, e) for e in self._enemies)), default=None)
+            if res is not None:
+                self._dug.add(res.id)
+                for dx, dy in ((0, -1), (1, 0), (0, 1), (-1, 0)):
+                    self._keep_clear.add((res.x + dx, res.y + dy))
+        else:
+            res, _ = _closest(u, self._resources)
+        if res is None:
+            return False
+        if not isinstance(o, Harvest) or o.target is not res or o.base is not base:
+            self.harvest(u, res, base)
+        return True
+
+    def _build_barracks(self, fr: Frame, u: Unit, base: Unit) -> None:
+        o = self.orders.get(u.id)
+        if type(o) is Build:
+            return
+        # the free cell within 2 of the base farthest from every resource pile and enemy
+        best, best_s = None, None
+        for dy in range(-2, 3):
+            for dx in range(-2, 3):
+                x, y = base.x + dx, base.y + dy
+                if not (0 <= x < fr.width and 0 <= y < fr.height) or (dx == 0 and dy == 0):
+                    continue
+                if not fr.all_free(x, y):
+                    continue
+                near_res = min((abs(r.x - x) + abs(r.y - y) for r in self._resources), default=9)
+                near_enemy = min((abs(e.x - x) + abs(e.y - y) for e in self._enemies), default=99)
+                s = (min(near_res, 3), near_enemy, -abs(dx) - abs(dy))
+                if best_s is None or s > best_s:
+                    best, best_s = (x, y), s
+        if best is not None:
+            self.build(u, self.barracks_type, best[0], best[1])
+
+    def _posts(self, fr: Frame, bases: list[Unit]) -> list[tuple[int, int]]:
+        """Where defenders wait: cells within 2 of our first base, those nearest the enemy first."""
+        if not bases or not self._enemies:
+            return []
+        b = bases[0]
+        e, _ = _closest(b, self._enemies)
+        cells = []
+        for dy in range(-2, 3):
+            for dx in range(-2, 3):
+                x, y = b.x + dx, b.y + dy
+                if abs(dx) + abs(dy) > 2 or (dx == 0 and dy == 0):
+                    continue
+                if not (0 <= x < fr.width and 0 <= y < fr.height) or fr.view.is_wall(x, y):
+                    continue
+                occupant = fr.unit_at(x, y)
+                if occupant is not None and not occupant.type.can_move:
+                    continue
+                if any(abs(r.x - x) + abs(r.y - y) <= 1 for r in self._resources):
+                    continue
+                cells.append((abs(e.x - x) + abs(e.y - y), abs(dx) + abs(dy), y, x))
+        cells.sort()
+        return [(x, y) for _, _, y, x in cells]
+
+    def _pick_in_range(self, u: Unit) -> Unit | None:
+        r2 = u.type.attack_range * u.type.attack_range
+        best, best_s = None, None
+        for e in self._enemies:
+            dx, dy = e.x - u.x, e.y - u.y
+            if dx * dx + dy * dy > r2:
+                continue
+            left = e.hp - self._incoming.get(e.id, 0)
+            if left <= 0:
+                continue
+            s = (e.type.can_attack, left <= u.type.min_damage, -left)
+            if best_s is None or s > best_s:
+                best, best_s = e, s
+        return best
+
+    def _fight(self, fr: Frame, u: Unit, post: tuple[int, int] | None, attacking: bool) -> None:
+        if u.id not in fr.idle:
+            return
+        t = self._pick_in_range(u)
+        if t is not None:
+            self.orders[u.id] = Attack(u, t)
+            self._incoming[t.id] = self._incoming.get(t.id, 0) + u.type.min_damage
+            return
+        g = self.guard
+        near_home = [e for e in self._armed if any(_dist(e, b) <= g for b in self._buildings)]
+        if near_home:
+            target, _ = _closest(u, near_home)
+            self.attack(u, target)
+            return
+        if self._cut:
+            spot = self._best_reach(fr, u)
+            if spot is not None and (u.x, u.y) != spot:
+                o = self.orders.get(u.id)
+                if not (isinstance(o, MoveTo) and (o.x, o.y) == spot):
+                    self.move(u, spot[0], spot[1])
+                return
+            self.orders.pop(u.id, None)
+            return
+        if attacking:
+            target, d = _closest(u, self._armed)
+            if target is None or d > self.chase:
+                target, _ = _closest(u, self._enemies)
+            if target is not None:
+                self.attack(u, target)
+                return
+        if post is not None and (u.x, u.y) != post:
+            o = self.orders.get(u.id)
+            if not (isinstance(o, MoveTo) and (o.x, o.y) == post):
+                self.move(u, post[0], post[1])
+            return
+        self.orders.pop(u.id, None)
