@@ -35,7 +35,7 @@ from __future__ import annotations
 from collections import deque
 
 from agents.abstraction import AbstractionLayerAI, Attack, Build, Frame, Harvest, MoveTo
-from beclone.engine.actions import ATTACK, NONE, UnitAction
+from beclone.engine.actions import ATTACK, DX, DY, MOVE, NONE, UnitAction
 from beclone.engine.state import Unit
 from beclone.engine.units import UnitType
 from beclone.engine.view import View
@@ -69,32 +69,35 @@ class CompetitionExpert(AbstractionLayerAI):
         self,
         seed: int | None = None,
         pathfinding: str = "astar",
-        harvesters: int = 2,
+        harvesters: int | None = None,
         wave: int = 3,
         regroup: int = 1,
         guard: int = 4,
-        chase: int = 3,
+        chase: int = 6,
         max_workers: int = 30,
-        barracks: int = 0,
-        troop: str = "Light",
+        barracks: int | None = None,
+        troop: str = "Ranged",
         workers_join: int = 0,
         tech_at: int = 2,
         spare: int = 2,
         alarm: int = 1,
+        hold: bool = False,
+        rich: int = 12,
     ):
         super().__init__(seed, pathfinding)
         for field, value in (
-            ("harvesters", harvesters),
+            ("harvesters", 0 if harvesters is None else harvesters),
             ("wave", wave),
             ("regroup", regroup),
             ("guard", guard),
             ("chase", chase),
             ("max_workers", max_workers),
-            ("barracks", barracks),
+            ("barracks", 0 if barracks is None else barracks),
             ("workers_join", workers_join),
             ("tech_at", tech_at),
             ("spare", spare),
             ("alarm", alarm),
+            ("rich", rich),
         ):
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise PolicyError(f"CompetitionExpert: argument {field} is {value!r}, expected an integer >= 0")
@@ -109,6 +112,8 @@ class CompetitionExpert(AbstractionLayerAI):
         self.tech_at = tech_at
         self.spare = spare
         self.alarm = alarm
+        self.hold = bool(hold)
+        self.rich = rich
         if troop not in ("Light", "Heavy", "Ranged"):
             raise PolicyError(f"CompetitionExpert: argument troop is {troop!r}, expected Light, Heavy or Ranged")
         self.troop = troop
@@ -128,6 +133,11 @@ class CompetitionExpert(AbstractionLayerAI):
         self.attacking = False
         self.gatherers = set()
         self.walled = not self._reachable(view)
+        nbases = sum(1 for u in view.units if u.player == player and u.type is self.base_type)
+        self._nbarracks = self.barracks if self.barracks is not None else (0 if nbases >= 3 else 1)
+        if self.walled:
+            self._nbarracks = max(self._nbarracks, 1)
+        self._per_base = self.harvesters if self.harvesters is not None else (2 if nbases <= 1 else 1)
 
     def _reachable(self, view: View) -> bool:
         """Whether a flood fill from our units over free ground (resources block) reaches an enemy unit."""
@@ -183,6 +193,14 @@ class CompetitionExpert(AbstractionLayerAI):
         self._region = self._flood(fr) if self.walled else None
         self._cut = self._region is not None and not any(self._touches(fr, e.x, e.y) for e in enemies)
 
+        # cells melee enemies are stepping into (a unit next to one must not start a long action)
+        self._arriving: set[tuple[int, int]] = set()
+        for e in self._armed:
+            pa = view.action_of(e)
+            if pa is not None and pa[0].type == MOVE and e.type.attack_range <= 1:
+                d = pa[0].parameter
+                self._arriving.add((e.x + DX[d], e.y + DY[d]))
+
         # damage already on its way to each enemy (blows under way)
         self._incoming: dict[int, int] = {}
         for u in own:
@@ -193,7 +211,7 @@ class CompetitionExpert(AbstractionLayerAI):
                     self._incoming[t.id] = self._incoming.get(t.id, 0) + u.type.min_damage
 
         # who gathers: per base the workers closest to it, kept between cycles while alive
-        per_base = self.harvesters + (1 if self.walled else 0)
+        per_base = self._per_base + (1 if self.walled else 0)
         alive = {u.id for u in workers}
         self.gatherers &= alive
         if not self._resources:
@@ -210,7 +228,7 @@ class CompetitionExpert(AbstractionLayerAI):
         defenders = [u for u in workers if u.id not in self.gatherers]
 
         # build: a base if we have none, else barracks
-        danger = any(_dist(e, b) <= self.guard for e in self._armed for b in self._buildings)
+        danger = any(_dist(e, b) <= self.alarm + 1 for e in self._armed for b in self._buildings)
         reserve = 0
         building = [u for u in workers if type(self.orders.get(u.id)) is Build]
         if not bases and workers and money >= self.base_type.cost:
@@ -220,7 +238,7 @@ class CompetitionExpert(AbstractionLayerAI):
             building = [builder]
         elif (
             bases
-            and len(barracks) < (max(self.barracks, 1) if self.walled else self.barracks)
+            and (len(barracks) < self._nbarracks or (self.rich and money >= self.rich and len(barracks) < len(bases)))
             and workers
             and len(workers) >= self.tech_at
             and not danger
@@ -229,7 +247,7 @@ class CompetitionExpert(AbstractionLayerAI):
                 reserve = self.barracks_type.cost
             elif money >= self.barracks_type.cost + (0 if self.walled else self.spare):
                 b = bases[0]
-                builder = min(defenders or builders, key=lambda u: _dist(u, b))
+                builder = min(builders or defenders, key=lambda u: _dist(u, b))
                 self._build_barracks(fr, builder, b)
                 building = [builder]
                 reserve = self.barracks_type.cost
@@ -263,6 +281,8 @@ class CompetitionExpert(AbstractionLayerAI):
                     threat = near
             if threat is not None:
                 self.attack(u, threat)
+            elif u.id in idle and self._hold(u):
+                self.orders.pop(u.id, None)
             elif not self._harvest_or_return(fr, u):
                 defenders.append(u)
 
@@ -278,6 +298,16 @@ class CompetitionExpert(AbstractionLayerAI):
             self._fight(fr, u, post, self.attacking)
 
     # ------------------------------------------------------------ pieces
+    def _hold(self, u: Unit) -> bool:
+        """Whether a melee enemy is stepping next to the unit: it should stay ready to strike, not walk or dig."""
+        if not self.hold:
+            return False
+        arriving = self._arriving
+        if not arriving:
+            return False
+        x, y = u.x, u.y
+        return (x, y - 1) in arriving or (x + 1, y) in arriving or (x, y + 1) in arriving or (x - 1, y) in arriving
+
     def _flood(self, fr: Frame) -> bytearray:
         """Cells our units can walk to: free ground (mobile units do not block), from every own unit."""
         w, h = fr.width, fr.height
@@ -369,7 +399,8 @@ class CompetitionExpert(AbstractionLayerAI):
         o = self.orders.get(u.id)
         if type(o) is Build:
             return
-        # the free cell within 2 of the base farthest from every resource pile and enemy
+        # the free cell within 2 of the base, off the harvest paths, farthest from the enemy's buildings
+        foes = [e for e in self._enemies if not e.type.can_move] or self._enemies
         best, best_s = None, None
         for dy in range(-2, 3):
             for dx in range(-2, 3):
@@ -379,8 +410,8 @@ class CompetitionExpert(AbstractionLayerAI):
                 if not fr.all_free(x, y):
                     continue
                 near_res = min((abs(r.x - x) + abs(r.y - y) for r in self._resources), default=9)
-                near_enemy = min((abs(e.x - x) + abs(e.y - y) for e in self._enemies), default=99)
-                s = (min(near_res, 3), near_enemy, -abs(dx) - abs(dy))
+                near_enemy = min((abs(e.x - x) + abs(e.y - y) for e in foes), default=99)
+                s = (near_res >= 2, near_enemy, -abs(x - u.x) - abs(y - u.y))
                 if best_s is None or s > best_s:
                     best, best_s = (x, y), s
         if best is not None:
@@ -431,6 +462,9 @@ class CompetitionExpert(AbstractionLayerAI):
         if t is not None:
             self.orders[u.id] = Attack(u, t)
             self._incoming[t.id] = self._incoming.get(t.id, 0) + u.type.min_damage
+            return
+        if self._hold(u):
+            self.orders.pop(u.id, None)
             return
         g = self.guard
         near_home = [e for e in self._armed if any(_dist(e, b) <= g for b in self._buildings)]
