@@ -201,6 +201,21 @@ class CompetitionExpert(AbstractionLayerAI):
                 d = pa[0].parameter
                 self._arriving.add((e.x + DX[d], e.y + DY[d]))
 
+        # cells enemy ranged units reach
+        self._shot: set[tuple[int, int]] = set()
+        self._shot_soon: set[tuple[int, int]] = set()  # one step of the shooter later
+        for e in self._armed:
+            r = e.type.attack_range
+            if r > 1:
+                r1 = r + 1
+                for dy in range(-r1, r1 + 1):
+                    for dx in range(-r1, r1 + 1):
+                        d2 = dx * dx + dy * dy
+                        if d2 <= r * r:
+                            self._shot.add((e.x + dx, e.y + dy))
+                        if d2 <= r1 * r1:
+                            self._shot_soon.add((e.x + dx, e.y + dy))
+
         # damage already on its way to each enemy (blows under way)
         self._incoming: dict[int, int] = {}
         for u in own:
@@ -255,8 +270,9 @@ class CompetitionExpert(AbstractionLayerAI):
 
         # production
         troop = self.ranged_type if self.walled else self.troop_type
+        keep = 1 if len(workers) < 2 and self._resources else 0  # never spend the last worker's price
         for b in barracks:
-            if b.id in idle and money - reserve >= troop.cost:
+            if b.id in idle and money - reserve - keep >= troop.cost:
                 self.train(b, troop)
                 money -= troop.cost
         nworkers = len(workers)
@@ -295,7 +311,7 @@ class CompetitionExpert(AbstractionLayerAI):
         spots = self._posts(fr, bases)
         for u in army:
             post = spots.pop(0) if spots and u.type.can_harvest else None
-            self._fight(fr, u, post, self.attacking)
+            self._fight(fr, u, post, self.attacking or (self.walled and not u.type.can_harvest))
 
     # ------------------------------------------------------------ pieces
     def _hold(self, u: Unit) -> bool:
@@ -337,6 +353,26 @@ class CompetitionExpert(AbstractionLayerAI):
                         todo.append((nx, ny))
         return seen
 
+    def _cover(self, fr: Frame, u: Unit) -> tuple[int, int] | None:
+        """The nearest free cell out of reach of the enemy's ranged units, or None."""
+        best, best_d = None, None
+        for y in range(fr.height):
+            for x in range(fr.width):
+                if (x, y) in self._shot or not fr.free(x, y):
+                    continue
+                d = abs(x - u.x) + abs(y - u.y)
+                if best_d is None or d < best_d:
+                    best, best_d = (x, y), d
+        return best
+
+    def _exposed(self, fr: Frame, r: Unit) -> bool:
+        """Whether every cell of our region next to the pile is within reach of an enemy ranged unit."""
+        w, reg, shot = fr.width, self._region, self._shot_soon
+        for x, y in ((r.x, r.y - 1), (r.x + 1, r.y), (r.x, r.y + 1), (r.x - 1, r.y)):
+            if 0 <= x < w and 0 <= y < fr.height and reg[x + y * w] and (x, y) not in shot:
+                return False
+        return True
+
     def _touches(self, fr: Frame, x: int, y: int) -> bool:
         """Whether the cell is in our region or next to it."""
         w, reg = fr.width, self._region
@@ -348,6 +384,7 @@ class CompetitionExpert(AbstractionLayerAI):
     def _best_reach(self, fr: Frame, u: Unit) -> tuple[int, int] | None:
         """The cell of our region from which the unit gets closest to an enemy (straight line), nearest first."""
         w, reg = fr.width, self._region
+        r2 = u.type.attack_range * u.type.attack_range
         best, best_s = None, None
         for c in range(len(reg)):
             if not reg[c]:
@@ -356,7 +393,8 @@ class CompetitionExpert(AbstractionLayerAI):
             if (x, y) in self._keep_clear:
                 continue
             d2 = min((e.x - x) ** 2 + (e.y - y) ** 2 for e in self._enemies)
-            s = (d2, abs(x - u.x) + abs(y - u.y))
+            hits = d2 <= r2
+            s = ((x, y) in self._shot and not hits, (x, y) in self._shot, not hits, d2, abs(x - u.x) + abs(y - u.y))
             if best_s is None or s < best_s:
                 best, best_s = (x, y), s
         return best
@@ -382,6 +420,8 @@ class CompetitionExpert(AbstractionLayerAI):
             piles = [r for r in self._resources if self._touches(fr, r.x, r.y) and r.id not in self._dug]
             if not piles:
                 piles = [r for r in self._resources if self._touches(fr, r.x, r.y)]
+            if self._shot:
+                piles = [r for r in piles if not self._exposed(fr, r)]
             res = min(piles, key=lambda r: (_dist(r, u), min(_dist(r, e) for e in self._enemies)), default=None)
             if res is not None:
                 self._dug.add(res.id)
@@ -434,7 +474,7 @@ class CompetitionExpert(AbstractionLayerAI):
                 occupant = fr.unit_at(x, y)
                 if occupant is not None and not occupant.type.can_move:
                     continue
-                if any(abs(r.x - x) + abs(r.y - y) <= 1 for r in self._resources):
+                if any(abs(r.x - x) + abs(r.y - y) <= 1 for r in self._resources) or (x, y) in self._shot:
                     continue
                 cells.append((abs(e.x - x) + abs(e.y - y), abs(dx) + abs(dy), y, x))
         cells.sort()
@@ -450,7 +490,9 @@ class CompetitionExpert(AbstractionLayerAI):
             left = e.hp - self._incoming.get(e.id, 0)
             if left <= 0:
                 continue
-            s = (e.type.can_attack, left <= u.type.min_damage, -left)
+            er = e.type.attack_range
+            threat = e.type.can_attack and dx * dx + dy * dy <= er * er
+            s = (threat, e.type.can_attack, left <= u.type.min_damage, -left)
             if best_s is None or s > best_s:
                 best, best_s = e, s
         return best
@@ -466,6 +508,11 @@ class CompetitionExpert(AbstractionLayerAI):
         if self._hold(u):
             self.orders.pop(u.id, None)
             return
+        if self._shot and u.type.attack_range < 2 and (u.x, u.y) in self._shot and self._cut:
+            cover = self._cover(fr, u)
+            if cover is not None:
+                self.move(u, cover[0], cover[1])
+                return
         g = self.guard
         near_home = [e for e in self._armed if any(_dist(e, b) <= g for b in self._buildings)]
         if near_home:
