@@ -80,9 +80,11 @@ class CompetitionExpert(AbstractionLayerAI):
         workers_join: int = 0,
         tech_at: int = 2,
         spare: int = 2,
-        alarm: int = 1,
+        alarm: int = 2,
         hold: bool = False,
         rich: int = 12,
+        homebound: bool = False,
+        steady: bool = False,
     ):
         super().__init__(seed, pathfinding)
         for field, value in (
@@ -114,6 +116,8 @@ class CompetitionExpert(AbstractionLayerAI):
         self.alarm = alarm
         self.hold = bool(hold)
         self.rich = rich
+        self.homebound = bool(homebound)
+        self.steady = bool(steady)
         if troop not in ("Light", "Heavy", "Ranged"):
             raise PolicyError(f"CompetitionExpert: argument troop is {troop!r}, expected Light, Heavy or Ranged")
         self.troop = troop
@@ -513,11 +517,23 @@ class CompetitionExpert(AbstractionLayerAI):
             if cover is not None:
                 self.move(u, cover[0], cover[1])
                 return
+        if self.walled and self.steady and u.type.attack_range > 1 and (u.x, u.y) in self._shot_soon:
+            # a step would leave us open to a shot while walking: wait for the shooter to come into reach
+            self.orders.pop(u.id, None)
+            return
         g = self.guard
         near_home = [e for e in self._armed if any(_dist(e, b) <= g for b in self._buildings)]
         if near_home:
             target, _ = _closest(u, near_home)
             self.attack(u, target)
+            return
+        if self._cut and u.type.can_harvest and self.homebound:
+            if post is not None and (u.x, u.y) != post:
+                o = self.orders.get(u.id)
+                if not (isinstance(o, MoveTo) and (o.x, o.y) == post):
+                    self.move(u, post[0], post[1])
+                return
+            self.orders.pop(u.id, None)
             return
         if self._cut:
             spot = self._best_reach(fr, u)
