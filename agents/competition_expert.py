@@ -1,33 +1,43 @@
 """CompetitionExpert: a scripted bot for the 2023 competition's small maps, on the abstraction layer.
 
-It reads the map once, at reset, and picks one of two plans:
+At reset it reads the map and picks its plan from what it sees (never from the map's name):
 
-* **open** (an enemy unit can be reached from one of our bases over free
-  ground, resource piles counted as obstacles): a worker war. Bases train
-  workers whenever money allows; ``harvesters`` workers per base (the ones
-  closest to it) gather; every other worker is in the army.
-* **walled** (resource piles cut every path to the enemy): a barracks as soon
-  as it is affordable, ranged units from it; workers harvest (which also opens
-  the wall) and the ranged units shoot across.
+* **walled** when no enemy unit can be reached from our units over free ground, resource
+  piles counted as obstacles (``NoWhereToRun9x8``: a wall of piles between the bases);
+* **open** otherwise; with three bases or more it plays without a barracks and with one
+  harvester per base, with fewer bases with one barracks and two harvesters per base.
 
-Fighting, for every idle unit that can attack (army workers, combat units,
-and harvesters an enemy walks up to):
+**Economy.** Bases train workers whenever money allows (open: up to ``max_workers``; walled:
+``wall_workers_early`` before the barracks stands, ``wall_workers`` after). The harvesters
+(``harvesters`` per base, the workers closest to it, kept while alive) gather from the closest
+pile; behind a wall each takes its own pile next to our ground, skipping piles every access
+cell of which an enemy ranged unit reaches (or reaches after one step), so the digging opens
+the wall. A barracks is built (by a harvester, on a cell within 2 of the base that blocks no
+pile and is farthest from the enemy's buildings) once there are ``tech_at`` workers and
+``5 + spare`` money (walled: 5) and no armed enemy is within ``alarm + 1`` of one of our
+buildings; more, up to one per base, while money reaches ``rich``. Barracks train ``troop`` units (walled:
+ranged units), keeping the price of a worker while fewer than two are left.
 
-1. An enemy within reach is hit at once: an armed one before a building, the
-   one the blow kills before a sturdier one, never one our blows already under
-   way will kill.
-2. Otherwise an armed enemy within ``guard`` of one of our buildings is
-   attacked (the closest to the unit).
-3. Otherwise, once the army counts ``wave`` units (and until it falls below
-   ``regroup``), every army unit attacks: the closest armed enemy when one is
-   within ``chase``, else the closest enemy (busy harvesters and buildings
-   stand still and do not hit back).
-4. Otherwise it waits at the rally point, the free cell next to our base on
-   the side of the enemy.
+**Fighting**, every idle unit that can attack (army workers, combat units, and harvesters that
+an enemy walks up to or that find a raider within ``alarm`` of a building):
 
-Idle units without an action wait one cycle (not ten), so a unit next to an
-arriving enemy strikes the cycle it arrives. The bot reads no clock and no
-randomness; it is asked every cycle.
+1. An enemy within reach is hit at once: one that can hit back now first, then an armed one,
+   then the one the blow kills; never one that the blows already under way will kill.
+2. Otherwise an armed enemy within ``guard`` of one of our buildings is attacked.
+3. Behind a wall (no enemy reachable): workers step out of the enemy ranged units' reach;
+   ranged units take the cell of our ground from which they hit an enemy without being in
+   reach of an enemy ranged unit (else the nearest to the enemy out of reach).
+4. Otherwise, once the army counts ``wave`` units (and until it falls below ``regroup``;
+   behind a wall combat units never wait), every army unit attacks: the closest armed enemy
+   within ``chase``, else the closest enemy.
+5. Otherwise it waits at a post: a free cell within 2 of our base, nearest the enemy first,
+   none next to a pile nor in reach of an enemy ranged unit.
+
+Idle units without an action wait one cycle (not ten), so a unit next to an arriving enemy
+strikes the cycle it arrives. ``hold`` (keep a unit still when a melee enemy is stepping next
+to it), ``homebound`` (workers stay home behind a wall) and ``steady`` (ranged units stand
+still within one step of an enemy ranged unit's reach) are off by default. The bot makes no
+random choice and reads the clock nowhere; it is asked every cycle.
 """
 
 from __future__ import annotations
@@ -77,7 +87,6 @@ class CompetitionExpert(AbstractionLayerAI):
         max_workers: int = 30,
         barracks: int | None = None,
         troop: str = "Ranged",
-        workers_join: int = 0,
         tech_at: int = 2,
         spare: int = 2,
         alarm: int = 2,
@@ -85,6 +94,8 @@ class CompetitionExpert(AbstractionLayerAI):
         rich: int = 12,
         homebound: bool = False,
         steady: bool = False,
+        wall_workers: int = 3,
+        wall_workers_early: int = 2,
     ):
         super().__init__(seed, pathfinding)
         for field, value in (
@@ -95,7 +106,8 @@ class CompetitionExpert(AbstractionLayerAI):
             ("chase", chase),
             ("max_workers", max_workers),
             ("barracks", 0 if barracks is None else barracks),
-            ("workers_join", workers_join),
+            ("wall_workers", wall_workers),
+            ("wall_workers_early", wall_workers_early),
             ("tech_at", tech_at),
             ("spare", spare),
             ("alarm", alarm),
@@ -110,7 +122,6 @@ class CompetitionExpert(AbstractionLayerAI):
         self.chase = chase
         self.max_workers = max_workers
         self.barracks = barracks
-        self.workers_join = workers_join
         self.tech_at = tech_at
         self.spare = spare
         self.alarm = alarm
@@ -118,6 +129,8 @@ class CompetitionExpert(AbstractionLayerAI):
         self.rich = rich
         self.homebound = bool(homebound)
         self.steady = bool(steady)
+        self.wall_workers = wall_workers
+        self.wall_workers_early = wall_workers_early
         if troop not in ("Light", "Heavy", "Ranged"):
             raise PolicyError(f"CompetitionExpert: argument troop is {troop!r}, expected Light, Heavy or Ranged")
         self.troop = troop
@@ -280,7 +293,7 @@ class CompetitionExpert(AbstractionLayerAI):
                 self.train(b, troop)
                 money -= troop.cost
         nworkers = len(workers)
-        cap = 4 if self.walled else self.max_workers
+        cap = (self.wall_workers if barracks else self.wall_workers_early) if self.walled else self.max_workers
         for b in bases:
             if b.id in idle and money - reserve >= self.worker_type.cost and nworkers < cap:
                 self.train(b, self.worker_type)
