@@ -4,8 +4,9 @@ At reset it reads the map and picks its plan from what it sees (never from the m
 
 * **walled** when no enemy unit can be reached from our units over free ground, resource
   piles counted as obstacles (``NoWhereToRun9x8``: a wall of piles between the bases);
-* **open** otherwise; with three bases or more it plays without a barracks and with one
-  harvester per base, with fewer bases with one barracks and two harvesters per base.
+* **open** otherwise; with three bases or more it plays without a barracks, with one
+  harvester per base and a guard radius of 2, with fewer bases with one barracks, two
+  harvesters per base and a guard radius of 4.
 
 **Economy.** Bases train workers whenever money allows (open: up to ``max_workers``; walled:
 ``wall_workers_early`` before the barracks stands, ``wall_workers`` after). The harvesters
@@ -82,7 +83,7 @@ class CompetitionExpert(AbstractionLayerAI):
         harvesters: int | None = None,
         wave: int = 3,
         regroup: int = 1,
-        guard: int = 4,
+        guard: int | None = None,
         chase: int = 6,
         max_workers: int = 30,
         barracks: int | None = None,
@@ -102,7 +103,7 @@ class CompetitionExpert(AbstractionLayerAI):
             ("harvesters", 0 if harvesters is None else harvesters),
             ("wave", wave),
             ("regroup", regroup),
-            ("guard", guard),
+            ("guard", 0 if guard is None else guard),
             ("chase", chase),
             ("max_workers", max_workers),
             ("barracks", 0 if barracks is None else barracks),
@@ -154,6 +155,7 @@ class CompetitionExpert(AbstractionLayerAI):
         self._nbarracks = self.barracks if self.barracks is not None else (0 if nbases >= 3 else 1)
         if self.walled:
             self._nbarracks = max(self._nbarracks, 1)
+        self._guard = self.guard if self.guard is not None else (2 if nbases >= 3 else 4)
         self._per_base = self.harvesters if self.harvesters is not None else (2 if nbases <= 1 else 1)
 
     def _reachable(self, view: View) -> bool:
@@ -534,7 +536,7 @@ class CompetitionExpert(AbstractionLayerAI):
             # a step would leave us open to a shot while walking: wait for the shooter to come into reach
             self.orders.pop(u.id, None)
             return
-        g = self.guard
+        g = self._guard
         near_home = [e for e in self._armed if any(_dist(e, b) <= g for b in self._buildings)]
         if near_home:
             target, _ = _closest(u, near_home)
