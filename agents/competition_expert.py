@@ -4,9 +4,8 @@ At reset it reads the map and picks its plan from what it sees (never from the m
 
 * **walled** when no enemy unit can be reached from our units over free ground, resource
   piles counted as obstacles (``NoWhereToRun9x8``: a wall of piles between the bases);
-* **open** otherwise; with three bases or more it plays without a barracks, with one
-  harvester per base and a guard radius of 2, with fewer bases with one barracks, two
-  harvesters per base and a guard radius of 4.
+* **open** otherwise; with three bases or more it plays without a barracks and with one
+  harvester per base, with fewer bases with one barracks and two harvesters per base.
 
 **Economy.** Bases train workers whenever money allows (open: up to ``max_workers``; walled:
 ``wall_workers_early`` before the barracks stands, ``wall_workers`` after). The harvesters
@@ -83,7 +82,7 @@ class CompetitionExpert(AbstractionLayerAI):
         harvesters: int | None = None,
         wave: int = 3,
         regroup: int = 1,
-        guard: int | None = None,
+        guard: int = 4,
         chase: int = 6,
         max_workers: int = 30,
         barracks: int | None = None,
@@ -103,7 +102,7 @@ class CompetitionExpert(AbstractionLayerAI):
             ("harvesters", 0 if harvesters is None else harvesters),
             ("wave", wave),
             ("regroup", regroup),
-            ("guard", 0 if guard is None else guard),
+            ("guard", guard),
             ("chase", chase),
             ("max_workers", max_workers),
             ("barracks", 0 if barracks is None else barracks),
@@ -155,7 +154,6 @@ class CompetitionExpert(AbstractionLayerAI):
         self._nbarracks = self.barracks if self.barracks is not None else (0 if nbases >= 3 else 1)
         if self.walled:
             self._nbarracks = max(self._nbarracks, 1)
-        self._guard = self.guard if self.guard is not None else (2 if nbases >= 3 else 4)
         self._per_base = self.harvesters if self.harvesters is not None else (2 if nbases <= 1 else 1)
 
     def _reachable(self, view: View) -> bool:
@@ -536,7 +534,7 @@ class CompetitionExpert(AbstractionLayerAI):
             # a step would leave us open to a shot while walking: wait for the shooter to come into reach
             self.orders.pop(u.id, None)
             return
-        g = self._guard
+        g = self.guard
         near_home = [e for e in self._armed if any(_dist(e, b) <= g for b in self._buildings)]
         if near_home:
             target, _ = _closest(u, near_home)
