@@ -498,6 +498,22 @@ def test_the_shipped_competition_plan_passes_the_plan_check():
     assert [plan.eval_map_max_cycles(m) for m in plan.league.maps] == [3000, 3000, 4000]
 
 
+def test_the_competition_expert_plan_is_the_competition_plan_taught_by_competition_expert():
+    base = load_plan("tournaments/league-competition.toml")
+    plan = load_plan("tournaments/league-competition-expert.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert list(plan.demos.experts) == ["CompetitionExpert"]
+    assert plan.league.name == "competition-expert" and plan.demos.games == 2
+    assert plan.league.maps == base.league.maps and plan.maps_max_cycles() == base.maps_max_cycles()
+    assert (plan.bc, plan.a2c, plan.pool, plan.mix, plan.evaluation) == (
+        base.bc,
+        base.a2c,
+        base.pool,
+        base.mix,
+        base.evaluation,
+    )
+
+
 LIMITS = """
 [league]
 name = "limits"
