@@ -541,21 +541,10 @@ class CompetitionExpert(AbstractionLayerAI):
             self.attack(u, target)
             return
         if self._cut and u.type.can_harvest and self.homebound:
-            if post is not None and (u.x, u.y) != post:
-                o = self.orders.get(u.id)
-                if not (isinstance(o, MoveTo) and (o.x, o.y) == post):
-                    self.move(u, post[0], post[1])
-                return
-            self.orders.pop(u.id, None)
+            self._go(u, post)
             return
         if self._cut:
-            spot = self._best_reach(fr, u)
-            if spot is not None and (u.x, u.y) != spot:
-                o = self.orders.get(u.id)
-                if not (isinstance(o, MoveTo) and (o.x, o.y) == spot):
-                    self.move(u, spot[0], spot[1])
-                return
-            self.orders.pop(u.id, None)
+            self._go(u, self._best_reach(fr, u))
             return
         if attacking:
             target, d = _closest(u, self._armed)
@@ -564,9 +553,13 @@ class CompetitionExpert(AbstractionLayerAI):
             if target is not None:
                 self.attack(u, target)
                 return
-        if post is not None and (u.x, u.y) != post:
+        self._go(u, post)
+
+    def _go(self, u: Unit, cell: tuple[int, int] | None) -> None:
+        """Walk ``u`` to ``cell`` (keeping a walk already under way there), or stand still there or when None."""
+        if cell is not None and (u.x, u.y) != cell:
             o = self.orders.get(u.id)
-            if not (isinstance(o, MoveTo) and (o.x, o.y) == post):
-                self.move(u, post[0], post[1])
+            if not (isinstance(o, MoveTo) and (o.x, o.y) == cell):
+                self.move(u, cell[0], cell[1])
             return
         self.orders.pop(u.id, None)
