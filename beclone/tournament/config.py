@@ -232,7 +232,7 @@ def _maps(raw: Any, default_cycles: int, source: str, base: Path | None) -> tupl
             return _fail(source, f"maps{at}", "a map name or file path", got)
         if problem == "cycles":
             whole = isinstance(got, int) and not isinstance(got, bool)
-            return _fail(source, "max_cycles", "an integer >= 1" if whole else "an integer", got)
+            return _fail(source, f"maps{at}", "an integer >= 1" if whole else "an integer", got)
         return _fail(source, "maps", f"each map once; {got!r} repeats")
 
     return parse_map_list(raw, fail, default_cycles=default_cycles, base=base)
