@@ -38,7 +38,7 @@ every step); ``cpu`` divides the two ``rows/cpu-s``; ``strict`` divides our ``ro
 Usage::
 
     python3 benchmarks/env.py [--steps 2000] [--seed 0] [--only parallel-16 ...] [--repr gridnet global]
-                              [--repeat 1] [--profile] [--gym-microrts-python PATH] [--gm-env plain shared]
+                              [--repeat 1] [--profile] [--gym-microrts-python PATH] [--gm-env plain shared] [--gm-global]
                               [--mask-layout flat|tuple] [--vec-workers N [M ...]] [--ss-cpus N [M ...]]
 
 ``rows/cpu-s`` divides by the process's CPU time, the steadier figure on a
@@ -56,6 +56,12 @@ with distinct seeds), shows as ``/cN`` after the config name, prints each
 process's CPU milliseconds per step, and its ``rows/cpu-s`` divides by this
 process's CPU time plus the workers'. Every SuperSuit row prints what
 building and resetting its vector env cost.
+
+``--gm-global`` also puts the gym-microrts columns beside the ``global``
+rows. gym-microrts 0.6.0's vector envs have the GridNet layout only, so those
+rows compare our ``global`` layout (one unit's action per step, a smaller
+observation and mask) with its GridNet env: a looser comparison than the
+GridNet rows', and one that favours us.
 
 ``--vec-workers N [M ...]`` runs the ``VecEnv`` workloads (selfplay-4,
 selfplay-8, bots-8) through :func:`beclone.env.workers.make_vec_env` with
@@ -339,6 +345,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--gym-microrts-python", default="", help="a Python with gym-microrts 0.6.0, for its columns")
     ap.add_argument(
+        "--gm-global",
+        action="store_true",
+        help="also compare the global rows with gym-microrts's GridNet env (its only vector env layout)",
+    )
+    ap.add_argument(
         "--vec-workers", nargs="+", type=int, default=[1], metavar="N", help="worker processes for the VecEnv rows"
     )
     args = ap.parse_args(argv)
@@ -364,7 +375,7 @@ def main(argv: list[str] | None = None) -> int:
         refs: list[dict] = []
         # the two sides alternate, each run once per round, so both meet the same machine load
         for _ in range(max(1, args.repeat)):
-            if args.gym_microrts_python and "gridnet" in args.repr:
+            if args.gym_microrts_python and ("gridnet" in args.repr or args.gm_global):
                 ref = gym_microrts(args.gym_microrts_python, name, args.steps, args.seed, tuple(args.gm_env))
                 if ref is not None:
                     refs.append(ref)
@@ -385,7 +396,7 @@ def main(argv: list[str] | None = None) -> int:
         ref = max(refs, key=lambda x: x["rows/s"]) if refs else None
         for key in sorted(runs, key=lambda k: (args.repr.index(runs[k][0]["repr"]), k)):
             r = max(runs[key], key=lambda x: x["rows/s"])
-            gm = ref if r["repr"] == "gridnet" else None
+            gm = ref if r["repr"] == "gridnet" or args.gm_global else None
             cols = ""
             ratio = ""
             if gm is not None:

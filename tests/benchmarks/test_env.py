@@ -59,3 +59,18 @@ def test_ss_cpus_rows_side_by_side_and_a_bad_count_is_refused(capsys):
     else:
         raise AssertionError("--ss-cpus 9 for 8 games was accepted")
     assert "--ss-cpus: 9 for supersuit-8, expected 0 to its 8 games" in capsys.readouterr().err
+
+
+def test_gm_global_puts_the_reference_beside_the_global_rows_only_when_asked(capsys, monkeypatch):
+    ref = {"rows/s": 100.0, "rows/cpu-s": 50.0, "env rows/s": 200.0, "env": "MicroRTSGridModeSharedMemVecEnv"}
+    calls = []
+    monkeypatch.setattr(bench, "gym_microrts", lambda *a: calls.append(a[1]) or dict(ref))
+    args = ["--steps", "3", "--only", "bots-8", "--repr", "global", "--gym-microrts-python", "py"]
+    assert bench.main(args) == 0
+    row = [line.split() for line in capsys.readouterr().out.splitlines() if line.startswith("bots-8")][0]
+    assert calls == [] and "MicroRTSGridModeSharedMemVecEnv" not in row
+    assert bench.main([*args, "--gm-global"]) == 0
+    row = [line.split() for line in capsys.readouterr().out.splitlines() if line.startswith("bots-8")][0]
+    assert calls == ["bots-8"] and "MicroRTSGridModeSharedMemVecEnv" in row
+    at = row.index("MicroRTSGridModeSharedMemVecEnv")
+    assert abs(float(row[at + 1]) - float(row[3]) / 100.0) < 0.011  # ratio: our rows/s over its rows/s
