@@ -126,7 +126,12 @@ class MatchResult:
         return asdict(self)
 
 
-class _Fault(Exception):
+class Fault(Exception):
+    """A seat's fault: ``player`` (0 or 1), ``reason`` (``"crash"``, ``"timeout"`` or ``"invalid"``) and ``message``.
+
+    ``Match.decide`` raises it; a match that ends on it keeps it as ``Match.fault``.
+    """
+
     def __init__(self, player: int, reason: str, message: str):
         super().__init__(message)
         self.player = player
@@ -138,9 +143,7 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
     if raw is None:
         return []
     if not isinstance(raw, (list, tuple)):
-        raise _Fault(
-            player, "invalid", f"act() returned {type(raw).__name__}, expected a list of (unit_id, UnitAction)"
-        )
+        raise Fault(player, "invalid", f"act() returned {type(raw).__name__}, expected a list of (unit_id, UnitAction)")
     out = []
     unit = gs.unit
     for item in raw:
@@ -148,15 +151,15 @@ def _validate(raw: Any, player: int, gs: GameState, strict: bool) -> list[tuple[
             uid = item[0]  # the usual case, tested by exact types; anything else gets the full tests below
         else:
             if not (isinstance(item, (list, tuple)) and len(item) == 2):
-                raise _Fault(player, "invalid", f"act() returned {item!r}, expected (unit_id, UnitAction) pairs")
+                raise Fault(player, "invalid", f"act() returned {item!r}, expected (unit_id, UnitAction) pairs")
             uid, action = item
             if isinstance(uid, bool) or not isinstance(uid, int) or not isinstance(action, UnitAction):
-                raise _Fault(player, "invalid", f"act() returned {item!r}, expected (int unit_id, UnitAction)")
+                raise Fault(player, "invalid", f"act() returned {item!r}, expected (int unit_id, UnitAction)")
             item = (uid, action)
         if strict:
             u = unit(uid)
             if u is not None and u.player != player:
-                raise _Fault(player, "invalid", f"act() commands unit {uid}, which belongs to player {u.player}")
+                raise Fault(player, "invalid", f"act() commands unit {uid}, which belongs to player {u.player}")
         out.append(item)
     return out
 
@@ -252,7 +255,7 @@ class Match:
         self.quiet = False
         #: whether the last cycle ended the game by game over (``gs.gameover()`` after it)
         self.finished = False
-        self.fault: _Fault | None = None
+        self.fault: Fault | None = None
         self.over = False
         self._dec_n = [0, 0]
         self._dec_sum = [0.0, 0.0]
@@ -273,22 +276,22 @@ class Match:
                 try:
                     pol.reset(p, self.views[p])
                 except (Exception, SystemExit) as e:  # a policy's sys.exit() is its crash, not the caller's exit
-                    raise _Fault(p, "crash", f"reset() raised {type(e).__name__}: {e}") from e
+                    raise Fault(p, "crash", f"reset() raised {type(e).__name__}: {e}") from e
             if self._writer:
                 self._writer.init(gs)
-        except _Fault as f:
+        except Fault as f:
             self._end(f)
 
     # ------------------------------------------------------------------ loop
     def decide(self, seat: int) -> list[tuple[int, UnitAction]]:
-        """Ask seat ``seat``'s policy for its commands (timed, validated; a fault raises ``_Fault``)."""
+        """Ask seat ``seat``'s policy for its commands (timed, validated; a fault raises ``Fault``)."""
         gs = self.gs
         t0 = _time.perf_counter()
         try:
             raw = self.policies[seat].act(self.views[seat])
         except (Exception, SystemExit) as e:  # a policy's sys.exit() is its crash, not the caller's exit
             tb = traceback.format_exception_only(type(e), e)[-1].strip()
-            raise _Fault(seat, "crash", f"act() raised at t={gs.time}: {tb}") from e
+            raise Fault(seat, "crash", f"act() raised at t={gs.time}: {tb}") from e
         dt = _time.perf_counter() - t0
         self._dec_n[seat] += 1
         self._dec_sum[seat] += dt
@@ -296,7 +299,7 @@ class Match:
             self._dec_max[seat] = dt
         budget = self.time_budget
         if budget is not None and dt > budget + TIMEOUT_TOLERANCE_S:
-            raise _Fault(
+            raise Fault(
                 seat, "timeout", f"act() took {dt * 1000:.0f} ms at t={gs.time} (budget {budget * 1000:.0f} ms)"
             )
         return _validate(raw, seat, gs, self.strict)
@@ -351,7 +354,7 @@ class Match:
                 c0 = self.decide(0)
             if p1 is not None and not isinstance(c1, list):
                 c1 = self.decide(1)
-        except _Fault as f:
+        except Fault as f:
             self._end(f)
             return True
         events = self._events
@@ -393,7 +396,7 @@ class Match:
             pass
         return self.result()
 
-    def _end(self, fault: _Fault | None) -> None:
+    def _end(self, fault: Fault | None) -> None:
         self.over = True
         self.fault = fault
         if self._writer:

@@ -93,7 +93,7 @@ from beclone.learn.datasets import (  # noqa: F401
     representation_nvec,
     sha256,
 )
-from beclone.match import Match, _Fault
+from beclone.match import Fault, Match
 
 UNIT_FILTERS = ("all", "harvesters")
 
@@ -193,7 +193,7 @@ class _DemoGame:
             return self.expert.act(self.views[me]) or []
         try:
             return self.match.decide(me)
-        except _Fault as f:
+        except Fault as f:
             self.match.fault = f
             self._check()
             raise
