@@ -87,7 +87,7 @@ class CompetitionExpert(AbstractionLayerAI):
         max_workers: int = 30,
         barracks: int | None = None,
         troop: str = "Ranged",
-        tech_at: int = 2,
+        tech_at: int = 4,
         spare: int = 2,
         alarm: int = 2,
         hold: bool = False,
@@ -96,6 +96,10 @@ class CompetitionExpert(AbstractionLayerAI):
         steady: bool = False,
         wall_workers: int = 3,
         wall_workers_early: int = 2,
+        bold: int = 0,
+        save: int | None = 1,
+        counter: bool = False,
+        spare_war: int | None = 0,
     ):
         super().__init__(seed, pathfinding)
         for field, value in (
@@ -112,6 +116,9 @@ class CompetitionExpert(AbstractionLayerAI):
             ("spare", spare),
             ("alarm", alarm),
             ("rich", rich),
+            ("bold", bold),
+            ("save", 0 if save is None else save),
+            ("spare_war", 0 if spare_war is None else spare_war),
         ):
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise PolicyError(f"CompetitionExpert: argument {field} is {value!r}, expected an integer >= 0")
@@ -131,6 +138,10 @@ class CompetitionExpert(AbstractionLayerAI):
         self.steady = bool(steady)
         self.wall_workers = wall_workers
         self.wall_workers_early = wall_workers_early
+        self.bold = bold
+        self.save = save
+        self.counter = bool(counter)
+        self.spare_war = spare_war
         if troop not in ("Light", "Heavy", "Ranged"):
             raise PolicyError(f"CompetitionExpert: argument troop is {troop!r}, expected Light, Heavy or Ranged")
         self.troop = troop
@@ -146,6 +157,7 @@ class CompetitionExpert(AbstractionLayerAI):
         self.base_type: UnitType = utt["Base"]
         self.barracks_type: UnitType = utt["Barracks"]
         self.ranged_type: UnitType = utt["Ranged"]
+        self.heavy_type: UnitType = utt["Heavy"]
         self.troop_type: UnitType = utt[self.troop]
         self.attacking = False
         self.gatherers = set()
@@ -261,8 +273,19 @@ class CompetitionExpert(AbstractionLayerAI):
 
         # build: a base if we have none, else barracks
         danger = any(_dist(e, b) <= self.alarm + 1 for e in self._armed for b in self._buildings)
+        workers_only = all(e.type.can_harvest or e.type.is_stockpile for e in enemies)
+        spare = self.spare_war if self.spare_war is not None and workers_only else self.spare
+        if self.bold and money >= self.bold and not any(not e.type.can_harvest for e in self._armed):
+            danger = False  # a worker war: build anyway
         reserve = 0
-        building = [u for u in workers if type(self.orders.get(u.id)) is Build]
+        building = []
+        for u in workers:
+            o = self.orders.get(u.id)
+            if type(o) is Build:
+                if abs(u.x - o.x) + abs(u.y - o.y) > 1 and fr.step(u, o.x, o.y, 1) < 0:
+                    self.orders.pop(u.id)  # the site cannot be reached: choose again
+                else:
+                    building.append(u)
         if not bases and workers and money >= self.base_type.cost:
             builder = workers[0]
             self.build_if_not_already_building(fr, builder, self.base_type, [])
@@ -272,21 +295,26 @@ class CompetitionExpert(AbstractionLayerAI):
             bases
             and (len(barracks) < self._nbarracks or (self.rich and money >= self.rich and len(barracks) < len(bases)))
             and workers
-            and len(workers) >= self.tech_at
+            and len(workers) >= (min(self.tech_at, self.wall_workers_early) if self.walled else self.tech_at)
             and not danger
         ):
             if building:
                 reserve = self.barracks_type.cost
-            elif money >= self.barracks_type.cost + (0 if self.walled else self.spare):
-                b = bases[0]
-                builder = min(builders or defenders, key=lambda u: _dist(u, b))
-                self._build_barracks(fr, builder, b)
-                building = [builder]
-                reserve = self.barracks_type.cost
+            elif money >= self.barracks_type.cost + (0 if self.walled else spare):
+                if self.walled:
+                    builder = min(builders or defenders, key=lambda u: _dist(u, bases[0]))
+                    self._build_barracks_old(fr, builder, bases[0])
+                else:
+                    builder = self._build_barracks(fr, builders or defenders, bases)
+                if builder is not None:
+                    building = [builder]
+                    reserve = self.barracks_type.cost
         building_ids = {u.id for u in building}
 
         # production
         troop = self.ranged_type if self.walled else self.troop_type
+        if self.counter and not self.walled and any(e.type.name == "Light" for e in enemies):
+            troop = self.heavy_type  # ranged units die to one light's blow; a heavy kills it with one
         keep = 1 if len(workers) < 2 and self._resources else 0  # never spend the last worker's price
         for b in barracks:
             if b.id in idle and money - reserve - keep >= troop.cost:
@@ -294,8 +322,13 @@ class CompetitionExpert(AbstractionLayerAI):
                 money -= troop.cost
         nworkers = len(workers)
         cap = (self.wall_workers if barracks else self.wall_workers_early) if self.walled else self.max_workers
+        # once barracks stand, workers beyond the harvesters (and ``save`` more) wait for the troops' money
+        saving = 0
+        if self.save is not None and not self.walled and barracks:
+            if nworkers >= len(bases) * self._per_base + self.save:
+                saving = troop.cost * sum(1 for b in barracks if b.id in idle)
         for b in bases:
-            if b.id in idle and money - reserve >= self.worker_type.cost and nworkers < cap:
+            if b.id in idle and money - reserve - saving >= self.worker_type.cost and nworkers < cap:
                 self.train(b, self.worker_type)
                 money -= self.worker_type.cost
                 nworkers += 1
@@ -452,10 +485,51 @@ class CompetitionExpert(AbstractionLayerAI):
             self.harvest(u, res, base)
         return True
 
-    def _build_barracks(self, fr: Frame, u: Unit, base: Unit) -> None:
-        o = self.orders.get(u.id)
-        if type(o) is Build:
-            return
+    def _build_barracks(self, fr: Frame, workers: list[Unit], bases: list[Unit]) -> Unit | None:
+        """Send the best worker to build a barracks near a base; the builder, or None when no site can be reached.
+
+        Sites: free cells within 2 of a base with at least two free neighbours (room to train and
+        to walk round), off the harvest paths first, then farthest from the enemy's buildings; per
+        site the nearest worker that stands next to it or has a path to it.
+        """
+        foes = [e for e in self._enemies if not e.type.can_move] or self._enemies
+        w, h = fr.width, fr.height
+        sites = set()
+        for b in bases:
+            for dy in range(-2, 3):
+                for dx in range(-2, 3):
+                    x, y = b.x + dx, b.y + dy
+                    if 0 <= x < w and 0 <= y < h and abs(dx) + abs(dy) <= 2 and fr.all_free(x, y):
+                        sites.add((x, y))
+        best, best_s = None, None
+        for x, y in sorted(sites, key=lambda c: (c[1], c[0])):
+            room = 0
+            for nx, ny in ((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y)):
+                if 0 <= nx < w and 0 <= ny < h and not fr.view.is_wall(nx, ny):
+                    o = fr.unit_at(nx, ny)
+                    if o is None or o.type.can_move:
+                        room += 1
+            if room < 2:
+                continue
+            near_res = min((abs(r.x - x) + abs(r.y - y) for r in self._resources), default=9)
+            near_enemy = min((abs(e.x - x) + abs(e.y - y) for e in foes), default=99)
+            key = (near_res >= 2, near_enemy)
+            if best_s is not None and key < best_s[:2]:
+                continue
+            for u in sorted(workers, key=lambda u: abs(x - u.x) + abs(y - u.y)):
+                d = abs(x - u.x) + abs(y - u.y)
+                if best_s is not None and key + (-d,) <= best_s:
+                    break
+                if d <= 1 or fr.step(u, x, y, 1) >= 0:
+                    best, best_s = (u, x, y), key + (-d,)
+                    break
+        if best is None:
+            return None
+        u, x, y = best
+        self.build(u, self.barracks_type, x, y)
+        return u
+
+    def _build_barracks_old(self, fr: Frame, u: Unit, base: Unit) -> None:
         # the free cell within 2 of the base, off the harvest paths, farthest from the enemy's buildings
         foes = [e for e in self._enemies if not e.type.can_move] or self._enemies
         best, best_s = None, None
