@@ -93,13 +93,14 @@ class CompetitionExpert(AbstractionLayerAI):
         hold: bool = False,
         rich: int = 7,
         homebound: bool = False,
-        steady: bool = False,
+        steady: bool = True,
         wall_workers: int = 3,
         wall_workers_early: int = 2,
         bold: int = 9,
         save: int | None = 1,
         counter: bool = False,
         spare_war: int | None = 0,
+        wall_room: int = 4,
     ):
         super().__init__(seed, pathfinding)
         for field, value in (
@@ -142,6 +143,7 @@ class CompetitionExpert(AbstractionLayerAI):
         self.save = save
         self.counter = bool(counter)
         self.spare_war = spare_war
+        self.wall_room = wall_room
         if troop not in ("Light", "Heavy", "Ranged"):
             raise PolicyError(f"CompetitionExpert: argument troop is {troop!r}, expected Light, Heavy or Ranged")
         self.troop = troop
@@ -161,11 +163,13 @@ class CompetitionExpert(AbstractionLayerAI):
         self.troop_type: UnitType = utt[self.troop]
         self.attacking = False
         self.gatherers = set()
+        self._room = 2
         self.walled = not self._reachable(view)
         nbases = sum(1 for u in view.units if u.player == player and u.type is self.base_type)
         self._nbarracks = self.barracks if self.barracks is not None else (0 if nbases >= 3 else 1)
         if self.walled:
             self._nbarracks = max(self._nbarracks, 1)
+            self._room = self.wall_room
         self._per_base = self.harvesters if self.harvesters is not None else (2 if nbases <= 1 else 1)
 
     def _reachable(self, view: View) -> bool:
@@ -301,7 +305,7 @@ class CompetitionExpert(AbstractionLayerAI):
             if building:
                 reserve = self.barracks_type.cost
             elif money >= self.barracks_type.cost + (0 if self.walled else spare):
-                if self.walled:
+                if self.walled and self._room == 0:
                     builder = min(builders or defenders, key=lambda u: _dist(u, bases[0]))
                     self._build_barracks_old(fr, builder, bases[0])
                 else:
@@ -509,7 +513,7 @@ class CompetitionExpert(AbstractionLayerAI):
                     o = fr.unit_at(nx, ny)
                     if o is None or o.type.can_move:
                         room += 1
-            if room < 2:
+            if room < self._room:
                 continue
             near_res = min((abs(r.x - x) + abs(r.y - y) for r in self._resources), default=9)
             near_enemy = min((abs(e.x - x) + abs(e.y - y) for e in foes), default=99)
