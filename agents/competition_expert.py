@@ -4,19 +4,28 @@ At reset it reads the map and picks its plan from what it sees (never from the m
 
 * **walled** when no enemy unit can be reached from our units over free ground, resource
   piles counted as obstacles (``NoWhereToRun9x8``: a wall of piles between the bases);
-* **open** otherwise; with three bases or more it plays without a barracks and with one
-  harvester per base, with fewer bases with one barracks and two harvesters per base.
+* **open** otherwise; with three bases or more it plans no barracks (it builds them only once
+  money piles up, see ``rich`` and ``bold``) and one harvester per base, with fewer bases one
+  barracks and two harvesters per base.
 
 **Economy.** Bases train workers whenever money allows (open: up to ``max_workers``; walled:
 ``wall_workers_early`` before the barracks stands, ``wall_workers`` after). The harvesters
 (``harvesters`` per base, the workers closest to it, kept while alive) gather from the closest
 pile; behind a wall each takes its own pile next to our ground, skipping piles every access
 cell of which an enemy ranged unit reaches (or reaches after one step), so the digging opens
-the wall. A barracks is built (by a harvester, on a cell within 2 of the base that blocks no
-pile and is farthest from the enemy's buildings) once there are ``tech_at`` workers and
-``5 + spare`` money (walled: 5) and no armed enemy is within ``alarm + 1`` of one of our
-buildings; more, up to one per base, while money reaches ``rich``. Barracks train ``troop`` units (walled:
-ranged units), keeping the price of a worker while fewer than two are left.
+the wall. A barracks is built once there are ``tech_at`` workers (walled: 2) and ``5 + spare``
+money (``5 + spare_war`` while the enemy shows nothing but workers and bases; walled: 5) and no
+armed enemy is within ``alarm + 1`` of one of our buildings; in a worker war that last rule
+yields once money reaches ``bold``. More barracks, up to one per base, while money reaches
+``rich``. The site: a free cell within 2 (Manhattan) of a base with at least two open sides
+(walled: ``wall_room``, four, so that neither the base nor a corner can seal it), off the
+harvest paths first, then farthest from the enemy's buildings, built by the nearest worker
+that can walk next to it (a builder whose site can no longer be reached chooses again; walled
+with ``wall_room=0``: the gatherer nearest the base, in the 5x5 square round it). Barracks train
+``troop`` units (walled: ranged units; ``counter``: heavies while the enemy has light units),
+keeping the price of a worker while fewer than two are left; once a barracks stands and
+there are ``save`` workers more than harvesters (open maps), the bases leave the money of one
+troop per idle barracks untouched.
 
 **Fighting**, every idle unit that can attack (army workers, combat units, and harvesters that
 an enemy walks up to or that find a raider within ``alarm`` of a building):
@@ -34,10 +43,11 @@ an enemy walks up to or that find a raider within ``alarm`` of a building):
    none next to a pile nor in reach of an enemy ranged unit.
 
 Idle units without an action wait one cycle (not ten), so a unit next to an arriving enemy
-strikes the cycle it arrives. ``hold`` (keep a unit still when a melee enemy is stepping next
-to it), ``homebound`` (workers stay home behind a wall) and ``steady`` (ranged units stand
-still within one step of an enemy ranged unit's reach) are off by default. The bot makes no
-random choice and reads the clock nowhere; it is asked every cycle.
+strikes the cycle it arrives. ``steady`` (on by default): behind a wall a ranged unit one step
+from an enemy ranged unit's reach stands still, so the shooter has to walk into ours first.
+``hold`` (keep a unit still when a melee enemy is stepping next to it) and ``homebound``
+(workers stay home behind a wall) are off by default. The bot makes no random choice and reads
+the clock nowhere; it is asked every cycle.
 """
 
 from __future__ import annotations
@@ -120,6 +130,7 @@ class CompetitionExpert(AbstractionLayerAI):
             ("bold", bold),
             ("save", 0 if save is None else save),
             ("spare_war", 0 if spare_war is None else spare_war),
+            ("wall_room", wall_room),
         ):
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise PolicyError(f"CompetitionExpert: argument {field} is {value!r}, expected an integer >= 0")

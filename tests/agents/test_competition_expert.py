@@ -64,9 +64,63 @@ def test_walled_plan_trains_ranged_units_and_digs():
     assert sum(u.resources for u in view.units if u.type.is_resource) < wall0
 
 
+def _open_sides(view, x, y):
+    """Neighbours of (x, y) inside the map with no wall, building or resource pile on them."""
+    n = 0
+    for nx, ny in ((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y)):
+        if 0 <= nx < view.width and 0 <= ny < view.height and not view.is_wall(nx, ny):
+            o = view.unit_at(nx, ny)
+            n += o is None or o.type.can_move
+    return n
+
+
+def test_walled_barracks_stands_with_four_open_sides():
+    # behind the wall the barracks goes where nothing can seal it (not a corner, not against the base)
+    m = Match("NoWhereToRun9x8.xml", (make_policy("Idle"), make_policy("CompetitionExpert")), max_cycles=600)
+    while not m.over and not any(u.type.name == "Barracks" for u in View(m.gs, 1).my_units()):
+        m.cycle_step()
+    view = View(m.gs, 1)
+    (barracks,) = [u for u in view.my_units() if u.type.name == "Barracks"]
+    assert _open_sides(view, barracks.x, barracks.y) == 4
+
+
+def test_many_bases_build_a_reachable_barracks_in_a_worker_war():
+    # FourBasesWorkers8x8 is crowded: the enemy's workers stand within reach of our bases from the
+    # start, yet with money to spare a barracks is built (on a site a worker can walk to, with room)
+    m = Match("8x8/FourBasesWorkers8x8.xml", (make_policy("CompetitionExpert"), make_policy("Idle")), max_cycles=500)
+    while not m.over and m.gs.time < 400:
+        m.cycle_step()
+    view = View(m.gs, 0)
+    barracks = [u for u in view.my_units() if u.type.name == "Barracks"]
+    assert barracks and all(_open_sides(view, b.x, b.y) >= 1 for b in barracks)
+
+
+@pytest.mark.parametrize(
+    "path,opponent,seat",
+    [
+        ("8x8/basesWorkers8x8A.xml", "Mayari", 1),
+        ("8x8/basesWorkers8x8A.xml", "CoacAI", 1),
+        ("8x8/FourBasesWorkers8x8.xml", "CoacAI", 0),
+        ("NoWhereToRun9x8.xml", "Mayari", 1),
+    ],
+)
+def test_beats_the_competition_winners(path, opponent, seat):
+    # the seats these bots used to win from (one seed each; the tournament plays ten per seat);
+    # on basesWorkers8x8A from seat 1 the game against Mayari is won by saving the troops' money
+    players = [make_policy("CompetitionExpert"), make_policy(opponent)]
+    if seat:
+        players.reverse()
+    result = play_match(path, *players, max_cycles=3000, seed=0)
+    assert result.winner == seat and result.reason == "elimination", result
+
+
 def test_arguments_are_checked():
     with pytest.raises(PolicyError, match="argument wave"):
         CompetitionExpert(wave=-1)
+    with pytest.raises(PolicyError, match="argument save"):
+        CompetitionExpert(save=-2)
+    with pytest.raises(PolicyError, match="argument wall_room"):
+        CompetitionExpert(wall_room="4")
     with pytest.raises(PolicyError, match="argument troop"):
         CompetitionExpert(troop="Archer")
     assert make_policy("CompetitionExpert", harvesters=3).harvesters == 3
