@@ -23,7 +23,8 @@ harvest paths first, then farthest from the enemy's buildings, built by the near
 that can walk next to it (a builder whose site can no longer be reached chooses again; walled
 with ``wall_room=0``: the gatherer nearest the base, in the 5x5 square round it). Barracks train
 ``troop`` units (walled: ranged units; ``counter``: heavies while the enemy has light units),
-keeping the price of a worker while fewer than two are left; once a barracks stands and
+never while every free cell next to the barracks is a dead end (a unit trained there would be
+shut in), keeping the price of a worker while fewer than two are left; once a barracks stands and
 there are ``save`` workers more than harvesters (open maps), the bases leave the money of one
 troop per idle barracks untouched.
 
@@ -106,7 +107,7 @@ class CompetitionExpert(AbstractionLayerAI):
         steady: bool = True,
         wall_workers: int = 3,
         wall_workers_early: int = 2,
-        bold: int = 9,
+        bold: int = 11,
         save: int | None = 1,
         counter: bool = False,
         spare_war: int | None = 0,
@@ -332,7 +333,7 @@ class CompetitionExpert(AbstractionLayerAI):
             troop = self.heavy_type  # ranged units die to one light's blow; a heavy kills it with one
         keep = 1 if len(workers) < 2 and self._resources else 0  # never spend the last worker's price
         for b in barracks:
-            if b.id in idle and money - reserve - keep >= troop.cost:
+            if b.id in idle and money - reserve - keep >= troop.cost and self._exit(fr, b):
                 self.train(b, troop)
                 money -= troop.cost
         nworkers = len(workers)
@@ -543,6 +544,24 @@ class CompetitionExpert(AbstractionLayerAI):
         u, x, y = best
         self.build(u, self.barracks_type, x, y)
         return u
+
+    def _open(self, fr: Frame, x: int, y: int) -> bool:
+        """Whether a unit could ever stand on the cell: in the map, no wall, no building or pile on it."""
+        if not (0 <= x < fr.width and 0 <= y < fr.height) or fr.view.is_wall(x, y):
+            return False
+        o = fr.unit_at(x, y)
+        return o is None or o.type.can_move
+
+    def _exit(self, fr: Frame, b: Unit) -> bool:
+        """Whether the building has a free neighbour with another way out (a unit trained there is not shut in)."""
+        x, y = b.x, b.y
+        for nx, ny in ((x, y - 1), (x + 1, y), (x, y + 1), (x - 1, y)):
+            if not fr.free(nx, ny):
+                continue
+            for mx, my in ((nx, ny - 1), (nx + 1, ny), (nx, ny + 1), (nx - 1, ny)):
+                if (mx, my) != (x, y) and self._open(fr, mx, my):
+                    return True
+        return False
 
     def _build_barracks_old(self, fr: Frame, u: Unit, base: Unit) -> None:
         # the free cell within 2 of the base, off the harvest paths, farthest from the enemy's buildings

@@ -95,6 +95,31 @@ def test_many_bases_build_a_reachable_barracks_in_a_worker_war():
     assert barracks and all(_open_sides(view, b.x, b.y) >= 1 for b in barracks)
 
 
+def test_trains_nothing_into_a_dead_end():
+    # a barracks in the corner next to a pile: its one free neighbour leads nowhere once a unit stands there
+    from beclone.engine.game import GameState
+    from beclone.engine.state import Unit
+    from beclone.engine.units import unit_type_table
+
+    utt = unit_type_table(2)
+    units = [
+        Unit(1, utt["Barracks"], 0, 0, 0, 4, 0),
+        Unit(2, utt["Resource"], -1, 2, 0, 1, 10),
+        Unit(3, utt["Resource"], -1, 1, 1, 1, 10),
+        Unit(4, utt["Base"], 0, 0, 2, 10, 0),
+        Unit(5, utt["Worker"], 0, 0, 3, 1, 0),
+        Unit(6, utt["Base"], 1, 7, 7, 10, 0),
+    ]
+    gs = GameState(8, 8, bytes(64), [20, 0], units, utt)
+    bot = CompetitionExpert()
+    bot.reset(0, View(gs, 0))
+    trained = [a for _, a in bot.act(View(gs, 0)) if a.unit_type == "Ranged"]
+    assert trained == []  # (1, 0) is free, but its only other neighbours are a pile and a wall
+    gs2 = GameState(8, 8, bytes(64), [20, 0], [u for u in units if u.id != 2], utt)
+    bot.reset(0, View(gs2, 0))
+    assert [a for _, a in bot.act(View(gs2, 0)) if a.unit_type == "Ranged"]
+
+
 @pytest.mark.parametrize(
     "path,opponent,seat",
     [
