@@ -24,7 +24,10 @@ file, the field and what was expected.
                            and the learners start from the best one), ``dagger_games`` (2 per
                            expert, opponent, seat and map), ``dagger_greedy_games`` (0: of those,
                            how many the network plays with its likeliest actions, as greedy
-                           evaluation does; it samples in the rest)
+                           evaluation does; it samples in the rest), ``dagger_max_cycles`` (0 =
+                           none: a cap on the length of every DAgger game, below its map's
+                           limit), ``dagger_epochs`` (0 = ``options.epochs``: the epochs of
+                           each round's retraining from the driver's weights)
  ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
                            ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
                            ``seat_swap`` (true: half the envs put the learner in seat 1;
@@ -123,6 +126,8 @@ class BCSettings:
     dagger_rounds: int = 0
     dagger_games: int = 2
     dagger_greedy_games: int = 0
+    dagger_max_cycles: int = 0
+    dagger_epochs: int = 0
 
 
 @dataclass(frozen=True)
@@ -214,6 +219,9 @@ class Plan:
         d = self.to_dict()
         for key in ("generations", "time_limit_s", "total_steps"):
             d["league"].pop(key)
+        for key in ("dagger_max_cycles", "dagger_epochs"):
+            if not d["bc"][key]:
+                d["bc"].pop(key)  # at their default: the identity of plans written before these keys
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     @property
@@ -232,6 +240,11 @@ class Plan:
     def maps_max_cycles(self) -> tuple[int, ...]:
         """The cycle limit of each league map, in the order of ``league.maps``."""
         return tuple(self.map_max_cycles(m) for m in self.league.maps)
+
+    def dagger_maps_max_cycles(self) -> tuple[int, ...]:
+        """The cycle limit of each league map's DAgger games: its own limit, capped by ``bc.dagger_max_cycles``."""
+        cap = self.bc.dagger_max_cycles
+        return tuple(min(c, cap) if cap else c for c in self.maps_max_cycles())
 
     def eval_map_max_cycles(self, map: str) -> int:
         """The cycle limit of an evaluation game on ``map`` (a league or an unseen map).
@@ -378,6 +391,9 @@ def _check(plan: Plan) -> None:
             f"{s}: bc.dagger_greedy_games must be between 0 and bc.dagger_games ({plan.bc.dagger_games}), "
             f"got {plan.bc.dagger_greedy_games}"
         )
+    for key in ("dagger_max_cycles", "dagger_epochs"):
+        if getattr(plan.bc, key) < 0:
+            raise PlanError(f"{s}: bc.{key} must be 0 (none) or positive, got {getattr(plan.bc, key)}")
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
     a = plan.a2c

@@ -345,9 +345,10 @@ class LocalBackend:
         """DAgger round ``round``: the ``driver`` network plays, the experts label; returns the new checkpoint.
 
         Records ``bc.dagger_games`` games per expert, opponent, seat and map in which
-        ``driver`` plays the expert's seat (``<out>-dagger-<round>/demos``), then trains
-        on the demonstrations and the data of rounds 1 to ``round`` together, starting
-        from the driver's weights (``<out>-dagger-<round>/bc``). A finished step (its
+        ``driver`` plays the expert's seat (``<out>-dagger-<round>/demos``; each game to
+        :meth:`Plan.dagger_maps_max_cycles`), then trains on the demonstrations and the
+        data of rounds 1 to ``round`` together, starting from the driver's weights, for
+        ``bc.dagger_epochs`` epochs where set (``<out>-dagger-<round>/bc``). A finished step (its
         ``manifest.json`` or ``summary.json`` written) is not redone when a killed
         league resumes.
         """
@@ -369,12 +370,16 @@ class LocalBackend:
                 driver_greedy_games=plan.bc.dagger_greedy_games,
                 seed=plan.league.seed + 1_000_003 * round,
             )
+            if plan.bc.dagger_max_cycles:
+                cfg = dataclasses.replace(cfg, map_cycles=plan.dagger_maps_max_cycles())
             record(cfg, progress=self.verbose)
         cfg = dataclasses.replace(
             bc_config(plan, dataset, data.parent / "bc"),
             extra_data=tuple(str(d) for d in rounds),
             init=str(driver),
         )
+        if plan.bc.dagger_epochs:
+            cfg = dataclasses.replace(cfg, epochs=plan.bc.dagger_epochs)
         return _bc_once(cfg)
 
     # ---------------------------------------------------------------- A2C

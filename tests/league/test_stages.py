@@ -654,3 +654,34 @@ def test_a_changed_map_limit_is_another_plan_and_another_dataset(tmp_path):
     )
     assert load_plan(plain).identity() not in (a.identity(), b.identity())
     assert not LocalBackend().dataset_matches(load_plan(plain), folder / "demos")
+
+
+def test_dagger_games_have_a_cap_and_rounds_their_own_epochs(tmp_path):
+    from beclone.learn.datasets import load_dataset
+
+    plan_file = tmp_path / "capped.toml"
+    plan_file.write_text(
+        LIMITS.replace("dagger_games = 1", "dagger_games = 1\ndagger_max_cycles = 60\ndagger_epochs = 2")
+    )
+    plan = load_plan(plan_file)
+    assert plan.maps_max_cycles() == (40, 90) and plan.dagger_maps_max_cycles() == (40, 60)
+    folder = tmp_path / "L"
+    run(LeagueConfig(plan=str(plan_file), dir=str(folder), verbose=False))
+    assert load_state(folder).stage == "done"
+    # the demonstrations play to the maps' limits, DAgger's games to the cap below them
+    assert json.loads((folder / "demos" / "manifest.json").read_text())["map_cycles"] == [40, 90]
+    dagger = folder / "bc-dagger-1" / "demos"
+    assert json.loads((dagger / "manifest.json").read_text())["map_cycles"] == [40, 60]
+    data = load_dataset(dagger)
+    times = {g: int(data.time[data.game == g].max()) for g in (0, 1)}
+    assert times[0] < 40 < times[1] < 60
+
+    # BC trains options.epochs (1), the DAgger round dagger_epochs (2)
+    def epochs(d):
+        rows = (folder / d / "metrics.csv").read_text().splitlines()[1:]
+        return [r.split(",")[1] for r in rows if r.startswith("bc,")]
+
+    assert epochs("bc") == ["1"] and epochs("bc-dagger-1/bc") == ["1", "2"]
+    # the gauntlets still play to the maps' own limits
+    recs = [json.loads(x) for x in (folder / "games" / "bc-d1" / "results.jsonl").read_text().splitlines()]
+    assert {r["max_cycles"] for r in recs} == {40, 90}
