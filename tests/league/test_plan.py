@@ -69,6 +69,12 @@ def test_round_trip_through_dict(tmp_path):
             ("[pool]", "[bc]\ndagger_games = 2\ndagger_greedy_games = 3\n[pool]"),
             "bc.dagger_greedy_games must be between 0",
         ),
+        (
+            ("[pool]", "[bc]\ndagger_max_cycles = -5\n[pool]"),
+            "bc.dagger_max_cycles must be 0 (none) or positive, got -5",
+        ),
+        (("[pool]", "[bc]\ndagger_epochs = -1\n[pool]"), "bc.dagger_epochs must be 0 (none) or positive, got -1"),
+        (("[pool]", "[bc]\ndagger_epochs = 1.5\n[pool]"), "bc.dagger_epochs: expected an integer"),
         (("[pool]", "[evaluation]\ngreedy = 1\n[pool]"), "evaluation.greedy: expected"),
         (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
         (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),
@@ -153,6 +159,25 @@ def test_a_plan_without_own_limits_keeps_its_identity(tmp_path):
         )
     )
     assert len({plain.identity(), own.identity(), other.identity()}) == 3
+
+
+def test_dagger_games_may_be_capped_below_each_maps_limit(tmp_path):
+    two = MINIMAL.replace(MAPS_LINE, TWO_MAPS)
+    plain = load_plan(write(tmp_path, two))
+    assert plain.dagger_maps_max_cycles() == plain.maps_max_cycles() == (2000, 4000)
+    assert (plain.bc.dagger_max_cycles, plain.bc.dagger_epochs) == (0, 0)
+    capped = load_plan(write(tmp_path, two + "[bc]\ndagger_max_cycles = 3000\ndagger_epochs = 2\n"))
+    assert capped.dagger_maps_max_cycles() == (2000, 3000)  # a cap, never a longer game
+    assert capped.maps_max_cycles() == (2000, 4000)  # demonstrations and the rest keep the maps' limits
+    assert capped.bc.dagger_epochs == 2
+    # the keys at their defaults leave the identity of plans written before them; set, they change it
+    defaults = load_plan(write(tmp_path, two + "[bc]\ndagger_max_cycles = 0\ndagger_epochs = 0\n"))
+    assert defaults.identity() == plain.identity()
+    assert "dagger_max_cycles" in plain.to_dict()["bc"]
+    cap_only = load_plan(write(tmp_path, two + "[bc]\ndagger_max_cycles = 3000\n"))
+    assert len({plain.identity(), cap_only.identity(), capped.identity()}) == 3
+    again = parse_plan(capped.to_dict(), "stored")
+    assert again == dataclasses.replace(capped, source="stored")
 
 
 @pytest.mark.parametrize(

@@ -1,5 +1,6 @@
 """The real backend end to end: demos, BC, A2C chunks, gauntlets and ratings, with tiny budgets."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -512,6 +513,27 @@ def test_the_competition_expert_plan_is_the_competition_plan_taught_by_competiti
         base.mix,
         base.evaluation,
     )
+
+
+def test_the_competition_dagger_plan_is_the_expert_plan_with_dagger_rounds():
+    base = load_plan("tournaments/league-competition-expert.toml")
+    plan = load_plan("tournaments/league-competition-dagger.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert plan.league.name == "competition-dagger" and plan.league.time_limit_s <= 7200
+    assert dataclasses.replace(plan.league, name=base.league.name, time_limit_s=base.league.time_limit_s) == base.league
+    assert (plan.demos, plan.a2c, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
+        base.demos,
+        base.a2c,
+        base.pool,
+        base.mix,
+        base.snapshots,
+        base.evaluation,
+        base.exploiter,
+    )
+    assert plan.bc.options == base.bc.options and base.bc.dagger_rounds == 0
+    assert plan.bc.dagger_rounds >= 1 and 0 < plan.bc.dagger_greedy_games < plan.bc.dagger_games
+    # DAgger's games are capped below NoWhereToRun9x8's 4000 cycles; greedy ones need the gauntlets' opening
+    assert plan.dagger_maps_max_cycles() == (1500, 1500, 1500) and plan.evaluation.opening > 0
 
 
 LIMITS = """
