@@ -352,9 +352,15 @@ class LocalBackend:
         ``manifest.json`` or ``summary.json`` written) is not redone when a killed
         league resumes.
         """
+        from beclone.learn.common import torch_threads
         from beclone.learn.demos import record
 
         out = Path(out)
+        bc_cfg = bc_config(plan, dataset, Path("unused"))
+        # the driver's forward passes take BC's threads (one by default), not torch's default of one per
+        # core: a league resumed at a DAgger round has not trained BC in this process, and a second thread
+        # on a busy machine makes a game many times slower
+        torch_threads(bc_cfg.threads)
         rounds = [out.with_name(f"{out.name}-dagger-{k}") / "demos" for k in range(1, round + 1)]
         data = rounds[-1]
         for k, d in enumerate(rounds[:-1], start=1):

@@ -707,3 +707,32 @@ def test_dagger_games_have_a_cap_and_rounds_their_own_epochs(tmp_path):
     # the gauntlets still play to the maps' own limits
     recs = [json.loads(x) for x in (folder / "games" / "bc-d1" / "results.jsonl").read_text().splitlines()]
     assert {r["max_cycles"] for r in recs} == {40, 90}
+
+
+def test_dagger_games_run_on_bcs_torch_threads(tmp_path, monkeypatch):
+    import torch
+
+    import beclone.learn.demos as demos
+
+    class Stop(Exception):
+        pass
+
+    seen = []
+
+    def record(cfg, progress=False):
+        seen.append((torch.get_num_threads(), cfg.driver))
+        raise Stop
+
+    monkeypatch.setattr(demos, "record", record)
+    plan_file = tmp_path / "grid.toml"
+    plan_file.write_text(GRIDNET)
+    before = torch.get_num_threads()
+    try:
+        torch.set_num_threads(2)  # as a fresh process on two cores: a league resumed at a DAgger round
+        with pytest.raises(Stop):
+            LocalBackend(verbose=False).train_dagger(
+                load_plan(plan_file), tmp_path / "d", 1, tmp_path / "bc.pt", tmp_path / "bc"
+            )
+    finally:
+        torch.set_num_threads(before)
+    assert seen == [(1, f"checkpoint:{(tmp_path / 'bc.pt').resolve()}")]
