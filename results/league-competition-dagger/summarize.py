@@ -1,0 +1,55 @@
+"""Each evaluated member's gauntlet, from a league folder's games/<member>/results.jsonl.
+
+    python results/league-competition-dagger/summarize.py DIR
+
+Per member (in the order they joined the pool): wins, draws and losses per map and opponent with the
+member's result from each seat (seat 0 first), the distinct games (by digest), the wins per map, and the
+worst-case win rate (the lowest share of games won against one opponent on one map). A last table is
+the learning curve of that worst case over the members, with the opponent-map pairs won in every game.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+root = Path(sys.argv[1])
+state = json.loads((root / "league.json").read_text())
+members = [m["name"] for m in state["members"] if (root / "games" / m["name"] / "results.jsonl").is_file()]
+curve = []
+for name in members:
+    recs = [json.loads(x) for x in (root / "games" / name / "results.jsonl").read_text().splitlines() if x.strip()]
+    cells: dict[tuple[str, str], list[tuple[int, str]]] = {}
+    for r in recs:
+        seat = 0 if r["p0"] == name else 1
+        opp = r["p1"] if seat == 0 else r["p0"]
+        res = "W" if r["winner"] == seat else "D" if r["winner"] < 0 else "L"
+        cells.setdefault((opp, r["map"]), []).append((seat, res))
+    maps = sorted({m for _, m in cells})
+    opps = list(dict.fromkeys(o for o, _ in cells))
+    distinct = len({r["digest"] for r in recs})
+    wins = sum(res == "W" for v in cells.values() for _, res in v)
+    print(f"== {name}: {len(recs)} games, {distinct} distinct, {wins} won (greedy, as the league's gauntlets play)")
+    width = max(len(o) for o in opps)
+    print(f"  {'vs':<{width}}  " + "  ".join(f"{m:<22}" for m in maps))
+    for o in opps:
+        row = []
+        for m in maps:
+            v = sorted(cells.get((o, m), []))
+            w, d, l_ = (sum(res == k for _, res in v) for k in "WDL")
+            row.append(f"{w}-{d}-{l_} ({''.join(res for _, res in v)})".ljust(22))
+        print(f"  {o:<{width}}  " + "  ".join(row))
+    per_map = []
+    for m in maps:
+        v = [res for (o, mm), lst in cells.items() if mm == m for _, res in lst]
+        per_map.append(f"{m} {sum(x == 'W' for x in v)}/{len(v)}")
+    worst = min(sum(res == "W" for _, res in v) / len(v) for v in cells.values())
+    bad = sorted(f"{o} on {m}" for (o, m), v in cells.items() if sum(res == "W" for _, res in v) / len(v) == worst)
+    print("  wins per map: " + ", ".join(per_map))
+    print(f"  worst case: {worst:.0%} ({len(bad)} of {len(cells)} opponent-map pairs: {', '.join(bad)})\n")
+    full = sum(all(res == "W" for _, res in v) for v in cells.values())
+    curve.append((name, worst, full, len(cells), wins, len(recs), distinct))
+print("learning curve (worst-case win rate over opponent-map pairs, greedy gauntlets):")
+for name, worst, full, pairs, wins, n, distinct in curve:
+    print(
+        f"  {name:<10} worst {worst:>4.0%}   pairs won in every game {full}/{pairs}   won {wins}/{n} ({distinct} distinct)"
+    )
