@@ -15,6 +15,7 @@ from pathlib import Path
 root = Path(sys.argv[1])
 state = json.loads((root / "league.json").read_text())
 members = [m["name"] for m in state["members"] if (root / "games" / m["name"] / "results.jsonl").is_file()]
+scripted = {m["name"] for m in state["members"] if m["kind"] == "scripted"}
 curve = []
 for name in members:
     recs = [json.loads(x) for x in (root / "games" / name / "results.jsonl").read_text().splitlines() if x.strip()]
@@ -38,18 +39,24 @@ for name in members:
             w, d, l_ = (sum(res == k for _, res in v) for k in "WDL")
             row.append(f"{w}-{d}-{l_} ({''.join(res for _, res in v)})".ljust(22))
         print(f"  {o:<{width}}  " + "  ".join(row))
+    bots = {k: v for k, v in cells.items() if k[0] in scripted}  # the pool's scripted bots, not learned members
     per_map = []
     for m in maps:
-        v = [res for (o, mm), lst in cells.items() if mm == m for _, res in lst]
+        v = [res for (o, mm), lst in bots.items() if mm == m for _, res in lst]
         per_map.append(f"{m} {sum(x == 'W' for x in v)}/{len(v)}")
-    worst = min(sum(res == "W" for _, res in v) / len(v) for v in cells.values())
-    bad = sorted(f"{o} on {m}" for (o, m), v in cells.items() if sum(res == "W" for _, res in v) / len(v) == worst)
-    print("  wins per map: " + ", ".join(per_map))
-    print(f"  worst case: {worst:.0%} ({len(bad)} of {len(cells)} opponent-map pairs: {', '.join(bad)})\n")
-    full = sum(all(res == "W" for _, res in v) for v in cells.values())
-    curve.append((name, worst, full, len(cells), wins, len(recs), distinct))
-print("learning curve (worst-case win rate over opponent-map pairs, greedy gauntlets):")
-for name, worst, full, pairs, wins, n, distinct in curve:
+    worst = min(sum(res == "W" for _, res in v) / len(v) for v in bots.values())
+    bad = sorted(f"{o} on {m}" for (o, m), v in bots.items() if sum(res == "W" for _, res in v) / len(v) == worst)
+    print("  wins per map against the scripted bots: " + ", ".join(per_map))
     print(
-        f"  {name:<10} worst {worst:>4.0%}   pairs won in every game {full}/{pairs}   won {wins}/{n} ({distinct} distinct)"
+        f"  worst case over the scripted bots: {worst:.0%} ({len(bad)} of {len(bots)} opponent-map pairs: {', '.join(bad)})\n"
+    )
+    full = sum(all(res == "W" for _, res in v) for v in bots.values())
+    won = sum(res == "W" for v in bots.values() for _, res in v)
+    n_bots = sum(len(v) for v in bots.values())
+    curve.append((name, worst, full, len(bots), won, n_bots, len(recs), distinct))
+print("learning curve over the scripted bots (worst-case win rate over opponent-map pairs, greedy gauntlets):")
+for name, worst, full, pairs, won, n_bots, n, distinct in curve:
+    print(
+        f"  {name:<10} worst {worst:>4.0%}   pairs won in every game {full}/{pairs}   won {won}/{n_bots}"
+        f"   (gauntlet {n} games, {distinct} distinct)"
     )
