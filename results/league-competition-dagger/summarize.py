@@ -6,6 +6,7 @@ Per member (in the order they joined the pool): wins, draws and losses per map a
 member's result from each seat (seat 0 first), the distinct games (by digest), the wins per map, and the
 worst-case win rate (the lowest share of games won against one opponent on one map). A last table is
 the learning curve of that worst case over the members, with the opponent-map pairs won in every game.
+Members with a sampled protocol evaluation (DIR/evaluation/sampled/<member>/) get the same tables for it.
 """
 
 import json
@@ -16,9 +17,10 @@ root = Path(sys.argv[1])
 state = json.loads((root / "league.json").read_text())
 members = [m["name"] for m in state["members"] if (root / "games" / m["name"] / "results.jsonl").is_file()]
 scripted = {m["name"] for m in state["members"] if m["kind"] == "scripted"}
-curve = []
-for name in members:
-    recs = [json.loads(x) for x in (root / "games" / name / "results.jsonl").read_text().splitlines() if x.strip()]
+
+
+def summarize(name: str, path: Path, how: str) -> tuple:
+    recs = [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
     cells: dict[tuple[str, str], list[tuple[int, str]]] = {}
     for r in recs:
         seat = 0 if r["p0"] == name else 1
@@ -29,7 +31,7 @@ for name in members:
     opps = list(dict.fromkeys(o for o, _ in cells))
     distinct = len({r["digest"] for r in recs})
     wins = sum(res == "W" for v in cells.values() for _, res in v)
-    print(f"== {name}: {len(recs)} games, {distinct} distinct, {wins} won (greedy, as the league's gauntlets play)")
+    print(f"== {name}: {len(recs)} games, {distinct} distinct, {wins} won ({how})")
     width = max(len(o) for o in opps)
     print(f"  {'vs':<{width}}  " + "  ".join(f"{m:<22}" for m in maps))
     for o in opps:
@@ -53,7 +55,13 @@ for name in members:
     full = sum(all(res == "W" for _, res in v) for v in bots.values())
     won = sum(res == "W" for v in bots.values() for _, res in v)
     n_bots = sum(len(v) for v in bots.values())
-    curve.append((name, worst, full, len(bots), won, n_bots, len(recs), distinct))
+    return (name, worst, full, len(bots), won, n_bots, len(recs), distinct)
+
+
+curve = [summarize(m, root / "games" / m / "results.jsonl", "greedy, the league's gauntlet") for m in members]
+sampled = [m for m in members if (root / "evaluation" / "sampled" / m / "results.jsonl").is_file()]
+for m in sampled:
+    summarize(m, root / "evaluation" / "sampled" / m / "results.jsonl", "sampled, `league evaluate --modes sampled`")
 print("learning curve over the scripted bots (worst-case win rate over opponent-map pairs, greedy gauntlets):")
 for name, worst, full, pairs, won, n_bots, n, distinct in curve:
     print(
