@@ -60,6 +60,7 @@ def summarize(name: str, path: Path, how: str) -> tuple:
 
 curve = [summarize(m, root / "games" / m / "results.jsonl", "greedy, the league's gauntlet") for m in members]
 sampled = [m for m in members if (root / "evaluation" / "sampled" / m / "results.jsonl").is_file()]
+sampled = [m for m in sampled if (root / "evaluation" / "sampled" / m / "results.jsonl").read_text().strip()]
 for m in sampled:
     summarize(m, root / "evaluation" / "sampled" / m / "results.jsonl", "sampled, `league evaluate --modes sampled`")
 print("learning curve over the scripted bots (worst-case win rate over opponent-map pairs, greedy gauntlets):")
