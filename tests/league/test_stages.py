@@ -1,5 +1,6 @@
 """The real backend end to end: demos, BC, A2C chunks, gauntlets and ratings, with tiny budgets."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -514,6 +515,27 @@ def test_the_competition_expert_plan_is_the_competition_plan_taught_by_competiti
     )
 
 
+def test_the_competition_dagger_plan_is_the_expert_plan_with_dagger_rounds():
+    base = load_plan("tournaments/league-competition-expert.toml")
+    plan = load_plan("tournaments/league-competition-dagger.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert plan.league.name == "competition-dagger" and plan.league.time_limit_s <= 7200
+    assert dataclasses.replace(plan.league, name=base.league.name, time_limit_s=base.league.time_limit_s) == base.league
+    assert (plan.demos, plan.a2c, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
+        base.demos,
+        base.a2c,
+        base.pool,
+        base.mix,
+        base.snapshots,
+        base.evaluation,
+        base.exploiter,
+    )
+    assert plan.bc.options == base.bc.options and base.bc.dagger_rounds == 0
+    assert plan.bc.dagger_rounds >= 1 and 0 < plan.bc.dagger_greedy_games < plan.bc.dagger_games
+    # DAgger's games are capped below NoWhereToRun9x8's 4000 cycles; greedy ones need the gauntlets' opening
+    assert plan.dagger_maps_max_cycles() == (1500, 1500, 1500) and plan.evaluation.opening > 0
+
+
 LIMITS = """
 [league]
 name = "limits"
@@ -654,3 +676,63 @@ def test_a_changed_map_limit_is_another_plan_and_another_dataset(tmp_path):
     )
     assert load_plan(plain).identity() not in (a.identity(), b.identity())
     assert not LocalBackend().dataset_matches(load_plan(plain), folder / "demos")
+
+
+def test_dagger_games_have_a_cap_and_rounds_their_own_epochs(tmp_path):
+    from beclone.learn.datasets import load_dataset
+
+    plan_file = tmp_path / "capped.toml"
+    plan_file.write_text(
+        LIMITS.replace("dagger_games = 1", "dagger_games = 1\ndagger_max_cycles = 60\ndagger_epochs = 2")
+    )
+    plan = load_plan(plan_file)
+    assert plan.maps_max_cycles() == (40, 90) and plan.dagger_maps_max_cycles() == (40, 60)
+    folder = tmp_path / "L"
+    run(LeagueConfig(plan=str(plan_file), dir=str(folder), verbose=False))
+    assert load_state(folder).stage == "done"
+    # the demonstrations play to the maps' limits, DAgger's games to the cap below them
+    assert json.loads((folder / "demos" / "manifest.json").read_text())["map_cycles"] == [40, 90]
+    dagger = folder / "bc-dagger-1" / "demos"
+    assert json.loads((dagger / "manifest.json").read_text())["map_cycles"] == [40, 60]
+    data = load_dataset(dagger)
+    times = {g: int(data.time[data.game == g].max()) for g in (0, 1)}
+    assert times[0] < 40 < times[1] < 60
+
+    # BC trains options.epochs (1), the DAgger round dagger_epochs (2)
+    def epochs(d):
+        rows = (folder / d / "metrics.csv").read_text().splitlines()[1:]
+        return [r.split(",")[1] for r in rows if r.startswith("bc,")]
+
+    assert epochs("bc") == ["1"] and epochs("bc-dagger-1/bc") == ["1", "2"]
+    # the gauntlets still play to the maps' own limits
+    recs = [json.loads(x) for x in (folder / "games" / "bc-d1" / "results.jsonl").read_text().splitlines()]
+    assert {r["max_cycles"] for r in recs} == {40, 90}
+
+
+def test_dagger_games_run_on_bcs_torch_threads(tmp_path, monkeypatch):
+    import torch
+
+    import beclone.learn.demos as demos
+
+    class Stop(Exception):
+        pass
+
+    seen = []
+
+    def record(cfg, progress=False):
+        seen.append((torch.get_num_threads(), cfg.driver))
+        raise Stop
+
+    monkeypatch.setattr(demos, "record", record)
+    plan_file = tmp_path / "grid.toml"
+    plan_file.write_text(GRIDNET)
+    before = torch.get_num_threads()
+    try:
+        torch.set_num_threads(2)  # as a fresh process on two cores: a league resumed at a DAgger round
+        with pytest.raises(Stop):
+            LocalBackend(verbose=False).train_dagger(
+                load_plan(plan_file), tmp_path / "d", 1, tmp_path / "bc.pt", tmp_path / "bc"
+            )
+    finally:
+        torch.set_num_threads(before)
+    assert seen == [(1, f"checkpoint:{(tmp_path / 'bc.pt').resolve()}")]
