@@ -356,13 +356,13 @@ class LocalBackend:
         from beclone.learn.demos import record
 
         out = Path(out)
-        bc_cfg = bc_config(plan, dataset, Path("unused"))
+        rounds = [out.with_name(f"{out.name}-dagger-{k}") / "demos" for k in range(1, round + 1)]
+        data = rounds[-1]
+        bc_cfg = bc_config(plan, dataset, data.parent / "bc")
         # the driver's forward passes take BC's threads (one by default), not torch's default of one per
         # core: a league resumed at a DAgger round has not trained BC in this process, and a second thread
         # on a busy machine makes a game many times slower
         torch_threads(bc_cfg.threads)
-        rounds = [out.with_name(f"{out.name}-dagger-{k}") / "demos" for k in range(1, round + 1)]
-        data = rounds[-1]
         for k, d in enumerate(rounds[:-1], start=1):
             if not (d / "manifest.json").is_file():
                 raise LeagueStateError(f"{d}: DAgger round {k}'s data is missing; round {round} trains on it")
@@ -380,12 +380,11 @@ class LocalBackend:
                 cfg = dataclasses.replace(cfg, map_cycles=plan.dagger_maps_max_cycles())
             record(cfg, progress=self.verbose)
         cfg = dataclasses.replace(
-            bc_config(plan, dataset, data.parent / "bc"),
+            bc_cfg,
             extra_data=tuple(str(d) for d in rounds),
             init=str(driver),
+            epochs=plan.bc.dagger_epochs or bc_cfg.epochs,
         )
-        if plan.bc.dagger_epochs:
-            cfg = dataclasses.replace(cfg, epochs=plan.bc.dagger_epochs)
         return _bc_once(cfg)
 
     # ---------------------------------------------------------------- A2C
