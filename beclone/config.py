@@ -95,6 +95,12 @@ def _arg_error(message: str):
     return argparse.ArgumentTypeError(message)
 
 
+def _item_type(hint: Any) -> type:
+    """The element type of a ``tuple[X, ...]`` field (``str`` when it is not int, float or bool)."""
+    args = typing.get_args(hint) if typing.get_origin(hint) is tuple else ()
+    return args[0] if args and args[0] in (int, float, bool) else str
+
+
 def _parse_list(kind: type):
     def parse(text: str):
         items = [t.strip() for t in text.split(",") if t.strip()]
@@ -171,6 +177,10 @@ def add_config_arguments(
     import argparse
 
     docs = field_docs(cls)
+    try:
+        hints = typing.get_type_hints(cls)
+    except (NameError, TypeError):
+        hints = {}
     for f in dataclasses.fields(cls):
         if f.name in skip:
             continue
@@ -186,7 +196,7 @@ def add_config_arguments(
         if isinstance(default, bool):
             parser.add_argument(flag, dest=dest, action=argparse.BooleanOptionalAction, default=None, help=help_)
         elif isinstance(default, tuple):
-            kind = type(default[0]) if default else str
+            kind = type(default[0]) if default else _item_type(hints.get(f.name))
             parser.add_argument(flag, dest=dest, type=_parse_list(kind), default=None, metavar="A,B", help=help_)
         elif isinstance(default, dict):
             parse = _parse_weights if "weight" in f.name else _parse_options

@@ -33,6 +33,21 @@ class Sample:
     inner: Inner = field(default_factory=Inner)
 
 
+@dataclass(frozen=True)
+class EmptyLists:
+    limits: tuple[int, ...] = ()
+    names: tuple[str, ...] = ()
+
+
+def test_an_empty_list_default_parses_as_its_annotated_type():
+    p = argparse.ArgumentParser()
+    add_config_arguments(p, EmptyLists)
+    args = p.parse_args(["--limits", "3000,3000,4000", "--names", "a,b"])
+    assert config_from_args(EmptyLists, args) == EmptyLists(limits=(3000, 3000, 4000), names=("a", "b"))
+    with pytest.raises(SystemExit):
+        p.parse_args(["--limits", "3000,x"])
+
+
 def test_field_docs_are_the_comments_above_the_fields():
     assert field_docs(Sample) == {"games": "How many games each player plays.", "maps": "Map names."}
 

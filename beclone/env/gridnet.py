@@ -64,6 +64,13 @@ visibility planes (29 in all), which this layout does not have.
 With ``rotate=True`` player 1 sees the board turned 180 degrees: cell ``c``
 shows at ``h*w - 1 - c``, directions up/down and left/right swap, the attack
 window is mirrored; its actions are mapped back.
+
+With ``money=True`` (not in gym-microrts) 12 planes follow the 27, the same in
+every cell: the observer's money as a thermometer, plane ``27 + k`` set when
+the player holds at least ``MONEY_STEPS[k]`` (1, 2, ... 8, 10, 12, 15, 20).
+The 27 planes say nothing of money, yet a player's choices (a barracks now, or
+a worker and a barracks later) turn on it; the masks show only what it can
+afford this cycle.
 """
 
 from __future__ import annotations
@@ -81,6 +88,8 @@ CELL_NVEC = (6, 4, 4, 4, 4, 7, 49)
 CELL_TYPE_NAMES = ("none", "move", "harvest", "return", "produce", "attack")
 CELL_MASK = sum(CELL_NVEC)  # 78
 N_PLANES = 27
+#: the money each plane of the ``money`` option stands for (plane ``N_PLANES + k``: at least ``MONEY_STEPS[k]``)
+MONEY_STEPS = (1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20)
 ATTACK_WINDOW = 7
 _CENTER = ATTACK_WINDOW // 2
 # offsets of the components inside a cell's 78 mask entries
@@ -148,15 +157,20 @@ class GridnetRepresentation(BaseRepresentation):
         noop_duration: int = 1,
         partial: bool = False,
         v060_piles: bool = False,
+        money: bool = False,
     ):
         super().__init__(width, height, egocentric=egocentric, rotate=rotate, partial=partial)
         self.noop_duration = int(noop_duration)
+        self.money = bool(money)
+        self._money_rows = (np.arange(MONEY_STEPS[-1] + 1)[:, None] >= np.array(MONEY_STEPS)[None, :]).astype(
+            np.float32
+        )
         self.v060_piles = bool(v060_piles)
         # the seat whose egocentric view shows resource piles as "self" (gym-microrts 0.6.0), or -1
         self.pile_self_seat = 1 if self.v060_piles and self.egocentric else -1
         hw = self.n_cells
         self.action_nvec = np.tile(np.array(CELL_NVEC, dtype=np.int64), hw)
-        self._set_planes(_PLANE_OFFSETS, _PLANE_TOPS, N_PLANES)
+        self._set_planes(_PLANE_OFFSETS, _PLANE_TOPS, N_PLANES + (len(MONEY_STEPS) if self.money else 0))
         self._noop = UnitAction(NONE, self.noop_duration)
         # A wait of at most one cycle reserves nothing, never conflicts, earns no reward and is over before
         # anything is observed: issuing it or not leaves the same game, so the runners do not issue it.
@@ -185,8 +199,28 @@ class GridnetRepresentation(BaseRepresentation):
                 "noop_duration": self.noop_duration,
                 "partial": self.partial,
                 "v060_piles": self.v060_piles,
+                **({"money": True} if self.money else {}),
             },
         }
+
+    # ---------------------------------------------------------- observations
+    def _money_planes(self, gs: GameState, player: int) -> np.ndarray:
+        """The ``money`` option's planes of one cell: the thermometer of ``player``'s money."""
+        return self._money_rows[min(max(int(gs.res[player]), 0), MONEY_STEPS[-1])]
+
+    def observe(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
+        out = super().observe(gs, player, out)
+        if self.money:
+            out[:, :, N_PLANES:] = self._money_planes(gs, player)
+        return out
+
+    def write_observations(self, obs: np.ndarray, jobs: list) -> None:
+        super().write_observations(obs, jobs)
+        if self.money:
+            # the unit planes are written cell by cell (a cell rewritten clears its money planes): all anew
+            for gs, seats, _table, _idle in jobs:
+                for s in seats:
+                    obs[s.row, :, :, N_PLANES:] = self._money_planes(gs, s.seat)
 
     # ---------------------------------------------------------------- masks
     def idle_units(self, gs: GameState, player: int) -> list:

@@ -58,6 +58,7 @@ from beclone.learn.common import (
     write_json,
 )
 from beclone.learn.configs import BCConfig
+from beclone.learn.datasets import balance_loss_weights
 from beclone.learn.demos import (
     GRIDNET_COMPONENTS,
     Dataset,
@@ -376,6 +377,8 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     """Train by behaviour cloning; returns a summary (also written to ``out/summary.json``)."""
     if cfg.epochs < 1 or cfg.batch_size < 1 or not (0 <= cfg.val_fraction < 1):
         raise ConfigError("bc: fields 'epochs' and 'batch_size' must be positive and 'val_fraction' in [0, 1)")
+    if isinstance(cfg.type_balance, bool) or not isinstance(cfg.type_balance, int | float) or cfg.type_balance < 0:
+        raise ConfigError(f"bc: field 'type_balance' is {cfg.type_balance!r}, expected a number >= 0")
     torch_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
     boards = _by_board(cfg)
@@ -440,7 +443,10 @@ def run(cfg: BCConfig) -> dict[str, Any]:
         d_labels = labels if k == 0 else d.actions
         tensors = _tensors(d, d_labels)
         if gridnet:
-            tensors["weights"] = torch.as_tensor(gridnet_loss_weights(d_labels, d.masks, int(d_rep["n_cells"])))
+            weights = gridnet_loss_weights(d_labels, d.masks, int(d_rep["n_cells"]))
+            if cfg.type_balance:
+                weights = balance_loss_weights(weights, d_labels, int(d_rep["n_cells"]), cfg.type_balance)
+            tensors["weights"] = torch.as_tensor(weights)
         d_nvec = tuple(representation_nvec(d_rep))
         parts.append(_Part(_board(d), tensors, d_nvec, *_split(d, cfg.val_fraction, cfg.seed), groups_of(d_nvec)))
     optimizer = torch.optim.Adam(model.parameters(), lr=cfg.lr)

@@ -112,6 +112,9 @@ NOT_SETTINGS = frozenset(
         "ray_address",
     }
 )
+#: Fields that are settings only away from these values: added after runs were made with the
+#: behaviour of the value, they leave those runs' settings (and so their folders) as they were.
+SETTINGS_AT_DEFAULT_LEFT_OUT = {"type_balance": 0.0}
 SETTINGS_FILE = "settings.json"
 
 
@@ -119,7 +122,11 @@ def settings_of(config: Any, inputs: dict[str, Any] | None = None) -> dict[str, 
     """The settings that determine a stage's output: its config less :data:`NOT_SETTINGS`, plus
     the digests of the files it reads (``inputs``: a BC checkpoint, a dataset)."""
     d = config_dict(config) if dataclasses.is_dataclass(config) else dict(config)
-    out = {k: v for k, v in d.items() if k not in NOT_SETTINGS}
+    out = {
+        k: v
+        for k, v in d.items()
+        if k not in NOT_SETTINGS and not (k in SETTINGS_AT_DEFAULT_LEFT_OUT and v == SETTINGS_AT_DEFAULT_LEFT_OUT[k])
+    }
     for k, v in (inputs or {}).items():
         out[f"input:{k}"] = v
     return out

@@ -43,6 +43,10 @@ class BCConfig:
     hidden: tuple[int, ...] = (256, 256)
     #: Apply the recorded masks to the logits in the loss.
     mask_logits: bool = True
+    #: GridNet only: weigh each labelled cell by its action type's frequency to the power minus this
+    #: (0: every cell alike; 1: every type alike), the weights' mean over the cells kept at 1. Waits
+    #: are most of a game's cells, so a clone trained alike learns to wait where its teacher builds.
+    type_balance: float = 0.0
     #: Start from this checkpoint's weights instead of a fresh network.
     init: str = ""
     #: Infer the labels with an inverse-dynamics model instead of using the recorded ones.

@@ -140,6 +140,28 @@ def gridnet_loss_weights(actions: np.ndarray, masks: np.ndarray, n_cells: int) -
     return w.reshape(n, n_cells * 7)
 
 
+def balance_loss_weights(weights: np.ndarray, actions: np.ndarray, n_cells: int, power: float) -> np.ndarray:
+    """:func:`gridnet_loss_weights` with each labelled cell scaled by its action type's frequency ** -power.
+
+    The frequencies are those of the labelled cells of ``actions`` (the cell's
+    type, component 0); the scale applies to every component of the cell and is
+    normalised so that its mean over the labelled cells is 1. ``power`` 0 leaves
+    the weights as they are, 1 gives every action type the same total weight.
+    """
+    n = len(actions)
+    w = weights.reshape(n, n_cells, 7).copy()
+    types = actions.reshape(n, n_cells, 7)[:, :, 0].astype(np.int64)
+    live = w[:, :, 0] > 0
+    counts = np.bincount(types[live], minlength=len(CELL_TYPE_NAMES)).astype(np.float64)
+    if power == 0 or counts.sum() == 0:
+        return weights
+    freq = counts / counts.sum()
+    scale = np.where(counts > 0, np.maximum(freq, 1e-12) ** -float(power), 0.0)
+    scale /= float((counts * scale).sum() / counts.sum())
+    w *= scale.astype(np.float32)[types][:, :, None]
+    return w.reshape(n, n_cells * 7)
+
+
 @dataclass
 class Dataset:
     """A loaded dataset: arrays concatenated over shards (obs as float32 one-hot)."""

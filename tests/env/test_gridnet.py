@@ -4,7 +4,7 @@ import pytest
 from beclone.engine.actions import ATTACK, DOWN, LEFT, MOVE, NONE, PRODUCE, RIGHT, UP, UnitAction, move, produce
 from beclone.engine.maps import load_map, parse_map
 from beclone.env import representation
-from beclone.env.gridnet import CELL_MASK, GridnetRepresentation
+from beclone.env.gridnet import CELL_MASK, MONEY_STEPS, GridnetRepresentation
 from tests.env.states import MAPS, random_states
 
 SMALL = "4x4/baseTwoWorkersMaxResources4x4.xml"  # resource (0,0), base 4 (1,1), workers 7 (1,0) and 9 (0,1)
@@ -181,6 +181,26 @@ def test_factory_and_describe():
     assert small.encode(gs, 0, 7, UnitAction(ATTACK, -1, 3, 3)).reshape(16, 7)[1].tolist() == [5, 0, 0, 0, 0, 0, 47]
     assert small.encode(gs, 0, 7, move(UP)).reshape(16, 7)[1].tolist() == [1, 0, 0, 0, 0, 0, 0]
     assert small.encode(gs, 0, 7, UnitAction(ATTACK, -1, 3, 3 + 4)) is None
+
+
+def test_money_planes_are_the_observers_money_as_a_thermometer():
+    plain = GridnetRepresentation(5, 5)
+    rep = GridnetRepresentation(5, 5, money=True, rotate=True)
+    assert rep.observation_shape == (5, 5, 27 + len(MONEY_STEPS)) and "money" not in plain.describe()["options"]
+    assert rep.describe()["options"]["money"] is True
+    gs = _map(_unit(1, "Base", 0, 1, 1) + _unit(2, "Base", 1, 3, 3), money=5)
+    gs.res[1] = 11
+    for player, money in ((0, 5), (1, 11)):
+        obs = rep.observe(gs, player)
+        # the unit planes are the plain layout's, the money planes the same in every cell
+        base = plain.observe(gs, player)
+        assert np.array_equal(obs[:, :, :27], np.rot90(base, 2) if player == 1 else base)
+        want = [float(money >= step) for step in MONEY_STEPS]
+        assert (obs[:, :, 27:] == np.array(want, dtype=np.float32)).all()
+    gs.res[0] = 40  # beyond the last step: every plane set
+    assert rep.observe(gs, 0)[:, :, 27:].all()
+    gs.res[0] = 0
+    assert not rep.observe(gs, 0)[:, :, 27:].any()
 
 
 def test_waits_only_decode_as_the_general_path_short_money_included():

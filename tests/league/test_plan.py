@@ -75,6 +75,10 @@ def test_round_trip_through_dict(tmp_path):
         ),
         (("[pool]", "[bc]\ndagger_epochs = -1\n[pool]"), "bc.dagger_epochs must be 0 (none) or positive, got -1"),
         (("[pool]", "[bc]\ndagger_epochs = 1.5\n[pool]"), "bc.dagger_epochs: expected an integer"),
+        (
+            ("[pool]", "[bc]\noptions = { type_balance = -0.5 }\n[pool]"),
+            "bc.options.type_balance must be a number of 0 or more, got -0.5",
+        ),
         (("[pool]", "[evaluation]\ngreedy = 1\n[pool]"), "evaluation.greedy: expected"),
         (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
         (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),

@@ -237,3 +237,51 @@ def test_an_update_draws_batches_of_one_size_from_every_size(two_sizes, tmp_path
     run(BCConfig(data=str(two_sizes), out=str(tmp_path / "bc"), epochs=1, encoder="fcn", hidden=(8,), batch_size=4))
     # every batch is of one size (its nvec is that board's), and both sizes were trained on
     assert set(shapes) == {16 * 7, 72 * 7}
+
+
+def test_type_balance_weighs_rare_action_types_up():
+    import numpy as np
+
+    from beclone.learn.datasets import balance_loss_weights, gridnet_loss_weights
+
+    # 2 samples of 2 cells: three labelled cells wait (type 0), one produces (type 4); cell 1 of sample 1 is empty
+    acts = np.zeros((2, 14), np.int16)
+    acts[0, 7] = 4
+    masks = np.zeros((2, 2 * 78), bool)
+    masks[0, [0, 78]] = True
+    masks[1, 0] = True
+    base = gridnet_loss_weights(acts, masks, 2)
+    assert balance_loss_weights(base, acts, 2, 0.0) is base
+    full = balance_loss_weights(base, acts, 2, 1.0).reshape(2, 2, 7)
+    # every type the same total weight (waits 3 cells, produce 1), the mean over the 3 labelled cells 1
+    assert full[0, 0, 0] * 2 == pytest.approx(full[0, 1, 0]) and full[0, 0, 0] + full[0, 1, 0] + full[1, 0, 0] == 3
+    assert full[0, 1, 4] == full[0, 1, 0] and full[0, 1, 5] == full[0, 1, 0]  # the produce's direction and type too
+    assert full[1, 1].sum() == 0 and full[0, 0, 1:].sum() == 0  # unlabelled components stay out
+    half = balance_loss_weights(base, acts, 2, 0.5).reshape(2, 2, 7)
+    assert full[0, 0, 0] < half[0, 0, 0] < 1 < half[0, 1, 0] < full[0, 1, 0]
+
+
+def test_type_balance_is_checked_and_left_out_of_the_settings_at_zero(tmp_path):
+    from beclone.learn.common import read_settings
+    from beclone.config import ConfigError
+
+    data = record(
+        DemoConfig(
+            out=str(tmp_path / "d"),
+            maps=("4x4",),
+            experts=("WorkerRush",),
+            opponents=("Idle",),
+            games=2,
+            max_cycles=60,
+            representation="gridnet",
+        )
+    )
+    common = dict(data=str(data), epochs=1, encoder="fcn", hidden=(8,))
+    with pytest.raises(ConfigError, match=r"field 'type_balance' is -1.0, expected a number >= 0"):
+        run(BCConfig(out=str(tmp_path / "bad"), type_balance=-1.0, **common))
+    plain = run(BCConfig(out=str(tmp_path / "plain"), **common))
+    balanced = run(BCConfig(out=str(tmp_path / "balanced"), type_balance=0.5, **common))
+    assert "type_balance" not in read_settings(tmp_path / "plain")["settings"]
+    assert read_settings(tmp_path / "balanced")["settings"]["type_balance"] == 0.5
+    # the same data, seed and network: only the weights of the loss differ
+    assert plain["best"]["train_loss"] != balanced["best"]["train_loss"]
