@@ -262,8 +262,8 @@ def test_type_balance_weighs_rare_action_types_up():
 
 
 def test_type_balance_is_checked_and_left_out_of_the_settings_at_zero(tmp_path):
-    from beclone.learn.common import read_settings
     from beclone.config import ConfigError
+    from beclone.learn.common import read_settings
 
     data = record(
         DemoConfig(
