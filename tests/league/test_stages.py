@@ -536,6 +536,26 @@ def test_the_competition_dagger_plan_is_the_expert_plan_with_dagger_rounds():
     assert plan.dagger_maps_max_cycles() == (1500, 1500, 1500) and plan.evaluation.opening > 0
 
 
+def test_the_competition_balanced_plan_is_the_dagger_plan_with_a_type_balanced_clone():
+    base = load_plan("tournaments/league-competition-dagger.toml")
+    plan = load_plan("tournaments/league-competition-balanced.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert plan.league.name == "competition-balanced" and plan.league.time_limit_s <= 7200
+    assert dataclasses.replace(plan.league, name=base.league.name) == base.league
+    assert (plan.demos, plan.a2c, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
+        base.demos,
+        base.a2c,
+        base.pool,
+        base.mix,
+        base.snapshots,
+        base.evaluation,
+        base.exploiter,
+    )
+    assert plan.bc.options == base.bc.options | {"epochs": 15, "patience": 3, "type_balance": 0.5}
+    assert dataclasses.replace(plan.bc, options=base.bc.options, dagger_rounds=base.bc.dagger_rounds) == base.bc
+    assert plan.bc.dagger_rounds == 3
+
+
 LIMITS = """
 [league]
 name = "limits"
