@@ -13,6 +13,9 @@ $py -m beclone demos --out "$work/demos" --maps 8x8/basesWorkers8x8A.xml,8x8/Fou
     --map-cycles 3000,3000,4000 --max-cycles 3000 --experts CompetitionExpert \
     --opponents WorkerRush,LightRush,HeavyRush,RangedRush,WorkerDefense,LightDefense,RandomBiased,CoacAI,Mayari \
     --seats 0,1 --games 2 --seed 0 --representation gridnet --repr-options rotate=true --utt 2 --conflicts cancel-both
+mkdir -p "$here/demos"
+cp "$work/demos/settings.json" "$here/demos/settings.json"
+for board in 8x8 9x8; do cp "$work/demos/$board/manifest.json" "$here/demos/manifest-$board.json"; done
 
 # three clones of the same data, network and seed: the leagues' BC (5 epochs), 15 epochs, 15 epochs type-balanced
 common=(--data "$work/demos" --encoder fcn --hidden 32 --threads 1)
