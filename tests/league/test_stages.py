@@ -556,6 +556,25 @@ def test_the_competition_balanced_plan_is_the_dagger_plan_with_a_type_balanced_c
     assert plan.bc.dagger_rounds == 3
 
 
+def test_the_competition_money_plan_is_the_balanced_plan_with_the_money_planes():
+    base = load_plan("tournaments/league-competition-balanced.toml")
+    plan = load_plan("tournaments/league-competition-money.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert plan.league.name == "competition-money"
+    assert dataclasses.replace(plan.league, name=base.league.name) == base.league
+    assert plan.a2c.repr_options == base.a2c.repr_options | {"money": True}
+    assert dataclasses.replace(plan.a2c, repr_options=base.a2c.repr_options) == base.a2c
+    assert (plan.demos, plan.bc, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
+        base.demos,
+        base.bc,
+        base.pool,
+        base.mix,
+        base.snapshots,
+        base.evaluation,
+        base.exploiter,
+    )
+
+
 LIMITS = """
 [league]
 name = "limits"

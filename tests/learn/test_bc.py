@@ -285,3 +285,28 @@ def test_type_balance_is_checked_and_left_out_of_the_settings_at_zero(tmp_path):
     assert read_settings(tmp_path / "balanced")["settings"]["type_balance"] == 0.5
     # the same data, seed and network: only the weights of the loss differ
     assert plain["best"]["train_loss"] != balanced["best"]["train_loss"]
+
+
+def test_a_clone_of_money_plane_observations_plays_with_them(tmp_path):
+    from beclone.match import play_match
+    from beclone.policy import make_policy
+
+    data = record(
+        DemoConfig(
+            out=str(tmp_path / "d"),
+            maps=("4x4",),
+            experts=("WorkerRush",),
+            opponents=("Idle",),
+            games=2,
+            max_cycles=80,
+            representation="gridnet",
+            repr_options={"money": True},
+        )
+    )
+    assert read_manifest(data)["representation"]["observation_shape"] == [4, 4, 39]
+    run(BCConfig(data=str(data), out=str(tmp_path / "bc"), epochs=1, encoder="fcn", hidden=(8,)))
+    policy = make_policy(f"checkpoint:{tmp_path / 'bc' / 'final.pt'}", greedy=True)
+    r = play_match("4x4/baseTwoWorkersMaxResources4x4.xml", policy, make_policy("Idle"), max_cycles=60)
+    assert r.fault == "" and r.players[0].decisions > 0
+    # the policy rebuilt the representation from the checkpoint, money planes and all
+    assert policy._rep.money and policy._rep.observation_shape == (4, 4, 39)
