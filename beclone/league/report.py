@@ -160,6 +160,49 @@ def map_table(row: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     return ["vs", *maps], rows
 
 
+def worst_pair(row: dict[str, Any]) -> dict[str, Any] | None:
+    """A member's win rate in its worst (scripted bot, map) pair, and how many pairs it won every game of.
+
+    ``{"rate", "pairs", "swept", "won", "games", "worst": [(bot, map), ...]}`` over its games
+    against the scripted members, map by map; None when it met none.
+    """
+    scripted = set(row["vs_scripted"])
+    cells = [(o, mp, c) for mp, per in row["by_map"].items() for o, c in per.items() if o in scripted]
+    cells = [(o, mp, c, n) for o, mp, c in cells if (n := c["w"] + c["d"] + c["l"])]
+    if not cells:
+        return None
+    rates = {(o, mp): c["w"] / n for o, mp, c, n in cells}
+    low = min(rates.values())
+    return {
+        "rate": low,
+        "pairs": len(cells),
+        "swept": sum(c["w"] == n for _, _, c, n in cells),
+        "won": sum(c["w"] for _, _, c, _ in cells),
+        "games": sum(n for *_, n in cells),
+        "worst": sorted(k for k, v in rates.items() if v == low),
+    }
+
+
+def curve_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """The learning curve of the worst case: per learned member, in the order they joined the pool."""
+    learned = [(r, w) for r in rows if r["kind"] != "scripted" and (w := worst_pair(r)) is not None]
+    if not learned:
+        return []
+    header = ["member", "won", "worst pair", "pairs won in every game", "worst pairs"]
+    table = []
+    for r, w in learned:
+        shown = ", ".join(f"{o} on {mp}" for o, mp in w["worst"][:3]) + (
+            f" and {len(w['worst']) - 3} more" if len(w["worst"]) > 3 else ""
+        )
+        table.append(
+            [r["name"], f"{w['won']}/{w['games']}", f"{100 * w['rate']:.0f}%", f"{w['swept']}/{w['pairs']}", shown]
+        )
+    return [
+        "worst case against the scripted bots (wins in the worst bot-map pair), member by member:",
+        *("  " + x for x in _table(header, table)),
+    ]
+
+
 def worst_scripted_score(row: dict[str, Any]) -> float | None:
     """A member's lowest score (wins + half the draws) against any scripted bot it met, or None."""
     scores = [(c["w"] + 0.5 * c["d"]) / n for c in row["vs_scripted"].values() if (n := sum(c.values()))]
@@ -315,6 +358,9 @@ def status_text(folder: Path) -> str:
     if best is not None and len(best["by_map"]) > 1:
         header, table = map_table(best)
         lines += ["", f"{best['name']} by map (score, W-D-L):", *("  " + x for x in _table(header, table))]
+    curve = curve_lines(rows)
+    if curve:
+        lines += ["", *curve]
     for role, mix in current_mixes(folder).items():
         lines.append("")
         lines.append(f"opponent mix of {role}:")
@@ -530,6 +576,20 @@ def write_report(folder: Path) -> list[Path]:
             header, table = map_table(r)
             md += ["", f"`{r['name']}`:", "", "| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
             md += ["| " + " | ".join(cells) + " |" for cells in table]
+    worst = [(r, w) for r in rows if r["kind"] != "scripted" and (w := worst_pair(r)) is not None]
+    if worst:
+        md += ["", "## Worst case", ""]
+        md.append(
+            "Each learned member's win rate in its worst pair of scripted bot and map (a draw is not a win), "
+            "the pairs whose every game it won, and its wins against the scripted bots, in the order the "
+            "members joined: the learning curve of the worst case."
+        )
+        md += ["", "| member | won | worst pair | pairs won in every game | worst pairs |", "|---|---|---|---|---|"]
+        for r, w in worst:
+            pairs = ", ".join(f"{o} on {mp}" for o, mp in w["worst"])
+            md.append(
+                f"| {r['name']} | {w['won']}/{w['games']} | {100 * w['rate']:.0f}% | {w['swept']}/{w['pairs']} | {pairs} |"
+            )
     ev = plan.evaluation
     md += [
         "",

@@ -30,3 +30,26 @@ def test_champion_is_the_best_worst_case_learned_member():
     rows[3]["vs_scripted"]["WorkerRush"] = {"w": 1, "d": 1, "l": 0}
     assert champion(rows)["name"] == "bc"  # same worst case (75%), higher rating
     assert champion([_row("Idle", "scripted"), _row("bc", "bc")]) is None
+
+
+def test_the_worst_case_is_the_worst_bot_map_pair_and_the_curve_lists_each_member():
+    from beclone.league.report import curve_lines, worst_pair
+
+    def cell(w, d, lost):
+        return {"w": w, "d": d, "l": lost}
+
+    vs = {"Idle": cell(4, 0, 0), "WorkerRush": cell(3, 1, 0)}
+    bc = _row("bc", "bc", vs=vs) | {
+        "by_map": {
+            "a": {"Idle": cell(2, 0, 0), "WorkerRush": cell(2, 0, 0), "main-g1": cell(0, 0, 2)},
+            "b": {"Idle": cell(2, 0, 0), "WorkerRush": cell(1, 1, 0)},
+        }
+    }
+    w = worst_pair(bc)
+    # a draw is not a win; games against learned members are left out
+    assert w == {"rate": 0.5, "pairs": 4, "swept": 3, "won": 7, "games": 8, "worst": [("WorkerRush", "b")]}
+    # over the maps WorkerRush scores 88%: only the pair shows the 50%
+    assert worst_scripted_score(bc) == 0.875
+    lines = curve_lines([_row("Idle", "scripted") | {"by_map": {}}, bc, _row("bc-d1", "bc") | {"by_map": {}}])
+    assert len(lines) == 3 and lines[2].split()[:5] == ["bc", "7/8", "50%", "3/4", "WorkerRush"]
+    assert curve_lines([_row("Idle", "scripted") | {"by_map": {}}]) == []

@@ -416,9 +416,12 @@ def test_a_league_on_maps_of_two_board_sizes(tmp_path, capsys):
     assert main(["league", "status", str(folder)]) == 0
     out = capsys.readouterr().out
     assert "by map (score, W-D-L)" in out and "NoWhereToRun9x8" in out and "basesWorkers4x4" in out
+    curve = out[out.index("worst case against the scripted bots") :].splitlines()
+    assert [line.split()[0] for line in curve[2:5]] == ["bc", "bc-d1", "main-g1"]
     assert main(["league", "report", str(folder)]) == 0
     md = (folder / "report" / "report.md").read_text()
     assert "## By map" in md and "| vs | NoWhereToRun9x8 | basesWorkers4x4 |" in md
+    assert "## Worst case" in md and "| bc | " in md[md.index("## Worst case") :]
     summary = json.loads((folder / "report" / "summary.json").read_text())
     main_row = next(r for r in summary["members"] if r["name"] == "main-g1")
     assert set(main_row["by_map"]) == {"basesWorkers4x4", "NoWhereToRun9x8"}
