@@ -32,7 +32,7 @@ for d in sys.argv[1:]:
 
 maps = sorted({m for _, won, _, _, _ in rows for m in won})
 opps = sorted({o for _, _, by, _, _ in rows for o in by})
-print("wins of the clone (greedy), per map and overall; games and distinct games")
+print("wins of the clone (its likeliest actions; sampled ones where the folder ends in -sampled), per map and overall")
 print(f"{'gauntlet':<22}" + "".join(f"{m:>22}" for m in maps) + f"{'all':>10}{'games':>7}{'distinct':>9}")
 for name, won, _, n, distinct in rows:
     cells = "".join(f"{f'{won[m][0]}/{won[m][1]}':>22}" if m in won else f"{'-':>22}" for m in maps)
