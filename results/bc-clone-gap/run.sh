@@ -22,11 +22,12 @@ for kind in demos demos-money; do
     for board in 8x8 9x8; do cp "$work/$kind/$board/manifest.json" "$here/$kind/manifest-$board.json"; done
 done
 
-# the clones: the same network (fcn, width 32) and seed
+# the clones: the same network (fcn, width 32) and, but for tb05-s1, the same seed
 common=(--encoder fcn --hidden 32 --threads 1)
 $py -m beclone bc "${common[@]}" --data "$work/demos" --out "$work/bc5" --epochs 5 --patience 2
 $py -m beclone bc "${common[@]}" --data "$work/demos" --out "$work/bc15" --epochs 15 --patience 3
 $py -m beclone bc "${common[@]}" --data "$work/demos" --out "$work/tb05" --epochs 15 --patience 3 --type-balance 0.5
+$py -m beclone bc "${common[@]}" --data "$work/demos" --out "$work/tb05-s1" --epochs 15 --patience 3 --type-balance 0.5 --seed 1
 $py -m beclone bc "${common[@]}" --data "$work/demos-money" --out "$work/money-tb05" --epochs 15 --patience 3 --type-balance 0.5
 $py -m beclone bc "${common[@]}" --data "$work/demos-money" --out "$work/money-tb10" --epochs 15 --patience 3 --type-balance 1.0
 
@@ -35,7 +36,7 @@ gauntlet() {  # NAME TEMPLATE SUFFIX: one gauntlet of checkpoint NAME.pt
     $py -m beclone tournament run "$here/gauntlet-$1$3.toml" --workers 1 --out "$work/g-$1$3" --quiet
     mkdir -p "$here/g-$1$3" && cp "$work/g-$1$3/results.jsonl" "$work/g-$1$3/report.md" "$here/g-$1$3/"
 }
-for name in bc5 bc15 tb05 money-tb05 money-tb10; do
+for name in bc5 bc15 tb05 tb05-s1 money-tb05 money-tb10; do
     cp "$work/$name/final.pt" "$here/$name.pt"
     cp "$work/$name/metrics.csv" "$here/$name-metrics.csv"
     gauntlet "$name" gauntlet-template.toml ""
@@ -45,5 +46,5 @@ for name in bc5 bc15 tb05 money-tb05 money-tb10; do
 done
 gauntlet tb05 gauntlet-template-sampled.toml -sampled
 gauntlet money-tb05 gauntlet-template-sampled.toml -sampled
-$py "$here/summarize.py" "$here"/g-bc5 "$here"/g-bc15 "$here"/g-tb05 "$here"/g-money-tb05 "$here"/g-money-tb10 \
+$py "$here/summarize.py" "$here"/g-bc5 "$here"/g-bc15 "$here"/g-tb05 "$here"/g-tb05-s1 "$here"/g-money-tb05 "$here"/g-money-tb10 \
     "$here"/g-tb05-sampled "$here"/g-money-tb05-sampled > "$here/summary.txt"
