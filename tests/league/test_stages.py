@@ -518,21 +518,19 @@ def test_the_competition_expert_plan_is_the_competition_plan_taught_by_competiti
     )
 
 
+def _same_sections(plan, base, *names: str) -> None:
+    """Plan tables ``names`` equal between two plans (each named on failure)."""
+    for name in names:
+        assert getattr(plan, name) == getattr(base, name), name
+
+
 def test_the_competition_dagger_plan_is_the_expert_plan_with_dagger_rounds():
     base = load_plan("tournaments/league-competition-expert.toml")
     plan = load_plan("tournaments/league-competition-dagger.toml")
     LocalBackend(verbose=False).check_plan(plan)
     assert plan.league.name == "competition-dagger" and plan.league.time_limit_s <= 7200
     assert dataclasses.replace(plan.league, name=base.league.name, time_limit_s=base.league.time_limit_s) == base.league
-    assert (plan.demos, plan.a2c, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
-        base.demos,
-        base.a2c,
-        base.pool,
-        base.mix,
-        base.snapshots,
-        base.evaluation,
-        base.exploiter,
-    )
+    _same_sections(plan, base, "demos", "a2c", "pool", "mix", "snapshots", "evaluation", "exploiter")
     assert plan.bc.options == base.bc.options and base.bc.dagger_rounds == 0
     assert plan.bc.dagger_rounds >= 1 and 0 < plan.bc.dagger_greedy_games < plan.bc.dagger_games
     # DAgger's games are capped below NoWhereToRun9x8's 4000 cycles; greedy ones need the gauntlets' opening
@@ -545,15 +543,7 @@ def test_the_competition_balanced_plan_is_the_dagger_plan_with_a_type_balanced_c
     LocalBackend(verbose=False).check_plan(plan)
     assert plan.league.name == "competition-balanced" and plan.league.time_limit_s <= 7200
     assert dataclasses.replace(plan.league, name=base.league.name) == base.league
-    assert (plan.demos, plan.a2c, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
-        base.demos,
-        base.a2c,
-        base.pool,
-        base.mix,
-        base.snapshots,
-        base.evaluation,
-        base.exploiter,
-    )
+    _same_sections(plan, base, "demos", "a2c", "pool", "mix", "snapshots", "evaluation", "exploiter")
     assert plan.bc.options == base.bc.options | {"epochs": 15, "patience": 3, "type_balance": 0.5}
     assert dataclasses.replace(plan.bc, options=base.bc.options, dagger_rounds=base.bc.dagger_rounds) == base.bc
     assert plan.bc.dagger_rounds == 3
@@ -567,15 +557,7 @@ def test_the_competition_money_plan_is_the_balanced_plan_with_the_money_planes()
     assert dataclasses.replace(plan.league, name=base.league.name) == base.league
     assert plan.a2c.repr_options == base.a2c.repr_options | {"money": True}
     assert dataclasses.replace(plan.a2c, repr_options=base.a2c.repr_options) == base.a2c
-    assert (plan.demos, plan.bc, plan.pool, plan.mix, plan.snapshots, plan.evaluation, plan.exploiter) == (
-        base.demos,
-        base.bc,
-        base.pool,
-        base.mix,
-        base.snapshots,
-        base.evaluation,
-        base.exploiter,
-    )
+    _same_sections(plan, base, "demos", "bc", "pool", "mix", "snapshots", "evaluation", "exploiter")
 
 
 LIMITS = """

@@ -112,21 +112,27 @@ def test_extra_datasets_are_trained_on_together(datasets):
         run(BCConfig(data=str(single), extra_data=(str(root / "missing"),), out=str(root / "agg2"), epochs=1))
 
 
+def _worker_rush_grid_demos(out, games: int, max_cycles: int, **repr_options):
+    """WorkerRush against Idle on 4x4, recorded in the GridNet layout (with ``repr_options``)."""
+    return record(
+        DemoConfig(
+            out=str(out),
+            maps=("4x4",),
+            experts=("WorkerRush",),
+            opponents=("Idle",),
+            games=games,
+            max_cycles=max_cycles,
+            representation="gridnet",
+            **({"repr_options": repr_options} if repr_options else {}),
+        )
+    )
+
+
 def test_a_fully_convolutional_gridnet_clone_learns_and_plays(tmp_path):
     from beclone.match import play_match
     from beclone.policy import make_policy
 
-    data = record(
-        DemoConfig(
-            out=str(tmp_path / "d"),
-            maps=("4x4",),
-            experts=("WorkerRush",),
-            opponents=("Idle",),
-            games=4,
-            max_cycles=150,
-            representation="gridnet",
-        )
-    )
+    data = _worker_rush_grid_demos(tmp_path / "d", games=4, max_cycles=150)
     s = run(
         BCConfig(
             data=str(data), out=str(tmp_path / "bc"), epochs=25, encoder="fcn", hidden=(16,), lr=3e-3, batch_size=16
@@ -265,17 +271,7 @@ def test_type_balance_is_checked_and_left_out_of_the_settings_at_zero(tmp_path):
     from beclone.config import ConfigError
     from beclone.learn.common import read_settings
 
-    data = record(
-        DemoConfig(
-            out=str(tmp_path / "d"),
-            maps=("4x4",),
-            experts=("WorkerRush",),
-            opponents=("Idle",),
-            games=2,
-            max_cycles=60,
-            representation="gridnet",
-        )
-    )
+    data = _worker_rush_grid_demos(tmp_path / "d", games=2, max_cycles=60)
     common = dict(data=str(data), epochs=1, encoder="fcn", hidden=(8,))
     with pytest.raises(ConfigError, match=r"field 'type_balance' is -1.0, expected a number >= 0"):
         run(BCConfig(out=str(tmp_path / "bad"), type_balance=-1.0, **common))
@@ -291,18 +287,7 @@ def test_a_clone_of_money_plane_observations_plays_with_them(tmp_path):
     from beclone.match import play_match
     from beclone.policy import make_policy
 
-    data = record(
-        DemoConfig(
-            out=str(tmp_path / "d"),
-            maps=("4x4",),
-            experts=("WorkerRush",),
-            opponents=("Idle",),
-            games=2,
-            max_cycles=80,
-            representation="gridnet",
-            repr_options={"money": True},
-        )
-    )
+    data = _worker_rush_grid_demos(tmp_path / "d", games=2, max_cycles=80, money=True)
     assert read_manifest(data)["representation"]["observation_shape"] == [4, 4, 39]
     run(BCConfig(data=str(data), out=str(tmp_path / "bc"), epochs=1, encoder="fcn", hidden=(8,)))
     policy = make_policy(f"checkpoint:{tmp_path / 'bc' / 'final.pt'}", greedy=True)
