@@ -86,6 +86,7 @@ from typing import Any
 
 from beclone.config import ConfigError, MapProblem, load_toml, parse_map_list
 from beclone.engine.game import CONFLICT_POLICIES
+from beclone.learn.configs import bc_settings_problem
 
 WEIGHTINGS = ("hard", "var", "linear", "linear_capped")
 REPRESENTATIONS = ("global", "gridnet")
@@ -394,9 +395,9 @@ def _check(plan: Plan) -> None:
     for key in ("dagger_max_cycles", "dagger_epochs"):
         if getattr(plan.bc, key) < 0:
             raise PlanError(f"{s}: bc.{key} must be 0 (none) or positive, got {getattr(plan.bc, key)}")
-    tb = plan.bc.options.get("type_balance", 0.0)
-    if isinstance(tb, bool) or not isinstance(tb, int | float) or tb < 0:
-        raise PlanError(f"{s}: bc.options.type_balance must be a number of 0 or more, got {tb!r}")
+    problem = bc_settings_problem(plan.bc.options)
+    if problem:
+        raise PlanError(f"{s}: bc.options: {problem}")
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
     a = plan.a2c

@@ -183,23 +183,35 @@ def worst_pair(row: dict[str, Any]) -> dict[str, Any] | None:
     }
 
 
-def curve_lines(rows: list[dict[str, Any]]) -> list[str]:
-    """The learning curve of the worst case: per learned member, in the order they joined the pool."""
-    learned = [(r, w) for r in rows if r["kind"] != "scripted" and (w := worst_pair(r)) is not None]
-    if not learned:
-        return []
-    header = ["member", "won", "worst pair", "pairs won in every game", "worst pairs"]
+WORST_CASE_HEADER = ["member", "won", "worst pair", "pairs won in every game", "worst pairs"]
+
+
+def worst_case_rows(rows: list[dict[str, Any]], shown: int | None = None) -> list[list[str]]:
+    """The learning curve of the worst case, one row of :data:`WORST_CASE_HEADER` per learned member,
+    in the order they joined the pool; ``shown`` caps the worst pairs named in a row."""
     table = []
-    for r, w in learned:
-        shown = ", ".join(f"{o} on {mp}" for o, mp in w["worst"][:3]) + (
-            f" and {len(w['worst']) - 3} more" if len(w["worst"]) > 3 else ""
+    for r in rows:
+        w = worst_pair(r) if r["kind"] != "scripted" else None
+        if w is None:
+            continue
+        names = [f"{o} on {mp}" for o, mp in w["worst"]]
+        pairs = ", ".join(names[:shown]) + (
+            f" and {len(names) - shown} more" if shown is not None and len(names) > shown else ""
         )
         table.append(
-            [r["name"], f"{w['won']}/{w['games']}", f"{100 * w['rate']:.0f}%", f"{w['swept']}/{w['pairs']}", shown]
+            [r["name"], f"{w['won']}/{w['games']}", f"{100 * w['rate']:.0f}%", f"{w['swept']}/{w['pairs']}", pairs]
         )
+    return table
+
+
+def curve_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """The worst-case curve as ``league status`` prints it (at most 3 worst pairs named per member)."""
+    table = worst_case_rows(rows, shown=3)
+    if not table:
+        return []
     return [
         "worst case against the scripted bots (wins in the worst bot-map pair), member by member:",
-        *("  " + x for x in _table(header, table)),
+        *("  " + x for x in _table(WORST_CASE_HEADER, table)),
     ]
 
 
@@ -576,7 +588,7 @@ def write_report(folder: Path) -> list[Path]:
             header, table = map_table(r)
             md += ["", f"`{r['name']}`:", "", "| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
             md += ["| " + " | ".join(cells) + " |" for cells in table]
-    worst = [(r, w) for r in rows if r["kind"] != "scripted" and (w := worst_pair(r)) is not None]
+    worst = worst_case_rows(rows)
     if worst:
         md += ["", "## Worst case", ""]
         md.append(
@@ -584,12 +596,8 @@ def write_report(folder: Path) -> list[Path]:
             "the pairs whose every game it won, and its wins against the scripted bots, in the order the "
             "members joined: the learning curve of the worst case."
         )
-        md += ["", "| member | won | worst pair | pairs won in every game | worst pairs |", "|---|---|---|---|---|"]
-        for r, w in worst:
-            pairs = ", ".join(f"{o} on {mp}" for o, mp in w["worst"])
-            md.append(
-                f"| {r['name']} | {w['won']}/{w['games']} | {100 * w['rate']:.0f}% | {w['swept']}/{w['pairs']} | {pairs} |"
-            )
+        md += ["", "| " + " | ".join(WORST_CASE_HEADER) + " |", "|---" * len(WORST_CASE_HEADER) + "|"]
+        md += ["| " + " | ".join(cells) + " |" for cells in worst]
     ev = plan.evaluation
     md += [
         "",

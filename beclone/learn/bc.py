@@ -40,7 +40,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -57,7 +57,7 @@ from beclone.learn.common import (
     torch_threads,
     write_json,
 )
-from beclone.learn.configs import BCConfig
+from beclone.learn.configs import BCConfig, bc_settings_problem
 from beclone.learn.datasets import balance_loss_weights
 from beclone.learn.demos import (
     GRIDNET_COMPONENTS,
@@ -375,10 +375,9 @@ def _by_board(cfg: BCConfig) -> list[Dataset]:
 
 def run(cfg: BCConfig) -> dict[str, Any]:
     """Train by behaviour cloning; returns a summary (also written to ``out/summary.json``)."""
-    if cfg.epochs < 1 or cfg.batch_size < 1 or not (0 <= cfg.val_fraction < 1):
-        raise ConfigError("bc: fields 'epochs' and 'batch_size' must be positive and 'val_fraction' in [0, 1)")
-    if isinstance(cfg.type_balance, bool) or not isinstance(cfg.type_balance, int | float) or cfg.type_balance < 0:
-        raise ConfigError(f"bc: field 'type_balance' is {cfg.type_balance!r}, expected a number >= 0")
+    problem = bc_settings_problem(asdict(cfg))
+    if problem:
+        raise ConfigError(f"bc: {problem}")
     torch_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
     boards = _by_board(cfg)

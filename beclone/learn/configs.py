@@ -65,6 +65,25 @@ class BCConfig:
     progress: bool = False
 
 
+def bc_settings_problem(values: dict[str, Any]) -> str | None:
+    """What is wrong with these :class:`BCConfig` field values (the defaults fill the rest), or ``None``.
+
+    ``beclone bc`` and a league plan's ``[bc] options`` are checked by this one rule.
+    """
+    v = {f: values.get(f, getattr(BCConfig, f)) for f in ("epochs", "batch_size", "val_fraction", "type_balance")}
+    for key in ("epochs", "batch_size"):
+        x = v[key]
+        if isinstance(x, bool) or not isinstance(x, int) or x < 1:
+            return f"field {key!r} is {x!r}, expected a positive integer"
+    x = v["val_fraction"]
+    if isinstance(x, bool) or not isinstance(x, int | float) or not 0 <= x < 1:
+        return f"field 'val_fraction' is {x!r}, expected a number in [0, 1)"
+    x = v["type_balance"]
+    if isinstance(x, bool) or not isinstance(x, int | float) or x < 0:
+        return f"field 'type_balance' is {x!r}, expected a number >= 0"
+    return None
+
+
 @dataclass(frozen=True)
 class A2CConfig:
     """A2C settings (``beclone a2c --help`` shows the same fields)."""

@@ -77,8 +77,9 @@ def test_round_trip_through_dict(tmp_path):
         (("[pool]", "[bc]\ndagger_epochs = 1.5\n[pool]"), "bc.dagger_epochs: expected an integer"),
         (
             ("[pool]", "[bc]\noptions = { type_balance = -0.5 }\n[pool]"),
-            "bc.options.type_balance must be a number of 0 or more, got -0.5",
+            "bc.options: field 'type_balance' is -0.5, expected a number >= 0",
         ),
+        (("[pool]", "[bc]\noptions = { epochs = 0 }\n[pool]"), "bc.options: field 'epochs' is 0, expected a positive"),
         (("[pool]", "[evaluation]\ngreedy = 1\n[pool]"), "evaluation.greedy: expected"),
         (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
         (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),

@@ -53,3 +53,16 @@ def test_the_worst_case_is_the_worst_bot_map_pair_and_the_curve_lists_each_membe
     lines = curve_lines([_row("Idle", "scripted") | {"by_map": {}}, bc, _row("bc-d1", "bc") | {"by_map": {}}])
     assert len(lines) == 3 and lines[2].split()[:5] == ["bc", "7/8", "50%", "3/4", "WorkerRush"]
     assert curve_lines([_row("Idle", "scripted") | {"by_map": {}}]) == []
+
+
+def test_status_and_report_share_the_worst_case_rows_status_names_three_pairs():
+    from beclone.league.report import worst_case_rows
+
+    lost = {"w": 0, "d": 0, "l": 2}
+    bots = ["Idle", "LightRush", "HeavyRush", "RangedRush", "WorkerRush"]
+    bc = _row("bc", "bc", vs={b: lost for b in bots}) | {"by_map": {"a": {b: lost for b in bots}}}
+    full = worst_case_rows([bc])
+    capped = worst_case_rows([bc], shown=3)
+    assert full[0][:4] == capped[0][:4] == ["bc", "0/10", "0%", "0/5"]
+    assert full[0][4].count(" on a") == 5
+    assert capped[0][4] == "HeavyRush on a, Idle on a, LightRush on a and 2 more"
