@@ -149,9 +149,17 @@ def run_tasks(tasks: list[dict[str, Any]], workers: int) -> list[dict[str, Any]]
         return list(ex.map(play_one, tasks, chunksize=4))
 
 
+def bot_label(bot: str) -> str:
+    """A bot's spec as one word of the tables (``NaiveMCTS(iterations=20, time_budget=0)`` loses its spaces)."""
+    return bot.replace(" ", "")
+
+
 def table(records: list[dict[str, Any]], bots: list[str], mode: str) -> list[str]:
     """Rows per bot and seat, then per bot: games, W-D-L, win %, score %, distinct games."""
-    lines = [f"{'bot':<15}{'seat':>5}{'games':>7}{'W':>5}{'D':>5}{'L':>5}{'win %':>8}{'score %':>9}{'distinct':>10}"]
+    width = max(15, *(len(bot_label(b)) + 1 for b in bots))
+    lines = [
+        f"{'bot':<{width}}{'seat':>5}{'games':>7}{'W':>5}{'D':>5}{'L':>5}{'win %':>8}{'score %':>9}{'distinct':>10}"
+    ]
     for bot in bots:
         for seat in (0, 1, None):
             rs = [r for r in records if r["mode"] == mode and r["bot"] == bot and (seat is None or r["seat"] == seat)]
@@ -163,7 +171,7 @@ def table(records: list[dict[str, Any]], bots: list[str], mode: str) -> list[str
             distinct = len({r["digest"] for r in rs})
             label = "both" if seat is None else str(seat)
             lines.append(
-                f"{bot:<15}{label:>5}{n:>7}{w:>5}{d:>5}{n - w - d:>5}{100 * w / n:>8.1f}"
+                f"{bot_label(bot):<{width}}{label:>5}{n:>7}{w:>5}{d:>5}{n - w - d:>5}{100 * w / n:>8.1f}"
                 f"{100 * (w + 0.5 * d) / n:>9.1f}{distinct:>10}"
             )
     return lines

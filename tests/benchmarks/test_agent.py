@@ -82,3 +82,12 @@ def test_unseen_maps_are_reported_apart_and_openings_make_each_seed_its_own_game
     ]
     assert bench.main(bad) == 2
     assert "is one of league.maps" in capsys.readouterr().err
+
+
+def test_a_spec_with_spaces_is_one_word_of_the_table():
+    bot = "NaiveMCTS(iterations=20, time_budget=0)"
+    rec = {"mode": "greedy", "bot": bot, "outcome": "win", "digest": "d"}
+    lines = bench.table([rec | {"seat": 0}, rec | {"seat": 1, "outcome": "draw", "digest": "e"}], [bot], "greedy")
+    assert bench.bot_label(bot) == "NaiveMCTS(iterations=20,time_budget=0)"
+    assert lines[3].split() == [bench.bot_label(bot), "both", "2", "1", "1", "0", "50.0", "75.0", "2"]
+    assert len({len(line) for line in lines}) == 1  # the columns line up past a long name

@@ -120,6 +120,7 @@ def test_every_shipped_agent_has_its_plan_weights_and_measured_evaluation(name):
     assert sum(g.startswith("### maps it trained on: ") for g in groups) == 2
     assert len(groups) == 2 * (1 + bool(plan.evaluation.unseen_maps))
     for bot in plan.pool.scripted:
-        assert sum(line.split()[:2] == [bot, "both"] for line in text.splitlines()) == len(groups), bot
+        label = bot.replace(" ", "")  # a spec's spaces are dropped in the tables (benchmarks/agent.py's bot_label)
+        assert sum(line.split()[:2] == [label, "both"] for line in text.splitlines()) == len(groups), bot
     r = play_match(man["maps"][0], make_policy(name), make_policy("WorkerRush"), max_cycles=man["max_cycles"])
     assert r.fault == ""
