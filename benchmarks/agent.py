@@ -127,14 +127,22 @@ def tasks_for(
                             "seat": i % 2,
                             "game": i,
                             "seed": derive_seed(plan.league.seed, "agent-benchmark", name, mode, game_map, bot, i),
-                            "max_cycles": int(manifest["max_cycles"]),
+                            "max_cycles": plan.eval_map_max_cycles(game_map),
                             "utt": manifest["utt"],
                             "conflicts": manifest["conflicts"],
                             "opening": opening,
                             "trained": game_map in trained,
                         }
                     )
-    info = {"manifest": manifest, "bots": bots, "folder": folder, "opening": opening, "unseen": unseen}
+    limits = {m: plan.eval_map_max_cycles(m) for m in trained + unseen}
+    info = {
+        "manifest": manifest,
+        "bots": bots,
+        "folder": folder,
+        "opening": opening,
+        "unseen": unseen,
+        "limits": limits,
+    }
     return tasks, info
 
 
@@ -147,6 +155,15 @@ def run_tasks(tasks: list[dict[str, Any]], workers: int) -> list[dict[str, Any]]
     ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
         return list(ex.map(play_one, tasks, chunksize=4))
+
+
+def cycle_limits(limits: dict[str, int]) -> str:
+    """``max 3000 cycles``, or with the maps whose limit differs: ``max 3000 cycles (NoWhereToRun9x8.xml 4000)``."""
+    if not limits:
+        return "no maps"
+    common = max(set(limits.values()), key=list(limits.values()).count)
+    own = [f"{m} {c}" for m, c in limits.items() if c != common]
+    return f"max {common} cycles" + (f" ({', '.join(own)})" if own else "")
 
 
 def bot_label(bot: str) -> str:
@@ -193,7 +210,7 @@ def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str],
         f"agent {man['name']}: league {man['league']['name']} member {man['member']} ({man['kind']}, "
         f"step {man['step']}), trained at commit {man['commit']}",
         f"weights model.pt sha256 {man['model_sha256']}",
-        f"maps {', '.join(man['maps'])}; max {man['max_cycles']} cycles, unit table v{man['utt']}, "
+        f"maps {', '.join(man['maps'])}; {cycle_limits(info['limits'])}, unit table v{man['utt']}, "
         f"conflicts {man['conflicts']}; no decision time budget",
         f"maps it never trained on: {', '.join(info['unseen']) or 'none'}; every game opens with "
         f"{info['opening']} cycles of seeded random play",

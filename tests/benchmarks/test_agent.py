@@ -91,3 +91,25 @@ def test_a_spec_with_spaces_is_one_word_of_the_table():
     assert bench.bot_label(bot) == "NaiveMCTS(iterations=20,time_budget=0)"
     assert lines[3].split() == [bench.bot_label(bot), "both", "2", "1", "1", "0", "50.0", "75.0", "2"]
     assert len({len(line) for line in lines}) == 1  # the columns line up past a long name
+
+
+def test_every_map_is_played_to_its_own_cycle_limit(tiny_league, tmp_path):
+    folder = export_agent(tiny_league, "Tiny-4x4", "0123abc", out=tmp_path)
+    plan = folder / "plan.toml"
+    text = plan.read_text()
+    assert "[evaluation]" in text
+    # an unseen map with its own limit, as a plan's { path, max_cycles } table gives it
+    plan.write_text(
+        text.replace(
+            "[evaluation]", '[evaluation]\nunseen_maps = [{ path = "4x4/basesWorkers4x4.xml", max_cycles = 77 }]'
+        )
+    )
+    tasks, info = bench.tasks_for("Tiny-4x4", 2, ["greedy"], str(tmp_path))
+    limits = {t["map"]: t["max_cycles"] for t in tasks}
+    own = limits.pop("4x4/basesWorkers4x4.xml")
+    assert own == 77 and set(limits.values()) == {info["manifest"]["max_cycles"]} != {77}
+    assert (
+        bench.cycle_limits(info["limits"])
+        == f"max {info['manifest']['max_cycles']} cycles (4x4/basesWorkers4x4.xml 77)"
+    )
+    assert bench.cycle_limits({"a": 5, "b": 5}) == "max 5 cycles"
