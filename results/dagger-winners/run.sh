@@ -33,6 +33,8 @@ $py -m beclone bc --encoder fcn --hidden 32 --threads 1 --epochs 2 --patience 3 
 cp "$work/bc-targeted/final.pt" "$here/bc-targeted.pt"
 cp "$work/bc-targeted/metrics.csv" "$here/bc-targeted-metrics.csv"
 cp "$league/bc-dagger-3/bc/final.pt" "$here/bc-d3.pt"
+mkdir -p "$here/league-round-3"
+for board in 8x8 9x8; do cp "$league/bc-dagger-3/demos/$board/manifest.json" "$here/league-round-3/manifest-$board.json"; done
 
 gauntlet() {  # NAME: the 132-game gauntlet of results/bc-clone-gap/ for checkpoint NAME.pt
     sed "s/NAME/$1/g; s#results/bc-clone-gap/#$here/#; s/clone-gap-/dagger-winners-/" \
