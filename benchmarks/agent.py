@@ -49,11 +49,15 @@ _CACHE: dict[tuple[str, bool], Any] = {}
 
 
 def _policy(spec: str, greedy: bool | None) -> Any:
+    """A fresh policy of ``spec``; a league pool's spec may carry keyword arguments,
+    ``NaiveMCTS(iterations=20, time_budget=0)``, as the league plays it."""
+    from beclone.league.pool import split_spec
     from beclone.policy import clone_policy, make_policy
 
     key = (spec, bool(greedy))
     if key not in _CACHE:
-        _CACHE[key] = make_policy(spec) if greedy is None else make_policy(spec, greedy=greedy)
+        name, kwargs = split_spec(spec)
+        _CACHE[key] = make_policy(name, **kwargs) if greedy is None else make_policy(name, greedy=greedy, **kwargs)
     return clone_policy(_CACHE[key])
 
 
@@ -100,6 +104,7 @@ def tasks_for(
 
     ``opening`` and ``unseen_maps`` default to the plan's evaluation settings.
     """
+    from beclone.errors import BecloneError
     from beclone.league.evaluation import check_unseen_maps
     from beclone.league.plan import load_plan
     from beclone.league.run import derive_seed
@@ -112,6 +117,11 @@ def tasks_for(
     opening = plan.evaluation.opening if opening is None else opening
     unseen = list(check_unseen_maps(plan, plan.evaluation.unseen_maps if unseen_maps is None else unseen_maps))
     trained = list(manifest["maps"])
+    for bot in bots:  # every bot is made once before any game is played: a bad spec stops nothing half-way
+        try:
+            _policy(bot, None)
+        except BecloneError as e:
+            raise BecloneError(f"{folder / 'plan.toml'}: pool.scripted entry {bot!r}: {e}") from None
     tasks = []
     for mode in modes:
         for game_map in trained + unseen:

@@ -113,3 +113,22 @@ def test_every_map_is_played_to_its_own_cycle_limit(tiny_league, tmp_path):
         == f"max {info['manifest']['max_cycles']} cycles (4x4/basesWorkers4x4.xml 77)"
     )
     assert bench.cycle_limits({"a": 5, "b": 5}) == "max 5 cycles"
+
+
+def test_pool_specs_with_arguments_play_and_a_bad_one_stops_before_any_game(tiny_league, tmp_path, capsys):
+    folder = export_agent(tiny_league, "Tiny-4x4", "0123abc", out=tmp_path)
+    plan = folder / "plan.toml"
+    text = plan.read_text()
+    assert 'scripted = ["Idle"]' in text
+    plan.write_text(
+        text.replace('scripted = ["Idle"]', 'scripted = ["Idle", "NaiveMCTS(iterations=2, time_budget=0)"]')
+    )
+    args = ["Tiny-4x4", "--root", str(tmp_path), "--games", "2", "--workers", "0", "--modes", "greedy"]
+    assert bench.main([*args, "--unseen-maps", "none"]) == 0
+    out = capsys.readouterr().out
+    assert sum(line.split()[:2] == ["NaiveMCTS(iterations=2,time_budget=0)", "both"] for line in out.splitlines()) == 1
+    plan.write_text(text.replace('scripted = ["Idle"]', 'scripted = ["Idle", "NaiveMCTS(bogus=1)"]'))
+    assert bench.main([*args, "--unseen-maps", "none", "--out", str(tmp_path / "eval.txt")]) == 2
+    err = capsys.readouterr().err
+    assert str(plan) in err and "pool.scripted entry 'NaiveMCTS(bogus=1)'" in err and "bogus" in err
+    assert not (tmp_path / "eval.txt").exists()
