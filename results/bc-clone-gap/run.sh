@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every figure of results/bc-clone-gap/, from the repository root:  bash results/bc-clone-gap/run.sh [WORK]
 # WORK (default runs/bc-clone-gap) gets the demonstrations, the BC runs and the gauntlets' folders; the
-# checkpoints and what the figures are read from are copied here. About 3 hours on one core.
+# checkpoints and what the figures are read from are copied here. About 4 hours on one core.
 set -euo pipefail
 here=results/bc-clone-gap
 work=${1:-runs/bc-clone-gap}
@@ -30,13 +30,16 @@ $py -m beclone bc "${common[@]}" --data "$work/demos" --out "$work/tb05" --epoch
 $py -m beclone bc "${common[@]}" --data "$work/demos" --out "$work/tb05-s1" --epochs 15 --patience 3 --type-balance 0.5 --seed 1
 $py -m beclone bc "${common[@]}" --data "$work/demos-money" --out "$work/money-tb05" --epochs 15 --patience 3 --type-balance 0.5
 $py -m beclone bc "${common[@]}" --data "$work/demos-money" --out "$work/money-tb10" --epochs 15 --patience 3 --type-balance 1.0
+# more epochs, and a wider network (64 channels), with the money planes and type_balance 0.5
+$py -m beclone bc "${common[@]}" --data "$work/demos-money" --out "$work/money-tb05-e30" --epochs 30 --patience 5 --type-balance 0.5
+$py -m beclone bc "${common[@]}" --hidden 64 --data "$work/demos-money" --out "$work/money-tb05-w64" --epochs 15 --patience 3 --type-balance 0.5
 
 gauntlet() {  # NAME TEMPLATE SUFFIX: one gauntlet of checkpoint NAME.pt
     sed "s/NAME/$1/g" "$here/$2" > "$here/gauntlet-$1$3.toml"
     $py -m beclone tournament run "$here/gauntlet-$1$3.toml" --workers 1 --out "$work/g-$1$3" --quiet
     mkdir -p "$here/g-$1$3" && cp "$work/g-$1$3/results.jsonl" "$work/g-$1$3/report.md" "$here/g-$1$3/"
 }
-for name in bc5 bc15 tb05 tb05-s1 money-tb05 money-tb10; do
+for name in bc5 bc15 tb05 tb05-s1 money-tb05 money-tb10 money-tb05-e30 money-tb05-w64; do
     cp "$work/$name/final.pt" "$here/$name.pt"
     cp "$work/$name/metrics.csv" "$here/$name-metrics.csv"
     gauntlet "$name" gauntlet-template.toml ""
@@ -47,4 +50,4 @@ done
 gauntlet tb05 gauntlet-template-sampled.toml -sampled
 gauntlet money-tb05 gauntlet-template-sampled.toml -sampled
 $py "$here/summarize.py" "$here"/g-bc5 "$here"/g-bc15 "$here"/g-tb05 "$here"/g-tb05-s1 "$here"/g-money-tb05 "$here"/g-money-tb10 \
-    "$here"/g-tb05-sampled "$here"/g-money-tb05-sampled > "$here/summary.txt"
+    "$here"/g-money-tb05-e30 "$here"/g-money-tb05-w64 "$here"/g-tb05-sampled "$here"/g-money-tb05-sampled > "$here/summary.txt"
