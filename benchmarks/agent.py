@@ -117,6 +117,7 @@ def tasks_for(
     opening = plan.evaluation.opening if opening is None else opening
     unseen = list(check_unseen_maps(plan, plan.evaluation.unseen_maps if unseen_maps is None else unseen_maps))
     trained = list(manifest["maps"])
+    limits = {m: plan.eval_map_max_cycles(m) for m in trained + unseen}
     for bot in bots:  # every bot is made once before any game is played: a bad spec stops nothing half-way
         try:
             _policy(bot, None)
@@ -137,14 +138,13 @@ def tasks_for(
                             "seat": i % 2,
                             "game": i,
                             "seed": derive_seed(plan.league.seed, "agent-benchmark", name, mode, game_map, bot, i),
-                            "max_cycles": plan.eval_map_max_cycles(game_map),
+                            "max_cycles": limits[game_map],
                             "utt": manifest["utt"],
                             "conflicts": manifest["conflicts"],
                             "opening": opening,
                             "trained": game_map in trained,
                         }
                     )
-    limits = {m: plan.eval_map_max_cycles(m) for m in trained + unseen}
     info = {
         "manifest": manifest,
         "bots": bots,
