@@ -2,6 +2,8 @@
 
     python3 benchmarks/agent.py BeClone-8x8 [--games 100] [--workers 2] [--modes greedy,sampled]
                                             [--opening N] [--unseen-maps A,B|none] [--out FILE]
+                                            [--records FILE]
+    python3 benchmarks/agent.py BeClone-8x8 --from-records FILE [--out FILE]
 
 The agent is played by name, as ``beclone play`` plays it, from the package
 (``beclone/trained/<NAME>``): its plan gives the maps, the rules (cycle
@@ -22,14 +24,23 @@ rather than one game per seat, and no game starts where its training games did.
 Deterministic bots make many seeds one game, so every game is counted by the
 digest that :class:`beclone.match.Match` keeps of it (every command that enters
 the game and how it ends).
-Each row counts the distinct digests behind its games. The output starts
-with the command line and names the agent's weights by their SHA-256; with
-``--out`` it is also written to FILE (the package's ``evaluation.txt``).
+Each row counts the distinct digests behind its games. Each map group has a
+table per bot and seat, then one per bot and map, with the lowest win rate
+over bots and maps and the count of pairs won at least 90% of the time. The
+output starts with the command line and names the agent's weights by their
+SHA-256; with ``--out`` it is also written to FILE (the package's
+``evaluation.txt``).
+
+``--records FILE`` writes every game (bot, map, seat, seed, outcome, cycles,
+digest) as JSON lines, the first line naming the command, the agent and its
+weights. ``--from-records FILE`` prints the report of such a file again without
+playing a game; it refuses a file made with other weights than the package's.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import shlex
@@ -204,7 +215,122 @@ def table(records: list[dict[str, Any]], bots: list[str], mode: str) -> list[str
     return lines
 
 
-def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str], seconds: dict[str, float]) -> str:
+def map_label(game_map: str) -> str:
+    """A map's column title: its file name without folder and ``.xml``."""
+    return Path(game_map).name.removesuffix(".xml")
+
+
+GOAL = 90.0  # the win rate a pair must reach to count as won, in the per-map summary
+
+
+def per_map_table(records: list[dict[str, Any]], bots: list[str], maps: list[str], mode: str) -> list[str]:
+    """One row per bot, one column per map: ``win % W-D-L``; then the lowest win rate over bots and maps
+    and how many pairs are won at least ``GOAL`` % of the time."""
+    cells: dict[tuple[str, str], tuple[float, str]] = {}
+    for bot in bots:
+        for game_map in maps:
+            rs = [r for r in records if r["mode"] == mode and r["bot"] == bot and r["map"] == game_map]
+            if not rs:
+                continue
+            w = sum(r["outcome"] == "win" for r in rs)
+            d = sum(r["outcome"] == "draw" for r in rs)
+            cells[bot, game_map] = (100 * w / len(rs), f"{100 * w / len(rs):.0f}% {w}-{d}-{len(rs) - w - d}")
+    if not cells:
+        return []
+    width = max(15, *(len(bot_label(b)) + 1 for b in bots))
+    cols = [max(13, len(map_label(m)) + 2, *(len(c[1]) + 2 for k, c in cells.items() if k[1] == m)) for m in maps]
+    lines = [f"{'bot':<{width}}" + "".join(f"{map_label(m):>{c}}" for m, c in zip(maps, cols))]
+    for bot in bots:
+        lines.append(
+            f"{bot_label(bot):<{width}}"
+            + "".join(f"{cells.get((bot, m), (0.0, '-'))[1]:>{c}}" for m, c in zip(maps, cols))
+        )
+    low = min(cells.values(), key=lambda c: c[0])[0]
+    worst = [f"{bot_label(b)} on {map_label(m)}" for (b, m), c in cells.items() if c[0] == low]
+    won = sum(c[0] >= GOAL for c in cells.values())
+    lines += [
+        "",
+        f"lowest win rate: {low:.0f}% ({', '.join(worst)}); "
+        f"pairs of bot and map won in at least {GOAL:.0f}% of their games: {won} of {len(cells)}",
+    ]
+    return lines
+
+
+RECORD_FIELDS = ("mode", "bot", "map", "seat", "game", "seed", "opening", "max_cycles", "outcome", "cycles")
+RECORD_FIELDS += ("reason", "fault", "digest", "trained")
+
+
+def records_text(
+    records: list[dict[str, Any]], info: dict[str, Any], argv: list[str], seconds: dict[str, float]
+) -> str:
+    """The games as JSON lines: a first line naming the command, the agent, its weights and the settings."""
+    head = {
+        "command": ["python", "benchmarks/agent.py", *argv],
+        "agent": info["manifest"]["name"],
+        "model_sha256": info["manifest"]["model_sha256"],
+        "opening": info["opening"],
+        "unseen_maps": info["unseen"],
+        "seconds": seconds,
+        "games": len(records),
+    }
+    lines = [json.dumps(head)] + [json.dumps({k: r[k] for k in RECORD_FIELDS}) for r in records]
+    return "\n".join(lines) + "\n"
+
+
+def read_records(path: str, name: str, root: str = "") -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, Any]]:
+    """The games of a ``--records`` file, its first line, and the benchmark's description, checked against
+    the package: the same agent and weights, and bots, maps and modes the package's plan plays."""
+    from beclone.errors import BecloneError
+
+    try:
+        lines = Path(path).read_text().splitlines()
+    except OSError as e:
+        raise BecloneError(f"{path}: cannot read the records: {e.strerror}") from None
+    rows = []
+    for n, line in enumerate(lines, 1):
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError as e:
+            raise BecloneError(f"{path}: line {n}: expected one JSON object, got {e.msg}") from None
+    if not rows or not isinstance(rows[0], dict) or "command" not in rows[0]:
+        raise BecloneError(f"{path}: line 1: expected the header of benchmarks/agent.py --records (field 'command')")
+    head, records = rows[0], rows[1:]
+    if head.get("agent") != name:
+        raise BecloneError(f"{path}: line 1: field 'agent' is {head.get('agent')!r}, expected {name!r}")
+    if head.get("games") != len(records):
+        raise BecloneError(f"{path}: line 1: field 'games' is {head.get('games')!r}, but the file has {len(records)}")
+    modes = [m for m in MODES if any(isinstance(r, dict) and r.get("mode") == m for r in records)]
+    _, info = tasks_for(name, 2, modes or ["greedy"], root, head.get("opening"), head.get("unseen_maps"))
+    if head.get("model_sha256") != info["manifest"]["model_sha256"]:
+        raise BecloneError(
+            f"{path}: line 1: field 'model_sha256' is {head.get('model_sha256')!r}, but {name}'s weights are "
+            f"{info['manifest']['model_sha256']}: these records were played by other weights"
+        )
+    maps = set(info["limits"])
+    for n, r in enumerate(records, 2):
+        missing = [k for k in RECORD_FIELDS if not isinstance(r, dict) or k not in r]
+        if missing:
+            raise BecloneError(
+                f"{path}: line {n}: expected the fields {', '.join(RECORD_FIELDS)}; missing {missing[0]!r}"
+            )
+        for field, ok, expected in (
+            ("mode", r["mode"] in MODES, " or ".join(MODES)),
+            ("bot", r["bot"] in info["bots"], "one of the plan's pool.scripted"),
+            ("map", r["map"] in maps, "one of the maps the benchmark plays"),
+            ("outcome", r["outcome"] in ("win", "draw", "loss"), "win, draw or loss"),
+        ):
+            if not ok:
+                raise BecloneError(f"{path}: line {n}: field {field!r} is {r[field]!r}, expected {expected}")
+    return records, head, info
+
+
+def report(
+    records: list[dict[str, Any]],
+    info: dict[str, Any],
+    argv: list[str],
+    seconds: dict[str, float],
+    rebuilt: str = "",
+) -> str:
     import beclone
 
     man = info["manifest"]
@@ -214,8 +340,10 @@ def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str],
         torch_version = torch.__version__
     except ImportError:
         torch_version = "none"
-    out = [
-        "$ python benchmarks/agent.py " + " ".join(shlex.quote(a) for a in argv),
+    out = ["$ python benchmarks/agent.py " + " ".join(shlex.quote(a) for a in argv)]
+    if rebuilt:
+        out.append(f"(this report rebuilt from its games' records: $ python benchmarks/agent.py {rebuilt})")
+    out += [
         "",
         f"agent {man['name']}: league {man['league']['name']} member {man['member']} ({man['kind']}, "
         f"step {man['step']}), trained at commit {man['commit']}",
@@ -243,6 +371,8 @@ def report(records: list[dict[str, Any]], info: dict[str, Any], argv: list[str],
             maps = sorted({r["map"] for r in group}, key=[r["map"] for r in group].index)
             out += ["", f"### {title}: {', '.join(maps)}", ""]
             out += table(group, info["bots"], mode)
+            out += ["", "#### per map: win % and W-D-L", ""]
+            out += per_map_table(group, info["bots"], maps, mode)
     out += [
         "",
         f"faults: {len(faults)}"
@@ -260,6 +390,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--modes", default="greedy,sampled", help="comma-separated: greedy, sampled")
     ap.add_argument("--out", default="", help="also write the output to this file")
     ap.add_argument("--root", default="", help="folder of agents (default: the packaged ones)")
+    ap.add_argument("--records", default="", help="also write every game to this file, as JSON lines")
+    ap.add_argument("--from-records", default="", help="print the report of a --records file again, playing no game")
     ap.add_argument(
         "--opening", type=int, default=None, help="cycles of seeded random play opening each game (default: the plan's)"
     )
@@ -281,7 +413,22 @@ def main(argv: list[str] | None = None) -> int:
     if args.games < 2 or args.games % 2:
         ap.error(f"--games: expected an even number of at least 2 (seats swapped), got {args.games}")
     from beclone.errors import BecloneError
+    from beclone.fsutil import write_atomic
 
+    if args.from_records:
+        if args.records:
+            ap.error("--records: cannot be given with --from-records")
+        try:
+            records, head, info = read_records(args.from_records, args.agent, args.root)
+        except BecloneError as e:
+            print(f"benchmarks/agent.py: error: {e}", file=sys.stderr)
+            return 2
+        again = " ".join(shlex.quote(a) for a in argv)
+        text = report(records, info, head["command"][2:], head.get("seconds", {}), rebuilt=again)
+        print(text, end="")
+        if args.out:
+            write_atomic(args.out, text)
+        return 0
     try:
         tasks, info = tasks_for(args.agent, args.games, modes, args.root, args.opening, unseen)
     except BecloneError as e:
@@ -295,9 +442,9 @@ def main(argv: list[str] | None = None) -> int:
         seconds[mode] = time.perf_counter() - t0
     text = report(records, info, argv, seconds)
     print(text, end="")
+    if args.records:
+        write_atomic(args.records, records_text(records, info, argv, seconds))
     if args.out:
-        from beclone.fsutil import write_atomic
-
         write_atomic(args.out, text)
     return 0
 

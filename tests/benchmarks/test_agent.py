@@ -132,3 +132,62 @@ def test_pool_specs_with_arguments_play_and_a_bad_one_stops_before_any_game(tiny
     err = capsys.readouterr().err
     assert str(plan) in err and "pool.scripted entry 'NaiveMCTS(bogus=1)'" in err and "bogus" in err
     assert not (tmp_path / "eval.txt").exists()
+
+
+def test_per_map_table_gives_each_pair_and_the_lowest_win_rate():
+    recs = [
+        {"mode": "greedy", "bot": "Idle", "map": "8x8/a.xml", "outcome": "win"},
+        {"mode": "greedy", "bot": "Idle", "map": "8x8/a.xml", "outcome": "win"},
+        {"mode": "greedy", "bot": "Idle", "map": "b.xml", "outcome": "draw"},
+        {"mode": "greedy", "bot": "Idle", "map": "b.xml", "outcome": "win"},
+        {"mode": "greedy", "bot": "WorkerRush", "map": "8x8/a.xml", "outcome": "loss"},
+        {"mode": "greedy", "bot": "WorkerRush", "map": "8x8/a.xml", "outcome": "win"},
+        {"mode": "sampled", "bot": "WorkerRush", "map": "b.xml", "outcome": "loss"},
+    ]
+    lines = bench.per_map_table(recs, ["Idle", "WorkerRush"], ["8x8/a.xml", "b.xml"], "greedy")
+    assert lines[0].split() == ["bot", "a", "b"]
+    assert lines[1].split() == ["Idle", "100%", "2-0-0", "50%", "1-1-0"]
+    assert lines[2].split() == ["WorkerRush", "50%", "1-0-1", "-"]  # no greedy game on b
+    assert lines[-1] == (
+        "lowest win rate: 50% (Idle on b, WorkerRush on a); "
+        "pairs of bot and map won in at least 90% of their games: 1 of 3"
+    )
+
+
+def test_records_rebuild_the_report_and_other_weights_are_refused(tiny_league, tmp_path, capsys):
+    import json
+
+    folder = export_agent(tiny_league, "Tiny-4x4", "0123abc", out=tmp_path)
+    recs = tmp_path / "games.jsonl"
+    args = ["Tiny-4x4", "--root", str(tmp_path), "--games", "2", "--workers", "0", "--modes", "greedy"]
+    args += ["--unseen-maps", "4x4/basesWorkers4x4.xml", "--records", str(recs)]
+    assert bench.main(args) == 0
+    text = capsys.readouterr().out
+    lines = text.splitlines()
+    assert lines.count("#### per map: win % and W-D-L") == 2  # one per map group
+    assert sum(line.startswith("lowest win rate: ") for line in lines) == 2
+    rows = [json.loads(x) for x in recs.read_text().splitlines()]
+    assert rows[0]["command"] == ["python", "benchmarks/agent.py", *args] and rows[0]["games"] == len(rows) - 1 == 4
+    assert {(r["map"], r["seat"]) for r in rows[1:]} == {
+        (m, s) for m in ("4x4/baseTwoWorkersMaxResources4x4.xml", "4x4/basesWorkers4x4.xml") for s in (0, 1)
+    }
+    again = ["Tiny-4x4", "--root", str(tmp_path), "--from-records", str(recs)]
+    assert bench.main(again) == 0
+    rebuilt = capsys.readouterr().out.splitlines()
+    assert rebuilt[0] == lines[0] and rebuilt[1].startswith("(this report rebuilt from its games' records: ")
+    assert rebuilt[2:] == lines[1:]  # the same report, game for game
+    # records of other weights, a broken line, a bot the plan does not play: one error each, naming file and field
+    head = rows[0] | {"model_sha256": "0" * 64}
+    for body, expected in (
+        ([head, *rows[1:]], "line 1: field 'model_sha256'"),
+        ([rows[0], *rows[1:3]], "line 1: field 'games' is 4, but the file has 2"),
+        ([rows[0], *rows[1:4], rows[4] | {"bot": "LightRush"}], "line 5: field 'bot' is 'LightRush'"),
+    ):
+        recs.write_text("\n".join(json.dumps(r) for r in body) + "\n")
+        assert bench.main(again) == 2
+        err = capsys.readouterr().err
+        assert str(recs) in err and expected in err, err
+    recs.write_text(recs.read_text() + "{not json\n")
+    assert bench.main(again) == 2
+    assert "line 6: expected one JSON object" in capsys.readouterr().err
+    assert (folder / "model.pt").exists()
