@@ -415,6 +415,11 @@ def main(argv: list[str] | None = None) -> int:
     from beclone.errors import BecloneError
     from beclone.fsutil import write_atomic
 
+    for flag, path in (("--out", args.out), ("--records", args.records)):
+        if path and not Path(path).resolve().parent.is_dir():  # found now, not after the games are played
+            ap.error(
+                f"{flag}: expected a file in an existing folder, got {path!r} ({Path(path).parent} does not exist)"
+            )
     if args.from_records:
         if args.records:
             ap.error("--records: cannot be given with --from-records")

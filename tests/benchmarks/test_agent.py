@@ -46,7 +46,7 @@ def test_a_digest_is_the_same_for_the_same_game_and_differs_for_another():
 def test_bad_arguments_exit_2(capsys):
     assert bench.main(["NoSuchAgent", "--games", "2"]) == 2
     assert "no packaged agent named 'NoSuchAgent'" in capsys.readouterr().err
-    for bad in (["X", "--games", "3"], ["X", "--modes", "greedy,fast"]):
+    for bad in (["X", "--games", "3"], ["X", "--modes", "greedy,fast"], ["X", "--records", "no/such/dir/g.jsonl"]):
         try:
             bench.main(bad)
         except SystemExit as e:
