@@ -22,8 +22,10 @@ Specs the registry understands (:func:`make_policy`):
                         (:mod:`beclone.socket.client`)
 =====================  =====================================================
 
-Keyword arguments are passed to the class. Nothing is ``eval``ed; modules are
-imported only when a spec names them.
+Keyword arguments are passed to the class, either to :func:`make_policy` or in
+the spec itself, ``NaiveMCTS(iterations=20, time_budget=0)`` (literal values
+only; :func:`split_spec`). Nothing is ``eval``ed; modules are imported only
+when a spec names them.
 
 The registry names no policy itself. Names come from the entry points of the
 group ``beclone.policies`` (BeClone's own ``pyproject.toml`` lists the bots of
@@ -42,6 +44,7 @@ import importlib.metadata
 import importlib.util
 import inspect
 import random
+import re
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -281,11 +284,42 @@ def _load_file(path: str, attr: str, spec: str) -> Any:
     return getattr(module, attr)
 
 
+_CALL_SPEC = re.compile(r"\s*([A-Za-z_][\w.]*(?::[A-Za-z_][\w.]*)?)\s*\((.*)\)\s*", re.S)
+
+
+def split_spec(spec: str) -> tuple[str, dict[str, Any]]:
+    """A spec and the keyword arguments it carries: ``"NaiveMCTS(iterations=20, time_budget=0)"`` gives
+    ``("NaiveMCTS", {"iterations": 20, "time_budget": 0})``; a spec without arguments, or one with a
+    prefix (``checkpoint:PATH``), gives ``(spec, {})``.
+
+    The arguments are keywords with literal values (numbers, strings, ``True``/``False``, ``None``).
+    """
+    import ast
+
+    found = _CALL_SPEC.fullmatch(spec)
+    if found is None or _split_prefix(spec.strip()) is not None:
+        return spec, {}
+    head, args = found.groups()
+    try:
+        call = ast.parse(f"f({args})", mode="eval").body
+        if not isinstance(call, ast.Call) or call.args:
+            raise ValueError("only keyword arguments")
+        kwargs = {k.arg: ast.literal_eval(k.value) for k in call.keywords}
+        if None in kwargs:
+            raise ValueError("only keyword arguments")
+    except (SyntaxError, ValueError) as e:
+        raise PolicyError(
+            f"policy spec {spec!r}: its arguments must be keywords with literal values, e.g. "
+            f"NaiveMCTS(iterations=20, time_budget=0) ({e})"
+        ) from None
+    return head, kwargs
+
+
 def resolve(spec: str) -> Any:
-    """The class (or factory) a spec names, without instantiating it."""
+    """The class (or factory) a spec names, without instantiating it (arguments in the spec are ignored)."""
     if not isinstance(spec, str) or not spec.strip():
         raise PolicyError(f"policy spec must be a non-empty string, got {spec!r}")
-    spec = spec.strip()
+    spec = split_spec(spec.strip())[0].strip()
     prefixed = _split_prefix(spec)
     if prefixed is not None:
         ep = prefixed[0]
@@ -320,9 +354,15 @@ def check_policy(obj: Any, spec: str = "") -> None:
 
 
 def make_policy(spec: str, **kwargs: Any) -> PolicyLike:
-    """Instantiate the policy a spec names, with keyword arguments."""
+    """Instantiate the policy a spec names, with keyword arguments: those given here and those the spec
+    carries (``NaiveMCTS(iterations=20)``); one given both ways is an error."""
     target = resolve(spec)
-    prefixed = _split_prefix(spec.strip())
+    base, own = split_spec(spec.strip())
+    clash = sorted(set(own) & set(kwargs))
+    if clash:
+        raise PolicyError(f"policy {spec!r}: argument {clash[0]!r} is given both in the spec and as a keyword")
+    kwargs = {**own, **kwargs}
+    prefixed = _split_prefix(base.strip())
     args = (prefixed[1],) if prefixed is not None else ()
     if inspect.isclass(target) or callable(target):
         try:

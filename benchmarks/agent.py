@@ -62,13 +62,11 @@ _CACHE: dict[tuple[str, bool], Any] = {}
 def _policy(spec: str, greedy: bool | None) -> Any:
     """A fresh policy of ``spec``; a league pool's spec may carry keyword arguments,
     ``NaiveMCTS(iterations=20, time_budget=0)``, as the league plays it."""
-    from beclone.league.pool import split_spec
     from beclone.policy import clone_policy, make_policy
 
     key = (spec, bool(greedy))
     if key not in _CACHE:
-        name, kwargs = split_spec(spec)
-        _CACHE[key] = make_policy(name, **kwargs) if greedy is None else make_policy(name, greedy=greedy, **kwargs)
+        _CACHE[key] = make_policy(spec) if greedy is None else make_policy(spec, greedy=greedy)
     return clone_policy(_CACHE[key])
 
 

@@ -48,6 +48,29 @@ def test_module_spec_and_keyword_arguments():
     assert r.seed == 5
 
 
+def test_a_spec_carries_its_own_keyword_arguments():
+    from beclone.policy import split_spec
+
+    assert split_spec("NaiveMCTS(iterations=20, time_budget=0)") == ("NaiveMCTS", {"iterations": 20, "time_budget": 0})
+    assert split_spec("WorkerRush") == ("WorkerRush", {})
+    assert split_spec("agents.rush:WorkerRush(seed=3)") == ("agents.rush:WorkerRush", {"seed": 3})
+    assert split_spec("checkpoint:runs/x(1).pt") == ("checkpoint:runs/x(1).pt", {})  # a prefix's rest is its own
+    for bad in ("NaiveMCTS(20)", "NaiveMCTS(iterations=n)", "NaiveMCTS(iterations=)"):
+        with pytest.raises(PolicyError, match="keywords with literal values"):
+            split_spec(bad)
+    p = make_policy("agents.rush:WorkerRush(seed=3)")
+    assert isinstance(p, WorkerRush) and p.seed == 3 and resolve("WorkerRush(seed=3)") is WorkerRush
+    assert make_policy("RandomBiased(seed=5)").seed == 5
+    with pytest.raises(PolicyError, match="'seed' is given both in the spec and as a keyword"):
+        make_policy("WorkerRush(seed=3)", seed=4)
+    with pytest.raises(PolicyError, match="bad arguments"):
+        make_policy("WorkerRush(bogus=1)")
+    # the same game whichever way the arguments come
+    a = play_match("8x8/basesWorkers8x8.xml", make_policy("Random(seed=5)"), make_policy("WorkerRush"), max_cycles=200)
+    b = play_match("8x8/basesWorkers8x8.xml", make_policy("Random", seed=5), make_policy("WorkerRush"), max_cycles=200)
+    assert (a.winner, a.cycles, a.reason) == (b.winner, b.cycles, b.reason)
+
+
 def test_file_spec_loads_a_class_from_a_python_file(tmp_path):
     bot = tmp_path / "my_bot.py"
     bot.write_text(
@@ -79,7 +102,7 @@ def test_example_bot_file_can_be_copied_and_loaded(tmp_path):
     "spec,needle",
     [
         ("NoSuchBot", "known names: "),
-        ("__import__('os').system('true')", "unknown policy"),
+        ("__import__('os').system('true')", "keywords with literal values"),  # read, never run
         ("no_such_module_xyz:Bot", "cannot import module"),
         ("agents.rush:NoSuchClass", "has no attribute"),
         ("missing/file.py:Bot", "no such file"),

@@ -43,7 +43,7 @@ from pathlib import Path
 from typing import Any
 
 from beclone.league.plan import Plan, PlanError
-from beclone.league.pool import split_spec
+from beclone.policy import split_spec
 from beclone.tournament.results import game_key, read_results, score
 
 MODES = ("greedy", "sampled")

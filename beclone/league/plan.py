@@ -68,7 +68,7 @@ A2C envs are shared between the sizes (:func:`beclone.league.stages.make_league_
 
 A ``pool.scripted`` entry may give the bot keyword arguments with literal values,
 ``"NaiveMCTS(iterations=20, time_budget=0)"`` (the whole string is the member's name;
-:func:`beclone.league.pool.split_spec`).
+:func:`beclone.policy.split_spec`).
 
 Step counts are the A2C trainer's: game cycles summed over all envs of the
 vector env (8 envs stepped once = 8 steps). The shares of ``[mix]`` are normalised; a branch without

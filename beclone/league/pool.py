@@ -32,35 +32,6 @@ class PoolError(BecloneError, ValueError):
     """A pool record that does not make sense (a duplicate name, an unknown kind)."""
 
 
-def split_spec(spec: str) -> tuple[str, dict[str, Any]]:
-    """A scripted member's spec and keyword arguments: ``"NaiveMCTS(iterations=20, time_budget=0)"`` gives
-    ``("NaiveMCTS", {"iterations": 20, "time_budget": 0})``; a spec without arguments gives ``(spec, {})``.
-
-    The arguments are keywords with literal values (numbers, strings, true/false as
-    ``True``/``False``, ``None``); the member's name is the whole string.
-    """
-    import ast
-    import re
-
-    found = re.fullmatch(r"\s*([A-Za-z_][\w.]*(?::[A-Za-z_][\w.]*)?)\s*\((.*)\)\s*", spec, re.S)
-    if found is None:
-        return spec, {}
-    head, args = found.groups()
-    try:
-        call = ast.parse(f"f({args})", mode="eval").body
-        if not isinstance(call, ast.Call) or call.args:
-            raise ValueError("only keyword arguments")
-        kwargs = {k.arg: ast.literal_eval(k.value) for k in call.keywords}
-        if None in kwargs:
-            raise ValueError("only keyword arguments")
-    except (SyntaxError, ValueError) as e:
-        raise PoolError(
-            f"policy spec {spec!r}: its arguments must be keywords with literal values, e.g. "
-            f"NaiveMCTS(iterations=20, time_budget=0) ({e})"
-        ) from None
-    return head, kwargs
-
-
 @dataclass(frozen=True)
 class Member:
     name: str

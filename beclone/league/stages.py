@@ -282,7 +282,6 @@ class LocalBackend:
         there stops the league before any work.
         """
         from beclone.engine.maps import load_map, map_path
-        from beclone.league.pool import split_spec
         from beclone.policy import make_policy
 
         demo_config(plan, Path("unused"))
@@ -308,8 +307,7 @@ class LocalBackend:
         ):
             for i, spec in enumerate(specs):
                 try:
-                    spec_, kw = split_spec(spec) if where == "pool.scripted" else (spec, {})
-                    bot = make_policy(spec_, **kw)
+                    bot = make_policy(spec)
                 except BecloneError as e:
                     raise PlanError(f"{plan.source}: {where}[{i}]: {e}") from None
                 except Exception as e:
@@ -390,7 +388,6 @@ class LocalBackend:
     # ---------------------------------------------------------------- A2C
 
     def train(self, plan: Plan, request: TrainRequest) -> TrainResult:
-        from beclone.league.pool import split_spec
         from beclone.learn.a2c import A2CTrainer
         from beclone.learn.common import torch_threads
         from beclone.policy import make_policy
@@ -408,8 +405,7 @@ class LocalBackend:
         trainer = live.trainer
         policies = {}
         for name, spec in request.specs.items():
-            base, kwargs = (spec, {}) if spec.startswith("checkpoint:") else split_spec(spec)
-            policies[name] = make_policy(base, **kwargs)
+            policies[name] = make_policy(spec)
         for i, name in enumerate(request.opponents):
             trainer.venv.set_opponent(i, policies[name])  # from each env's next game on
         seen = len(trainer.episodes)

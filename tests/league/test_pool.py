@@ -38,15 +38,3 @@ def test_bad_members_are_refused():
         pool["nope"]
     with pytest.raises(PoolError, match="member 0 is not a pool record"):
         Pool.from_list([{"name": "a", "bogus": 1}])
-
-
-def test_split_spec_reads_keyword_arguments():
-    from beclone.league.pool import PoolError, split_spec
-
-    assert split_spec("NaiveMCTS(iterations=20, time_budget=0)") == ("NaiveMCTS", {"iterations": 20, "time_budget": 0})
-    assert split_spec("WorkerRush") == ("WorkerRush", {})
-    assert split_spec("agents.rush:WorkerRush(seed=3)") == ("agents.rush:WorkerRush", {"seed": 3})
-    assert split_spec("checkpoint:runs/x/final.pt") == ("checkpoint:runs/x/final.pt", {})
-    for bad in ("NaiveMCTS(20)", "NaiveMCTS(iterations=n)", "NaiveMCTS(iterations=)"):
-        with pytest.raises(PoolError, match="keywords with literal values"):
-            split_spec(bad)
