@@ -128,6 +128,10 @@ class DemoConfig:
     map_cycles: tuple[int, ...] = ()
     #: Seed of game 0; game i uses seed + i.
     seed: int = 0
+    #: Cycles of seeded random play that open each game, as evaluation games open (the match's
+    #: openings, seeded by the game's seed): the expert (or the driver) plays from this cycle on and
+    #: nothing is recorded before, so the data shows the expert from perturbed starts. 0: none.
+    opening: int = 0
     #: Representation name and its options.
     representation: str = "global"
     #: Representation options, e.g. full_actions=true.
@@ -172,7 +176,9 @@ class _DemoGame:
         policies: list = [None, None]
         policies[me] = driver if driver is not None else expert
         policies[1 - me] = opponent
-        self.match = Match(gmap, policies, max_cycles=cycles, utt=cfg.utt, conflicts=cfg.conflicts, seed=seed)
+        self.match = Match(
+            gmap, policies, max_cycles=cycles, utt=cfg.utt, conflicts=cfg.conflicts, seed=seed, opening=cfg.opening
+        )
         self._check()
         self.gs = self.match.gs
         self.views = self.match.views
@@ -187,8 +193,11 @@ class _DemoGame:
             raise DatasetError(f"demos: {who} ({self.match.names[f.player]}) failed ({f.reason}): {f.message}")
 
     def decide(self) -> list:
-        """The expert's commands for this cycle (the opponent decides in the match's step)."""
+        """The expert's commands for this cycle (the opponent decides in the match's step); none while the
+        opening's random players play."""
         me = self.me
+        if self.gs.time < self.cfg.opening:
+            return []
         if self.driver is not None:
             return self.expert.act(self.views[me]) or []
         try:
@@ -218,7 +227,7 @@ class _DemoGame:
         """
         cfg = self.cfg
         orders: list = [None, None]
-        if self.driver is None:
+        if self.driver is None and self.gs.time >= cfg.opening:
             orders[self.me] = played if (cfg.restrict or cfg.skip_prob > 0) else a0
         done = self.match.cycle_step(orders)
         self._check()
@@ -438,6 +447,8 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         raise DatasetError(
             f"demos: field 'driver_greedy_games' is {cfg.driver_greedy_games}, expected 0 or more, and 0 without a driver"
         )
+    if isinstance(cfg.opening, bool) or not isinstance(cfg.opening, int) or cfg.opening < 0:
+        raise DatasetError(f"demos: field 'opening' is {cfg.opening!r}, expected 0 or more cycles of random play")
     out = Path(cfg.out)
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
@@ -527,6 +538,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "seeds": {"first": cfg.seed, "count": cfg.games},
             "max_cycles": cfg.max_cycles,
             **({"map_cycles": list(limits)} if cfg.map_cycles else {}),
+            **({"opening": cfg.opening} if cfg.opening else {}),
             "keep_types": list(cfg.keep_types),
             "units": cfg.units,
             "restrict": cfg.restrict,
@@ -568,10 +580,13 @@ def map_limits(cfg: DemoConfig) -> tuple[int, ...]:
 
 
 def _settings(cfg: DemoConfig) -> dict[str, Any]:
-    """The dataset's settings; ``map_cycles`` only when maps have limits of their own (older folders lack it)."""
+    """The dataset's settings; ``map_cycles`` only when maps have limits of their own and ``opening`` only when
+    games open with random play (older folders lack both)."""
     out = settings_of(cfg)
     if not cfg.map_cycles:
         out.pop("map_cycles", None)
+    if not cfg.opening:
+        out.pop("opening", None)
     return out
 
 

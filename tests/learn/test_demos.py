@@ -385,3 +385,37 @@ def test_each_map_may_have_its_own_cycle_limit(tmp_path):
         record(replace(cfg, out=str(tmp_path / "x"), map_cycles=(40, 90)))
     with pytest.raises(DatasetError, match="one positive cycle limit per map"):
         record(replace(cfg, out=str(tmp_path / "x"), map_cycles=(40, 0, 70)))
+
+
+@pytest.mark.parametrize("representation", ["global", "gridnet"])
+def test_games_may_open_with_random_play_that_is_not_recorded(tmp_path, representation):
+    from dataclasses import replace
+
+    from beclone.learn.common import read_settings
+    from beclone.learn.demos import ensure_dataset
+
+    cfg = DemoConfig(
+        out=str(tmp_path / "o"),
+        experts=("WorkerRush",),
+        opponents=("WorkerRush",),
+        games=2,
+        max_cycles=150,
+        opening=12,
+        representation=representation,
+    )
+    opened = load_dataset(ensure_dataset(cfg))
+    plain = load_dataset(ensure_dataset(replace(cfg, out=str(tmp_path / "p"), opening=0)))
+    # nothing before the opening's end is the expert's; from there on it plays, from another start
+    assert opened.time.min() >= 12 and plain.time.min() == 0
+    g = _games(opened)
+    assert g[0] != g[1]  # two deterministic bots, two openings: two games
+    assert _games(plain)[0] == _games(plain)[1]  # without openings: one game twice
+    assert read_manifest(tmp_path / "o")["opening"] == 12 and "opening" not in read_manifest(tmp_path / "p")
+    assert read_settings(tmp_path / "o")["settings"]["opening"] == 12
+    assert "opening" not in read_settings(tmp_path / "p")["settings"]  # as folders were before openings
+    # a driver's game opens the same way: the expert labels from the opening's end on
+    driven = load_dataset(ensure_dataset(replace(cfg, out=str(tmp_path / "d"), driver="Idle", games=1)))
+    assert driven.time.min() >= 12
+    for bad in (-1, True):
+        with pytest.raises(DatasetError, match=r"field 'opening' is .*expected 0 or more cycles"):
+            record(replace(cfg, out=str(tmp_path / "x"), opening=bad))
