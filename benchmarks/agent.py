@@ -269,6 +269,7 @@ def records_text(
         "opening": info["opening"],
         "unseen_maps": info["unseen"],
         "seconds": seconds,
+        "machine": machine(),
         "games": len(records),
     }
     lines = [json.dumps(head)] + [json.dumps({k: r[k] for k in RECORD_FIELDS}) for r in records]
@@ -322,22 +323,32 @@ def read_records(path: str, name: str, root: str = "") -> tuple[list[dict[str, A
     return records, head, info
 
 
-def report(
-    records: list[dict[str, Any]],
-    info: dict[str, Any],
-    argv: list[str],
-    seconds: dict[str, float],
-    rebuilt: str = "",
-) -> str:
+def machine() -> str:
+    """The machine and software the games are played with, as the report's ``machine:`` line gives them."""
     import beclone
 
-    man = info["manifest"]
     try:
         import torch
 
         torch_version = torch.__version__
     except ImportError:
         torch_version = "none"
+    return (
+        f"{platform.machine()} {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+        f"torch {torch_version}, beclone {beclone.__version__}"
+    )
+
+
+def report(
+    records: list[dict[str, Any]],
+    info: dict[str, Any],
+    argv: list[str],
+    seconds: dict[str, float],
+    rebuilt: str = "",
+    played_on: str | None = None,
+) -> str:
+    """The benchmark's text; ``played_on`` is the machine line of games played elsewhere (default: this one)."""
+    man = info["manifest"]
     out = ["$ python benchmarks/agent.py " + " ".join(shlex.quote(a) for a in argv)]
     if rebuilt:
         out.append(f"(this report rebuilt from its games' records: $ python benchmarks/agent.py {rebuilt})")
@@ -350,8 +361,7 @@ def report(
         f"conflicts {man['conflicts']}; no decision time budget",
         f"maps it never trained on: {', '.join(info['unseen']) or 'none'}; every game opens with "
         f"{info['opening']} cycles of seeded random play",
-        f"machine: {platform.machine()} {os.cpu_count()} CPUs, Python {platform.python_version()}, "
-        f"torch {torch_version}, beclone {beclone.__version__}",
+        f"machine: {machine() if played_on is None else played_on}",
         "seat: the agent's seat (0 moves first). distinct: games with different digests (every command and the end).",
     ]
     faults = [r for r in records if r["fault"]]
@@ -427,7 +437,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"benchmarks/agent.py: error: {e}", file=sys.stderr)
             return 2
         again = " ".join(shlex.quote(a) for a in argv)
-        text = report(records, info, head["command"][2:], head.get("seconds", {}), rebuilt=again)
+        played_on = head.get("machine", "not named by the records")
+        text = report(records, info, head["command"][2:], head.get("seconds", {}), rebuilt=again, played_on=played_on)
         print(text, end="")
         if args.out:
             write_atomic(args.out, text)

@@ -124,3 +124,31 @@ def test_every_shipped_agent_has_its_plan_weights_and_measured_evaluation(name):
         assert sum(line.split()[:2] == [label, "both"] for line in text.splitlines()) == len(groups), bot
     r = play_match(man["maps"][0], make_policy(name), make_policy("WorkerRush"), max_cycles=man["max_cycles"])
     assert r.fault == ""
+
+
+def test_a_shipped_evaluation_made_with_records_is_rebuilt_from_them_line_for_line(capsys):
+    """An evaluation whose command kept its games (``--records``) is what those committed games give."""
+    import shlex
+    from pathlib import Path
+
+    from benchmarks import agent as bench
+
+    root = Path(__file__).resolve().parents[2]
+    checked = []
+    for name in SHIPPED:
+        text = (trained.agent_folder(name) / "evaluation.txt").read_text()
+        argv = shlex.split(text.splitlines()[0].removeprefix("$ python benchmarks/agent.py "))
+        if "--records" not in argv:
+            continue
+        records = root / argv[argv.index("--records") + 1]
+        assert records.is_file(), f"{name}'s evaluation names {records}, which is not committed"
+        assert bench.main([name, "--from-records", str(records)]) == 0
+        rebuilt = capsys.readouterr().out.splitlines()
+        assert rebuilt[1].startswith("(this report rebuilt from its games' records")
+        named = bool(json.loads(records.read_text().splitlines()[0]).get("machine"))
+        # records that name no machine cannot give the machine line back
+        expected = [x for x in text.splitlines() if named or not x.startswith("machine: ")]
+        got = [x for x in [rebuilt[0], *rebuilt[2:]] if named or not x.startswith("machine: ")]
+        assert got == expected, name
+        checked.append(name)
+    assert "BeClone-competition" in checked
