@@ -356,8 +356,8 @@ def check_policy(obj: Any, spec: str = "") -> None:
 def make_policy(spec: str, **kwargs: Any) -> PolicyLike:
     """Instantiate the policy a spec names, with keyword arguments: those given here and those the spec
     carries (``NaiveMCTS(iterations=20)``); one given both ways is an error."""
-    target = resolve(spec)
-    base, own = split_spec(spec.strip())
+    base, own = split_spec(spec.strip()) if isinstance(spec, str) else (spec, {})
+    target = resolve(base)
     clash = sorted(set(own) & set(kwargs))
     if clash:
         raise PolicyError(f"policy {spec!r}: argument {clash[0]!r} is given both in the spec and as a keyword")

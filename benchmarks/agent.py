@@ -190,6 +190,13 @@ def bot_label(bot: str) -> str:
     return bot.replace(" ", "")
 
 
+def wdl(records: list[dict[str, Any]]) -> tuple[int, int, int]:
+    """Wins, draws and losses of the agent in these games."""
+    w = sum(r["outcome"] == "win" for r in records)
+    d = sum(r["outcome"] == "draw" for r in records)
+    return w, d, len(records) - w - d
+
+
 def table(records: list[dict[str, Any]], bots: list[str], mode: str) -> list[str]:
     """Rows per bot and seat, then per bot: games, W-D-L, win %, score %, distinct games."""
     width = max(15, *(len(bot_label(b)) + 1 for b in bots))
@@ -201,13 +208,12 @@ def table(records: list[dict[str, Any]], bots: list[str], mode: str) -> list[str
             rs = [r for r in records if r["mode"] == mode and r["bot"] == bot and (seat is None or r["seat"] == seat)]
             if not rs:
                 continue
-            w = sum(r["outcome"] == "win" for r in rs)
-            d = sum(r["outcome"] == "draw" for r in rs)
+            w, d, lost = wdl(rs)
             n = len(rs)
             distinct = len({r["digest"] for r in rs})
             label = "both" if seat is None else str(seat)
             lines.append(
-                f"{bot_label(bot):<{width}}{label:>5}{n:>7}{w:>5}{d:>5}{n - w - d:>5}{100 * w / n:>8.1f}"
+                f"{bot_label(bot):<{width}}{label:>5}{n:>7}{w:>5}{d:>5}{lost:>5}{100 * w / n:>8.1f}"
                 f"{100 * (w + 0.5 * d) / n:>9.1f}{distinct:>10}"
             )
     return lines
@@ -230,9 +236,8 @@ def per_map_table(records: list[dict[str, Any]], bots: list[str], maps: list[str
             rs = [r for r in records if r["mode"] == mode and r["bot"] == bot and r["map"] == game_map]
             if not rs:
                 continue
-            w = sum(r["outcome"] == "win" for r in rs)
-            d = sum(r["outcome"] == "draw" for r in rs)
-            cells[bot, game_map] = (100 * w / len(rs), f"{100 * w / len(rs):.0f}% {w}-{d}-{len(rs) - w - d}")
+            w, d, lost = wdl(rs)
+            cells[bot, game_map] = (100 * w / len(rs), f"{100 * w / len(rs):.0f}% {w}-{d}-{lost}")
     if not cells:
         return []
     width = max(15, *(len(bot_label(b)) + 1 for b in bots))
