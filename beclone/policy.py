@@ -284,7 +284,8 @@ def _load_file(path: str, attr: str, spec: str) -> Any:
     return getattr(module, attr)
 
 
-_CALL_SPEC = re.compile(r"\s*([A-Za-z_][\w.]*(?::[A-Za-z_][\w.]*)?)\s*\((.*)\)\s*", re.S)
+# a registered name, package.module:Class or path/to/file.py:Class, then its arguments in parentheses
+_CALL_SPEC = re.compile(r"\s*([A-Za-z_][\w.]*(?::[A-Za-z_][\w.]*)?|[^\s()]+\.py:[A-Za-z_][\w.]*)\s*\((.*)\)\s*", re.S)
 
 
 def split_spec(spec: str) -> tuple[str, dict[str, Any]]:
@@ -292,7 +293,7 @@ def split_spec(spec: str) -> tuple[str, dict[str, Any]]:
     ``("NaiveMCTS", {"iterations": 20, "time_budget": 0})``; a spec without arguments, or one with a
     prefix (``checkpoint:PATH``), gives ``(spec, {})``.
 
-    The arguments are keywords with literal values (numbers, strings, ``True``/``False``, ``None``).
+    The arguments are keywords with literal values (numbers, strings, lists, ``True``/``False``, ``None``).
     """
     import ast
 

@@ -85,6 +85,8 @@ def test_file_spec_loads_a_class_from_a_python_file(tmp_path):
     )
     p = make_policy(f"{bot}:MyBot", n=7)
     assert p.n == 7
+    # a file's class takes its arguments in the spec too, with a list among them
+    assert make_policy(f"{bot}:MyBot(n=[3, 4])").n == [3, 4]
     r = play_match("8x8/basesWorkers8x8.xml", p, make_policy("WorkerRush"))
     assert r.winner == 1 and r.fault == ""
 
