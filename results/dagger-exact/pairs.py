@@ -14,9 +14,11 @@ from pathlib import Path
 GAUNTLET = "Clone"
 
 
-def pairs(folder: Path) -> tuple[dict[tuple[str, str], list[int]], float]:
-    """Wins and games per (opponent, map), and the clone's mean decision time in ms over its decisions."""
+def pairs(folder: Path) -> tuple[dict[tuple[str, str], list[int]], dict[tuple[str, str], set[str]], float]:
+    """Wins and games per (opponent, map), their distinct games' digests, and the clone's mean decision
+    time in ms over its decisions."""
     out: dict[tuple[str, str], list[int]] = {}
+    digests: dict[tuple[str, str], set[str]] = {}
     ms, decisions = 0.0, 0
     for line in (folder / "results.jsonl").read_text().splitlines():
         if not line.strip():
@@ -28,30 +30,32 @@ def pairs(folder: Path) -> tuple[dict[tuple[str, str], list[int]], float]:
         won = out.setdefault(key, [0, 0])
         won[0] += int(r["winner"] == seat)
         won[1] += 1
+        digests.setdefault(key, set()).add(r["digest"])
         me = r["players"][seat]
         ms += me["mean_decision_ms"] * me["decisions"]
         decisions += me["decisions"]
-    return out, ms / max(decisions, 1)
+    return out, digests, ms / max(decisions, 1)
 
 
 def main(argv: list[str]) -> int:
     found = {Path(d).name: pairs(Path(d)) for d in argv}
-    tables = {name: t for name, (t, _) in found.items()}
+    tables = {name: t for name, (t, _, _) in found.items()}
     keys = sorted({k for t in tables.values() for k in t})
     maps = sorted({m for _, m in keys})
-    opps = sorted({o for o, _ in keys})
     for name, t in tables.items():
-        print(f"{name}: wins per opponent and map")
+        print(f"{name}: wins per opponent and map (distinct games in parentheses)")
         print(f"{'opponent':<14}" + "".join(f"{m:>22}" for m in maps))
-        for o in opps:
-            cells = [t.get((o, m)) for m in maps]
-            print(f"{o:<14}" + "".join(f"{'-' if c is None else f'{c[0]}/{c[1]}':>22}" for c in cells))
+        for o in sorted({o for o, _ in t}):
+            cells = [(t.get((o, m)), len(found[name][1].get((o, m), ()))) for m in maps]
+            print(f"{o:<14}" + "".join(f"{'-' if c is None else f'{c[0]}/{c[1]} ({k})':>22}" for c, k in cells))
+        per_map = [f"{m} {sum(t[k][0] for k in t if k[1] == m)}/{sum(t[k][1] for k in t if k[1] == m)}" for m in maps]
+        print("per map: " + ", ".join(per_map))
         good = sum(1 for w, n in t.values() if w >= 0.9 * n)
         worst = min(w / n for w, n in t.values())
         total = sum(w for w, _ in t.values()), sum(n for _, n in t.values())
         print(
             f"pairs won in at least 90% of their games: {good} of {len(t)}; lowest: {worst:.0%}; "
-            f"all: {total[0]}/{total[1]}; the clone's mean decision: {found[name][1]:.1f} ms\n"
+            f"all: {total[0]}/{total[1]}; the clone's mean decision: {found[name][2]:.1f} ms\n"
         )
     return 0
 
