@@ -10,12 +10,15 @@
 #   gauntlet-exact-20-bc.toml  the same for the league's BC member alone (bc.pt), the baseline
 #   gauntlet-opened.toml    20 cycles of seeded random opening, 4 games per bot and map
 #                           (as results/bc-clone-gap/gauntlet-template.toml, same seeds)
+#   gauntlet-opened-s1.toml, gauntlet-opened-s1-bc.toml  the same with seed 1 (other openings), for the
+#                           ensemble and for the BC member alone
 set -euo pipefail
 here=results/ensemble
 work=${1:-runs/ensemble}
 py=${PYTHON:-python}
-for g in exact opened exact-20 exact-20-bc; do
+for g in exact opened exact-20 exact-20-bc opened-s1 opened-s1-bc; do
     $py -m beclone tournament run "$here/gauntlet-$g.toml" --workers 2 --out "$work/g-$g" --quiet
     mkdir -p "$here/g-$g" && cp "$work/g-$g/results.jsonl" "$work/g-$g/report.md" "$here/g-$g/"
 done
-$py results/dagger-exact/pairs.py "$here"/g-exact "$here"/g-opened "$here"/g-exact-20 "$here"/g-exact-20-bc > "$here/pairs.txt"
+$py results/dagger-exact/pairs.py "$here"/g-exact "$here"/g-opened "$here"/g-exact-20 "$here"/g-exact-20-bc \
+    "$here"/g-opened-s1 "$here"/g-opened-s1-bc > "$here/pairs.txt"
