@@ -80,6 +80,10 @@ class CheckpointPolicy(Policy):
         self._gen.manual_seed(seed)
         self._np_rng = np.random.default_rng(seed)
 
+    def logits(self, obs: torch.Tensor) -> torch.Tensor:
+        """The network's action logits for a batch of observations (a subclass may combine networks)."""
+        return self.model.logits(obs)
+
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
         me = self.player
         if not view.idle_units():
@@ -90,11 +94,11 @@ class CheckpointPolicy(Policy):
         obs = torch.from_numpy(np.ascontiguousarray(rep.observe(gs, me))[None])
         if self.unit_masks and rep.name == "global":
             with torch.no_grad():
-                logits = self.model.logits(obs).numpy()
+                logits = self.logits(obs).numpy()
             acts, _ = unitmask.sample(rep, [gs], [me], logits, self._np_rng, self.greedy)
             return list(rep.decode(gs, me, acts[0]))
         mask = torch.from_numpy(rep.flat_mask(gs, me)[None]) if self.masking else None
         with torch.no_grad():
-            dist = MaskedCategorical(self.model.logits(obs), self.nvec, mask)
+            dist = MaskedCategorical(self.logits(obs), self.nvec, mask)
             action = dist.mode() if self.greedy else dist.sample(self._gen)
         return list(rep.decode(gs, me, action[0].numpy()))

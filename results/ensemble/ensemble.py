@@ -8,13 +8,9 @@ their distributions. The first checkpoint's representation is used; every other 
 
 from __future__ import annotations
 
-import numpy as np
 import torch
 
-from beclone.engine.actions import UnitAction
-from beclone.engine.view import View
 from beclone.learn.checkpoint import CheckpointError, load_model
-from beclone.learn.model import MaskedCategorical
 from beclone.learn.policy import CheckpointPolicy
 from beclone.policy import PolicyError
 
@@ -38,16 +34,5 @@ class Ensemble(CheckpointPolicy):
             self.models.append(model)
         self.name = "Ensemble(" + ",".join(paths) + ")"
 
-    def act(self, view: View) -> list[tuple[int, UnitAction]]:
-        me = self.player
-        if not view.idle_units():
-            return []
-        gs = view.game_copy()
-        rep = self._rep
-        obs = torch.from_numpy(np.ascontiguousarray(rep.observe(gs, me))[None])
-        mask = torch.from_numpy(rep.flat_mask(gs, me)[None])
-        with torch.no_grad():
-            logits = torch.stack([m.logits(obs) for m in self.models]).mean(0)
-            dist = MaskedCategorical(logits, self.nvec, mask)
-            action = dist.mode() if self.greedy else dist.sample(self._gen)
-        return list(rep.decode(gs, me, action[0].numpy()))
+    def logits(self, obs: torch.Tensor) -> torch.Tensor:
+        return torch.stack([m.logits(obs) for m in self.models]).mean(0)
