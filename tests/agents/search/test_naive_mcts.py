@@ -202,9 +202,11 @@ def test_bad_parameters():
 
 
 def test_a_playout_longer_than_the_budget_is_cut_short():
-    gs = load_map(MAP8).new_game(seed=0)
+    # one playout lasts a whole game: on 24x24 a game of random play takes hundreds of milliseconds
+    # (on 8x8 a fast machine finishes one within the budget)
+    gs = load_map("24x24/basesWorkers24x24.xml").new_game(seed=0)
     view = View(gs, 0)
-    mcts = NaiveMCTS(time_budget=0.01, lookahead=1_000_000, seed=0)  # one playout would last a whole game
+    mcts = NaiveMCTS(time_budget=0.01, lookahead=1_000_000, seed=0)
     mcts.reset(0, view)
     c0 = time.process_time()
     pa = mcts.act(view)
