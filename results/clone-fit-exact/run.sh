@@ -97,3 +97,15 @@ $py results/dagger-exact/pairs.py "$here"/gauntlet-exact-*/ "$here"/gauntlet-ope
     $py "$here/goal.py" results/dagger-exact/g-r0 results/ensemble/g-exact-20-bc "the competition-money league's bc"
     $py "$here/goal.py" results/ensemble/g-exact results/ensemble/g-exact-20 "ensemble of six"
 } > "$here/goal.txt"
+
+# where w64-winners-s1 leaves its teacher against Mayari from seat 1 on basesWorkers8x8A (game seed 0):
+# in the teacher's own game, and in the game the clone drives (the teacher labelling its states)
+one=(--maps 8x8/basesWorkers8x8A.xml --max-cycles 3000 --experts CompetitionExpert --seats 1 --representation gridnet
+     --repr-options rotate=true,money=true --utt 2 --conflicts cancel-both --opponents Mayari --games 1 --seed 0)
+$py -m beclone demos --out "$work/teacher-mayari" "${one[@]}"
+$py -m beclone demos --out "$work/diverge-mayari" "${one[@]}" --driver "checkpoint:$here/w64-winners-s1.pt" --driver-greedy-games 1
+for set in teacher-mayari diverge-mayari; do cp "$work/$set/manifest.json" "$here/data/$set-8x8.json"; done
+{ echo "# python $here/diverge.py $here/w64-winners-s1.pt WORK/teacher-mayari 12"
+  $py "$here/diverge.py" "$here/w64-winners-s1.pt" "$work/teacher-mayari" 12; } > "$here/diverge-teacher.txt"
+{ echo "# python $here/diverge.py $here/w64-winners-s1.pt WORK/diverge-mayari 20"
+  $py "$here/diverge.py" "$here/w64-winners-s1.pt" "$work/diverge-mayari" 20; } > "$here/diverge-driven.txt"
