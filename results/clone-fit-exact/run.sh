@@ -87,11 +87,24 @@ for name in w64-winners w64-winners-s1; do
     gauntlet "$name" "$here/$name.pt" gauntlet-opened
 done
 
+# w64-s1-dagger: a DAgger round driven by w64-winners-s1 against CoacAI and Mayari (48 games: 1 greedy and
+# 3 sampled per seat and map), then 2 epochs from its weights on its data and that round (two threads;
+# final.pt keeps the first epoch, of least validation loss)
+$py -m beclone demos --out "$work/dagger-s1" "${rec[@]}" --driver "checkpoint:$here/w64-winners-s1.pt" \
+    --opponents CoacAI,Mayari --games 4 --driver-greedy-games 1 --seed 7000
+for board in 8x8 9x8; do cp "$work/dagger-s1/$board/manifest.json" "$here/data/dagger-s1-$board.json"; done
+$py -m beclone bc "${bc[@]}" --threads 2 --seed 1 --init "$here/w64-winners-s1.pt" --data "$work/demos-money" \
+    --extra-data "$work/demos-winners,$work/dagger-s1" --out "$work/w64-s1-dagger" --epochs 2
+cp "$work/w64-s1-dagger/final.pt" "$here/w64-s1-dagger.pt"
+cp "$work/w64-s1-dagger/metrics.csv" "$here/w64-s1-dagger-metrics.csv"
+gauntlet w64-s1-dagger "$here/w64-s1-dagger.pt" gauntlet-exact
+gauntlet w64-s1-dagger "$here/w64-s1-dagger.pt" gauntlet-exact-20
+
 # the tables: every gauntlet's pairs, and the goal's verdict per clone
 $py results/dagger-exact/pairs.py "$here"/gauntlet-exact-*/ "$here"/gauntlet-opened-*/ \
     results/bc-clone-gap/g-money-tb05 results/bc-clone-gap/g-money-tb05-w64 > "$here/pairs.txt"
 {
-    for name in money-tb05 money-tb05-w64 w64-winners w64-winners-s1 w64-all w64-w12 w64-w12-s1 w64-dagger w64-ensemble; do
+    for name in money-tb05 money-tb05-w64 w64-winners w64-winners-s1 w64-all w64-w12 w64-w12-s1 w64-dagger w64-s1-dagger w64-ensemble; do
         $py "$here/goal.py" "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"
     done
     $py "$here/goal.py" results/dagger-exact/g-r0 results/ensemble/g-exact-20-bc "the competition-money league's bc"
