@@ -71,6 +71,13 @@ the player holds at least ``MONEY_STEPS[k]`` (1, 2, ... 8, 10, 12, 15, 20).
 The 27 planes say nothing of money, yet a player's choices (a barracks now, or
 a worker and a barracks later) turn on it; the masks show only what it can
 afford this cycle.
+
+With ``seat=True`` (not in gym-microrts) one plane follows (after the money
+planes when both are on), the same in every cell: set when the observer is
+player 1. With ``rotate=True`` the two seats of a map that is the same turned
+180 degrees see the same planes at the start, yet a bot may play them
+differently (its search tries the directions in a fixed order of the board,
+not of its own view); this plane tells a network which seat it plays.
 """
 
 from __future__ import annotations
@@ -158,10 +165,12 @@ class GridnetRepresentation(BaseRepresentation):
         partial: bool = False,
         v060_piles: bool = False,
         money: bool = False,
+        seat: bool = False,
     ):
         super().__init__(width, height, egocentric=egocentric, rotate=rotate, partial=partial)
         self.noop_duration = int(noop_duration)
         self.money = bool(money)
+        self.seat = bool(seat)
         self._money_rows = (np.arange(MONEY_STEPS[-1] + 1)[:, None] >= np.array(MONEY_STEPS)[None, :]).astype(
             np.float32
         )
@@ -170,7 +179,11 @@ class GridnetRepresentation(BaseRepresentation):
         self.pile_self_seat = 1 if self.v060_piles and self.egocentric else -1
         hw = self.n_cells
         self.action_nvec = np.tile(np.array(CELL_NVEC, dtype=np.int64), hw)
-        self._set_planes(_PLANE_OFFSETS, _PLANE_TOPS, N_PLANES + (len(MONEY_STEPS) if self.money else 0))
+        self._n_extra = (len(MONEY_STEPS) if self.money else 0) + int(self.seat)
+        self._seat_rows = (np.zeros(0, np.float32), np.zeros(0, np.float32))
+        if self.seat:
+            self._seat_rows = (np.zeros(1, np.float32), np.ones(1, np.float32))
+        self._set_planes(_PLANE_OFFSETS, _PLANE_TOPS, N_PLANES + self._n_extra)
         self._noop = UnitAction(NONE, self.noop_duration)
         # A wait of at most one cycle reserves nothing, never conflicts, earns no reward and is over before
         # anything is observed: issuing it or not leaves the same game, so the runners do not issue it.
@@ -200,27 +213,33 @@ class GridnetRepresentation(BaseRepresentation):
                 "partial": self.partial,
                 "v060_piles": self.v060_piles,
                 **({"money": True} if self.money else {}),
+                **({"seat": True} if self.seat else {}),
             },
         }
 
     # ---------------------------------------------------------- observations
-    def _money_planes(self, gs: GameState, player: int) -> np.ndarray:
-        """The ``money`` option's planes of one cell: the thermometer of ``player``'s money."""
-        return self._money_rows[min(max(int(gs.res[player]), 0), MONEY_STEPS[-1])]
+    def _extra_planes(self, gs: GameState, player: int) -> np.ndarray:
+        """The planes after the 27 of one cell (the same in every cell): the ``money`` option's
+        thermometer of ``player``'s money, then the ``seat`` option's plane."""
+        seat = self._seat_rows[player]
+        if not self.money:
+            return seat
+        money = self._money_rows[min(max(int(gs.res[player]), 0), MONEY_STEPS[-1])]
+        return np.concatenate((money, seat)) if self.seat else money
 
     def observe(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
         out = super().observe(gs, player, out)
-        if self.money:
-            out[:, :, N_PLANES:] = self._money_planes(gs, player)
+        if self._n_extra:
+            out[:, :, N_PLANES:] = self._extra_planes(gs, player)
         return out
 
     def write_observations(self, obs: np.ndarray, jobs: list) -> None:
         super().write_observations(obs, jobs)
-        if self.money:
-            # the unit planes are written cell by cell (a cell rewritten clears its money planes): all anew
+        if self._n_extra:
+            # the unit planes are written cell by cell (a cell rewritten clears the planes after them): all anew
             for gs, seats, _table, _idle in jobs:
                 for s in seats:
-                    obs[s.row, :, :, N_PLANES:] = self._money_planes(gs, s.seat)
+                    obs[s.row, :, :, N_PLANES:] = self._extra_planes(gs, s.seat)
 
     # ---------------------------------------------------------------- masks
     def idle_units(self, gs: GameState, player: int) -> list:

@@ -125,6 +125,8 @@ def test_global_masks_through_whole_games_equal_the_legal_actions(options):
         (MAP8, "gridnet", {"rotate": True}),
         (MAP8, "gridnet", {"v060_piles": True}),
         (MAP8, "gridnet", {"rotate": True, "money": True}),
+        (MAP8, "gridnet", {"rotate": True, "money": True, "seat": True}),
+        (MIXED8, "gridnet", {"seat": True}),
         (MIXED8, "global", {"full_actions": True, "n_classes": 10}),
         (MAP8, "global", {"full_actions": True}),
     ],

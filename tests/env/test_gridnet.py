@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from beclone.engine.actions import ATTACK, DOWN, LEFT, MOVE, NONE, PRODUCE, RIGHT, UP, UnitAction, move, produce
-from beclone.engine.maps import load_map, parse_map
+from beclone.engine.maps import load_map, map_path, parse_map
 from beclone.env import representation
 from beclone.env.gridnet import CELL_MASK, MONEY_STEPS, GridnetRepresentation
 from tests.env.states import MAPS, random_states
@@ -201,6 +201,22 @@ def test_money_planes_are_the_observers_money_as_a_thermometer():
     assert rep.observe(gs, 0)[:, :, 27:].all()
     gs.res[0] = 0
     assert not rep.observe(gs, 0)[:, :, 27:].any()
+
+
+def test_seat_plane_tells_the_two_seats_apart_where_the_rotated_planes_are_alike():
+    rep = GridnetRepresentation(8, 8, rotate=True, money=True, seat=True)
+    alone = GridnetRepresentation(8, 8, rotate=True, seat=True)
+    assert rep.observation_shape == (8, 8, 27 + len(MONEY_STEPS) + 1) and alone.observation_shape == (8, 8, 28)
+    assert rep.describe()["options"]["seat"] is True
+    assert "seat" not in GridnetRepresentation(8, 8).describe()["options"]
+    gs = load_map(map_path("8x8/basesWorkers8x8A.xml")).new_game()
+    plain = GridnetRepresentation(8, 8, rotate=True, money=True)
+    o0, o1 = rep.observe(gs, 0), rep.observe(gs, 1)
+    # the map is the same turned half round: without the plane both seats see one observation
+    assert np.array_equal(plain.observe(gs, 0), plain.observe(gs, 1))
+    assert np.array_equal(o0[:, :, :-1], plain.observe(gs, 0)) and np.array_equal(o1[:, :, :-1], o0[:, :, :-1])
+    assert not o0[:, :, -1].any() and o1[:, :, -1].all()
+    assert np.array_equal(alone.observe(gs, 1)[:, :, 27], o1[:, :, -1])
 
 
 def test_waits_only_decode_as_the_general_path_short_money_included():
