@@ -43,11 +43,13 @@ for seed in 0 1; do
     $py -m beclone bc "${bc[@]}" --patience 3 --seed $seed --data "$work/seat-money" --extra-data "$work/seat-winners" \
         --out "$work/seat-s$seed" --epochs 15
 done
+$py -m beclone bc "${bc[@]}" --patience 3 --seed 2 --data "$work/seat-money" --extra-data "$work/seat-winners" \
+    --out "$work/seat-s2" --epochs 15
 # full-s1: w64-winners-s1 trained on, every game (none held out: the loss on the training games picks the
 # epoch), learning rate 3e-4, 8 epochs
 $py -m beclone bc "${bc[@]}" --seed 1 --init "$fx/w64-winners-s1.pt" --data "$work/rotate-money" \
     --extra-data "$work/rotate-winners" --out "$work/full-s1" --epochs 8 --patience 8 --val-fraction 0 --lr 0.0003
-clones=(plain-s0 plain-s1 seat-s0 seat-s1 full-s1)
+clones=(plain-s0 plain-s1 seat-s0 seat-s1 seat-s2 full-s1)
 for name in "${clones[@]}"; do
     cp "$work/$name/final.pt" "$here/$name.pt"
     cp "$work/$name/metrics.csv" "$here/$name-metrics.csv"
@@ -61,11 +63,20 @@ for name in "${clones[@]}"; do
         mkdir -p "$here/$g-$name" && cp "$work/$g-$name/results.jsonl" "$work/$g-$name/report.md" "$here/$g-$name/"
     done
 done
+# the clones with the seat plane as one policy: seat-s0 and seat-s1 (seat-ensemble), and all three (seat-ensemble3)
+for ens in seat-ensemble seat-ensemble3; do
+    for g in gauntlet-exact gauntlet-exact-20; do
+        $py -m beclone tournament run "$here/$g-$ens.toml" --workers 2 --out "$work/$g-$ens" --quiet
+        mkdir -p "$here/$g-$ens" && cp "$work/$g-$ens/results.jsonl" "$work/$g-$ens/report.md" "$here/$g-$ens/"
+    done
+done
 {
-    for name in "${clones[@]}"; do
+    for name in "${clones[@]}" seat-ensemble seat-ensemble3; do
         $py "$fx/goal.py" "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"
     done
 } > "$here/goal.txt"
+# every gauntlet's wins per opponent and map, with the distinct games
+$py results/dagger-exact/pairs.py "$here"/gauntlet-exact-*/ > "$here/pairs.txt"
 
 # how closely each clone fits the games it was trained on, game by game
 {
@@ -73,7 +84,7 @@ done
     $py "$here/fit.py" "$fx/w64-winners-s1.pt" "$work/rotate-money" "$work/rotate-winners"
     echo "# python $here/fit.py $here/full-s1.pt WORK/rotate-money WORK/rotate-winners"
     $py "$here/fit.py" "$here/full-s1.pt" "$work/rotate-money" "$work/rotate-winners"
-    for name in plain-s0 plain-s1 seat-s0 seat-s1; do
+    for name in plain-s0 plain-s1 seat-s0 seat-s1 seat-s2; do
         echo "# python $here/fit.py $here/$name.pt WORK/${name%-s?}-money WORK/${name%-s?}-winners"
         $py "$here/fit.py" "$here/$name.pt" "$work/${name%-s?}-money" "$work/${name%-s?}-winners"
     done
