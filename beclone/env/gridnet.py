@@ -171,19 +171,23 @@ class GridnetRepresentation(BaseRepresentation):
         self.noop_duration = int(noop_duration)
         self.money = bool(money)
         self.seat = bool(seat)
-        self._money_rows = (np.arange(MONEY_STEPS[-1] + 1)[:, None] >= np.array(MONEY_STEPS)[None, :]).astype(
-            np.float32
-        )
         self.v060_piles = bool(v060_piles)
         # the seat whose egocentric view shows resource piles as "self" (gym-microrts 0.6.0), or -1
         self.pile_self_seat = 1 if self.v060_piles and self.egocentric else -1
         hw = self.n_cells
         self.action_nvec = np.tile(np.array(CELL_NVEC, dtype=np.int64), hw)
-        self._n_extra = (len(MONEY_STEPS) if self.money else 0) + int(self.seat)
-        self._seat_rows = (np.zeros(0, np.float32), np.zeros(0, np.float32))
+        # the planes after the 27 (the same in every cell), by player and money (clipped at the last step):
+        # the money option's thermometer, then the seat option's plane
+        parts = []
+        if self.money:
+            thermometer = np.arange(MONEY_STEPS[-1] + 1)[:, None] >= np.array(MONEY_STEPS)[None, :]
+            parts.append(np.broadcast_to(thermometer, (2, *thermometer.shape)))
         if self.seat:
-            self._seat_rows = (np.zeros(1, np.float32), np.ones(1, np.float32))
-        self._set_planes(_PLANE_OFFSETS, _PLANE_TOPS, N_PLANES + self._n_extra)
+            parts.append(np.broadcast_to(np.arange(2)[:, None, None], (2, MONEY_STEPS[-1] + 1, 1)))
+        self._extra_rows = np.concatenate(parts, axis=2).astype(np.float32) if parts else None
+        self._set_planes(
+            _PLANE_OFFSETS, _PLANE_TOPS, N_PLANES + (0 if self._extra_rows is None else self._extra_rows.shape[2])
+        )
         self._noop = UnitAction(NONE, self.noop_duration)
         # A wait of at most one cycle reserves nothing, never conflicts, earns no reward and is over before
         # anything is observed: issuing it or not leaves the same game, so the runners do not issue it.
@@ -221,21 +225,17 @@ class GridnetRepresentation(BaseRepresentation):
     def _extra_planes(self, gs: GameState, player: int) -> np.ndarray:
         """The planes after the 27 of one cell (the same in every cell): the ``money`` option's
         thermometer of ``player``'s money, then the ``seat`` option's plane."""
-        seat = self._seat_rows[player]
-        if not self.money:
-            return seat
-        money = self._money_rows[min(max(int(gs.res[player]), 0), MONEY_STEPS[-1])]
-        return np.concatenate((money, seat)) if self.seat else money
+        return self._extra_rows[player, min(max(int(gs.res[player]), 0), MONEY_STEPS[-1])]
 
     def observe(self, gs: GameState, player: int, out: np.ndarray | None = None) -> np.ndarray:
         out = super().observe(gs, player, out)
-        if self._n_extra:
+        if self._extra_rows is not None:
             out[:, :, N_PLANES:] = self._extra_planes(gs, player)
         return out
 
     def write_observations(self, obs: np.ndarray, jobs: list) -> None:
         super().write_observations(obs, jobs)
-        if self._n_extra:
+        if self._extra_rows is not None:
             # the unit planes are written cell by cell (a cell rewritten clears the planes after them): all anew
             for gs, seats, _table, _idle in jobs:
                 for s in seats:

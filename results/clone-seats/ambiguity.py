@@ -9,21 +9,14 @@ of those were recorded from both seats. No network can give each of those sample
 """
 
 import hashlib
-import json
 import sys
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
-
-def seats_of(folder: Path) -> list[int]:
-    """The seat of each game of a dataset folder, in the recording order."""
-    m = json.loads((folder / "manifest.json").read_text())
-    count = m["seeds"]["count"]
-    return [
-        me for _ in m["maps"] for _ in m["experts"] for _ in m["opponents"] for me in m["seats"] for _ in range(count)
-    ]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from fit import games_of  # noqa: E402
 
 
 def main(argv: list[str]) -> int:
@@ -31,7 +24,7 @@ def main(argv: list[str]) -> int:
     counts: dict[str, dict[bytes, int]] = defaultdict(lambda: defaultdict(int))
     for folder in map(Path, argv):
         for shard in sorted(folder.glob("shard-*.npz")) or sorted(folder.glob("*/shard-*.npz")):
-            seat = seats_of(shard.parent)
+            seat = [me for _, _, me, _ in games_of(shard.parent)]
             z = np.load(shard)
             obs, masks, labels, game = z["obs"], z["masks"], z["actions"], z["game"]
             board = f"{obs.shape[2]}x{obs.shape[1]}"

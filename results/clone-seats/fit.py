@@ -25,12 +25,12 @@ TYPES = ("none", "move", "harvest", "return", "produce", "attack")
 USED = {0: [0], 1: [0, 1], 2: [0, 2], 3: [0, 3], 4: [0, 4, 5], 5: [0, 6]}
 
 
-def names(folder: Path) -> list[str]:
+def games_of(folder: Path) -> list[tuple[str, str, int, int]]:
     """The games of a dataset folder in their recording order: map, opponent, seat, seed."""
     m = json.loads((folder / "manifest.json").read_text())
     first, count = m["seeds"]["first"], m["seeds"]["count"]
     return [
-        f"{Path(mp).stem} vs {o} seat {me} seed {first + g}"
+        (Path(mp).stem, o, me, first + g)
         for mp in m["maps"]
         for _ in m["experts"]
         for o in m["opponents"]
@@ -62,7 +62,7 @@ def fit(model: torch.nn.Module, folder: Path) -> None:
         labels = labels.reshape(len(obs), cells, block)
         mode = mode.reshape(len(obs), cells, block)
         choice = masks.reshape(len(obs), cells, -1)[:, :, : len(TYPES)].sum(axis=2) > 1
-        label = names(shard.parent)
+        label = [f"{mp} vs {o} seat {me} seed {seed}" for mp, o, me, seed in games_of(shard.parent)]
         for i in range(len(obs)):
             key = (label[int(game[i])], int(game[i]))
             games.add(key)
