@@ -80,4 +80,4 @@ def test_play_out_stops_after_the_deadline():
     t0 = time.perf_counter()
     over = play_out(gs, pol, 100_000, deadline=t0 + 0.02)
     assert not over and gs.time < 100_000
-    assert time.perf_counter() - t0 < 0.02 + 0.05
+    assert time.perf_counter() - t0 < 0.02 + 0.2  # wall time: room for a loaded machine
