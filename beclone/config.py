@@ -101,9 +101,32 @@ def _item_type(hint: Any) -> type:
     return args[0] if args and args[0] in (int, float, bool) else str
 
 
+def split_list(text: str) -> list[str]:
+    """The items of a comma-separated list, stripped, empty ones left out. Commas inside brackets or quotes
+    do not split, so a policy spec with several arguments is one item:
+    ``"Idle, CompetitionExpert(alarm=1, hold=True)"`` gives ``["Idle", "CompetitionExpert(alarm=1, hold=True)"]``.
+    """
+    items, depth, quote, start = [], 0, "", 0
+    for i, c in enumerate(text):
+        if quote:
+            if c == quote:
+                quote = ""
+        elif c in "'\"":
+            quote = c
+        elif c in "([{":
+            depth += 1
+        elif c in ")]}":
+            depth = max(depth - 1, 0)
+        elif c == "," and depth == 0:
+            items.append(text[start:i])
+            start = i + 1
+    items.append(text[start:])
+    return [t.strip() for t in items if t.strip()]
+
+
 def _parse_list(kind: type):
     def parse(text: str):
-        items = [t.strip() for t in text.split(",") if t.strip()]
+        items = split_list(text)
         try:
             if kind is bool:
                 return tuple(_parse_bool(t) for t in items)

@@ -13,6 +13,7 @@ from beclone.config import (
     from_table,
     load_toml,
     parse_map_list,
+    split_list,
 )
 
 
@@ -155,3 +156,25 @@ def test_map_list_options_are_where_files_differ(tmp_path):
     assert [m.path for m in got] == [str(tmp_path / "m.xml"), "8x8/none.xml", str(tmp_path / "m2.xml")]
     assert parse_map_list(["m.xml"], _fail)[0].path == "m.xml"
     assert _problem(["m.xml", str(tmp_path / "m.xml")], base=tmp_path) == ("twice", "", str(tmp_path / "m.xml"))
+
+
+def test_a_list_splits_at_the_commas_outside_brackets_and_quotes():
+    assert split_list(" Idle, CompetitionExpert(alarm=1, hold=True),,WorkerRush ") == [
+        "Idle",
+        "CompetitionExpert(alarm=1, hold=True)",
+        "WorkerRush",
+    ]
+    assert split_list("A(x=[1, 2], y={'a': 1}), B(name='p,q'), C") == ["A(x=[1, 2], y={'a': 1})", "B(name='p,q')", "C"]
+    assert split_list("") == []
+
+
+def test_a_list_field_takes_policy_specs_with_several_arguments():
+    @dataclass(frozen=True)
+    class Experts:
+        #: Experts.
+        experts: tuple[str, ...] = ("Idle",)
+
+    parser = argparse.ArgumentParser()
+    add_config_arguments(parser, Experts)
+    args = parser.parse_args(["--experts", "CompetitionExpert(alarm=1, hold=True),WorkerRush"])
+    assert config_from_args(Experts, args).experts == ("CompetitionExpert(alarm=1, hold=True)", "WorkerRush")

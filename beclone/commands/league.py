@@ -58,7 +58,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _csv(text: str) -> list[str]:
-    return [x.strip() for x in text.split(",") if x.strip()]
+    from beclone.config import split_list
+
+    return split_list(text)
 
 
 def add_protocol_arguments(p: argparse.ArgumentParser) -> None:

@@ -39,7 +39,9 @@ from beclone.errors import BecloneError
 
 
 def _csv(text: str) -> list[str]:
-    return [t.strip() for t in text.split(",") if t.strip()]
+    from beclone.config import split_list
+
+    return split_list(text)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
