@@ -102,8 +102,8 @@ def _item_type(hint: Any) -> type:
 
 
 def split_list(text: str) -> list[str]:
-    """The items of a comma-separated list, stripped, empty ones left out. Commas inside brackets or quotes
-    do not split, so a policy spec with several arguments is one item:
+    """The items of a comma-separated list, stripped, empty ones left out. Commas inside brackets (and inside
+    quotes within brackets) do not split, so a policy spec with several arguments is one item:
     ``"Idle, CompetitionExpert(alarm=1, hold=True)"`` gives ``["Idle", "CompetitionExpert(alarm=1, hold=True)"]``.
     """
     items, depth, quote, start = [], 0, "", 0
@@ -111,7 +111,7 @@ def split_list(text: str) -> list[str]:
         if quote:
             if c == quote:
                 quote = ""
-        elif c in "'\"":
+        elif c in "'\"" and depth > 0:
             quote = c
         elif c in "([{":
             depth += 1

@@ -166,6 +166,7 @@ def test_a_list_splits_at_the_commas_outside_brackets_and_quotes():
     ]
     assert split_list("A(x=[1, 2], y={'a': 1}), B(name='p,q'), C") == ["A(x=[1, 2], y={'a': 1})", "B(name='p,q')", "C"]
     assert split_list("") == []
+    assert split_list("maps/O'Brien.xml,maps/b.xml") == ["maps/O'Brien.xml", "maps/b.xml"]  # a quote outside brackets
 
 
 def test_a_list_field_takes_policy_specs_with_several_arguments():
