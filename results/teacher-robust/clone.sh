@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The clones of the chosen setting, from the repository root:
 #     bash results/teacher-robust/clone.sh [WORK]
-# As results/clone-seats/run.sh's seat-s0 and seat-s1, with the chosen setting as the teacher: its 180
+# As results/clone-seats/run.sh's seat-s0, seat-s1 and seat-s2, with the chosen setting as the teacher: its 180
 # games (2 per seat and map against the nine bots, game seeds 0 and 1; 6 against CoacAI and Mayari, game
-# seeds 5000 to 5005) recorded turned with the seat plane; 64-channel clones, seeds 0 and 1; the goal's two
+# seeds 5000 to 5005) recorded turned with the seat plane; 64-channel clones, seeds 0, 1 and 2; the goal's two
 # gauntlets from the exact starts. WORK (default runs/robust) gets the datasets, the BC runs and the
 # gauntlets' folders; manifests, checkpoints, metrics and games are copied here. The committed files were
-# made with these commands (the two BC runs at once, one thread each) on the 2-core development machine.
+# made with these commands (the BC runs of seeds 0 and 1 at once, one thread each; seed 2 beside the CI
+# check) on the 2-core development machine.
 set -euo pipefail
 here=results/teacher-robust
 fx=results/clone-fit-exact
@@ -31,13 +32,13 @@ old=${OLD:-runs/clone-seats}
     $py results/teacher-margin/margin.py "$old/seat-money" "$old/seat-winners" "$work/seat-money" "$work/seat-winners"
 } > "$here/teacher-games.txt"
 bc=(--encoder fcn --hidden 64 --threads 1 --type-balance 0.5 --patience 3 --epochs 15)
-for seed in 0 1; do
+for seed in 0 1 2; do
     $py -m beclone bc "${bc[@]}" --seed $seed --data "$work/seat-money" --extra-data "$work/seat-winners" \
         --out "$work/rseat-s$seed"
     cp "$work/rseat-s$seed/final.pt" "$here/rseat-s$seed.pt"
     cp "$work/rseat-s$seed/metrics.csv" "$here/rseat-s$seed-metrics.csv"
 done
-for name in rseat-s0 rseat-s1; do
+for name in rseat-s0 rseat-s1 rseat-s2; do
     for g in gauntlet-exact gauntlet-exact-20; do
         sed "s#NAME#$name#g; s#CKPT#$here/$name.pt#" "$fx/$g.toml" > "$work/$g-$name.toml"
         $py -m beclone tournament run "$work/$g-$name.toml" --workers 2 --out "$work/$g-$name" --quiet
@@ -45,7 +46,7 @@ for name in rseat-s0 rseat-s1; do
     done
 done
 {
-    for name in rseat-s0 rseat-s1; do
+    for name in rseat-s0 rseat-s1 rseat-s2; do
         $py "$fx/goal.py" "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"
     done
 } > "$here/goal.txt"
