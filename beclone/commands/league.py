@@ -20,6 +20,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from beclone.config import split_list as _csv
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.formatter_class = argparse.RawDescriptionHelpFormatter  # keep the usage lines above as written
@@ -55,12 +57,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     p.add_argument("dir", help="league folder")
     add_protocol_arguments(p)
-
-
-def _csv(text: str) -> list[str]:
-    from beclone.config import split_list
-
-    return split_list(text)
 
 
 def add_protocol_arguments(p: argparse.ArgumentParser) -> None:

@@ -35,13 +35,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from beclone.config import split_list as _csv
 from beclone.errors import BecloneError
-
-
-def _csv(text: str) -> list[str]:
-    from beclone.config import split_list
-
-    return split_list(text)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -30,13 +30,7 @@ for seed in 0 1; do
     cp "$work/more-s$seed/final.pt" "$here/more-s$seed.pt"
     cp "$work/more-s$seed/metrics.csv" "$here/more-s$seed-metrics.csv"
 done
-for name in more-s0 more-s1; do
-    for g in gauntlet-exact gauntlet-exact-20; do
-        sed "s#NAME#$name#g; s#CKPT#$here/$name.pt#" "$fx/$g.toml" > "$work/$g-$name.toml"
-        $py -m beclone tournament run "$work/$g-$name.toml" --workers 2 --out "$work/$g-$name" --quiet
-        mkdir -p "$here/$g-$name" && cp "$work/$g-$name/results.jsonl" "$work/$g-$name/report.md" "$here/$g-$name/"
-    done
-done
+bash "$fx/gauntlets.sh" "$here" "$work" more-s0 more-s1
 {
     for name in more-s0 more-s1; do
         $py "$fx/goal.py" "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"

@@ -56,13 +56,7 @@ for name in "${clones[@]}"; do
 done
 
 # the goal's two gauntlets from the exact starts (the templates of results/clone-fit-exact/)
-for name in "${clones[@]}"; do
-    for g in gauntlet-exact gauntlet-exact-20; do
-        sed "s#NAME#$name#g; s#CKPT#$here/$name.pt#" "$fx/$g.toml" > "$work/$g-$name.toml"
-        $py -m beclone tournament run "$work/$g-$name.toml" --workers 2 --out "$work/$g-$name" --quiet
-        mkdir -p "$here/$g-$name" && cp "$work/$g-$name/results.jsonl" "$work/$g-$name/report.md" "$here/$g-$name/"
-    done
-done
+bash "$fx/gauntlets.sh" "$here" "$work" "${clones[@]}"
 # the clones with the seat plane as one policy: seat-s0 and seat-s1 (seat-ensemble), and all three (seat-ensemble3)
 for ens in seat-ensemble seat-ensemble3; do
     for g in gauntlet-exact gauntlet-exact-20; do

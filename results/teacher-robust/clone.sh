@@ -38,13 +38,7 @@ for seed in 0 1 2; do
     cp "$work/rseat-s$seed/final.pt" "$here/rseat-s$seed.pt"
     cp "$work/rseat-s$seed/metrics.csv" "$here/rseat-s$seed-metrics.csv"
 done
-for name in rseat-s0 rseat-s1 rseat-s2; do
-    for g in gauntlet-exact gauntlet-exact-20; do
-        sed "s#NAME#$name#g; s#CKPT#$here/$name.pt#" "$fx/$g.toml" > "$work/$g-$name.toml"
-        $py -m beclone tournament run "$work/$g-$name.toml" --workers 2 --out "$work/$g-$name" --quiet
-        mkdir -p "$here/$g-$name" && cp "$work/$g-$name/results.jsonl" "$work/$g-$name/report.md" "$here/$g-$name/"
-    done
-done
+bash "$fx/gauntlets.sh" "$here" "$work" rseat-s0 rseat-s1 rseat-s2
 {
     for name in rseat-s0 rseat-s1 rseat-s2; do
         $py "$fx/goal.py" "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"
