@@ -20,6 +20,11 @@ under ``skipped.replaced``.
 **Several board sizes.** With maps of several sizes, ``record`` writes one dataset
 per size in ``out/<WxH>/`` and a manifest over them (:mod:`beclone.learn.datasets`).
 
+**Won games only.** With ``keep_games="won"`` the samples of a game the expert's seat
+did not win are dropped (its game index stays unused); ``expert_scores`` still counts
+every game played and adds ``games_kept``. With a trained checkpoint as the expert
+this records the network's own winning games, to train it again on them (self-imitation).
+
 Commands that the representation cannot express (``encode`` returns ``None``: a
 produce or an attack without ``full_actions``) and commands the engine would refuse
 (illegal for the unit, or for a unit that is busy) are not samples; the manifest
@@ -96,6 +101,7 @@ from beclone.learn.datasets import (  # noqa: F401
 from beclone.match import Fault, Match
 
 UNIT_FILTERS = ("all", "harvesters")
+GAME_FILTERS = ("all", "won")
 
 
 @dataclass(frozen=True)
@@ -149,6 +155,9 @@ class DemoConfig:
     #: one-command-per-cycle learner runs into (noise injection in the demonstrator, as DART).
     #: Requires an expert that decides from the current state each cycle. Implies ``restrict``.
     skip_prob: float = 0.0
+    #: ``all`` games, or only those the expert's seat ``won`` (with a checkpoint as the expert, its own
+    #: won games: self-imitation; with a driver, the expert's labels of the games the driver won).
+    keep_games: str = "all"
     #: Also store the observation at which each command finished.
     next_obs: bool = False
     #: Leave the action labels out (a state-only dataset for the inverse-dynamics option).
@@ -439,6 +448,8 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
 
     if cfg.units not in UNIT_FILTERS:
         raise DatasetError(f"demos: field 'units' is {cfg.units!r}, expected one of {UNIT_FILTERS}")
+    if cfg.keep_games not in GAME_FILTERS:
+        raise DatasetError(f"demos: field 'keep_games' is {cfg.keep_games!r}, expected one of {GAME_FILTERS}")
     if cfg.games < 1 or not cfg.experts or not cfg.maps or not cfg.opponents:
         raise DatasetError("demos: fields 'games', 'experts', 'opponents' and 'maps' need at least one entry each")
     if not cfg.seats or any(s not in (0, 1) for s in cfg.seats) or len(set(cfg.seats)) != len(cfg.seats):
@@ -509,12 +520,16 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                 game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver, limits[mi])
                 samples, score = record_game(cfg, rep, game, game_index, counts, skipped)
                 game_index += 1
+                kept = cfg.keep_games == "all" or score["won"]
+                if not kept:
+                    samples = []
                 for s in samples:
                     s.pop("_type", None)
                     if cfg.state_only:
                         s.pop("actions")
                     writer.add(s)
-                rec = scores.setdefault(key, {"returned": [], "harvested": [], "wins": []})
+                rec = scores.setdefault(key, {"returned": [], "harvested": [], "wins": [], "kept": []})
+                rec["kept"].append(1 if kept else 0)
                 rec["returned"].append(score["returned"])
                 rec["harvested"].append(score["harvested"])
                 rec["wins"].append(1 if score["won"] else 0)
@@ -543,6 +558,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "units": cfg.units,
             "restrict": cfg.restrict,
             "skip_prob": cfg.skip_prob,
+            **({"keep_games": cfg.keep_games} if cfg.keep_games != "all" else {}),
             "has_actions": not cfg.state_only,
             "has_next_obs": cfg.next_obs,
             "samples": writer.total,
@@ -555,6 +571,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                     "mean_returned": sum(v["returned"]) / len(v["returned"]),
                     "mean_harvested": sum(v["harvested"]) / len(v["harvested"]),
                     "win_rate": sum(v["wins"]) / len(v["wins"]),
+                    **({"games_kept": sum(v["kept"])} if cfg.keep_games != "all" else {}),
                 }
                 for k, v in scores.items()
             },
@@ -587,6 +604,8 @@ def _settings(cfg: DemoConfig) -> dict[str, Any]:
         out.pop("map_cycles", None)
     if not cfg.opening:
         out.pop("opening", None)
+    if cfg.keep_games == "all":
+        out.pop("keep_games", None)
     return out
 
 

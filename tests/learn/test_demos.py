@@ -419,3 +419,34 @@ def test_games_may_open_with_random_play_that_is_not_recorded(tmp_path, represen
     for bad in (-1, True):
         with pytest.raises(DatasetError, match=r"field 'opening' is .*expected 0 or more cycles"):
             record(replace(cfg, out=str(tmp_path / "x"), opening=bad))
+
+
+@pytest.mark.parametrize("representation", ["global", "gridnet"])
+def test_only_won_games_may_be_kept(tmp_path, representation):
+    # one game per opponent and seat: WorkerRush beats Idle in time, and not WorkerDefense
+    kw = {
+        "experts": ("WorkerRush",),
+        "opponents": ("Idle", "WorkerDefense"),
+        "seats": (0, 1),
+        "games": 1,
+        "max_cycles": 400,
+        "representation": representation,
+    }
+    every = load_dataset(_record(tmp_path, **kw))
+    m_every = read_manifest(tmp_path / "d")
+    cfg = DemoConfig(out=str(tmp_path / "won"), keep_games="won", **kw)
+    won_out = record(cfg)
+    m = read_manifest(won_out)
+    won = load_dataset(won_out)
+    keys = list(m["expert_scores"])
+    assert keys == list(m_every["expert_scores"]) and m["keep_games"] == "won"
+    wins = [m["expert_scores"][k]["win_rate"] == 1.0 for k in keys]
+    assert [m["expert_scores"][k]["games_kept"] for k in keys] == [int(w) for w in wins]
+    assert 0 < sum(wins) < len(wins)
+    # the games kept are the games won, sample for sample as the recording of every game has them
+    assert set(np.unique(won.game)) == {g for g, w in enumerate(wins) if w}
+    keep = np.isin(every.game, np.unique(won.game))
+    assert m["samples"] == len(won) == int(keep.sum())
+    assert np.array_equal(won.obs, every.obs[keep]) and np.array_equal(won.actions, every.actions[keep])
+    with pytest.raises(DatasetError, match="keep_games"):
+        record(DemoConfig(out=str(tmp_path / "bad"), keep_games="lost", **kw))
