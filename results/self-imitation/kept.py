@@ -21,7 +21,7 @@ def rows(paths: list[str]) -> tuple[dict, int]:
         seats = m["seats"]
         for key, s in m["expert_scores"].items():
             parts = key.split("|")
-            opp = next(x[3:] for x in parts if x.startswith("vs "))
+            opp = next((x[3:] for x in parts if x.startswith("vs ")), m["opponents"][0])
             seat = next((int(x[5:]) for x in parts if x.startswith("seat ")), seats[0])
             cell = out.setdefault((opp, Path(parts[0]).stem, seat), [0, 0])
             cell[0] += s["games_kept"]

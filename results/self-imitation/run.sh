@@ -36,11 +36,11 @@ cp "$work/si-s0-r1-won-9x8/manifest.json" "$here/data/si-s0-r1-won-9x8.json"
 
 # seat-s0 trained again from its own weights (learning rate 3e-4) on the teacher's games and its won games:
 # si-s0-r1 with the 8x8 games (4 epochs), si-s0-r1b with the 9x8 games as well (2 epochs)
-bc=(--encoder fcn --hidden 64 --threads 1 --type-balance 0.5 --seed 0 --init "$start" --lr 0.0003
+bc=(--encoder fcn --hidden 64 --threads 1 --type-balance 0.5 --seed 0 --lr 0.0003
     --data "$work/teacher-money")
 eight=$work/teacher-winners,$work/si-s0-r1-won-seat0,$work/si-s0-r1-won-seat1
-$py -m beclone bc "${bc[@]}" --extra-data "$eight" --out "$work/si-s0-r1" --epochs 4 --patience 4
-$py -m beclone bc "${bc[@]}" --extra-data "$eight,$work/si-s0-r1-won-9x8" --out "$work/si-s0-r1b" --epochs 2 --patience 2
+$py -m beclone bc "${bc[@]}" --init "$start" --extra-data "$eight" --out "$work/si-s0-r1" --epochs 4 --patience 4
+$py -m beclone bc "${bc[@]}" --init "$start" --extra-data "$eight,$work/si-s0-r1-won-9x8" --out "$work/si-s0-r1b" --epochs 2 --patience 2
 # si-s0-t, targeted: only the pairs seat-s0 loses with its likeliest actions (results/clone-seats/goal.txt), from
 # seat 1: basesWorkers8x8A against 5 classic bots and CoacAI, 20 games each; NoWhereToRun9x8 against CoacAI and
 # RandomBiased, 10 each. Trained from seat-s0 on these and the teacher's games, 2 epochs.
@@ -50,13 +50,31 @@ $py -m beclone demos --out "$work/si-s0-t-won-N1" --maps NoWhereToRun9x8.xml --m
     --games 10 --seed 20000 "${won[@]}" --opponents CoacAI,RandomBiased
 for part in A1 N1; do cp "$work/si-s0-t-won-$part/manifest.json" "$here/data/si-s0-t-won-$part.json"; done
 { echo "# python $here/kept.py $here/data/si-s0-t-*.json"; $py "$here/kept.py" "$here"/data/si-s0-t-*.json; } > "$here/kept-targeted.txt"
-$py -m beclone bc "${bc[@]}" --extra-data "$work/teacher-winners,$work/si-s0-t-won-A1,$work/si-s0-t-won-N1" \
+$py -m beclone bc "${bc[@]}" --init "$start" --extra-data "$work/teacher-winners,$work/si-s0-t-won-A1,$work/si-s0-t-won-N1" \
     --out "$work/si-s0-t" --epochs 2 --patience 2
 clones=(si-s0-r1 si-s0-r1b si-s0-t)
 for name in "${clones[@]}"; do
     cp "$work/$name/final.pt" "$here/$name.pt"
     cp "$work/$name/metrics.csv" "$here/$name-metrics.csv"
 done
+# si-s0-t2, a second targeted round: si-s0-t plays, from seat 1, the pairs it loses with its likeliest
+# actions (goal.txt): basesWorkers8x8A against WorkerRush, WorkerDefense and CoacAI and FourBasesWorkers8x8
+# against CoacAI, 20 games each; NoWhereToRun9x8 against CoacAI and Mayari, 10 each. Trained from si-s0-t
+# on the teacher's games and both targeted rounds' won games, 2 epochs.
+won2=(--experts "checkpoint:$here/si-s0-t.pt" --seats 1 --seed 21000 --keep-games won "${view[@]}")
+$py -m beclone demos --out "$work/si-s0-t2-won-A1" --maps 8x8/basesWorkers8x8A.xml --max-cycles 3000 --games 20 \
+    --opponents WorkerRush,WorkerDefense,CoacAI "${won2[@]}"
+$py -m beclone demos --out "$work/si-s0-t2-won-F1" --maps 8x8/FourBasesWorkers8x8.xml --max-cycles 3000 --games 20 \
+    --opponents CoacAI "${won2[@]}"
+$py -m beclone demos --out "$work/si-s0-t2-won-N1" --maps NoWhereToRun9x8.xml --max-cycles 4000 --games 10 \
+    --opponents CoacAI,Mayari "${won2[@]}"
+for part in A1 F1 N1; do cp "$work/si-s0-t2-won-$part/manifest.json" "$here/data/si-s0-t2-won-$part.json"; done
+{ echo "# python $here/kept.py $here/data/si-s0-t2-*.json"; $py "$here/kept.py" "$here"/data/si-s0-t2-*.json; } > "$here/kept-targeted-2.txt"
+t2=$work/teacher-winners,$work/si-s0-t-won-A1,$work/si-s0-t-won-N1,$work/si-s0-t2-won-A1,$work/si-s0-t2-won-F1,$work/si-s0-t2-won-N1
+$py -m beclone bc "${bc[@]}" --init "$here/si-s0-t.pt" --extra-data "$t2" --out "$work/si-s0-t2" --epochs 2 --patience 2
+cp "$work/si-s0-t2/final.pt" "$here/si-s0-t2.pt"
+cp "$work/si-s0-t2/metrics.csv" "$here/si-s0-t2-metrics.csv"
+clones+=(si-s0-t2)
 
 # the goal's two gauntlets from the exact starts (the templates of results/clone-fit-exact/)
 bash results/clone-fit-exact/gauntlets.sh "$here" "$work" "${clones[@]}"
@@ -68,6 +86,12 @@ for ens in "${ensembles[@]}"; do
         mkdir -p "$here/$g-$ens" && cp "$work/$g-$ens/results.jsonl" "$work/$g-$ens/report.md" "$here/$g-$ens/"
     done
 done
+# si-ensemble-t sampling its actions, in the games of the first gauntlet
+$py -m beclone tournament run "$here/gauntlet-exact-sampled-si-ensemble-t.toml" --workers 1 \
+    --out "$work/gauntlet-exact-sampled-si-ensemble-t" --quiet
+mkdir -p "$here/gauntlet-exact-sampled-si-ensemble-t"
+cp "$work/gauntlet-exact-sampled-si-ensemble-t/results.jsonl" "$work/gauntlet-exact-sampled-si-ensemble-t/report.md" \
+    "$here/gauntlet-exact-sampled-si-ensemble-t/"
 {
     for name in "${clones[@]}" "${ensembles[@]}"; do
         $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"
