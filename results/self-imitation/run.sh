@@ -86,12 +86,14 @@ for ens in "${ensembles[@]}"; do
         mkdir -p "$here/$g-$ens" && cp "$work/$g-$ens/results.jsonl" "$work/$g-$ens/report.md" "$here/$g-$ens/"
     done
 done
-# si-ensemble-t sampling its actions, in the games of the first gauntlet
-$py -m beclone tournament run "$here/gauntlet-exact-sampled-si-ensemble-t.toml" --workers 1 \
-    --out "$work/gauntlet-exact-sampled-si-ensemble-t" --quiet
-mkdir -p "$here/gauntlet-exact-sampled-si-ensemble-t"
-cp "$work/gauntlet-exact-sampled-si-ensemble-t/results.jsonl" "$work/gauntlet-exact-sampled-si-ensemble-t/report.md" \
-    "$here/gauntlet-exact-sampled-si-ensemble-t/"
+# si-ensemble-t sampling its actions, in the games of both gauntlets
+for g in gauntlet-exact-sampled gauntlet-exact-20-sampled; do
+    $py -m beclone tournament run "$here/$g-si-ensemble-t.toml" --workers 2 --out "$work/$g-si-ensemble-t" --quiet
+    mkdir -p "$here/$g-si-ensemble-t"
+    cp "$work/$g-si-ensemble-t/results.jsonl" "$work/$g-si-ensemble-t/report.md" "$here/$g-si-ensemble-t/"
+done
+$py results/clone-fit-exact/goal.py "$here/gauntlet-exact-sampled-si-ensemble-t" "$here/gauntlet-exact-20-sampled-si-ensemble-t" \
+    si-ensemble-t-sampled > "$here/goal-sampled.txt"
 {
     for name in "${clones[@]}" "${ensembles[@]}"; do
         $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-$name" "$here/gauntlet-exact-20-$name" "$name"
