@@ -520,16 +520,14 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                 game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver, limits[mi])
                 samples, score = record_game(cfg, rep, game, game_index, counts, skipped)
                 game_index += 1
-                kept = cfg.keep_games == "all" or score["won"]
-                if not kept:
+                if cfg.keep_games == "won" and not score["won"]:
                     samples = []
                 for s in samples:
                     s.pop("_type", None)
                     if cfg.state_only:
                         s.pop("actions")
                     writer.add(s)
-                rec = scores.setdefault(key, {"returned": [], "harvested": [], "wins": [], "kept": []})
-                rec["kept"].append(1 if kept else 0)
+                rec = scores.setdefault(key, {"returned": [], "harvested": [], "wins": []})
                 rec["returned"].append(score["returned"])
                 rec["harvested"].append(score["harvested"])
                 rec["wins"].append(1 if score["won"] else 0)
@@ -571,7 +569,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                     "mean_returned": sum(v["returned"]) / len(v["returned"]),
                     "mean_harvested": sum(v["harvested"]) / len(v["harvested"]),
                     "win_rate": sum(v["wins"]) / len(v["wins"]),
-                    **({"games_kept": sum(v["kept"])} if cfg.keep_games != "all" else {}),
+                    **({"games_kept": sum(v["wins"])} if cfg.keep_games == "won" else {}),
                 }
                 for k, v in scores.items()
             },
