@@ -1,6 +1,6 @@
 """Writes this folder's gauntlet files: each ensemble below in the games of the two gauntlets of
 results/self-imitation/ (gauntlet-exact and gauntlet-exact-20, the goal's exact starts), and for the
-ensembles of EVALUATED the opened starts of results/clone-fit-exact/gauntlet-opened.toml
+ensembles of EVALUATED the same games sampling its actions (``*-sampled``), the opened starts of results/clone-fit-exact/gauntlet-opened.toml
 (``gauntlet-opened-*``) and two maps no member trained on (``gauntlet-unseen-*``: the opened
 gauntlet's bots and settings on UNSEEN).
 
@@ -24,6 +24,7 @@ ENSEMBLES: dict[str, tuple[list[str], list[float] | None]] = {
     "mix3w": ([SEAT, SI_T, W64_S1], [1.0, 1.0, 2.0]),
     "mix4": ([SEAT, SI_T, W64_S1, W64], None),
     "mix3b": ([SEAT, SI_MIX3, W64_S1], None),
+    "mix4b": ([SEAT, SI_MIX3, W64_S1, W64], None),
 }
 
 #: the ensembles evaluated beyond the goal's greedy gauntlets
@@ -46,6 +47,13 @@ def write_evaluations(name: str, paths: list[str], weights: list[float] | None) 
         + members_of(paths, weights)
         + " } }"
     )
+    for g in ("gauntlet-exact", "gauntlet-exact-20"):
+        greedy = (here / f"{g}-{name}.toml").read_text()
+        sampled = greedy.replace("greedy = true", "greedy = false").replace(
+            "# as one policy", "# as one policy sampling its actions"
+        )
+        sampled = sampled.replace(f'-{name}"', f'-{name}-sampled"', 1)
+        (here / f"{g}-{name}-sampled.toml").write_text(sampled)
     src = (root / "results/clone-fit-exact/gauntlet-opened.toml").read_text()
     body = src[src.index("format = ") :].replace(
         '{ name = "Clone", spec = "checkpoint:CKPT", kwargs = { greedy = true } }', spec.replace("GREEDY", "true")

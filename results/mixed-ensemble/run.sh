@@ -38,19 +38,30 @@ $py -m beclone demos --out "$work/mix3-won-F1" --maps 8x8/FourBasesWorkers8x8.xm
 for part in A F1; do cp "$work/mix3-won-$part/manifest.json" "$here/data/mix3-won-$part.json"; done
 { echo "# python results/self-imitation/kept.py $here/data/mix3-won-*.json"; $py results/self-imitation/kept.py "$here"/data/mix3-won-*.json; } > "$here/kept.txt"
 # si-mix3: si-s0-t trained again from its weights (2 epochs, learning rate 3e-4) on its own data and these
-# games; mix3b is mix3 with si-mix3 in si-s0-t's place
+# games
 $py -m beclone bc --encoder fcn --hidden 64 --threads 1 --type-balance 0.5 --seed 0 --lr 0.0003 --data "$si/teacher-money" \
     --init results/self-imitation/si-s0-t.pt \
     --extra-data "$si/teacher-winners,$si/si-s0-t-won-A1,$si/si-s0-t-won-N1,$work/mix3-won-A,$work/mix3-won-F1" \
     --out "$work/si-mix3" --epochs 2 --patience 2
 cp "$work/si-mix3/final.pt" "$here/si-mix3.pt"
 cp "$work/si-mix3/metrics.csv" "$here/si-mix3-metrics.csv"
-gauntlet gauntlet-exact-mix3b
-gauntlet gauntlet-exact-20-mix3b
+# mix3b is mix3 with si-mix3 in si-s0-t's place, mix4b mix4 with it
+for ens in mix3b mix4b; do
+    gauntlet "gauntlet-exact-$ens"
+    gauntlet "gauntlet-exact-20-$ens"
+done
 
-# mix3 beyond the goal's gauntlets: from opened starts, and on two maps none of its networks trained on
-for g in gauntlet-opened-mix3 gauntlet-unseen-mix3; do
+# mix3 beyond the goal's greedy gauntlets: sampling its actions, from opened starts, on two maps none of
+# its networks trained on; and two of its members alone from the same opened starts (w64-winners-s1's
+# are in results/clone-fit-exact/)
+for g in gauntlet-exact-mix3-sampled gauntlet-exact-20-mix3-sampled gauntlet-opened-mix3 gauntlet-unseen-mix3; do
     gauntlet "$g"
 done
-{ for ens in mix2 mix3 mix3w mix4 mix3b; do verdict "$ens"; done; } > "$here/goal.txt"
+for m in seat-s0:results/clone-seats/seat-s0.pt si-s0-t:results/self-imitation/si-s0-t.pt; do
+    sed "s#NAME#${m%%:*}#g; s#CKPT#${m#*:}#" results/clone-fit-exact/gauntlet-opened.toml > "$here/gauntlet-opened-${m%%:*}.toml"
+    gauntlet "gauntlet-opened-${m%%:*}"
+done
+{ for ens in mix2 mix3 mix3w mix4 mix3b mix4b; do verdict "$ens"; done; } > "$here/goal.txt"
+$py results/clone-fit-exact/goal.py "$here/gauntlet-exact-mix3-sampled" "$here/gauntlet-exact-20-mix3-sampled" mix3-sampled \
+    > "$here/goal-sampled.txt"
 $py results/dagger-exact/pairs.py "$here"/gauntlet-*/ > "$here/pairs.txt"
