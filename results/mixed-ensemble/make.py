@@ -12,6 +12,7 @@ from pathlib import Path
 here = Path(__file__).resolve().parent
 root = here.parents[1]
 SEAT = "results/clone-seats/seat-s0.pt"
+SEAT_S1 = "results/clone-seats/seat-s1.pt"
 SI_T = "results/self-imitation/si-s0-t.pt"
 W64_S1 = "results/clone-fit-exact/w64-winners-s1.pt"
 W64 = "results/clone-fit-exact/w64-winners.pt"
@@ -25,6 +26,9 @@ ENSEMBLES: dict[str, tuple[list[str], list[float] | None]] = {
     "mix4": ([SEAT, SI_T, W64_S1, W64], None),
     "mix3b": ([SEAT, SI_MIX3, W64_S1], None),
     "mix4b": ([SEAT, SI_MIX3, W64_S1, W64], None),
+    # the other training seeds of the recipes of mix2's and mix3's members (si-s0-t has one)
+    "mix2-seeds": ([SEAT_S1, W64], None),
+    "mix3-seeds": ([SEAT_S1, SI_T, W64], None),
 }
 
 #: the ensembles evaluated beyond the goal's greedy gauntlets

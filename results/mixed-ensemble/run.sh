@@ -21,7 +21,7 @@ verdict() {  # verdict NAME: the goal's verdict of an ensemble's two greedy gaun
 }
 
 # the ensembles of make.py in the goal's two gauntlets, greedy
-for ens in mix2 mix3 mix3w mix4; do
+for ens in mix2 mix3 mix3w mix4 mix2-seeds mix3-seeds; do
     gauntlet "gauntlet-exact-$ens"
     gauntlet "gauntlet-exact-20-$ens"
 done
@@ -61,7 +61,7 @@ for m in seat-s0:results/clone-seats/seat-s0.pt si-s0-t:results/self-imitation/s
     sed "s#NAME#${m%%:*}#g; s#CKPT#${m#*:}#" results/clone-fit-exact/gauntlet-opened.toml > "$here/gauntlet-opened-${m%%:*}.toml"
     gauntlet "gauntlet-opened-${m%%:*}"
 done
-{ for ens in mix2 mix3 mix3w mix4 mix3b mix4b; do verdict "$ens"; done; } > "$here/goal.txt"
+{ for ens in mix2 mix3 mix3w mix4 mix3b mix4b mix2-seeds mix3-seeds; do verdict "$ens"; done; } > "$here/goal.txt"
 $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-mix3-sampled" "$here/gauntlet-exact-20-mix3-sampled" mix3-sampled \
     > "$here/goal-sampled.txt"
 $py results/dagger-exact/pairs.py "$here"/gauntlet-*/ > "$here/pairs.txt"
