@@ -4,8 +4,8 @@
 
 The mean of the networks' logits is, for each action component, the normalised geometric mean of
 their distributions. ``weights`` (one positive number per checkpoint, equal by default) makes it a
-weighted mean. The members must read their actions the same way (one representation name and
-the same actions per cell, or the same action vector); their observation options may differ (for
+weighted mean. The members must read their actions the same way (one representation name, the
+same actions per cell and the same board in their checkpoints); their observation options may differ (for
 example one with the seat plane of GridNet and one without): each member then reads the observation
 of its own representation, and the first member's representation decodes the action.
 """

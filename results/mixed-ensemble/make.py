@@ -1,8 +1,8 @@
 """Writes this folder's gauntlet files: each ensemble below in the games of the two gauntlets of
 results/self-imitation/ (gauntlet-exact and gauntlet-exact-20, the goal's exact starts), and for the
-ensembles of EVALUATED the same games sampling its actions (``*-sampled``), the opened starts of results/clone-fit-exact/gauntlet-opened.toml
-(``gauntlet-opened-*``) and two maps no member trained on (``gauntlet-unseen-*``: the opened
-gauntlet's bots and settings on UNSEEN).
+ensembles of EVALUATED the same games sampling its actions (``*-sampled``), the opened starts of
+results/clone-fit-exact/gauntlet-opened.toml (``gauntlet-opened-*``) and two maps no member trained
+on (``gauntlet-unseen-*``: the opened gauntlet's bots and settings on UNSEEN).
 
     python results/mixed-ensemble/make.py
 """
