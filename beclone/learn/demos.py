@@ -21,8 +21,9 @@ under ``skipped.replaced``.
 per size in ``out/<WxH>/`` and a manifest over them (:mod:`beclone.learn.datasets`).
 
 **Won games only.** With ``keep_games="won"`` the samples of a game the expert's seat
-did not win are dropped (its game index stays unused); ``expert_scores`` still counts
-every game played and adds ``games_kept``. With a trained checkpoint as the expert
+did not win are dropped (its game index stays unused) and left out of
+``samples_by_action_type`` and ``skipped``; ``expert_scores`` still counts every game
+played and adds ``games_kept``. With a trained checkpoint as the expert
 this records the network's own winning games, to train it again on them (self-imitation).
 
 Commands that the representation cannot express (``encode`` returns ``None``: a
@@ -518,10 +519,17 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             for g in range(cfg.games):
                 driver = greedy if g < cfg.driver_greedy_games else sampled
                 game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver, limits[mi])
-                samples, score = record_game(cfg, rep, game, game_index, counts, skipped)
+                # the game's own counts, added to the dataset's only if its samples are kept
+                game_counts: dict[str, int] = {}
+                game_skipped: dict[str, int] = {}
+                samples, score = record_game(cfg, rep, game, game_index, game_counts, game_skipped)
                 game_index += 1
                 if cfg.keep_games == "won" and not score["won"]:
                     samples = []
+                else:
+                    for total, part in ((counts, game_counts), (skipped, game_skipped)):
+                        for k, n in part.items():
+                            total[k] = total.get(k, 0) + n
                 for s in samples:
                     s.pop("_type", None)
                     if cfg.state_only:

@@ -448,5 +448,16 @@ def test_only_won_games_may_be_kept(tmp_path, representation):
     keep = np.isin(every.game, np.unique(won.game))
     assert m["samples"] == len(won) == int(keep.sum())
     assert np.array_equal(won.obs, every.obs[keep]) and np.array_equal(won.actions, every.actions[keep])
+    # the counts describe the games kept: the sums over recordings of each won game alone
+    by_type, skipped = {}, {}
+    for i, (opp, seat) in enumerate((o, s) for o in kw["opponents"] for s in kw["seats"]):
+        if wins[i]:
+            one = {**kw, "opponents": (opp,), "seats": (seat,)}
+            alone = read_manifest(record(DemoConfig(out=str(tmp_path / f"one{i}"), **one)))
+            for total, part in ((by_type, alone["samples_by_action_type"]), (skipped, alone["skipped"])):
+                for k, n in part.items():
+                    total[k] = total.get(k, 0) + n
+    assert m["samples_by_action_type"] == by_type and m["skipped"] == skipped
+    assert m["samples_by_action_type"] != m_every["samples_by_action_type"]
     with pytest.raises(DatasetError, match="keep_games"):
         record(DemoConfig(out=str(tmp_path / "bad"), keep_games="lost", **kw))
