@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from beclone.engine.actions import UnitAction
+from beclone.engine.game import GameState
 from beclone.engine.view import View
 from beclone.env.representations import make_representation
 from beclone.learn import unitmask
@@ -84,6 +85,13 @@ class CheckpointPolicy(Policy):
         """The network's action logits for a batch of observations (a subclass may combine networks)."""
         return self.model.logits(obs)
 
+    def game_logits(self, gs: GameState, player: int) -> torch.Tensor:
+        """The action logits for ``player`` in game ``gs``: :meth:`logits` of its observation (a subclass whose
+        networks read other observations may build each one)."""
+        obs = torch.from_numpy(np.ascontiguousarray(self._rep.observe(gs, player))[None])
+        with torch.no_grad():
+            return self.logits(obs)
+
     def act(self, view: View) -> list[tuple[int, UnitAction]]:
         me = self.player
         if not view.idle_units():
@@ -91,14 +99,12 @@ class CheckpointPolicy(Policy):
         # the representation reads a copy of the game as the player sees it (the view's own copy for searches)
         gs = view.game_copy()
         rep = self._rep
-        obs = torch.from_numpy(np.ascontiguousarray(rep.observe(gs, me))[None])
+        logits = self.game_logits(gs, me)
         if self.unit_masks and rep.name == "global":
-            with torch.no_grad():
-                logits = self.logits(obs).numpy()
-            acts, _ = unitmask.sample(rep, [gs], [me], logits, self._np_rng, self.greedy)
+            acts, _ = unitmask.sample(rep, [gs], [me], logits.numpy(), self._np_rng, self.greedy)
             return list(rep.decode(gs, me, acts[0]))
         mask = torch.from_numpy(rep.flat_mask(gs, me)[None]) if self.masking else None
         with torch.no_grad():
-            dist = MaskedCategorical(self.logits(obs), self.nvec, mask)
+            dist = MaskedCategorical(logits, self.nvec, mask)
             action = dist.mode() if self.greedy else dist.sample(self._gen)
         return list(rep.decode(gs, me, action[0].numpy()))

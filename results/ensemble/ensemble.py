@@ -15,9 +15,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from beclone.engine.actions import UnitAction
+from beclone.engine.game import GameState
 from beclone.engine.view import View
-from beclone.learn.model import MaskedCategorical
 from beclone.learn.policy import CheckpointPolicy
 from beclone.policy import PolicyError
 
@@ -49,8 +48,6 @@ class Ensemble(CheckpointPolicy):
             self.members.append(member)
         self.models = [m.model for m in self.members]
         self.same_view = all(m.rep_desc == self.rep_desc for m in self.members)
-        if not self.same_view and self.unit_masks and self.rep_desc["name"] == "global":
-            raise PolicyError("Ensemble: members with unit masks must share one representation")
         self.name = "Ensemble(" + ",".join(paths) + ")"
 
     def reset(self, player: int, view: View) -> None:
@@ -67,18 +64,10 @@ class Ensemble(CheckpointPolicy):
     def logits(self, obs: torch.Tensor) -> torch.Tensor:
         return self._mean([m.logits(obs) for m in self.models])
 
-    def act(self, view: View) -> list[tuple[int, UnitAction]]:
+    def game_logits(self, gs: GameState, player: int) -> torch.Tensor:
         if self.same_view:
-            return super().act(view)
-        me = self.player
-        if not view.idle_units():
-            return []
-        gs = view.game_copy()
-        mask = torch.from_numpy(self._rep.flat_mask(gs, me)[None]) if self.masking else None
+            return super().game_logits(gs, player)
+        # each member reads the observation of its own representation
+        obs = [torch.from_numpy(np.ascontiguousarray(m._rep.observe(gs, player))[None]) for m in self.members]
         with torch.no_grad():
-            # each member reads the observation of its own representation
-            obs = [torch.from_numpy(np.ascontiguousarray(m._rep.observe(gs, me))[None]) for m in self.members]
-            mean = self._mean([m.model.logits(o) for m, o in zip(self.members, obs)])
-            dist = MaskedCategorical(mean, self.nvec, mask)
-            action = dist.mode() if self.greedy else dist.sample(self._gen)
-        return list(self._rep.decode(gs, me, action[0].numpy()))
+            return self._mean([m.model.logits(o) for m, o in zip(self.members, obs)])
