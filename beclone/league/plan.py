@@ -11,12 +11,14 @@ file, the field and what was expected.
  ``[league]``              ``name`` (required), ``maps`` (required, list of map paths or
                            ``{ path = "...", max_cycles = N }`` tables: a map with its own
                            cycle limit), ``seed`` (0), ``utt`` (2),
-                           ``conflicts`` ("cancel-both"), ``max_cycles`` (2000), ``generations`` (3),
-                           ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
+                           ``conflicts`` ("cancel-both"), ``max_cycles`` (2000), ``generations`` (3;
+                           0: no A2C, the league ends with its BC and DAgger members), ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
                            ``payoff_decay`` (0.99)
  ``[demos]``               ``experts`` (required), ``opponents`` (["Idle"]), ``games`` (20 per expert, opponent and map),
-                           ``options`` (table passed to the demo recorder), ``dataset`` ("" = record
-                           into the league folder; a path = reuse that dataset when it matches)
+                           ``opponent_games`` ({}: {opponent = games} for opponents that play their
+                           own count of games instead of ``games``), ``options`` (table passed to
+                           the demo recorder), ``dataset`` ("" = record into the league folder; a
+                           path = reuse that dataset when it matches)
  ``[bc]``                  ``options`` (table passed to behaviour cloning), ``dagger_rounds`` (0:
                            after BC, each round lets the last network play the demos' games while
                            the experts label what it meets, and retrains on all the data from its
@@ -117,6 +119,9 @@ class DemoSettings:
     experts: tuple[str, ...]
     opponents: tuple[str, ...] = ("Idle",)
     games: int = 20
+    #: opponents of ``opponents`` with their own count of games (e.g. more against the bots that draw
+    #: random numbers); the rest play ``games``
+    opponent_games: dict[str, int] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)
     dataset: str = ""
 
@@ -223,6 +228,8 @@ class Plan:
         for key in ("dagger_max_cycles", "dagger_epochs"):
             if not d["bc"][key]:
                 d["bc"].pop(key)  # at their default: the identity of plans written before these keys
+        if not d["demos"]["opponent_games"]:
+            d["demos"].pop("opponent_games")
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     @property
@@ -301,6 +308,10 @@ def _convert(value: Any, annotation: str, where: str) -> Any:
         if not isinstance(value, dict):
             raise PlanError(f"{where}: expected a table of numbers, got {value!r}")
         return {k: _convert(v, "float", f"{where}.{k}") for k, v in value.items()}
+    if annotation == "dict[str, int]":
+        if not isinstance(value, dict):
+            raise PlanError(f"{where}: expected a table of integers, got {value!r}")
+        return {k: _convert(v, "int", f"{where}.{k}") for k, v in value.items()}
     if annotation == "dict[str, Any]":
         if not isinstance(value, dict):
             raise PlanError(f"{where}: expected a table, got {value!r}")
@@ -372,8 +383,11 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: league.conflicts must be one of {', '.join(CONFLICT_POLICIES)}, got {lg.conflicts!r}")
     if lg.max_cycles < 1:
         raise PlanError(f"{s}: league.max_cycles must be at least 1, got {lg.max_cycles}")
-    if lg.generations < 1:
-        raise PlanError(f"{s}: league.generations must be at least 1, got {lg.generations}")
+    if lg.generations < 0:
+        raise PlanError(
+            f"{s}: league.generations must be 0 (no A2C: the league ends with its BC members) or more, "
+            f"got {lg.generations}"
+        )
     if lg.time_limit_s < 0 or lg.total_steps < 0:
         raise PlanError(f"{s}: league.time_limit_s and league.total_steps must be 0 (none) or positive")
     if not 0.0 < lg.payoff_decay <= 1.0:
@@ -400,6 +414,13 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: bc.options: {problem}")
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
+    for name, n in plan.demos.opponent_games.items():
+        if name not in plan.demos.opponents:
+            raise PlanError(
+                f"{s}: demos.opponent_games names {name!r}, expected one of demos.opponents {list(plan.demos.opponents)}"
+            )
+        if n < 1:
+            raise PlanError(f"{s}: demos.opponent_games.{name} must be at least 1, got {n}")
     a = plan.a2c
     if a.representation not in REPRESENTATIONS:
         raise PlanError(
@@ -437,7 +458,7 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: snapshots.win_rate must be in [0, 1] (0 = off), got {sn.win_rate}")
     if sn.window < 1:
         raise PlanError(f"{s}: snapshots.window must be at least 1, got {sn.window}")
-    if sn.every_steps == 0 and sn.win_rate == 0 and sn.max_steps == 0:
+    if lg.generations and sn.every_steps == 0 and sn.win_rate == 0 and sn.max_steps == 0:
         raise PlanError(f"{s}: [snapshots] needs every_steps, win_rate or max_steps, or no snapshot is ever taken")
     if sn.max_steps and sn.max_steps < sn.min_steps:
         raise PlanError(f"{s}: snapshots.max_steps ({sn.max_steps}) is below snapshots.min_steps ({sn.min_steps})")

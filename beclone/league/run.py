@@ -29,7 +29,8 @@ state; a killed league resumes at the stage it was in.
  ``exploiter``   (``exploiter.enabled``) trains the main exploiter for ``exploiter.steps``
                  against main snapshots, freezes it as ``exploiter-g<N>``, plays its gauntlet
                  and resets it to the BC weights
- ``done``        nothing left: the plan's generations, time or steps are used up
+ ``done``        nothing left: the plan's generations, time or steps are used up (with
+                 ``league.generations = 0``, right after the last BC member: no A2C)
 ==============  ==========================================================================
 
 Every random choice (the opponents of a chunk, the training seed of a chunk,
@@ -222,7 +223,8 @@ class League:
             out = self.dir / "demos"
             if out.exists():
                 shutil.rmtree(out)  # an incomplete recording from a killed run
-            self.log(f"demos: recording {plan.demos.games} games per expert, opponent and map")
+            own = "".join(f", {n} against {o}" for o, n in plan.demos.opponent_games.items())
+            self.log(f"demos: recording {plan.demos.games} games per expert, opponent and map{own}")
             self.backend.collect_demos(plan, out)
             if not self.backend.dataset_matches(plan, out):
                 raise LeagueStateError(f"{out}: the recorded dataset does not match the plan's [demos] settings")
@@ -279,6 +281,10 @@ class League:
             self.state.learners[role] = LearnerState(checkpoint=self.state.bc_checkpoint)
         if len(bcs) > 1:
             self.log(f"start: the learners start from {start}")
+        if self.plan.league.generations == 0:
+            self.log("done: the plan has no A2C generations; the league ends with its BC members")
+            self.state.stage = "done"
+            return
         self.state.stage = "train"
 
     def stage_train(self) -> None:

@@ -78,7 +78,7 @@ if TYPE_CHECKING:
 
 # keys of the phase configs that the league fills in from the plan
 _DEMO_OWNED = {"out", "maps", "experts", "opponents", "games", "max_cycles", "seed", "representation", "repr_options"}
-_DEMO_OWNED |= {"utt", "conflicts", "force", "map_cycles"}
+_DEMO_OWNED |= {"utt", "conflicts", "force", "map_cycles", "opponent_games"}
 _BC_OWNED = {"data", "out", "seed", "resume", "init"}
 _A2C_OWNED = {"map", "out", "steps", "num_envs", "seed", "init", "opponent", "max_cycles", "representation"}
 _A2C_OWNED |= {"repr_options", "reward_weights", "resume", "progress", "tensorboard", "log_every", "checkpoint_every"}
@@ -111,6 +111,7 @@ def demo_config(plan: Plan, out: Path):
         experts=plan.demos.experts,
         opponents=plan.demos.opponents,
         games=plan.demos.games,
+        opponent_games=dict(plan.demos.opponent_games),
         max_cycles=plan.league.max_cycles,
         map_cycles=plan.maps_max_cycles() if plan.league.map_cycles else (),
         seed=plan.league.seed,
@@ -148,6 +149,7 @@ def _expected_manifest(plan: Plan) -> dict[str, Any]:
         "keep_types": list(cfg.keep_types),
         "units": cfg.units,
         "seeds": {"first": cfg.seed, "count": cfg.games},
+        "opponent_games": dict(cfg.opponent_games) if cfg.opponent_games else None,
         "has_actions": not cfg.state_only,
     }
 
@@ -371,6 +373,7 @@ class LocalBackend:
                 demo_config(plan, data),
                 driver=f"checkpoint:{Path(driver).resolve()}",
                 games=plan.bc.dagger_games,
+                opponent_games={},  # a DAgger round plays bc.dagger_games against every opponent
                 driver_greedy_games=plan.bc.dagger_greedy_games,
                 seed=plan.league.seed + 1_000_003 * round,
             )

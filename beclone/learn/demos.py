@@ -128,6 +128,10 @@ class DemoConfig:
     driver_greedy_games: int = 0
     #: Games per expert, opponent, seat and map.
     games: int = 100
+    #: Opponents (names of ``opponents``) that get their own count of games instead of ``games``,
+    #: e.g. more games against the bots that draw random numbers; their games use seeds ``seed`` to
+    #: ``seed + count - 1``. Empty: ``games`` against every opponent.
+    opponent_games: dict[str, int] = field(default_factory=dict)
     #: Cycle limit of a game.
     max_cycles: int = 2000
     #: The cycle limit of each map of ``maps``, in order, where maps have limits of their own;
@@ -461,6 +465,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         )
     if isinstance(cfg.opening, bool) or not isinstance(cfg.opening, int) or cfg.opening < 0:
         raise DatasetError(f"demos: field 'opening' is {cfg.opening!r}, expected 0 or more cycles of random play")
+    games_of = opponent_game_counts(cfg)
     out = Path(cfg.out)
     if out.exists() and not cfg.force:
         raise DatasetError(f"demos: output folder {out} already exists (pass --force to replace it)")
@@ -504,7 +509,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
         jobs = [
             (mi, e, o, me) for mi in range(len(gmaps)) for e in cfg.experts for o in cfg.opponents for me in cfg.seats
         ]
-        bar = _bar(progress, len(jobs) * cfg.games)
+        bar = _bar(progress, sum(games_of[o] for _, _, o, _ in jobs))
         game_index = 0
         for mi, spec, opp, me in jobs:
             opponent = make_policy(opp)
@@ -516,7 +521,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
                 key += f"|vs {opp}"
             if cfg.seats != (0,):
                 key += f"|seat {me}"
-            for g in range(cfg.games):
+            for g in range(games_of[opp]):
                 driver = greedy if g < cfg.driver_greedy_games else sampled
                 game = _DemoGame(cfg, gmaps[mi], expert, opponent, cfg.seed + g, me, driver, limits[mi])
                 # the game's own counts, added to the dataset's only if its samples are kept
@@ -557,6 +562,7 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
             "driver_greedy_games": min(cfg.driver_greedy_games, cfg.games) if cfg.driver else 0,
             "games_per_expert": cfg.games,
             "seeds": {"first": cfg.seed, "count": cfg.games},
+            **({"opponent_games": dict(cfg.opponent_games)} if cfg.opponent_games else {}),
             "max_cycles": cfg.max_cycles,
             **({"map_cycles": list(limits)} if cfg.map_cycles else {}),
             **({"opening": cfg.opening} if cfg.opening else {}),
@@ -588,6 +594,24 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     return out
 
 
+def opponent_game_counts(cfg: DemoConfig) -> dict[str, int]:
+    """The games per expert, seat and map against each opponent of ``cfg.opponents``: ``cfg.games``, or the
+    opponent's own count in ``cfg.opponent_games``."""
+    counts = cfg.opponent_games
+    if not isinstance(counts, dict):
+        raise DatasetError(
+            f"demos: field 'opponent_games' is {counts!r}, expected a table of opponent names and game counts"
+        )
+    for name, n in counts.items():
+        if name not in cfg.opponents:
+            raise DatasetError(
+                f"demos: field 'opponent_games' names {name!r}, which is not one of the opponents {list(cfg.opponents)}"
+            )
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise DatasetError(f"demos: field 'opponent_games' gives {name!r} {n!r} games, expected 1 or more")
+    return {o: counts.get(o, cfg.games) for o in cfg.opponents}
+
+
 def map_limits(cfg: DemoConfig) -> tuple[int, ...]:
     """The cycle limit of each map of ``cfg.maps``: ``cfg.map_cycles``, or ``cfg.max_cycles`` for all."""
     if not cfg.map_cycles:
@@ -612,6 +636,8 @@ def _settings(cfg: DemoConfig) -> dict[str, Any]:
         out.pop("opening", None)
     if cfg.keep_games == "all":
         out.pop("keep_games", None)
+    if not cfg.opponent_games:
+        out.pop("opponent_games", None)
     return out
 
 
