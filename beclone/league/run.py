@@ -283,6 +283,7 @@ class League:
             self.log(f"start: the learners start from {start}")
         if self.plan.league.generations == 0:
             self.log("done: the plan has no A2C generations; the league ends with its BC members")
+            self.state.generation = 0  # none trained: a plan with generations later goes on with the first
             self.state.stage = "done"
             return
         self.state.stage = "train"

@@ -45,6 +45,22 @@ def test_identity_ignores_budget_only(tmp_path):
     assert a.identity() == b.identity() != c.identity()
 
 
+def test_a_plan_may_have_no_generations_and_opponents_with_their_own_games(tmp_path):
+    # no A2C: no snapshot settings are needed; opponent_games is kept, and shapes the plan's identity
+    text = MINIMAL.replace('name = "t"', 'name = "t"\ngenerations = 0').replace("[snapshots]\nevery_steps = 100\n", "")
+    plan = load_plan(write(tmp_path, text))
+    assert plan.league.generations == 0 and plan.demos.opponent_games == {}
+    own = load_plan(
+        write(
+            tmp_path,
+            text.replace('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Idle = 3 }'),
+        )
+    )
+    assert own.demos.opponent_games == {"Idle": 3} and own.identity() != plan.identity()
+    assert parse_plan(own.to_dict(), "stored").to_dict() == own.to_dict()
+    assert "opponent_games" in own.to_dict()["demos"]
+
+
 def test_round_trip_through_dict(tmp_path):
     plan = load_plan(write(tmp_path, MINIMAL))
     again = parse_plan(plan.to_dict(), "stored")
@@ -84,6 +100,19 @@ def test_round_trip_through_dict(tmp_path):
         (("[pool]", "[a2c]\nrepresentation = 'local'\n[pool]"), "a2c.representation must be one of"),
         (("[pool]", "[exploiter]\nenabled = true\n[pool]"), "exploiter.steps must be at least 1"),
         (('experts = ["WorkerRush"]', "games = 3"), "[demos] needs 'experts'"),
+        (('name = "t"', 'name = "t"\ngenerations = -1'), "league.generations must be 0 (no A2C"),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Mayari = 4 }'),
+            "demos.opponent_games names 'Mayari', expected one of demos.opponents ['Idle']",
+        ),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Idle = 0 }'),
+            "demos.opponent_games.Idle must be at least 1, got 0",
+        ),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Idle = "many" }'),
+            "demos.opponent_games.Idle: expected an integer",
+        ),
     ],
 )
 def test_bad_plans_name_file_and_field(tmp_path, edit, message):

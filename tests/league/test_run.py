@@ -331,3 +331,24 @@ def test_a_changed_map_limit_in_the_same_folder_is_refused(tmp_path):
     backend = FakeBackend()
     run(LeagueConfig(str(first), str(folder), verbose=False), backend)
     assert backend.calls == {}
+
+
+def test_a_league_without_generations_ends_with_its_bc_members(tmp_path):
+    # no A2C: the league ends after its last DAgger round, with the champion's rule's start chosen, and a plan
+    # with generations later goes on from there into A2C
+    p = tmp_path / "bc-only.toml"
+    p.write_text(DAGGER_PLAN.replace("generations = 2", "generations = 0"))
+    folder = tmp_path / "L"
+    backend = FakeBackend(dagger_strengths=(1.5, 0.5))
+    state = run(LeagueConfig(str(p), str(folder), verbose=False), backend)
+    assert state.stage == "done" and state.generation == 0
+    assert "train" not in backend.calls and backend.calls["train_dagger"] == 2
+    assert [m["name"] for m in state.members] == ["Idle", "WorkerRush", "bc", "bc-d1", "bc-d2"]
+    assert [r["after"] for r in state.ratings] == ["bc", "bc-d1", "bc-d2"]
+    assert state.start == "bc-d1" and state.learners["main"].steps == 0
+    longer = tmp_path / "longer.toml"
+    longer.write_text(DAGGER_PLAN.replace("generations = 2", "generations = 1"))
+    backend = FakeBackend(dagger_strengths=(1.5, 0.5))
+    state = run(LeagueConfig(str(longer), str(folder), verbose=False), backend)
+    assert "train_dagger" not in backend.calls and backend.calls["train"] >= 1
+    assert state.stage == "done" and "main-g1" in [m["name"] for m in state.members]
