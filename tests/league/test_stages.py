@@ -760,3 +760,50 @@ def test_dagger_games_run_on_bcs_torch_threads(tmp_path, monkeypatch):
     finally:
         torch.set_num_threads(before)
     assert seen == [(1, f"checkpoint:{(tmp_path / 'bc.pt').resolve()}")]
+
+
+def test_opponents_with_their_own_games_record_them_and_dagger_rounds_play_dagger_games(tmp_path):
+    # the demonstrations give Idle 3 games per map (the others 1); a DAgger round plays dagger_games (1) against each
+    text = LIMITS.replace('scripted = ["Idle"]', 'scripted = ["Idle", "WorkerRush"]')
+    text = text.replace(
+        "games = 1\noptions = { keep",
+        'opponents = ["Idle", "WorkerRush"]\ngames = 1\nopponent_games = { Idle = 3 }\noptions = { keep',
+    )
+    plan_file = tmp_path / "own.toml"
+    plan_file.write_text(text)
+    plan = load_plan(plan_file)
+    assert plan.demos.opponent_games == {"Idle": 3}
+    folder = tmp_path / "L"
+    run(LeagueConfig(plan=str(plan_file), dir=str(folder), verbose=False))
+    assert load_state(folder).stage == "done"
+    demos = json.loads((folder / "demos" / "manifest.json").read_text())
+    games = {k: v["games"] for k, v in demos["expert_scores"].items()}
+    assert demos["opponent_games"] == {"Idle": 3}
+    assert sorted(games.values()) == [1, 1, 3, 3] and all((n == 3) == ("vs Idle" in k) for k, n in games.items())
+    dagger = json.loads((folder / "bc-dagger-1" / "demos" / "manifest.json").read_text())
+    assert "opponent_games" not in dagger and {v["games"] for v in dagger["expert_scores"].values()} == {1}
+    assert LocalBackend().dataset_matches(plan, folder / "demos")
+    # the same plan without the opponent's own count is another dataset
+    plain = tmp_path / "plain.toml"
+    plain.write_text(text.replace("opponent_games = { Idle = 3 }\n", ""))
+    assert not LocalBackend().dataset_matches(load_plan(plain), folder / "demos")
+
+
+def test_the_competition_clone_plan_is_the_money_plan_with_the_clone_fit_recipe_and_no_a2c():
+    base = load_plan("tournaments/league-competition-money.toml")
+    plan = load_plan("tournaments/league-competition-clone.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert plan.league.name == "competition-clone" and plan.league.generations == 0
+    assert plan.league.maps == base.league.maps and plan.maps_max_cycles() == base.maps_max_cycles()
+    assert (plan.demos.experts, plan.demos.opponents, plan.demos.games) == (
+        base.demos.experts,
+        base.demos.opponents,
+        base.demos.games,
+    )
+    assert plan.demos.opponent_games == {"CoacAI": 8, "Mayari": 8} and plan.demos.options == base.demos.options
+    assert plan.bc.options == base.bc.options | {"hidden": [64], "threads": 2} and plan.bc.dagger_rounds == 0
+    assert plan.a2c.representation == "gridnet" and plan.a2c.repr_options == base.a2c.repr_options
+    assert plan.pool.scripted == base.pool.scripted
+    # judged as the goal's test: greedy, from the exact starts, 6 games per bot and map
+    ev = plan.evaluation
+    assert (ev.games, ev.greedy, ev.opening, ev.unseen_maps) == (6, True, 0, base.evaluation.unseen_maps)

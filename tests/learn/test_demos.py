@@ -1,4 +1,6 @@
 import json
+import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -461,3 +463,39 @@ def test_only_won_games_may_be_kept(tmp_path, representation):
     assert m["samples_by_action_type"] != m_every["samples_by_action_type"]
     with pytest.raises(DatasetError, match="keep_games"):
         record(DemoConfig(out=str(tmp_path / "bad"), keep_games="lost", **kw))
+
+
+def test_an_opponent_may_have_its_own_count_of_games(tmp_path):
+    # RandomBiased gets 3 games (seeds 0 to 2) where Idle gets 1: the same samples as recording each alone
+    kw = {"experts": ("WorkerRush",), "max_cycles": 200, "seats": (0, 1)}
+    cfg = DemoConfig(
+        out=str(tmp_path / "both"),
+        opponents=("Idle", "RandomBiased"),
+        games=1,
+        opponent_games={"RandomBiased": 3},
+        **kw,
+    )
+    both = record(cfg)
+    m = read_manifest(both)
+    assert m["opponent_games"] == {"RandomBiased": 3} and m["games_per_expert"] == 1
+    assert {k: v["games"] for k, v in m["expert_scores"].items()} == {
+        "4x4|WorkerRush|vs Idle|seat 0": 1,
+        "4x4|WorkerRush|vs Idle|seat 1": 1,
+        "4x4|WorkerRush|vs RandomBiased|seat 0": 3,
+        "4x4|WorkerRush|vs RandomBiased|seat 1": 3,
+    }
+    idle = record(DemoConfig(out=str(tmp_path / "idle"), opponents=("Idle",), games=1, **kw))
+    rb = record(DemoConfig(out=str(tmp_path / "rb"), opponents=("RandomBiased",), games=3, **kw))
+    whole, parts = load_dataset(both), [load_dataset(idle), load_dataset(rb)]
+    assert "opponent_games" not in read_manifest(rb)
+    assert m["samples"] == sum(len(p) for p in parts) == len(whole)
+    assert np.array_equal(whole.obs, np.concatenate([p.obs for p in parts]))
+    assert np.array_equal(whole.actions, np.concatenate([p.actions for p in parts]))
+    for bad, message in (
+        ({"Mayari": 2}, "field 'opponent_games' names 'Mayari', which is not one of the opponents"),
+        ({"RandomBiased": 0}, "field 'opponent_games' gives 'RandomBiased' 0 games, expected 1 or more"),
+        ({"RandomBiased": True}, "expected 1 or more"),
+    ):
+        with pytest.raises(DatasetError, match=re.escape(message)):
+            record(replace(cfg, out=str(tmp_path / "bad"), opponent_games=bad))
+        assert not (tmp_path / "bad").exists()
