@@ -270,9 +270,14 @@ def _start_lines(state: Any, prefix: str) -> list[str]:
 
 
 def current_mixes(folder: Path) -> dict[str, dict[str, Any]]:
-    """The opponent mix each learner would draw from now (from the pool and the decayed payoff)."""
+    """The opponent mix each learner would draw from now (from the pool and the decayed payoff).
+
+    None in a league whose plan has no A2C generations: no learner draws opponents there.
+    """
     state = load_state(folder)
     plan = stored_plan(folder)
+    if plan.league.generations == 0:
+        return {}
     pool = Pool.from_list(state.members)
     payoff = Payoff.from_dict(state.payoff) if state.payoff else Payoff(plan.league.payoff_decay)
     out = {}
@@ -623,8 +628,9 @@ def write_report(folder: Path) -> list[Path]:
             f"- after `{entry['after']}` (generation {entry['generation']}): "
             + ", ".join(f"{n} {v['rating']:.0f}±{v['ci95']:.0f}" for n, v in top)
         )
-    md += ["", "## Opponent mix now", ""]
-    for role, mix in current_mixes(folder).items():
+    mixes = current_mixes(folder)
+    md += ["", "## Opponent mix now", ""] if mixes else []
+    for role, mix in mixes.items():
         probs = sorted(mix["probabilities"].items(), key=lambda kv: -kv[1])
         md.append(f"- `{role}`: " + ", ".join(f"{c} {100 * p:.1f}%" for c, p in probs))
     md += [

@@ -5,6 +5,7 @@ import subprocess
 import pytest
 
 from beclone.league.plan import load_plan
+from beclone.league.report import status_text
 from beclone.league.run import SELF, League, LeagueConfig, best_start, run
 from beclone.league.state import LeagueStateError, load_state
 from tests.league.fake_backend import FakeBackend, Killed
@@ -346,9 +347,12 @@ def test_a_league_without_generations_ends_with_its_bc_members(tmp_path):
     assert [m["name"] for m in state.members] == ["Idle", "WorkerRush", "bc", "bc-d1", "bc-d2"]
     assert [r["after"] for r in state.ratings] == ["bc", "bc-d1", "bc-d2"]
     assert state.start == "bc-d1" and state.learners["main"].steps == 0
+    # no learner draws opponents: the status shows no opponent mix
+    assert "opponent mix" not in status_text(folder)
     longer = tmp_path / "longer.toml"
     longer.write_text(DAGGER_PLAN.replace("generations = 2", "generations = 1"))
     backend = FakeBackend(dagger_strengths=(1.5, 0.5))
     state = run(LeagueConfig(str(longer), str(folder), verbose=False), backend)
     assert "train_dagger" not in backend.calls and backend.calls["train"] >= 1
     assert state.stage == "done" and "main-g1" in [m["name"] for m in state.members]
+    assert "opponent mix of main" in status_text(folder)
