@@ -12,7 +12,8 @@ file, the field and what was expected.
                            ``{ path = "...", max_cycles = N }`` tables: a map with its own
                            cycle limit), ``seed`` (0), ``utt`` (2),
                            ``conflicts`` ("cancel-both"), ``max_cycles`` (2000), ``generations`` (3;
-                           0: no A2C, the league ends with its BC and DAgger members), ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
+                           0: no A2C, the league ends with its BC and DAgger members),
+                           ``time_limit_s`` (0 = none), ``total_steps`` (0 = none),
                            ``payoff_decay`` (0.99)
  ``[demos]``               ``experts`` (required), ``opponents`` (["Idle"]), ``games`` (20 per expert, opponent and map),
                            ``opponent_games`` ({}: {opponent = games} for opponents that play their
