@@ -17,7 +17,7 @@ gives the same results:
  match_id        first 16 hex digits of sha256 of everything that decides the
                  game: both seats' participants (name, spec, kwargs, and the
                  sha256 of the file a ``checkpoint:`` or ``file.py:`` spec
-                 names), map, cycle limit, seed, round, unit-type version,
+                 names, or of a packaged agent's weights), map, cycle limit, seed, round, unit-type version,
                  conflict policy, observability, time budget and random opening
 ==============  ==================================================================
 
@@ -80,14 +80,19 @@ def _sha256_file(path: str) -> str:
 
 
 def spec_file(spec: str) -> str | None:
-    """The file a ``checkpoint:PATH`` or ``path/file.py:Class`` spec names, if any."""
+    """The file a ``checkpoint:PATH`` or ``path/file.py:Class`` spec names, or the weights of a packaged
+    agent a spec names (``BeClone-8x8``), if any: new weights under the same name are another player."""
     if spec.startswith("checkpoint:"):
         return spec[len("checkpoint:") :]
     if ":" in spec:
         left = spec.rsplit(":", 1)[0]
         if left.endswith(".py") or "/" in left or "\\" in left:
             return left
-    return None
+        return None
+    from beclone.trained import packaged_model
+
+    model = packaged_model(spec.split("(", 1)[0].strip())
+    return str(model) if model is not None else None
 
 
 def file_hash(spec: str) -> str:

@@ -111,6 +111,12 @@ def agent_folder(name: str, root: str | Path | None = None) -> Path:
     return found[name]
 
 
+def packaged_model(name: str) -> Path | None:
+    """The weights file of the packaged agent ``name``; None when no packaged agent has that name."""
+    folder = _packaged().get(name)
+    return folder / MODEL if folder is not None else None
+
+
 @cache
 def agent_class(name: str, root: str | None = None) -> type:
     """The policy class of agent ``name`` (packaged, or under ``root``); made once, imports torch."""

@@ -34,6 +34,7 @@ $py -m beclone league export "$work" --name BeClone-competition --commit "$commi
 $py "$here/make.py" "$work/float16/BeClone-competition/model.pt" "$work-s1/bc/final.pt"
 for g in gauntlet-exact gauntlet-exact-20 gauntlet-exact-sampled gauntlet-exact-20-sampled gauntlet-opened gauntlet-unseen \
     gauntlet-exact-float16 gauntlet-exact-20-float16; do
+    rm -rf "$work/$g"  # played afresh: goal.py and pairs.py read every game of a results file
     $py -m beclone tournament run "$here/$g.toml" --workers 2 --out "$work/$g" --quiet
     mkdir -p "$here/$g" && cp "$work/$g/results.jsonl" "$work/$g/report.md" "$here/$g/"
 done
@@ -65,6 +66,7 @@ cp "$work-s1/bc/metrics.csv" "$here/bc-s1-metrics.csv"
 cp "$work-s1/demos/8x8/manifest.json" "$here/demos-s1-8x8.json"
 cp "$work-s1/demos/9x8/manifest.json" "$here/demos-s1-9x8.json"
 for g in gauntlet-exact-s1 gauntlet-exact-20-s1; do
+    rm -rf "$work/$g"  # played afresh: goal.py and pairs.py read every game of a results file
     $py -m beclone tournament run "$here/$g.toml" --workers 2 --out "$work/$g" --quiet
     mkdir -p "$here/$g" && cp "$work/$g/results.jsonl" "$work/$g/report.md" "$here/$g/"
 done

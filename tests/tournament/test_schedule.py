@@ -81,3 +81,24 @@ def test_map_folder_placeholder():
     cfg = _cfg(participants=["A", {"name": "N", "spec": "checkpoint:runs/{map_folder}-x/{map}.pt"}])
     specs = {g.p0.spec for g in build_schedule(cfg) if g.p0.name == "N"}
     assert specs == {"checkpoint:runs/8x8-x/basesWorkers8x8.pt", "checkpoint:runs/4x4-x/basesWorkers4x4.pt"}
+
+
+def test_a_packaged_agent_is_identified_by_its_weights(tmp_path, monkeypatch):
+    # new weights under the same name are another player: the games' ids change, so no stale game is reused
+    import hashlib
+
+    import beclone.trained as trained
+    from beclone.tournament.schedule import file_hash
+
+    shipped = trained.packaged_model("BeClone-8x8")
+    assert shipped is not None and file_hash("BeClone-8x8") == hashlib.sha256(shipped.read_bytes()).hexdigest()
+    assert trained.packaged_model("WorkerRush") is None and file_hash("WorkerRush") == ""
+    model = tmp_path / "model.pt"
+    monkeypatch.setattr(trained, "packaged_model", lambda name: model if name == "Mine" else None)
+    cfg = _cfg(participants=["Mine", "Idle"], games=2)
+    model.write_bytes(b"weights one")
+    first = {g.match_id for g in build_schedule(cfg)}
+    assert first == {g.match_id for g in build_schedule(cfg)}
+    model.write_bytes(b"weights two")
+    assert first.isdisjoint(g.match_id for g in build_schedule(cfg))
+    assert file_hash("Mine(greedy=False)") == hashlib.sha256(b"weights two").hexdigest()
