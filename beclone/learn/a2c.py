@@ -24,7 +24,10 @@ with Adam (lr 7e-4), gradients clipped to norm 0.5, gamma 0.99, beta 0.25, eta 0
  ``n_steps``              5           rollout horizon per update (OpenAI baselines' A2C)
  ``masking``              off         the paper trains without masks; on = masked logits
  ``unit_masks``           off         masks conditioned on the chosen unit (unitmask.py)
- ``value_warmup``         0           first steps train only the critic (keeps BC weights)
+ ``value_warmup``         0           first steps train only the critic (keeps BC weights;
+                                      with fcn and conv only the value head)
+ ``value_trunk``          on          off = the value loss stops at the layers the value
+                                      shares with the policy (fcn and conv encoders)
  ``kl_coef``              0           KL to a frozen reference (``kl_ref``, default the init
                                       checkpoint), as AlphaStar's KL to its supervised policy
  ``init``                 (none)      scratch = the paper's "HA"; a BC checkpoint = BeClone,
@@ -304,6 +307,7 @@ class A2CTrainer:
         """One gradient step on the learner rows of every board's rollout (each board's rows through the network
         apart, the loss a mean over all rows)."""
         cfg = self.cfg
+        warmup = self.global_step <= cfg.value_warmup
         logps, ents, advs, values_all, kls = [], [], [], [], []
         for k, (b_obs, b_masks, b_actions, returns, b_learn) in enumerate(batches):
             keep = b_learn.reshape(-1)
@@ -313,7 +317,7 @@ class A2CTrainer:
             masks = b_masks.reshape(-1, b_masks.shape[-1])[keep]
             actions = b_actions.reshape(-1, b_actions.shape[-1])[keep]
             ret = returns.reshape(-1)[keep]
-            logits, values = self.model(obs)
+            logits, values = self.model(obs, value_trunk=cfg.value_trunk and not warmup)
             dist = self._dist(logits, masks, k)
             logps.append(dist.log_prob(actions))
             ents.append(dist.entropy())
@@ -330,7 +334,7 @@ class A2CTrainer:
         pg_loss = -(advantages.detach() * logp).mean()
         v_loss = 0.5 * advantages.pow(2).mean()
         kl = torch.cat(kls).mean() if kls else None
-        if self.global_step <= cfg.value_warmup:
+        if warmup:
             loss = cfg.value_coef * v_loss
         else:
             loss = pg_loss + cfg.value_coef * v_loss - cfg.entropy_coef * entropy

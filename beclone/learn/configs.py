@@ -112,8 +112,14 @@ class A2CConfig:
     #: Gradient-norm clip.
     max_grad_norm: float = 0.5
     #: Steps at the start during which only the value network learns (the policy, e.g. the
-    #: BC weights, is left as it is until the critic's advantages mean something).
+    #: BC weights, is left as it is until the critic's advantages mean something; with the
+    #: fcn and conv encoders only the value head learns then, the layers it shares with the
+    #: policy stay as they are).
     value_warmup: int = 0
+    #: Whether the value loss trains the layers the value shares with the policy (fcn and conv
+    #: encoders). False: the value head learns on the policy's features and only the policy
+    #: loss, entropy and KL terms move them, so fitting a new critic cannot unlearn a clone.
+    value_trunk: bool = True
     #: Seed of the initial weights, the games and the sampled actions.
     seed: int = 1
     #: BC checkpoint to start from (BeClone); empty = from scratch (HA).

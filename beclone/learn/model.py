@@ -182,16 +182,21 @@ class ActorCritic(nn.Module):
             raise ValueError(f"a {self.config.encoder} network has no per-cell action block")
         return self.nvec[: _period(self.nvec)]
 
-    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """``(logits (B, sum(nvec)), value (B,))``."""
+    def forward(self, obs: torch.Tensor, value_trunk: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(logits (B, sum(nvec)), value (B,))``.
+
+        ``value_trunk=False``: the value's gradient stops at the layers it shares with the policy (the
+        ``fcn`` and ``conv`` encoders), so a value loss trains the value head alone and leaves the
+        policy as it is. The ``mlp`` networks share nothing, so it changes nothing there.
+        """
         if self.config.encoder == "mlp":
             flat = obs.reshape(obs.shape[0], -1)
             return self.policy_net(flat), self.value_net(flat).squeeze(-1)
         if self.config.encoder == "fcn":
             z = self.cells.features(obs)
-            return self.cells.logits_of(z), self.cells.value_of(z)
+            return self.cells.logits_of(z), self.cells.value_of(z if value_trunk else z.detach())
         z = self.encoder(obs.permute(0, 3, 1, 2))
-        return self.policy_head(z), self.value_head(z).squeeze(-1)
+        return self.policy_head(z), self.value_head(z if value_trunk else z.detach()).squeeze(-1)
 
     def logits(self, obs: torch.Tensor) -> torch.Tensor:
         if self.config.encoder == "mlp":

@@ -141,6 +141,47 @@ def test_value_warmup_keeps_the_policy():
     assert any(not torch.equal(a, b) for a, b in zip(val, tr.model.value_net.parameters()))
 
 
+@pytest.mark.parametrize("encoder", ["fcn", "conv"])
+def test_value_warmup_keeps_the_policy_of_a_shared_trunk(encoder):
+    """With the fcn and conv encoders the value shares layers with the policy: warmup trains the value head alone."""
+    cfg = A2CConfig(
+        value_warmup=1000, representation="gridnet", encoder=encoder, masking=True, **{**TINY, "hidden": (8,)}
+    )
+    tr = A2CTrainer(cfg)
+    head = tr.model.cells.value if encoder == "fcn" else tr.model.value_head
+    head_ids = {id(p) for p in head.parameters()}
+    rest = [p.detach().clone() for p in tr.model.parameters() if id(p) not in head_ids]
+    start = [p.detach().clone() for p in head.parameters()]
+    tr.train(40)
+    assert all(torch.equal(a, b) for a, b in zip(rest, (p for p in tr.model.parameters() if id(p) not in head_ids)))
+    assert any(not torch.equal(a, b) for a, b in zip(start, head.parameters()))
+    tr.train(1000)  # past the warmup the policy learns
+    assert any(not torch.equal(a, b) for a, b in zip(rest, (p for p in tr.model.parameters() if id(p) not in head_ids)))
+
+
+def test_value_trunk_false_keeps_the_value_loss_out_of_the_shared_layers():
+    from beclone.env.gridnet import GridnetRepresentation
+
+    rep = GridnetRepresentation(4, 4)
+    torch.manual_seed(0)
+    model = build_network(rep.observation_shape, rep.action_nvec, "fcn", (8,))
+    obs = torch.rand((3, *rep.observation_shape))
+    for value_trunk, reaches in ((True, True), (False, False)):
+        model.zero_grad()
+        logits, value = model(obs, value_trunk=value_trunk)
+        value.sum().backward()
+        trunk = [p.grad for p in model.cells.trunk.parameters()]
+        assert all(g is not None and g.abs().sum() > 0 for g in trunk) is reaches
+        assert all(p.grad is not None for p in model.cells.value.parameters())
+        assert torch.equal(model(obs)[0], logits.detach())  # the same logits either way
+    cfg = A2CConfig(
+        value_trunk=False, representation="gridnet", encoder="fcn", masking=True, **{**TINY, "hidden": (8,)}
+    )
+    tr = A2CTrainer(cfg)
+    tr.train(20)  # trains: the policy loss still reaches every layer
+    assert tr.global_step >= 20
+
+
 def _kl_to(trainer, ref_path, obs):
     from beclone.learn.checkpoint import load_model
     from beclone.learn.model import MaskedCategorical
