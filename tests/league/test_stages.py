@@ -807,3 +807,40 @@ def test_the_competition_clone_plan_is_the_money_plan_with_the_clone_fit_recipe_
     # judged as the goal's test: greedy, from the exact starts, 6 games per bot and map
     ev = plan.evaluation
     assert (ev.games, ev.greedy, ev.opening, ev.unseen_maps) == (6, True, 0, base.evaluation.unseen_maps)
+
+
+def test_the_competition_a2c_plan_is_the_clone_plan_with_an_a2c_stage_that_keeps_the_clone():
+    from beclone.league.payoff import Payoff
+    from beclone.league.pool import Member, Pool
+    from beclone.league.sampling import main_mix
+
+    clone = load_plan("tournaments/league-competition-clone.toml")
+    plan = load_plan("tournaments/league-competition-a2c.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    # the same demonstrations and BC member, so the learners start from the clone plan's champion
+    assert (plan.league.maps, plan.league.seed, plan.maps_max_cycles()) == (
+        clone.league.maps,
+        clone.league.seed,
+        clone.maps_max_cycles(),
+    )
+    assert plan.demos == clone.demos and plan.bc == clone.bc and plan.a2c.repr_options == clone.a2c.repr_options
+    assert plan.league.generations > 0 and 0 < plan.league.time_limit_s <= 7200
+    # fine-tuning that cannot unlearn the clone while the critic is new, held near it by the KL term
+    opts = plan.a2c.options
+    assert opts["value_trunk"] is False and opts["value_warmup"] >= plan.a2c.chunk_steps and opts["kl_coef"] > 0
+    assert plan.a2c.reward_weights == {"win_loss": 1.0, "resource_gather": 0.0}
+    # judged on the scripted bots alone, as the clone plan's member was: snapshots do not grow the gauntlet
+    assert list(plan.evaluation.opponents) == list(plan.pool.scripted)
+    ev, base = plan.evaluation, clone.evaluation
+    assert (ev.games, ev.greedy, ev.opening, ev.unseen_maps) == (
+        base.games,
+        base.greedy,
+        base.opening,
+        base.unseen_maps,
+    )
+    # training games only against the scripted bots, NaiveMCTS never, the winners most
+    pool = Pool([Member(name=n, kind="scripted", spec=n) for n in plan.pool.scripted])
+    mix = main_mix(plan.mix, "main", pool, Payoff(), latest="main")
+    probs = mix.probabilities
+    assert probs["NaiveMCTS(iterations=20, time_budget=0)"] == 0 and "main" not in probs
+    assert probs["CoacAI"] == probs["Mayari"] == max(probs.values())
