@@ -1,7 +1,10 @@
-"""Write the gauntlets of results/league-competition-clone/ for the packaged agent ``BeClone-competition``.
+"""Write the gauntlets of results/league-competition-clone/ for the league's champion, exported as ``BeClone-competition``.
 
 From the templates of results/clone-fit-exact/ (the games every clone of this issue's folders was judged
-on), with the packaged agent by name in the clone's seat:
+on), with the exported package's weights, PACKAGE (default
+``runs/league/competition-clone/package/BeClone-competition/model.pt``), in the clone's seat. (The
+committed games were played when that package was the shipped ``BeClone-competition``, by its name;
+the weights are the same, so the games are too.)
 
 * ``gauntlet-exact.toml``, ``gauntlet-exact-20.toml``: the goal's test, greedy (from the maps' exact
   starts; 6 games per bot and map, and 20 per map against the four that draw random numbers);
@@ -16,7 +19,7 @@ on), with the packaged agent by name in the clone's seat:
   of the same plan with ``league.seed = 1``, the checkpoint S1 (default:
   ``runs/league/competition-clone-s1/bc/final.pt``).
 
-    python results/league-competition-clone/make.py [FLOAT16 [S1]]
+    python results/league-competition-clone/make.py [PACKAGE [FLOAT16 [S1]]]
 """
 
 import sys
@@ -28,26 +31,25 @@ AGENT = "BeClone-competition"
 UNSEEN = [("8x8/basesWorkers8x8.xml", 3000), ("16x16/basesWorkers16x16A.xml", 4000)]
 
 
-def body(template: str, greedy: bool, spec: str = AGENT) -> str:
+def body(template: str, greedy: bool, spec: str) -> str:
     src = (root / "results/clone-fit-exact" / f"{template}.toml").read_text()
     text = src[src.index("format = ") :]
     old = '{ name = "Clone", spec = "checkpoint:CKPT", kwargs = { greedy = true } }'
     assert old in text, template
-    if spec != AGENT:  # a checkpoint samples unless told
-        return text.replace("checkpoint:CKPT", spec)
-    mode = "" if greedy else ", kwargs = { greedy = false }"
-    return text.replace(old, f'{{ name = "Clone", spec = "{spec}"{mode} }}')
+    mode = "true" if greedy else "false"
+    return text.replace(old, f'{{ name = "Clone", spec = "{spec}", kwargs = {{ greedy = {mode} }} }}')
 
 
-def main(float16: str, s1: str) -> None:
+def main(package: str, float16: str, s1: str) -> None:
+    agent = f"checkpoint:{package}"
     for template in ("gauntlet-exact", "gauntlet-exact-20"):
         for greedy in (True, False):
             name = template + ("" if greedy else "-sampled")
             how = "its likeliest actions" if greedy else "its actions drawn from its policy"
             head = f"# {AGENT}, {how}, in the games of results/clone-fit-exact/{template}.toml.\n"
             head += f'name = "league-competition-clone-{name.removeprefix("gauntlet-")}"\n'
-            (here / f"{name}.toml").write_text(head + body(template, greedy))
-    opened = body("gauntlet-opened", True)
+            (here / f"{name}.toml").write_text(head + body(template, greedy, agent))
+    opened = body("gauntlet-opened", True, agent)
     head = f"# {AGENT}, its likeliest actions, in the games of results/clone-fit-exact/gauntlet-opened.toml.\n"
     (here / "gauntlet-opened.toml").write_text(head + 'name = "league-competition-clone-opened"\n' + opened)
     maps = "".join(f'\n[[maps]]\npath = "{m}"\nmax_cycles = {c}\n' for m, c in UNSEEN)
@@ -67,8 +69,9 @@ def main(float16: str, s1: str) -> None:
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:] + [""] * 2
+    args = sys.argv[1:] + [""] * 3
     main(
-        args[0] or "runs/league/competition-clone/float16/BeClone-competition/model.pt",
-        args[1] or "runs/league/competition-clone-s1/bc/final.pt",
+        args[0] or "runs/league/competition-clone/package/BeClone-competition/model.pt",
+        args[1] or "runs/league/competition-clone/float16/BeClone-competition/model.pt",
+        args[2] or "runs/league/competition-clone-s1/bc/final.pt",
     )

@@ -2,8 +2,11 @@
 # Every figure of results/league-competition-clone/, from the repository root:
 #     bash results/league-competition-clone/run.sh [WORK]
 # WORK (default runs/league/competition-clone) is the league's folder; the league resumes there when
-# killed. Its champion is exported as the packaged agent BeClone-competition (replacing the folder in
-# beclone/trained/), and the gauntlets play that package by name. The committed figures were made with
+# killed. Its champion is exported as a package named BeClone-competition into WORK/package, and the
+# gauntlets play its weights. It shipped as BeClone-competition until the champion of
+# tournaments/league-competition-a2c.toml replaced it (results/league-competition-a2c/); its packaged
+# evaluation, made by the last step below when it shipped, is kept in
+# results/agent-evaluation/competition-clone-bc/. The committed figures were made with
 # these commands one after another on the 2-core development machine (the first league's BC beside a
 # few short test runs, everything else alone).
 set -euo pipefail
@@ -27,11 +30,11 @@ cp "$work/bc/metrics.csv" "$here/bc-metrics.csv"
 # HEAD), its weights stored as they were trained (float32); and, to compare, with its weights rounded
 # to float16 (the export's default) into WORK/float16
 commit=${LEAGUE_COMMIT:-$(git rev-parse --short HEAD)}
-$py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --precision float32
+$py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --precision float32 --out "$work/package"
 $py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --out "$work/float16"
 
-# the goal's test and beyond, on the packaged agent; the goal's greedy test of the float16 weights
-$py "$here/make.py" "$work/float16/BeClone-competition/model.pt" "$work-s1/bc/final.pt"
+# the goal's test and beyond, on the exported weights; the goal's greedy test of the float16 weights
+$py "$here/make.py" "$work/package/BeClone-competition/model.pt" "$work/float16/BeClone-competition/model.pt" "$work-s1/bc/final.pt"
 for g in gauntlet-exact gauntlet-exact-20 gauntlet-exact-sampled gauntlet-exact-20-sampled gauntlet-opened gauntlet-unseen \
     gauntlet-exact-float16 gauntlet-exact-20-float16; do
     rm -rf "$work/$g"  # played afresh: goal.py and pairs.py read every game of a results file
@@ -47,13 +50,15 @@ done
 } > "$here/goal.txt"
 $py results/dagger-exact/pairs.py "$here"/gauntlet-*/ > "$here/pairs.txt"
 
-# the packaged agent's own evaluation (the evaluation protocol: greedy and sampled, both seats, the maps
-# it trained on and two it never saw, 10 games per bot, map and mode, 5 per seat, every game opened by
-# 20 cycles of seeded random play)
-$py benchmarks/agent.py BeClone-competition --games 10 --workers 2 --opening 20 \
-    --records results/agent-evaluation/BeClone-competition-games.jsonl --out beclone/trained/BeClone-competition/evaluation.txt
-# its totals beside those of the agent it replaced
-evals="results/agent-evaluation/competition-money-bc-d1/evaluation.txt beclone/trained/BeClone-competition/evaluation.txt"
+# the packaged agent's own evaluation, made while it shipped as BeClone-competition: benchmarks/agent.py plays
+# a package by its name, so this step evaluates whatever ships under that name now, and is left out of a
+# rerun (RUN_PACKAGED=1 runs it: after copying WORK/package/BeClone-competition into beclone/trained/).
+# The committed output: results/agent-evaluation/competition-clone-bc/ (evaluation.txt, games.jsonl).
+if [[ ${RUN_PACKAGED:-0} == 1 ]]; then
+    $py benchmarks/agent.py BeClone-competition --games 10 --workers 2 --opening 20 \
+        --records results/agent-evaluation/competition-clone-bc/games.jsonl --out results/agent-evaluation/competition-clone-bc/evaluation.txt
+fi
+evals="results/agent-evaluation/competition-money-bc-d1/evaluation.txt results/agent-evaluation/competition-clone-bc/evaluation.txt"
 { echo "# python $here/totals.py $evals"; $py "$here/totals.py" $evals; } > "$here/totals.txt"
 
 # the spread of the recipe: the same plan with league.seed = 1 (the BC seed, and the seeds of the
