@@ -1,0 +1,39 @@
+"""Write the goal's test of league members of tournaments/league-competition-a2c.toml.
+
+For each LABEL=CHECKPOINT given, ``gauntlet-exact-LABEL.toml`` and ``gauntlet-exact-20-LABEL.toml``: the
+games of results/clone-fit-exact/gauntlet-exact.toml and gauntlet-exact-20.toml (from the maps' exact
+starts; 6 games per bot and map, and 20 per map against the four bots that draw random numbers), the
+member playing its likeliest actions in the clone's seat.
+
+    python results/league-competition-a2c/make.py LABEL=CHECKPOINT [LABEL=CHECKPOINT ...]
+"""
+
+import sys
+from pathlib import Path
+
+here = Path(__file__).resolve().parent
+root = here.parents[1]
+
+
+def main(args: list[str]) -> int:
+    for arg in args:
+        label, _, checkpoint = arg.partition("=")
+        if not label or not checkpoint:
+            print(f"make.py: expected LABEL=CHECKPOINT, got {arg!r}", file=sys.stderr)
+            return 2
+        for template in ("gauntlet-exact", "gauntlet-exact-20"):
+            src = (root / "results/clone-fit-exact" / f"{template}.toml").read_text()
+            text = src[src.index("format = ") :]
+            assert "checkpoint:CKPT" in text, template
+            head = (
+                f"# {checkpoint}, its likeliest actions,\n# in the games of results/clone-fit-exact/{template}.toml.\n"
+            )
+            head += f'name = "league-competition-a2c-{template.removeprefix("gauntlet-")}-{label}"\n'
+            (here / f"{template}-{label}.toml").write_text(
+                head + text.replace("checkpoint:CKPT", f"checkpoint:{checkpoint}")
+            )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

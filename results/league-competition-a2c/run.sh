@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Every figure of results/league-competition-a2c/, from the repository root:
+#     bash results/league-competition-a2c/run.sh [WORK [CLONE]]
+# WORK (default runs/league/competition-a2c) is the league's folder; the league resumes there when killed.
+# CLONE (default runs/league/competition-clone) is the folder of tournaments/league-competition-clone.toml's
+# run (results/league-competition-clone/run.sh), whose BC member is the shipped BeClone-competition: same.py
+# checks that this league's BC member, the A2C learners' start, is that network. The committed figures were
+# made with these commands one after another on the 2-core development machine (the league beside a few
+# short test runs).
+set -euo pipefail
+here=results/league-competition-a2c
+work=${1:-runs/league/competition-a2c}
+clone=${2:-runs/league/competition-clone}
+py=${PYTHON:-python}
+
+# the league: demonstrations, BC, the BC member's gauntlet, then A2C generations until the time limit,
+# each snapshot judged by the same 198 games from the maps' exact starts
+$py -m beclone league run tournaments/league-competition-a2c.toml --dir "$work"
+$py -m beclone league status "$work" > "$here/status.txt"
+$py -m beclone league report "$work"
+cp "$work/report/report.md" "$here/report.md"
+cp "$work/bc/metrics.csv" "$here/bc-metrics.csv"
+mkdir -p "$here/gauntlets"
+for f in "$work"/games/*/results.jsonl; do cp "$f" "$here/gauntlets/$(basename "$(dirname "$f")").jsonl"; done
+
+# the learning curve: training games per generation and every member's gauntlet; the chunks one by one
+$py "$here/curve.py" "$work" > "$here/curve.txt"
+$py "$here/curve.py" "$work" --chunks > "$here/chunks.txt"
+
+# the A2C learners' start is the clone plan's BC member: the same demonstrations, weights and gauntlet games
+{ echo "# python results/league-competition-clone/same.py CLONE WORK"; $py results/league-competition-clone/same.py "$clone" "$work"; } > "$here/same-start.txt"
+
+# the goal's test (366 games from the exact starts), greedy, of the last A2C snapshot and the one before it
+snaps=$($py -c "import json,sys; s=json.load(open(sys.argv[1])); print(' '.join(m['name'] for m in s['members'] if m['kind']=='snapshot'))" "$work/league.json")
+last=${snaps##* }
+rest=${snaps% *}
+before=${rest##* }
+$py "$here/make.py" "last=$work/snapshots/$last.pt" "before=$work/snapshots/$before.pt"
+for g in gauntlet-exact-last gauntlet-exact-20-last gauntlet-exact-before gauntlet-exact-20-before; do
+    rm -rf "$work/$g"  # played afresh: goal.py reads every game of a results file
+    $py -m beclone tournament run "$here/$g.toml" --workers 2 --out "$work/$g" --quiet
+    mkdir -p "$here/$g" && cp "$work/$g/results.jsonl" "$work/$g/report.md" "$here/$g/"
+done
+{
+    echo "# the last snapshot: $last; the one before it: $before"
+    $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-last" "$here/gauntlet-exact-20-last" "$last"
+    $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-before" "$here/gauntlet-exact-20-before" "$before"
+} > "$here/goal.txt"
+
+# the champion as the packaged agent BeClone-competition (replacing the folder in beclone/trained/), named
+# by the commit that ran the league (LEAGUE_COMMIT, default HEAD), its weights as trained (float32)
+commit=${LEAGUE_COMMIT:-$(git rev-parse --short HEAD)}
+$py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --precision float32
+
+# its own evaluation (the evaluation protocol: greedy and sampled, both seats, the maps it trained on and
+# two it never saw, 10 games per bot, map and mode, 5 per seat, every game opened by 20 cycles of seeded
+# random play), and its totals beside those of the two agents that shipped under its name before
+$py benchmarks/agent.py BeClone-competition --games 10 --workers 2 --opening 20 \
+    --records results/agent-evaluation/BeClone-competition-games.jsonl --out beclone/trained/BeClone-competition/evaluation.txt
+evals="results/agent-evaluation/competition-money-bc-d1/evaluation.txt results/agent-evaluation/competition-clone-bc/evaluation.txt beclone/trained/BeClone-competition/evaluation.txt"
+{ echo "# python results/league-competition-clone/totals.py $evals"; $py results/league-competition-clone/totals.py $evals; } > "$here/totals.txt"
