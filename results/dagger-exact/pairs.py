@@ -14,9 +14,11 @@ from pathlib import Path
 GAUNTLET = "Clone"
 
 
-def pairs(folder: Path) -> tuple[dict[tuple[str, str], list[int]], dict[tuple[str, str], set[str]], float]:
-    """Wins and games per (opponent, map), their distinct games' digests, and the clone's mean decision
-    time in ms over its decisions."""
+def pairs(
+    folder: Path, gauntlet: str = GAUNTLET
+) -> tuple[dict[tuple[str, str], list[int]], dict[tuple[str, str], set[str]], float]:
+    """Wins and games per (opponent, map), their distinct games' digests, and the mean decision time in ms
+    over its decisions, of the participant ``gauntlet`` (the clone) playing every game of the folder."""
     out: dict[tuple[str, str], list[int]] = {}
     digests: dict[tuple[str, str], set[str]] = {}
     ms, decisions = 0.0, 0
@@ -24,7 +26,7 @@ def pairs(folder: Path) -> tuple[dict[tuple[str, str], list[int]], dict[tuple[st
         if not line.strip():
             continue
         r = json.loads(line)
-        seat = 0 if r["p0"] == GAUNTLET else 1
+        seat = 0 if r["p0"] == gauntlet else 1
         opp = r["p1"] if seat == 0 else r["p0"]
         key = (opp, Path(r["map"]).stem)
         won = out.setdefault(key, [0, 0])

@@ -14,13 +14,17 @@ likeliest actions from the maps' exact starts; the first member is the BC start 
 
 ``--chunks`` prints instead one line per training chunk: its steps, games, score against CoacAI and
 Mayari, and the last update's KL to the BC member, entropy and value loss, the mean length of its
-games and its seconds.
+games and its seconds; then the totals over the chunks (steps, games, seconds of training, steps per
+second of it).
 """
 
 import json
 import sys
 from collections import defaultdict
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "dagger-exact"))
+from pairs import pairs  # noqa: E402
 
 
 def training(state: dict) -> list[str]:
@@ -50,27 +54,16 @@ def training(state: dict) -> list[str]:
     return out
 
 
-def gauntlet(path: Path, member: str) -> str:
-    pairs: dict[tuple[str, str], list[int]] = defaultdict(lambda: [0, 0])
-    for line in path.read_text().splitlines():
-        if not line.strip():
-            continue
-        r = json.loads(line)
-        if member not in (r["p0"], r["p1"]):
-            continue
-        seat = 0 if r["p0"] == member else 1
-        opp = r["p1"] if seat == 0 else r["p0"]
-        p = pairs[(opp, r["map"])]
-        p[0] += int(r["winner"] == seat)
-        p[1] += 1
-    won = sum(w for w, _ in pairs.values())
-    games = sum(n for _, n in pairs.values())
-    full = sum(w == n for w, n in pairs.values())
-    worst = min(w / n for w, n in pairs.values())
-    winners = {b: sum(w for (o, _), (w, _) in pairs.items() if o == b) for b in ("CoacAI", "Mayari")}
-    totals = {b: sum(n for (o, _), (_, n) in pairs.items() if o == b) for b in ("CoacAI", "Mayari")}
+def gauntlet(folder: Path, member: str) -> str:
+    table, _, _ = pairs(folder, member)  # (opponent, map) -> [won, games]
+    won = sum(w for w, _ in table.values())
+    games = sum(n for _, n in table.values())
+    full = sum(w == n for w, n in table.values())
+    worst = min(w / n for w, n in table.values())
+    winners = {b: sum(w for (o, _), (w, _) in table.items() if o == b) for b in ("CoacAI", "Mayari")}
+    totals = {b: sum(n for (o, _), (_, n) in table.items() if o == b) for b in ("CoacAI", "Mayari")}
     return (
-        f"{member:<10}  {won:>3}/{games:<5}  {full:>2}/{len(pairs):<11}  {worst:>4.0%}        "
+        f"{member:<10}  {won:>3}/{games:<5}  {full:>2}/{len(table):<11}  {worst:>4.0%}        "
         f"{winners['CoacAI']}/{totals['CoacAI']:<9}  {winners['Mayari']}/{totals['Mayari']}"
     )
 
@@ -86,6 +79,14 @@ def chunks(state: dict) -> list[str]:
             f"{h.get('losses/kl', 0.0):<5.3f}  {h.get('losses/entropy', 0.0):<7.3f}  {h.get('losses/value_loss', 0.0):<10.3f}  "
             f"{h.get('episode_length', 0.0):<11.0f}  {h['seconds']:.0f}"
         )
+    main = [h for h in state["history"] if h.get("role") == "main"]
+    if main:
+        seconds = sum(h["seconds"] for h in main)
+        out.append(
+            f"all {len(main)} chunks: {main[-1]['steps']} steps, {sum(h['games'] for h in main)} games "
+            f"({sum(h.get('distinct_games') or 0 for h in main)} distinct within their chunks), "
+            f"{seconds:.0f} s of training, {main[-1]['steps'] / seconds:.0f} steps/s"
+        )
     return out
 
 
@@ -99,9 +100,9 @@ def main(argv: list[str]) -> int:
     lines.append("gauntlets (greedy, exact starts, 6 games per bot and map, seats swapped)")
     lines.append("member      won         pairs all won  worst pair  CoacAI     Mayari")
     for m in state["members"]:
-        results = folder / "games" / m["name"] / "results.jsonl"
-        if m.get("kind") != "scripted" and results.is_file():
-            lines.append(gauntlet(results, m["name"]))
+        games = folder / "games" / m["name"]
+        if m.get("kind") != "scripted" and (games / "results.jsonl").is_file():
+            lines.append(gauntlet(games, m["name"]))
     print("\n".join(lines))
     return 0
 

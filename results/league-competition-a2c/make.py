@@ -8,11 +8,16 @@ member playing its likeliest actions in the clone's seat.
     python results/league-competition-a2c/make.py LABEL=CHECKPOINT [LABEL=CHECKPOINT ...]
 """
 
+import importlib.util
 import sys
 from pathlib import Path
 
 here = Path(__file__).resolve().parent
-root = here.parents[1]
+# the clone plan's gauntlet writer: the same templates, a checkpoint in the clone's seat
+_spec = importlib.util.spec_from_file_location("clone_make", here.parent / "league-competition-clone" / "make.py")
+_clone = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_clone)
+body = _clone.body
 
 
 def main(args: list[str]) -> int:
@@ -22,16 +27,11 @@ def main(args: list[str]) -> int:
             print(f"make.py: expected LABEL=CHECKPOINT, got {arg!r}", file=sys.stderr)
             return 2
         for template in ("gauntlet-exact", "gauntlet-exact-20"):
-            src = (root / "results/clone-fit-exact" / f"{template}.toml").read_text()
-            text = src[src.index("format = ") :]
-            assert "checkpoint:CKPT" in text, template
             head = (
                 f"# {checkpoint}, its likeliest actions,\n# in the games of results/clone-fit-exact/{template}.toml.\n"
             )
             head += f'name = "league-competition-a2c-{template.removeprefix("gauntlet-")}-{label}"\n'
-            (here / f"{template}-{label}.toml").write_text(
-                head + text.replace("checkpoint:CKPT", f"checkpoint:{checkpoint}")
-            )
+            (here / f"{template}-{label}.toml").write_text(head + body(template, True, f"checkpoint:{checkpoint}"))
     return 0
 
 
