@@ -34,7 +34,10 @@ file, the field and what was expected.
  ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
                            ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
                            ``seat_swap`` (true: half the envs put the learner in seat 1;
-                           false: always seat 0), ``options`` (table passed to the A2C trainer)
+                           false: always seat 0), ``maps`` ([] = all of ``league.maps``: the
+                           league maps the training games are played on; demonstrations and
+                           gauntlets keep every league map), ``options`` (table passed to the
+                           A2C trainer)
  ``[pool]``                ``scripted`` (required: fixed members), ``max_snapshots`` (0 = all)
  ``[mix]``                 ``self_play`` (0.35), ``pfsp`` (0.5), ``scripted`` (0.15), ``weighting``
                            ("hard" | "var" | "linear" | "linear_capped"), ``hard_power`` (2.0),
@@ -145,6 +148,7 @@ class A2CSettings:
     chunk_steps: int = 4096
     reward_weights: dict[str, float] = field(default_factory=dict)
     seat_swap: bool = True
+    maps: tuple[str, ...] = ()
     options: dict[str, Any] = field(default_factory=dict)
 
 
@@ -231,6 +235,8 @@ class Plan:
                 d["bc"].pop(key)  # at their default: the identity of plans written before these keys
         if not d["demos"]["opponent_games"]:
             d["demos"].pop("opponent_games")
+        if not d["a2c"]["maps"]:
+            d["a2c"].pop("maps")  # every league map: the identity of plans written before this key
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     @property
@@ -245,6 +251,10 @@ class Plan:
         if map not in lg.maps:
             raise KeyError(f"{map!r} is not one of league.maps")
         return own.get(map) or lg.max_cycles
+
+    def a2c_maps(self) -> tuple[str, ...]:
+        """The league maps of the A2C training games: ``a2c.maps``, or every league map when it is empty."""
+        return self.a2c.maps or self.league.maps
 
     def maps_max_cycles(self) -> tuple[int, ...]:
         """The cycle limit of each league map, in the order of ``league.maps``."""
@@ -429,6 +439,11 @@ def _check(plan: Plan) -> None:
         )
     if a.num_envs < 1 or a.chunk_steps < 1:
         raise PlanError(f"{s}: a2c.num_envs and a2c.chunk_steps must be at least 1")
+    for i, m in enumerate(a.maps):
+        if m not in lg.maps:
+            raise PlanError(f"{s}: a2c.maps[{i}]: {m!r} is not one of league.maps {list(lg.maps)}")
+    if len(set(a.maps)) != len(a.maps):
+        raise PlanError(f"{s}: a2c.maps names a map twice")
     if not plan.pool.scripted:
         raise PlanError(f"{s}: pool.scripted must name at least one fixed member")
     if len(set(plan.pool.scripted)) != len(plan.pool.scripted):

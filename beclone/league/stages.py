@@ -160,12 +160,12 @@ def a2c_config(plan: Plan, init: Path, seed: int, reference: Path | None = None)
 
     extra = _options(A2CConfig, plan.a2c.options, _A2C_OWNED, "a2c.options", plan.source)
     return A2CConfig(
-        map=plan.league.maps[0],
+        map=plan.a2c_maps()[0],
         num_envs=plan.a2c.num_envs,
         seed=seed,
         init=str(init),
         kl_ref=str(reference) if reference is not None else "",
-        max_cycles=plan.map_max_cycles(plan.league.maps[0]),  # the first map's; the league's envs have their own
+        max_cycles=plan.map_max_cycles(plan.a2c_maps()[0]),  # the first map's; the league's envs have their own
         representation=plan.a2c.representation,
         repr_options=dict(plan.a2c.repr_options),
         reward_weights=dict(plan.a2c.reward_weights),
@@ -174,10 +174,11 @@ def a2c_config(plan: Plan, init: Path, seed: int, reference: Path | None = None)
 
 
 def league_boards(plan: Plan) -> dict[str, list[str]]:
-    """The league's maps by board size (``"WxH" -> maps``), in the order the sizes first appear."""
+    """The maps of the league's A2C games (:meth:`Plan.a2c_maps`) by board size (``"WxH" -> maps``), in the
+    order the sizes first appear."""
     from beclone.learn.demos import board_groups
 
-    return board_groups(plan.league.maps)
+    return board_groups(plan.a2c_maps())
 
 
 def split_envs(n: int, boards: int) -> list[int]:
@@ -186,7 +187,8 @@ def split_envs(n: int, boards: int) -> list[int]:
 
 
 def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVecEnv | BoardsVecEnv:
-    """The league's vector env: ``a2c.num_envs`` games on the league's maps, half of them from each seat.
+    """The league's vector env: ``a2c.num_envs`` games on the A2C maps (``a2c.maps``, else every league map),
+    half of them from each seat.
 
     Maps of several board sizes (an fcn network) give a :class:`~beclone.learn.a2c.BoardsVecEnv`:
     the envs shared between the sizes (:func:`split_envs`), each size's envs on its maps, half
@@ -196,7 +198,7 @@ def make_league_venv(plan: Plan, seed: int, swap: bool = True) -> SeatSwappedVec
 
     boards = league_boards(plan)
     if len(boards) == 1:
-        return _seat_swapped(plan, list(plan.league.maps), plan.a2c.num_envs, seed, swap)
+        return _seat_swapped(plan, list(plan.a2c_maps()), plan.a2c.num_envs, seed, swap)
     counts = split_envs(plan.a2c.num_envs, len(boards))
     parts = [
         _seat_swapped(plan, maps, n, seed + 2 * k, swap) for k, (maps, n) in enumerate(zip(boards.values(), counts))

@@ -335,3 +335,25 @@ def test_map_paths_are_kept_as_written(tmp_path):
     (tmp_path / "a.xml").write_text("<x/>")
     plan = load_plan(write(tmp_path, MINIMAL.replace(MAPS_LINE, 'maps = ["a.xml"]')))
     assert plan.league.maps == ("a.xml",)
+
+
+def test_a2c_maps_name_league_maps_and_leave_the_identity_of_plans_without_them(tmp_path):
+    two = MINIMAL.replace(MAPS_LINE, 'maps = ["4x4/baseTwoWorkersMaxResources4x4.xml", "4x4/basesWorkers4x4.xml"]')
+    plain = load_plan(write(tmp_path, two))
+    assert plain.a2c.maps == () and plain.a2c_maps() == plain.league.maps
+    one = load_plan(write(tmp_path, two + '[a2c]\nmaps = ["4x4/basesWorkers4x4.xml"]\n'))
+    assert one.a2c_maps() == ("4x4/basesWorkers4x4.xml",) and one.league.maps == plain.league.maps
+    assert one.identity() != plain.identity()
+    assert parse_plan(one.to_dict(), "stored").a2c_maps() == one.a2c_maps()
+    with pytest.raises(PlanError, match=r"a2c\.maps\[0\]: '8x8/basesWorkers8x8A.xml' is not one of league.maps"):
+        load_plan(write(tmp_path, two + '[a2c]\nmaps = ["8x8/basesWorkers8x8A.xml"]\n'))
+    with pytest.raises(PlanError, match="a2c.maps names a map twice"):
+        load_plan(write(tmp_path, two + '[a2c]\nmaps = ["4x4/basesWorkers4x4.xml", "4x4/basesWorkers4x4.xml"]\n'))
+
+
+def test_a_shipped_plan_without_a2c_maps_keeps_the_identity_its_league_recorded():
+    import json
+    from pathlib import Path
+
+    agent = json.loads(Path("results/agent-evaluation/competition-clone-bc/agent.json").read_text())
+    assert load_plan("tournaments/league-competition-clone.toml").identity() == agent["league"]["identity"]

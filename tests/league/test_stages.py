@@ -844,3 +844,20 @@ def test_the_competition_a2c_plan_is_the_clone_plan_with_an_a2c_stage_that_keeps
     probs = mix.probabilities
     assert probs["NaiveMCTS(iterations=20, time_budget=0)"] == 0 and "main" not in probs
     assert probs["CoacAI"] == probs["Mayari"] == max(probs.values())
+
+
+def test_the_focused_a2c_plan_trains_on_two_of_the_goal_maps_and_judges_all_three():
+    base = load_plan("tournaments/league-competition-a2c.toml")
+    plan = load_plan("tournaments/league-competition-a2c-focus.toml")
+    LocalBackend(verbose=False).check_plan(plan)
+    assert plan.demos == base.demos and plan.bc == base.bc and plan.league.maps == base.league.maps
+    assert plan.a2c_maps() == ("8x8/basesWorkers8x8A.xml", "NoWhereToRun9x8.xml")
+    assert 0 < plan.league.time_limit_s <= 7200
+    venv = make_league_venv(plan, seed=0)
+    try:
+        assert venv.num_envs == 8 and venv.labels == ["8x8", "9x8"]
+        names = [[m.name for half in board.halves for m in half.maps] for board in venv.boards]
+        assert [board.num_envs for board in venv.boards] == [4, 4]
+    finally:
+        venv.close()
+    assert names == [["8x8/basesWorkers8x8A.xml"] * 2, ["NoWhereToRun9x8.xml"] * 2]
