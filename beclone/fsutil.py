@@ -6,12 +6,14 @@ into place (``os.replace``), otherwise it is removed. :func:`write_atomic` write
 bytes or text that way; :class:`PendingFile` is the same for a file written over a longer time
 (a game's trace, line by line), put in place by :meth:`PendingFile.commit`; :func:`staged_dir` stages
 a folder that replaces an older one only once it is complete (:func:`replace_dir`). Every writer of
-run folders, traces, pictures and reports goes through here.
+run folders, traces, pictures and reports goes through here. :func:`file_sha256` is the digest that
+run folders, dataset manifests and packaged agents record of a file.
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import shutil
 import tempfile
@@ -96,3 +98,12 @@ def replace_dir(tmp: str | os.PathLike, out: str | os.PathLike) -> None:
         shutil.rmtree(old, ignore_errors=True)
     else:
         os.replace(tmp, out)
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """The SHA-256 of a file's bytes, as 64 hexadecimal digits."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()

@@ -1,6 +1,6 @@
 import pytest
 
-from beclone.fsutil import PendingFile, replace_dir, staged_dir, write_atomic
+from beclone.fsutil import PendingFile, file_sha256, replace_dir, staged_dir, write_atomic
 
 
 def test_replace_dir_puts_the_new_folder_in_place_of_the_old_and_leaves_nothing_behind(tmp_path):
@@ -58,3 +58,15 @@ def test_a_pending_file_appears_only_when_committed(tmp_path):
     dropped.abort()
     assert target.read_bytes() == b"new, line by line"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["trace.jsonl"]
+
+
+def test_file_sha256_is_the_digest_of_the_bytes_read_in_blocks(tmp_path):
+    import hashlib
+
+    data = bytes(range(256)) * 5000  # more than one block of 1 MiB
+    path = tmp_path / "blob.bin"
+    path.write_bytes(data)
+    assert file_sha256(path) == hashlib.sha256(data).hexdigest()
+    assert file_sha256(str(path)) == file_sha256(path)
+    (tmp_path / "empty").write_bytes(b"")
+    assert file_sha256(tmp_path / "empty") == hashlib.sha256(b"").hexdigest()

@@ -425,13 +425,11 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: bc.options: {problem}")
     if plan.demos.games < 1:
         raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
-    for name, n in plan.demos.opponent_games.items():
-        if name not in plan.demos.opponents:
-            raise PlanError(
-                f"{s}: demos.opponent_games names {name!r}, expected one of demos.opponents {list(plan.demos.opponents)}"
-            )
-        if n < 1:
-            raise PlanError(f"{s}: demos.opponent_games.{name} must be at least 1, got {n}")
+    from beclone.learn.demos import opponent_games_problem
+
+    problem = opponent_games_problem(plan.demos.opponent_games, plan.demos.opponents)
+    if problem:
+        raise PlanError(f"{s}: demos.opponent_games {problem}")
     a = plan.a2c
     if a.representation not in REPRESENTATIONS:
         raise PlanError(

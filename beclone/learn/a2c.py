@@ -460,7 +460,7 @@ RUN_OUTPUTS = ("checkpoints", "final.pt", "result.json", "metrics.csv", "tb", "e
 
 def run_inputs(cfg: A2CConfig) -> dict[str, str]:
     """The digests of the checkpoints a run starts from (part of its settings)."""
-    from beclone.learn.datasets import sha256
+    from beclone.fsutil import file_sha256
 
     out = {}
     for name in ("init", "kl_ref"):
@@ -468,7 +468,7 @@ def run_inputs(cfg: A2CConfig) -> dict[str, str]:
         if path:
             if not Path(path).is_file():
                 raise CheckpointError(f"checkpoint {path}: no such file (field {name!r})")
-            out[name] = sha256(path)
+            out[name] = file_sha256(path)
     return out
 
 
@@ -583,7 +583,7 @@ def evaluate_mode(folder: str | Path, cfg: A2CConfig, mode: str, compute: bool =
     settings, so that a changed network or setting is evaluated again, never reused.
     With ``compute`` false, a mode that has not been played is None.
     """
-    from beclone.learn.datasets import sha256
+    from beclone.fsutil import file_sha256
 
     if mode not in PLAY_MODES:
         raise ConfigError(f"evaluation mode {mode!r}: expected one of {', '.join(PLAY_MODES)}")
@@ -595,7 +595,7 @@ def evaluate_mode(folder: str | Path, cfg: A2CConfig, mode: str, compute: bool =
     if not final.is_file():
         raise RunFolderError(f"run folder {folder}: has no final.pt to evaluate ({mode} play)")
     key = {
-        "final_sha256": sha256(final),
+        "final_sha256": file_sha256(final),
         "episodes": cfg.eval_episodes,
         "seed": cfg.eval_seed,
         "greedy": greedy,

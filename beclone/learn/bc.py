@@ -48,6 +48,7 @@ import numpy as np
 import torch
 
 from beclone.config import ConfigError
+from beclone.fsutil import file_sha256
 from beclone.learn.checkpoint import load_model, read_checkpoint, save_checkpoint
 from beclone.learn.common import (
     MetricsLog,
@@ -69,7 +70,6 @@ from beclone.learn.demos import (
     merge_datasets,
     read_manifest,
     representation_nvec,
-    sha256,
 )
 from beclone.learn.model import ActorCritic, InverseDynamics, MaskedCategorical, NetConfig, build_network
 
@@ -406,7 +406,7 @@ def run(cfg: BCConfig) -> dict[str, Any]:
     for i, d in enumerate(cfg.extra_data):
         inputs[f"extra_data[{i}]"] = dataset_digest(read_manifest(d))
     if cfg.init:
-        inputs["init"] = sha256(cfg.init)
+        inputs["init"] = file_sha256(cfg.init)
     if cfg.idm_data:
         inputs["idm_data"] = dataset_digest(read_manifest(cfg.idm_data))
     folder, state = start_run(cfg.out, cfg, [cfg.seed], stage="bc", inputs=inputs, outputs=RUN_OUTPUTS)

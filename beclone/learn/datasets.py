@@ -31,7 +31,6 @@ every shard's checksum and sample count, and the representation, against the man
 
 from __future__ import annotations
 
-import hashlib
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,6 +40,7 @@ import numpy as np
 
 from beclone.env.gridnet import CELL_MASK, CELL_TYPE_NAMES
 from beclone.errors import BecloneError
+from beclone.fsutil import file_sha256
 from beclone.learn.common import read_json
 
 FORMAT = "beclone-demos"
@@ -85,18 +85,10 @@ class ShardWriter:
         name = f"shard-{len(self.shards):05d}.npz"
         path = self.folder / name
         np.savez_compressed(path, **arrays)
-        self.shards.append({"file": name, "samples": n, "sha256": sha256(path)})
+        self.shards.append({"file": name, "samples": n, "sha256": file_sha256(path)})
         self.total += n
         for v in self.buf.values():
             v.clear()
-
-
-def sha256(path: str | os.PathLike) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 GRIDNET_TYPE_NAMES = CELL_TYPE_NAMES
@@ -291,7 +283,7 @@ def load_dataset(folder: str | os.PathLike, representation: dict[str, Any] | Non
         path = folder / shard["file"]
         if not path.is_file():
             raise DatasetError(f"dataset {folder}: shard {shard['file']} listed in manifest.json is missing")
-        if sha256(path) != shard["sha256"]:
+        if file_sha256(path) != shard["sha256"]:
             raise DatasetError(f"dataset {folder}: shard {shard['file']} does not match its sha256 in manifest.json")
         try:
             with np.load(path) as z:

@@ -63,6 +63,7 @@ this module.
 from __future__ import annotations
 
 import random
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -97,7 +98,6 @@ from beclone.learn.datasets import (  # noqa: F401
     merge_datasets,
     read_manifest,
     representation_nvec,
-    sha256,
 )
 from beclone.match import Fault, Match
 
@@ -594,22 +594,26 @@ def record(cfg: DemoConfig, progress: bool = False) -> Path:
     return out
 
 
+def opponent_games_problem(counts: Any, opponents: Sequence[str]) -> str | None:
+    """What is wrong with an ``opponent_games`` table for these opponents (``None``: nothing), as the end of
+    a sentence that begins with the field's name."""
+    if not isinstance(counts, dict):
+        return f"is {counts!r}, expected a table of opponent names and game counts"
+    for name, n in counts.items():
+        if name not in opponents:
+            return f"names {name!r}, which is not one of the opponents {list(opponents)}"
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            return f"gives {name!r} {n!r} games, expected 1 or more"
+    return None
+
+
 def opponent_game_counts(cfg: DemoConfig) -> dict[str, int]:
     """The games per expert, seat and map against each opponent of ``cfg.opponents``: ``cfg.games``, or the
     opponent's own count in ``cfg.opponent_games``."""
-    counts = cfg.opponent_games
-    if not isinstance(counts, dict):
-        raise DatasetError(
-            f"demos: field 'opponent_games' is {counts!r}, expected a table of opponent names and game counts"
-        )
-    for name, n in counts.items():
-        if name not in cfg.opponents:
-            raise DatasetError(
-                f"demos: field 'opponent_games' names {name!r}, which is not one of the opponents {list(cfg.opponents)}"
-            )
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise DatasetError(f"demos: field 'opponent_games' gives {name!r} {n!r} games, expected 1 or more")
-    return {o: counts.get(o, cfg.games) for o in cfg.opponents}
+    problem = opponent_games_problem(cfg.opponent_games, cfg.opponents)
+    if problem:
+        raise DatasetError(f"demos: field 'opponent_games' {problem}")
+    return {o: cfg.opponent_games.get(o, cfg.games) for o in cfg.opponents}
 
 
 def map_limits(cfg: DemoConfig) -> tuple[int, ...]:

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from beclone.fsutil import file_sha256
 from beclone.tournament.config import MapEntry, Participant, TournamentConfig
 
 
@@ -71,14 +72,6 @@ class GameSpec:
         return dataclasses.replace(self, trace=path)
 
 
-def _sha256_file(path: str) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def spec_file(spec: str) -> str | None:
     """The file a ``checkpoint:PATH`` or ``path/file.py:Class`` spec names, or the weights of a packaged
     agent a spec names (``BeClone-8x8``), if any: new weights under the same name are another player."""
@@ -99,7 +92,7 @@ def file_hash(spec: str) -> str:
     """sha256 of the file a spec names ('' when it names none or the file is missing)."""
     path = spec_file(spec)
     if path and Path(path).is_file():
-        return _sha256_file(path)
+        return file_sha256(path)
     return ""
 
 

@@ -2,20 +2,10 @@
 
 from __future__ import annotations
 
-import hashlib
-from pathlib import Path
-
+from beclone.fsutil import file_sha256
 from beclone.learn.policy import CheckpointPolicy
 from beclone.policy import PolicyError
 from beclone.trained import MODEL, AgentError, agent_folder, read_manifest
-
-
-def file_sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 class TrainedAgent(CheckpointPolicy):

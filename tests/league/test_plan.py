@@ -103,11 +103,11 @@ def test_round_trip_through_dict(tmp_path):
         (('name = "t"', 'name = "t"\ngenerations = -1'), "league.generations must be 0 (no A2C"),
         (
             ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Mayari = 4 }'),
-            "demos.opponent_games names 'Mayari', expected one of demos.opponents ['Idle']",
+            "demos.opponent_games names 'Mayari', which is not one of the opponents ['Idle']",
         ),
         (
             ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Idle = 0 }'),
-            "demos.opponent_games.Idle must be at least 1, got 0",
+            "demos.opponent_games gives 'Idle' 0 games, expected 1 or more",
         ),
         (
             ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Idle = "many" }'),
