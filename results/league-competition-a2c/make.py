@@ -5,7 +5,9 @@ games of results/clone-fit-exact/gauntlet-exact.toml and gauntlet-exact-20.toml 
 starts; 6 games per bot and map, and 20 per map against the four bots that draw random numbers), the
 member playing its likeliest actions in the clone's seat.
 
-    python results/league-competition-a2c/make.py LABEL=CHECKPOINT [LABEL=CHECKPOINT ...]
+    python results/league-competition-a2c/make.py [--out DIR] LABEL=CHECKPOINT [LABEL=CHECKPOINT ...]
+
+The files go into DIR (default this folder), their tournaments named after DIR's folder.
 """
 
 import importlib.util
@@ -21,6 +23,14 @@ body = _clone.body
 
 
 def main(args: list[str]) -> int:
+    out = here
+    if args[:1] == ["--out"]:
+        if len(args) < 2:
+            print("make.py: --out needs a folder", file=sys.stderr)
+            return 2
+        out = Path(args[1]).resolve()
+        out.mkdir(parents=True, exist_ok=True)
+        args = args[2:]
     for arg in args:
         label, _, checkpoint = arg.partition("=")
         if not label or not checkpoint:
@@ -30,8 +40,8 @@ def main(args: list[str]) -> int:
             head = (
                 f"# {checkpoint}, its likeliest actions,\n# in the games of results/clone-fit-exact/{template}.toml.\n"
             )
-            head += f'name = "league-competition-a2c-{template.removeprefix("gauntlet-")}-{label}"\n'
-            (here / f"{template}-{label}.toml").write_text(head + body(template, True, f"checkpoint:{checkpoint}"))
+            head += f'name = "{out.name}-{template.removeprefix("gauntlet-")}-{label}"\n'
+            (out / f"{template}-{label}.toml").write_text(head + body(template, True, f"checkpoint:{checkpoint}"))
     return 0
 
 

@@ -14,21 +14,9 @@ clone=${2:-runs/league/competition-clone}
 py=${PYTHON:-python}
 
 # the league: demonstrations, BC, the BC member's gauntlet, then A2C generations until the time limit,
-# each snapshot judged by the same 198 games from the maps' exact starts
-$py -m beclone league run tournaments/league-competition-a2c.toml --dir "$work"
-$py -m beclone league status "$work" > "$here/status.txt"
-$py -m beclone league report "$work"
-cp "$work/report/report.md" "$here/report.md"
-cp "$work/bc/metrics.csv" "$here/bc-metrics.csv"
-mkdir -p "$here/gauntlets"
-for f in "$work"/games/*/results.jsonl; do cp "$f" "$here/gauntlets/$(basename "$(dirname "$f")").jsonl"; done
-
-# the learning curve: training games per generation and every member's gauntlet; the chunks one by one
-$py "$here/curve.py" "$work" > "$here/curve.txt"
-$py "$here/curve.py" "$work" --chunks > "$here/chunks.txt"
-
-# the A2C learners' start is the clone plan's BC member: the same demonstrations, weights and gauntlet games
-{ echo "# python results/league-competition-clone/same.py CLONE WORK"; $py results/league-competition-clone/same.py "$clone" "$work"; } > "$here/same-start.txt"
+# each snapshot judged by the same 198 games from the maps' exact starts; its status, report, gauntlets,
+# learning curve and the check of its start (league.sh)
+bash "$here/league.sh" tournaments/league-competition-a2c.toml "$here" "$work" "$clone"
 
 # the goal's test (366 games from the exact starts), greedy, of the last A2C snapshot and the one before it
 snaps=$($py -c "import json,sys; s=json.load(open(sys.argv[1])); print(' '.join(m['name'] for m in s['members'] if m['kind']=='snapshot'))" "$work/league.json")
