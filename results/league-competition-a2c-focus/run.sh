@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Every figure of results/league-competition-a2c-focus/, from the repository root:
+#     bash results/league-competition-a2c-focus/run.sh [WORK [CLONE]]
+# WORK (default runs/league/competition-a2c-focus) is the league's folder; the league resumes there when
+# killed. CLONE (default runs/league/competition-clone) is the folder of the clone plan's run
+# (results/league-competition-clone/run.sh): same.py checks that this league's BC member, the A2C
+# learners' start, is that network. With SHIP=1 the champion then replaces the packaged BeClone-competition
+# and gets its evaluation. The committed figures were made with these commands one after another on the
+# 2-core development machine.
+set -euo pipefail
+here=results/league-competition-a2c-focus
+a2c=results/league-competition-a2c
+work=${1:-runs/league/competition-a2c-focus}
+clone=${2:-runs/league/competition-clone}
+py=${PYTHON:-python}
+
+# the league: demonstrations, BC, the BC member's gauntlet, then A2C generations on two of the three maps
+# until the time limit, each snapshot judged by the same 198 games from the three maps' exact starts; its
+# status, report, gauntlets, learning curve and the check of its start (the A2C folder's league.sh)
+bash "$a2c/league.sh" tournaments/league-competition-a2c-focus.toml "$here" "$work" "$clone"
+
+# the goal's test (366 games from the exact starts), greedy, of the league's champion and its last snapshot
+read -r champ champ_pt last last_pt < <($py - "$work" <<'PY'
+import json, sys
+from pathlib import Path
+from beclone.league.report import champion, member_rows
+work = Path(sys.argv[1])
+members = json.loads((work / "league.json").read_text())["members"]
+best = champion(member_rows(work)[0])["name"]
+ckpt = {m["name"]: m["checkpoint"] for m in members}
+last = [m["name"] for m in members if m["kind"] == "snapshot"][-1]
+print(best, work / ckpt[best], last, work / ckpt[last])
+PY
+)
+labels="champion=$champ_pt"
+[ "$last" != "$champ" ] && labels="$labels last=$last_pt"
+$py "$a2c/make.py" --out "$here" $labels
+{
+    echo "# the champion: $champ; the last snapshot: $last"
+    for label in champion last; do
+        [ -f "$here/gauntlet-exact-$label.toml" ] || continue
+        for g in "gauntlet-exact-$label" "gauntlet-exact-20-$label"; do
+            rm -rf "${work:?}/$g"  # played afresh: goal.py reads every game of a results file
+            $py -m beclone tournament run "$here/$g.toml" --workers 2 --out "$work/$g" --quiet >&2
+            mkdir -p "$here/$g" && cp "$work/$g/results.jsonl" "$work/$g/report.md" "$here/$g/"
+        done
+        name=$champ; [ "$label" = last ] && name=$last
+        $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-$label" "$here/gauntlet-exact-20-$label" "$name"
+    done
+} > "$here/goal.txt"
+
+[ "${SHIP:-0}" = 1 ] || exit 0
+# the champion as the packaged agent BeClone-competition, named by the commit that ran the league
+# (LEAGUE_COMMIT, default HEAD), its weights as trained (float32); its own evaluation (the protocol of
+# results/league-competition-a2c/run.sh), and its totals beside those of the agents shipped before it
+commit=${LEAGUE_COMMIT:-$(git rev-parse --short HEAD)}
+$py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --precision float32
+$py benchmarks/agent.py BeClone-competition --games 10 --workers 2 --opening 20 \
+    --records results/agent-evaluation/BeClone-competition-games.jsonl --out beclone/trained/BeClone-competition/evaluation.txt
+evals="results/agent-evaluation/competition-clone-bc/evaluation.txt results/agent-evaluation/competition-a2c-g6/evaluation.txt beclone/trained/BeClone-competition/evaluation.txt"
+{ echo "# python results/league-competition-clone/totals.py $evals"; $py results/league-competition-clone/totals.py $evals; } > "$here/totals.txt"
