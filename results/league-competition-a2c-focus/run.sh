@@ -50,12 +50,8 @@ $py "$a2c/make.py" --out "$here" $labels
 } > "$here/goal.txt"
 
 [ "${SHIP:-0}" = 1 ] || exit 0
-# the champion as the packaged agent BeClone-competition, named by the commit that ran the league
-# (LEAGUE_COMMIT, default HEAD), its weights as trained (float32); its own evaluation (the protocol of
-# results/league-competition-a2c/run.sh), and its totals beside those of the agents shipped before it
-commit=${LEAGUE_COMMIT:-$(git rev-parse --short HEAD)}
-$py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --precision float32
-$py benchmarks/agent.py BeClone-competition --games 10 --workers 2 --opening 20 \
-    --records results/agent-evaluation/BeClone-competition-games.jsonl --out beclone/trained/BeClone-competition/evaluation.txt
-evals="results/agent-evaluation/competition-clone-bc/evaluation.txt results/agent-evaluation/competition-a2c-g6/evaluation.txt beclone/trained/BeClone-competition/evaluation.txt"
-{ echo "# python results/league-competition-clone/totals.py $evals"; $py results/league-competition-clone/totals.py $evals; } > "$here/totals.txt"
+# the champion as the packaged agent BeClone-competition, the agent shipped now kept in
+# results/agent-evaluation/competition-a2c-g6/, its own evaluation, and its totals beside those of the clone
+# and of the agent it replaces (the A2C folder's ship.sh)
+bash "$a2c/ship.sh" "$work" "$here" results/agent-evaluation/competition-a2c-g6 \
+    results/agent-evaluation/competition-clone-bc/evaluation.txt

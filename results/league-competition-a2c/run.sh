@@ -35,15 +35,7 @@ done
     $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-before" "$here/gauntlet-exact-20-before" "$before"
 } > "$here/goal.txt"
 
-# the champion as the packaged agent BeClone-competition (replacing the folder in beclone/trained/), named
-# by the commit that ran the league (LEAGUE_COMMIT, default HEAD), its weights as trained (float32)
-commit=${LEAGUE_COMMIT:-$(git rev-parse --short HEAD)}
-$py -m beclone league export "$work" --name BeClone-competition --commit "$commit" --precision float32
-
-# its own evaluation (the evaluation protocol: greedy and sampled, both seats, the maps it trained on and
-# two it never saw, 10 games per bot, map and mode, 5 per seat, every game opened by 20 cycles of seeded
-# random play), and its totals beside those of the two agents that shipped under its name before
-$py benchmarks/agent.py BeClone-competition --games 10 --workers 2 --opening 20 \
-    --records results/agent-evaluation/BeClone-competition-games.jsonl --out beclone/trained/BeClone-competition/evaluation.txt
-evals="results/agent-evaluation/competition-money-bc-d1/evaluation.txt results/agent-evaluation/competition-clone-bc/evaluation.txt beclone/trained/BeClone-competition/evaluation.txt"
-{ echo "# python results/league-competition-clone/totals.py $evals"; $py results/league-competition-clone/totals.py $evals; } > "$here/totals.txt"
+# the champion as the packaged agent BeClone-competition, its own evaluation, and its totals beside those of
+# the two agents that shipped under its name before (ship.sh)
+bash "$here/ship.sh" "$work" "$here" - results/agent-evaluation/competition-money-bc-d1/evaluation.txt \
+    results/agent-evaluation/competition-clone-bc/evaluation.txt
