@@ -8,14 +8,9 @@ here=results/clone-dart
 work=${1:-runs/clone-dart}
 py=${PYTHON:-python}
 mkdir -p "$work" "$here/data"
-maps=8x8/basesWorkers8x8A.xml,8x8/FourBasesWorkers8x8.xml,NoWhereToRun9x8.xml
-rec=(--maps $maps --map-cycles 3000,3000,4000 --max-cycles 3000 --experts CompetitionExpert --seats 0,1
-     --representation gridnet --repr-options rotate=true,money=true --utt 2 --conflicts cancel-both)
-nine=WorkerRush,LightRush,HeavyRush,RangedRush,WorkerDefense,LightDefense,RandomBiased,CoacAI,Mayari
-
-# the teacher's 180 games of results/clone-fit-exact/ (w64-winners, w64-winners-s1)
-$py -m beclone demos --out "$work/demos-money" "${rec[@]}" --opponents $nine --games 2 --seed 0
-$py -m beclone demos --out "$work/demos-winners" "${rec[@]}" --opponents CoacAI,Mayari --games 6 --seed 5000
+# the teacher's 180 games of results/clone-fit-exact/ (w64-winners, w64-winners-s1), and its recording
+# settings (rec, nine)
+. results/clone-fit-exact/teacher.sh
 # DART: the same teacher with each command withheld with probability 0.02 (the unit stays idle and is
 # commanded again later), other game seeds, only the games the teacher still won
 dart=(--skip-prob 0.02 --keep-games won)

@@ -9,15 +9,8 @@ here=results/clone-fit-exact
 work=${1:-runs/clone-fit-exact}
 py=${PYTHON:-python}
 mkdir -p "$work"
-maps=8x8/basesWorkers8x8A.xml,8x8/FourBasesWorkers8x8.xml,NoWhereToRun9x8.xml
-rec=(--maps $maps --map-cycles 3000,3000,4000 --max-cycles 3000 --experts CompetitionExpert --seats 0,1
-     --representation gridnet --repr-options rotate=true,money=true --utt 2 --conflicts cancel-both)
-nine=WorkerRush,LightRush,HeavyRush,RangedRush,WorkerDefense,LightDefense,RandomBiased,CoacAI,Mayari
-
-# the teacher's demonstrations: the leagues' 108 games (the shards of results/bc-clone-gap/demos-money),
-# and 72 more against CoacAI and Mayari (6 per seat and map, other seeds)
-$py -m beclone demos --out "$work/demos-money" "${rec[@]}" --opponents $nine --games 2 --seed 0
-$py -m beclone demos --out "$work/demos-winners" "${rec[@]}" --opponents CoacAI,Mayari --games 6 --seed 5000
+# the teacher's demonstrations: the leagues' 108 games and 72 more against CoacAI and Mayari
+. "$here/teacher.sh"
 # 144 (12 per seat and map, seeds 5000 to 5011; the 72 have seeds 5000 to 5005)
 $py -m beclone demos --out "$work/demos-winners12" "${rec[@]}" --opponents CoacAI,Mayari --games 12 --seed 5000
 # and one game per seat and map against Idle, which the leagues' demonstrations leave out
