@@ -2,27 +2,29 @@
 
     python results/clone-dart/opened.py GAUNTLET [GAUNTLET ...]
 
-Each GAUNTLET is a folder with the ``results.jsonl`` of a gauntlet whose learned player is named ``Clone``.
+Each GAUNTLET is a folder with the ``results.jsonl`` of a gauntlet whose learned player is named ``Clone``
+(counted by ``results/dagger-exact/pairs.py``, summed over the maps).
 """
 
-import json
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "dagger-exact"))
+from pairs import pairs  # noqa: E402
 
 
 def main(argv: list[str]) -> int:
     for folder in argv:
-        rows = [json.loads(line) for line in Path(folder, "results.jsonl").read_text().splitlines() if line.strip()]
+        table, digests, _ = pairs(Path(folder))  # (opponent, map) -> [won, games], digests
         per: dict[str, list[int]] = {}
-        won = 0
-        for r in rows:
-            seat = 0 if r["p0"] == "Clone" else 1
-            w = per.setdefault(r["p1"] if seat == 0 else r["p0"], [0, 0])
-            w[0] += int(r["winner"] == seat)
-            w[1] += 1
-            won += int(r["winner"] == seat)
-        distinct = len({r["digest"] for r in rows})
-        print(f"{folder}: {won}/{len(rows)} games won, {distinct} distinct")
+        for (opponent, _), (won, games) in table.items():
+            w = per.setdefault(opponent, [0, 0])
+            w[0] += won
+            w[1] += games
+        won = sum(w for w, _ in per.values())
+        games = sum(n for _, n in per.values())
+        distinct = len(set().union(*digests.values()))
+        print(f"{folder}: {won}/{games} games won, {distinct} distinct")
         print("  " + ", ".join(f"{o} {a}/{n}" for o, (a, n) in sorted(per.items())))
     return 0
 

@@ -32,21 +32,10 @@ last = [m["name"] for m in members if m["kind"] == "snapshot"][-1]
 print(best, work / ckpt[best], last, work / ckpt[last])
 PY
 )
-labels="champion=$champ_pt"
-[ "$last" != "$champ" ] && labels="$labels last=$last_pt"
-$py "$a2c/make.py" --out "$here" $labels
 {
     echo "# the champion: $champ; the last snapshot: $last"
-    for label in champion last; do
-        [ -f "$here/gauntlet-exact-$label.toml" ] || continue
-        for g in "gauntlet-exact-$label" "gauntlet-exact-20-$label"; do
-            rm -rf "${work:?}/$g"  # played afresh: goal.py reads every game of a results file
-            $py -m beclone tournament run "$here/$g.toml" --workers 2 --out "$work/$g" --quiet >&2
-            mkdir -p "$here/$g" && cp "$work/$g/results.jsonl" "$work/$g/report.md" "$here/$g/"
-        done
-        name=$champ; [ "$label" = last ] && name=$last
-        $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-$label" "$here/gauntlet-exact-20-$label" "$name"
-    done
+    bash "$a2c/goal-test.sh" "$here" "$work" champion "$champ_pt" "$champ"
+    [ "$last" = "$champ" ] || bash "$a2c/goal-test.sh" "$here" "$work" last "$last_pt" "$last"
 } > "$here/goal.txt"
 
 [ "${SHIP:-0}" = 1 ] || exit 0

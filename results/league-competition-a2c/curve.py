@@ -1,6 +1,6 @@
 """The learning curve of a league with A2C generations: its training games and every member's gauntlet.
 
-    python results/league-competition-a2c/curve.py LEAGUE_DIR [--chunks]
+    python results/league-competition-a2c/curve.py LEAGUE_DIR [--chunks | --most-pairs]
 
 Training (the league's ``league.json`` history), one line per generation: the A2C steps at its end,
 its chunks and training games, and the learner's score (win 1, draw 1/2) against CoacAI, Mayari and
@@ -16,6 +16,9 @@ likeliest actions from the maps' exact starts; the first member is the BC start 
 Mayari, and the last update's KL to the BC member, entropy and value loss, the mean length of its
 games and its seconds; then the totals over the chunks (steps, games, seconds of training, steps per
 second of it).
+
+``--most-pairs`` prints instead the name and checkpoint of the learned member whose gauntlet wins the
+most bot-map pairs in every game (the first to join, on a tie).
 """
 
 import json
@@ -90,19 +93,33 @@ def chunks(state: dict) -> list[str]:
     return out
 
 
+def judged(folder: Path, state: dict) -> list[dict]:
+    """The learned members that have a gauntlet, in the order they joined."""
+    games = folder / "games"
+    return [
+        m for m in state["members"] if m.get("kind") != "scripted" and (games / m["name"] / "results.jsonl").is_file()
+    ]
+
+
 def main(argv: list[str]) -> int:
     folder = Path(argv[0])
     state = json.loads((folder / "league.json").read_text())
     if "--chunks" in argv[1:]:
         print("\n".join(chunks(state)))
         return 0
+    if "--most-pairs" in argv[1:]:
+        full = {
+            m["name"]: sum(w == n for w, n in pairs(folder / "games" / m["name"], m["name"])[0].values())
+            for m in judged(folder, state)
+        }
+        best = next(m for m in judged(folder, state) if full[m["name"]] == max(full.values()))
+        print(best["name"], folder / best["checkpoint"])
+        return 0
     lines = ["training games (the learner samples its actions)", *training(state), ""]
     lines.append("gauntlets (greedy, exact starts, 6 games per bot and map, seats swapped)")
     lines.append("member      won         pairs all won  worst pair  CoacAI     Mayari")
-    for m in state["members"]:
-        games = folder / "games" / m["name"]
-        if m.get("kind") != "scripted" and (games / "results.jsonl").is_file():
-            lines.append(gauntlet(games, m["name"]))
+    for m in judged(folder, state):
+        lines.append(gauntlet(folder / "games" / m["name"], m["name"]))
     print("\n".join(lines))
     return 0
 

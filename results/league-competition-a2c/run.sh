@@ -23,16 +23,10 @@ snaps=$($py -c "import json,sys; s=json.load(open(sys.argv[1])); print(' '.join(
 last=${snaps##* }
 rest=${snaps% *}
 before=${rest##* }
-$py "$here/make.py" "last=$work/snapshots/$last.pt" "before=$work/snapshots/$before.pt"
-for g in gauntlet-exact-last gauntlet-exact-20-last gauntlet-exact-before gauntlet-exact-20-before; do
-    rm -rf "$work/$g"  # played afresh: goal.py reads every game of a results file
-    $py -m beclone tournament run "$here/$g.toml" --workers 2 --out "$work/$g" --quiet
-    mkdir -p "$here/$g" && cp "$work/$g/results.jsonl" "$work/$g/report.md" "$here/$g/"
-done
 {
     echo "# the last snapshot: $last; the one before it: $before"
-    $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-last" "$here/gauntlet-exact-20-last" "$last"
-    $py results/clone-fit-exact/goal.py "$here/gauntlet-exact-before" "$here/gauntlet-exact-20-before" "$before"
+    bash "$here/goal-test.sh" "$here" "$work" last "$work/snapshots/$last.pt" "$last"
+    bash "$here/goal-test.sh" "$here" "$work" before "$work/snapshots/$before.pt" "$before"
 } > "$here/goal.txt"
 
 # the champion as the packaged agent BeClone-competition, its own evaluation, and its totals beside those of
