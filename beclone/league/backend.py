@@ -8,6 +8,7 @@ tests use a stand-in. The backends import this module, never the scheduler
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
@@ -55,15 +56,17 @@ class Backend(Protocol):
     settings it cannot use with a :class:`~beclone.league.plan.PlanError`.
     """
 
-    def dataset_matches(self, plan: Plan, path: Path) -> bool: ...
+    # ``part`` 0: the demonstrations of ``[demos]``; k: the dataset of ``demos.extra[k-1]``
+    def dataset_matches(self, plan: Plan, path: Path, part: int = 0) -> bool: ...
 
-    def collect_demos(self, plan: Plan, out: Path) -> None: ...
+    def collect_demos(self, plan: Plan, out: Path, part: int = 0) -> None: ...
 
-    def train_bc(self, plan: Plan, dataset: Path, out: Path) -> Path: ...  # returns the checkpoint written
+    # one BC run per (seed, out) on ``datasets`` (the demonstrations first); returns the checkpoints written
+    def train_bc(self, plan: Plan, datasets: Sequence[Path], runs: Sequence[tuple[int, Path]]) -> list[Path]: ...
 
     def train(self, plan: Plan, request: TrainRequest) -> TrainResult: ...
 
-    def train_dagger(self, plan: Plan, dataset: Path, round: int, driver: Path, out: Path) -> Path: ...
+    def train_dagger(self, plan: Plan, datasets: Sequence[Path], round: int, driver: Path, out: Path) -> Path: ...
 
     def evaluate(
         self, plan: Plan, challenger: tuple[str, str], opponents: list[tuple[str, str]], games_dir: Path, seed: int

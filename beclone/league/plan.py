@@ -19,7 +19,11 @@ file, the field and what was expected.
                            ``opponent_games`` ({}: {opponent = games} for opponents that play their
                            own count of games instead of ``games``), ``options`` (table passed to
                            the demo recorder), ``dataset`` ("" = record into the league folder; a
-                           path = reuse that dataset when it matches)
+                           path = reuse that dataset when it matches), ``extra`` ([]: more datasets,
+                           each a table of ``seed`` (required), ``opponents``, ``games`` (both
+                           defaulting to this table's), ``opponent_games`` ({}) and ``options``
+                           (merged over this table's), recorded into ``DIR/demos-<k>``; BC trains on
+                           them all, e.g. the same experts with their commands withheld at random)
  ``[bc]``                  ``options`` (table passed to behaviour cloning), ``dagger_rounds`` (0:
                            after BC, each round lets the last network play the demos' games while
                            the experts label what it meets, and retrains on all the data from its
@@ -30,7 +34,11 @@ file, the field and what was expected.
                            evaluation does; it samples in the rest), ``dagger_max_cycles`` (0 =
                            none: a cap on the length of every DAgger game, below its map's
                            limit), ``dagger_epochs`` (0 = ``options.epochs``: the epochs of
-                           each round's retraining from the driver's weights)
+                           each round's retraining from the driver's weights), ``seeds`` ([]: one
+                           BC member ``bc`` with ``league.seed``; a list: one member ``bc-s<seed>``
+                           per seed, each with a gauntlet, the learners starting from the best of
+                           them; not with ``dagger_rounds``), ``workers`` (1: how many of those BC
+                           runs train at once, each in its own process)
  ``[a2c]``                 ``representation`` ("global" | "gridnet"), ``repr_options`` ({}),
                            ``num_envs`` (8), ``chunk_steps`` (4096), ``reward_weights`` ({}),
                            ``seat_swap`` (true: half the envs put the learner in seat 1;
@@ -86,7 +94,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import MISSING, asdict, dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -128,6 +136,8 @@ class DemoSettings:
     opponent_games: dict[str, int] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)
     dataset: str = ""
+    #: more datasets: tables with the keys of :data:`DEMO_EXTRA_KEYS`, filled in by the plan check
+    extra: tuple[dict[str, Any], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -138,6 +148,8 @@ class BCSettings:
     dagger_greedy_games: int = 0
     dagger_max_cycles: int = 0
     dagger_epochs: int = 0
+    seeds: tuple[int, ...] = ()
+    workers: int = 1
 
 
 @dataclass(frozen=True)
@@ -215,6 +227,12 @@ class Plan:
     exploiter: ExploiterSettings
     source: str = ""
 
+    def bc_runs(self) -> list[tuple[str, int]]:
+        """The BC members a league trains, with their seeds: ``bc`` (``league.seed``) or ``bc-s<seed>`` per seed."""
+        if not self.bc.seeds:
+            return [("bc", self.league.seed)]
+        return [(f"bc-s{seed}", seed) for seed in self.bc.seeds]
+
     def to_dict(self) -> dict[str, Any]:
         """The plan as its TOML would say it (a map with its own limit as a ``{path, max_cycles}`` table)."""
         d = asdict(self)
@@ -230,9 +248,12 @@ class Plan:
         d = self.to_dict()
         for key in ("generations", "time_limit_s", "total_steps"):
             d["league"].pop(key)
-        for key in ("dagger_max_cycles", "dagger_epochs"):
+        for key in ("dagger_max_cycles", "dagger_epochs", "seeds"):
             if not d["bc"][key]:
                 d["bc"].pop(key)  # at their default: the identity of plans written before these keys
+        d["bc"].pop("workers")  # how many BC runs train at once: not what they train
+        if not d["demos"]["extra"]:
+            d["demos"].pop("extra")
         if not d["demos"]["opponent_games"]:
             d["demos"].pop("opponent_games")
         if not d["a2c"]["maps"]:
@@ -327,6 +348,14 @@ def _convert(value: Any, annotation: str, where: str) -> Any:
         if not isinstance(value, dict):
             raise PlanError(f"{where}: expected a table, got {value!r}")
         return dict(value)
+    if annotation == "tuple[int, ...]":
+        if not isinstance(value, list):
+            raise PlanError(f"{where}: expected a list of integers, got {value!r}")
+        return tuple(_convert(v, "int", f"{where}[{i}]") for i, v in enumerate(value))
+    if annotation == "tuple[dict[str, Any], ...]":
+        if not isinstance(value, list):
+            raise PlanError(f"{where}: expected a list of tables, got {value!r}")
+        return tuple(_convert(v, "dict[str, Any]", f"{where}[{i}]") for i, v in enumerate(value))
     raise AssertionError(f"unhandled annotation {annotation}")  # pragma: no cover
 
 
@@ -356,6 +385,44 @@ def _map_list(value: Any, where: str, default: str) -> tuple[tuple[str, ...], tu
     entries = parse_map_list(value, fail, one_table=True, allow_empty=True, repeats="entry")
     limits = tuple(m.max_cycles for m in entries)
     return tuple(m.path for m in entries), limits if any(limits) else ()
+
+
+#: the keys of a ``demos.extra`` table; ``seed`` is required
+DEMO_EXTRA_KEYS = ("seed", "opponents", "games", "opponent_games", "options")
+
+
+def _demo_extra(demos: DemoSettings, source: str) -> tuple[dict[str, Any], ...]:
+    """``demos.extra`` checked, each table with every key of :data:`DEMO_EXTRA_KEYS` filled in."""
+    out = []
+    for i, table in enumerate(demos.extra):
+        where = f"{source}: demos.extra[{i}]"
+        unknown = sorted(set(table) - set(DEMO_EXTRA_KEYS))
+        if unknown:
+            raise PlanError(f"{where} has unknown key {unknown[0]!r}; expected one of {', '.join(DEMO_EXTRA_KEYS)}")
+        if "seed" not in table:
+            raise PlanError(f"{where} needs 'seed' (the first game seed of its games; other than the other sets')")
+        entry = {
+            "seed": _convert(table["seed"], "int", f"{where}.seed"),
+            "opponents": list(
+                _convert(table.get("opponents", list(demos.opponents)), "tuple[str, ...]", f"{where}.opponents")
+            ),
+            "games": _convert(table.get("games", demos.games), "int", f"{where}.games"),
+            "opponent_games": _convert(table.get("opponent_games", {}), "dict[str, int]", f"{where}.opponent_games"),
+            "options": _convert(table.get("options", {}), "dict[str, Any]", f"{where}.options"),
+        }
+        if entry["seed"] < 0:
+            raise PlanError(f"{where}.seed must be 0 or more, got {entry['seed']}")
+        if not entry["opponents"]:
+            raise PlanError(f"{where}.opponents must name at least one bot")
+        if entry["games"] < 1:
+            raise PlanError(f"{where}.games must be at least 1, got {entry['games']}")
+        from beclone.learn.demos import opponent_games_problem
+
+        problem = opponent_games_problem(entry["opponent_games"], tuple(entry["opponents"]))
+        if problem:
+            raise PlanError(f"{where}.opponent_games {problem}")
+        out.append(entry)
+    return tuple(out)
 
 
 def _section(cls: type, data: Any, source: str, name: str) -> Any:
@@ -417,6 +484,16 @@ def _check(plan: Plan) -> None:
             f"{s}: bc.dagger_greedy_games must be between 0 and bc.dagger_games ({plan.bc.dagger_games}), "
             f"got {plan.bc.dagger_greedy_games}"
         )
+    seeds = plan.bc.seeds
+    if any(v < 0 for v in seeds) or len(set(seeds)) != len(seeds):
+        raise PlanError(f"{s}: bc.seeds must be different seeds, each 0 or more, got {list(seeds)}")
+    if seeds and plan.bc.dagger_rounds:
+        raise PlanError(
+            f"{s}: bc.seeds trains several BC members and bc.dagger_rounds follows one; set one of them, "
+            f"not both (got {len(seeds)} seeds and {plan.bc.dagger_rounds} rounds)"
+        )
+    if plan.bc.workers < 1:
+        raise PlanError(f"{s}: bc.workers must be at least 1 (BC runs at once), got {plan.bc.workers}")
     for key in ("dagger_max_cycles", "dagger_epochs"):
         if getattr(plan.bc, key) < 0:
             raise PlanError(f"{s}: bc.{key} must be 0 (none) or positive, got {getattr(plan.bc, key)}")
@@ -505,6 +582,7 @@ def parse_plan(data: dict[str, Any], source: str = "<plan>") -> Plan:
         if name not in data:
             raise PlanError(f"{source}: missing table [{name}]")
     parts = {name: _section(cls, data.get(name, {}), source, name) for name, cls in _SECTIONS.items()}
+    parts["demos"] = replace(parts["demos"], extra=_demo_extra(parts["demos"], source))
     plan = Plan(**parts, source=source)
     _check(plan)
     return plan

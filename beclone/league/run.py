@@ -9,9 +9,12 @@ state; a killed league resumes at the stage it was in.
  stage           what it does
 ==============  ==========================================================================
  ``demos``       reuses the plan's dataset, or one already in ``DIR/demos``, when it matches
-                 the plan's demo settings; otherwise records one into ``DIR/demos``
- ``bc``          trains the BC network; it becomes the pool member ``bc``
- ``bc_eval``     a gauntlet of ``bc`` against the pool (``evaluation.bc``), then ratings
+                 the plan's demo settings; otherwise records one into ``DIR/demos``; then
+                 each ``demos.extra`` dataset k the same way in ``DIR/demos-<k>``
+ ``bc``          trains the BC network on them all; it becomes the pool member ``bc`` (with
+                 ``bc.seeds``: one network per seed, the members ``bc-s<seed>``)
+ ``bc_eval``     a gauntlet of each BC member against the pool (``evaluation.bc``), then
+                 ratings; the learners start from the best of several by the champion's rule
  ``dagger``      (``bc.dagger_rounds``, one stage per round) DAgger round k: the previous BC
                  member plays while the experts label the states it reaches, a network is
                  trained on all the data so far from its weights, joins the pool as
@@ -229,20 +232,48 @@ class League:
             if not self.backend.dataset_matches(plan, out):
                 raise LeagueStateError(f"{out}: the recorded dataset does not match the plan's [demos] settings")
             self.state.dataset = "demos"
+        for k, table in enumerate(plan.demos.extra, start=1):
+            out = self.extra_dataset(k)
+            if out.exists() and self.backend.dataset_matches(plan, out, k):
+                self.log(f"demos: reusing the matching dataset {out} (demos.extra[{k - 1}])")
+                continue
+            if out.exists():
+                shutil.rmtree(out)  # an incomplete recording, or one of another plan
+            own = "".join(f", {n} against {o}" for o, n in table["opponent_games"].items())
+            self.log(f"demos: recording demos.extra[{k - 1}], {table['games']} games per expert, opponent and map{own}")
+            self.backend.collect_demos(plan, out, k)
+            if not self.backend.dataset_matches(plan, out, k):
+                raise LeagueStateError(f"{out}: the recorded dataset does not match the plan's demos.extra[{k - 1}]")
         self.state.stage = "bc"
 
+    def extra_dataset(self, k: int) -> Path:
+        """The folder of the dataset of ``demos.extra[k-1]``."""
+        return self.dir / f"demos-{k}"
+
+    def datasets(self) -> list[Path]:
+        """Every dataset BC trains on: the demonstrations, then each ``demos.extra`` dataset."""
+        extra = [self.extra_dataset(k) for k in range(1, len(self.plan.demos.extra) + 1)]
+        return [self.path(self.state.dataset), *extra]
+
     def stage_bc(self) -> None:
-        self.log("bc: training the behaviour-cloning start")
-        out = Path(self.backend.train_bc(self.plan, self.path(self.state.dataset), self.dir / "bc"))
-        if not out.is_file():
-            raise LeagueStateError(f"{out}: behaviour cloning wrote no checkpoint")
-        if "bc" not in self.pool:
-            self.pool.add(Member(name="bc", kind="bc", checkpoint=self.rel(out), role="bc"))
+        runs = self.plan.bc_runs()
+        todo = [(name, seed) for name, seed in runs if name not in self.pool]
+        if todo:
+            many = f", seeds {', '.join(str(seed) for _, seed in todo)}" if self.plan.bc.seeds else ""
+            self.log(f"bc: training the behaviour-cloning start{many}")
+            outs = self.backend.train_bc(self.plan, self.datasets(), [(seed, self.dir / name) for name, seed in todo])
+            for (name, _), out in zip(todo, outs):
+                out = Path(out)
+                if not out.is_file():
+                    raise LeagueStateError(f"{out}: behaviour cloning wrote no checkpoint")
+                self.pool.add(Member(name=name, kind="bc", checkpoint=self.rel(out), role="bc"))
         self.state.stage = "bc_eval"
 
     def stage_bc_eval(self) -> None:
         if self.plan.evaluation.bc and self.plan.evaluation.games:
-            self._gauntlet("bc", generation=0)
+            for name, _ in self.plan.bc_runs():
+                self._gauntlet(name, generation=0)
+                self.save()
         self._after_bc_member()
 
     def stage_dagger(self) -> None:
@@ -252,9 +283,7 @@ class League:
             driver = self.pool["bc" if k == 1 else f"bc-d{k - 1}"]
             self.log(f"dagger: round {k} of {self.plan.bc.dagger_rounds}, {driver.name} playing")
             out = Path(
-                self.backend.train_dagger(
-                    self.plan, self.path(self.state.dataset), k, self.path(driver.checkpoint), self.dir / "bc"
-                )
+                self.backend.train_dagger(self.plan, self.datasets(), k, self.path(driver.checkpoint), self.dir / "bc")
             )
             if not out.is_file():
                 raise LeagueStateError(f"{out}: DAgger round {k} wrote no checkpoint")

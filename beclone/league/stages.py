@@ -8,12 +8,15 @@ config of the phase it calls:
  method             calls
 =================  =====================================================================
  collect_demos      :func:`beclone.learn.demos.record` with the league's maps, cycle limits,
-                    rules and representation, plus ``[demos].options``
+                    rules and representation, plus ``[demos].options``; part k of
+                    ``demos.extra`` with its own seed, opponents, games and options
  dataset_matches    :func:`beclone.learn.demos.read_manifest`: a dataset is reused when its
                     manifest records the same representation, maps, experts, opponent,
                     games, cycle limits (each map's), action types and unit filter
  train_bc           :func:`beclone.learn.bc.run` into ``DIR/bc`` (resumable by epoch), plus
-                    ``[bc].options``
+                    ``[bc].options``, on the demonstrations and every ``demos.extra``
+                    dataset; with ``bc.seeds`` one run per seed into ``DIR/bc-s<seed>``,
+                    ``bc.workers`` of them at once in their own processes
  train_dagger       a DAgger round: :func:`beclone.learn.demos.record` with the previous
                     BC member as the driver into ``DIR/bc-dagger-<k>/demos``, then
                     :func:`beclone.learn.bc.run` on all the data so far from its weights
@@ -54,6 +57,7 @@ import dataclasses
 import json
 import shutil
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -100,21 +104,33 @@ def _options(cls: type, options: dict[str, Any], owned: set[str], where: str, so
     return out
 
 
-def demo_config(plan: Plan, out: Path):
-    """The :class:`~beclone.learn.demos.DemoConfig` a plan records its demonstrations with."""
+def demo_config(plan: Plan, out: Path, part: int = 0):
+    """The :class:`~beclone.learn.demos.DemoConfig` of a plan's demonstrations (``part`` k: ``demos.extra[k-1]``)."""
     from beclone.learn.demos import DemoConfig
 
-    extra = _options(DemoConfig, plan.demos.options, _DEMO_OWNED, "demos.options", plan.source)
+    d = plan.demos
+    extra = _options(DemoConfig, d.options, _DEMO_OWNED, "demos.options", plan.source)
+    opponents, games, opponent_games, seed = d.opponents, d.games, dict(d.opponent_games), plan.league.seed
+    if part:
+        table = d.extra[part - 1]
+        where = f"demos.extra[{part - 1}].options"
+        extra |= _options(DemoConfig, table["options"], _DEMO_OWNED, where, plan.source)
+        opponents, games, opponent_games, seed = (
+            tuple(table["opponents"]),
+            table["games"],
+            dict(table["opponent_games"]),
+            table["seed"],
+        )
     return DemoConfig(
         out=str(out),
         maps=plan.league.maps,
-        experts=plan.demos.experts,
-        opponents=plan.demos.opponents,
-        games=plan.demos.games,
-        opponent_games=dict(plan.demos.opponent_games),
+        experts=d.experts,
+        opponents=opponents,
+        games=games,
+        opponent_games=opponent_games,
         max_cycles=plan.league.max_cycles,
         map_cycles=plan.maps_max_cycles() if plan.league.map_cycles else (),
-        seed=plan.league.seed,
+        seed=seed,
         representation=plan.a2c.representation,
         repr_options=dict(plan.a2c.repr_options),
         utt=plan.league.utt,
@@ -124,18 +140,21 @@ def demo_config(plan: Plan, out: Path):
     )
 
 
-def bc_config(plan: Plan, dataset: Path, out: Path):
+def bc_config(plan: Plan, datasets: Sequence[Path], out: Path, seed: int | None = None):
+    """The BC config of a league's BC run on ``datasets`` (the demonstrations first), with ``seed`` or the league's."""
     from beclone.learn.bc import BCConfig
 
     extra = _options(BCConfig, plan.bc.options, _BC_OWNED, "bc.options", plan.source)
-    return BCConfig(data=str(dataset), out=str(out), seed=plan.league.seed, resume=True, **extra)
+    first, *more = [str(d) for d in datasets]
+    seed = plan.league.seed if seed is None else seed
+    return BCConfig(data=first, extra_data=tuple(more), out=str(out), seed=seed, resume=True, **extra)
 
 
-def _expected_manifest(plan: Plan) -> dict[str, Any]:
+def _expected_manifest(plan: Plan, part: int = 0) -> dict[str, Any]:
     from beclone.engine.maps import load_map, map_path
     from beclone.env.representations import make_representation
 
-    cfg = demo_config(plan, Path("unused"))
+    cfg = demo_config(plan, Path("unused"), part)
     gm = load_map(map_path(cfg.maps[0]))
     rep = make_representation(cfg.representation, gm.width, gm.height, **cfg.repr_options)
     return {
@@ -151,7 +170,14 @@ def _expected_manifest(plan: Plan) -> dict[str, Any]:
         "seeds": {"first": cfg.seed, "count": cfg.games},
         "opponent_games": dict(cfg.opponent_games) if cfg.opponent_games else None,
         "has_actions": not cfg.state_only,
+        "seats": list(cfg.seats),
+        "skip_prob": cfg.skip_prob,
+        "keep_games": cfg.keep_games,
     }
+
+
+#: what a manifest written before a field was recorded says of it
+_MANIFEST_DEFAULTS = {"seats": [0], "skip_prob": 0.0, "keep_games": "all"}
 
 
 def a2c_config(plan: Plan, init: Path, seed: int, reference: Path | None = None):
@@ -288,8 +314,9 @@ class LocalBackend:
         from beclone.engine.maps import load_map, map_path
         from beclone.policy import make_policy
 
-        demo_config(plan, Path("unused"))
-        bc_config(plan, Path("unused"), Path("unused"))
+        for part in range(len(plan.demos.extra) + 1):
+            demo_config(plan, Path("unused"), part)
+        bc_config(plan, [Path("unused")], Path("unused"))
         a2c_config(plan, Path("unused"), 0)
         sizes = set()
         for i, m in enumerate(plan.league.maps):
@@ -307,6 +334,7 @@ class LocalBackend:
         for where, specs in (
             ("demos.experts", plan.demos.experts),
             ("demos.opponents", plan.demos.opponents),
+            *((f"demos.extra[{k}].opponents", t["opponents"]) for k, t in enumerate(plan.demos.extra)),
             ("pool.scripted", plan.pool.scripted),
         ):
             for i, spec in enumerate(specs):
@@ -324,26 +352,40 @@ class LocalBackend:
 
     # ---------------------------------------------------------------- demonstrations and BC
 
-    def dataset_matches(self, plan: Plan, path: Path) -> bool:
+    def dataset_matches(self, plan: Plan, path: Path, part: int = 0) -> bool:
         from beclone.learn.demos import DatasetError, read_manifest
 
         try:
             manifest = read_manifest(path)
         except DatasetError:
             return False
-        want = _expected_manifest(plan)
-        return all(manifest.get(k) == v for k, v in want.items())
+        want = _expected_manifest(plan, part)
+        return all(manifest.get(k, _MANIFEST_DEFAULTS.get(k)) == v for k, v in want.items())
 
-    def collect_demos(self, plan: Plan, out: Path) -> None:
+    def collect_demos(self, plan: Plan, out: Path, part: int = 0) -> None:
         from beclone.learn.demos import record
 
-        record(demo_config(plan, out), progress=self.verbose)
+        record(demo_config(plan, out, part), progress=self.verbose)
 
-    def train_bc(self, plan: Plan, dataset: Path, out: Path) -> Path:
-        """BC on the demonstrations into ``out``; returns the checkpoint (a finished run is reused)."""
-        return _bc_once(bc_config(plan, dataset, out))
+    def train_bc(self, plan: Plan, datasets: Sequence[Path], runs: Sequence[tuple[int, Path]]) -> list[Path]:
+        """BC on ``datasets`` once per ``(seed, out)`` of ``runs``; returns their checkpoints.
 
-    def train_dagger(self, plan: Plan, dataset: Path, round: int, driver: Path, out: Path) -> Path:
+        A finished run is reused. With ``bc.workers`` above 1 and more than one run to
+        do, the runs train at once, each in a process of its own (spawned, so that
+        each sets its own torch threads); the first error stops the stage.
+        """
+        cfgs = [bc_config(plan, datasets, out, seed) for seed, out in runs]
+        todo = [c for c in cfgs if not (Path(c.out) / "summary.json").is_file()]
+        workers = min(plan.bc.workers, len(todo))
+        if workers > 1:
+            import multiprocessing as mp
+            from concurrent.futures import ProcessPoolExecutor
+
+            with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+                list(ex.map(_bc_once, todo))
+        return [_bc_once(c) for c in cfgs]
+
+    def train_dagger(self, plan: Plan, datasets: Sequence[Path], round: int, driver: Path, out: Path) -> Path:
         """DAgger round ``round``: the ``driver`` network plays, the experts label; returns the new checkpoint.
 
         Records ``bc.dagger_games`` games per expert, opponent, seat and map in which
@@ -360,7 +402,7 @@ class LocalBackend:
         out = Path(out)
         rounds = [out.with_name(f"{out.name}-dagger-{k}") / "demos" for k in range(1, round + 1)]
         data = rounds[-1]
-        bc_cfg = bc_config(plan, dataset, data.parent / "bc")
+        bc_cfg = bc_config(plan, datasets, data.parent / "bc")
         # the driver's forward passes take BC's threads (one by default), not torch's default of one per
         # core: a league resumed at a DAgger round has not trained BC in this process, and a second thread
         # on a busy machine makes a game many times slower
@@ -384,7 +426,7 @@ class LocalBackend:
             record(cfg, progress=self.verbose)
         cfg = dataclasses.replace(
             bc_cfg,
-            extra_data=tuple(str(d) for d in rounds),
+            extra_data=bc_cfg.extra_data + tuple(str(d) for d in rounds),
             init=str(driver),
             epochs=plan.bc.dagger_epochs or bc_cfg.epochs,
         )

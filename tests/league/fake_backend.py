@@ -26,10 +26,16 @@ BOT_STRENGTH = {"Idle": 0.0, "WorkerRush": 1.0}
 
 
 class FakeBackend:
-    def __init__(self, kill_at: tuple[str, int, str] | None = None, dagger_strengths: tuple[float, ...] = ()):
+    def __init__(
+        self,
+        kill_at: tuple[str, int, str] | None = None,
+        dagger_strengths: tuple[float, ...] = (),
+        bc_strengths: dict[int, float] | None = None,
+    ):
         # kill_at = (method, n-th call, "before" | "after" its work)
         self.kill_at = kill_at
         self.dagger_strengths = dagger_strengths  # the strength of each DAgger round's network (default: +0.1 a round)
+        self.bc_strengths = bc_strengths or {}  # the strength of each BC seed's network (default 0.5)
         self.calls: dict[str, int] = {}
 
     def _maybe_kill(self, method: str, when: str) -> None:
@@ -41,30 +47,38 @@ class FakeBackend:
         self.calls[method] = self.calls.get(method, 0) + 1
         self._maybe_kill(method, "before")
 
-    def dataset_matches(self, plan, path):
-        m = Path(path) / "manifest.json"
-        return m.is_file() and json.loads(m.read_text()) == {
-            "experts": list(plan.demos.experts),
-            "games": plan.demos.games,
-        }
+    @staticmethod
+    def _manifest(plan, part):
+        games = plan.demos.extra[part - 1]["games"] if part else plan.demos.games
+        return {"experts": list(plan.demos.experts), "games": games, "part": part}
 
-    def collect_demos(self, plan, out):
+    def dataset_matches(self, plan, path, part=0):
+        m = Path(path) / "manifest.json"
+        return m.is_file() and json.loads(m.read_text()) == self._manifest(plan, part)
+
+    def collect_demos(self, plan, out, part=0):
         self._enter("collect_demos")
         out.mkdir(parents=True)
         (out / "shard-0.bin").write_bytes(b"x" * 10)
         self._maybe_kill("collect_demos", "after")  # killed before the manifest: an incomplete dataset
-        (out / "manifest.json").write_text(json.dumps({"experts": list(plan.demos.experts), "games": plan.demos.games}))
+        (out / "manifest.json").write_text(json.dumps(self._manifest(plan, part)))
 
-    def train_bc(self, plan, dataset, out):
+    def train_bc(self, plan, datasets, runs):
         self._enter("train_bc")
-        assert (Path(dataset) / "manifest.json").is_file()
-        _write(out / "final.pt", 0.5)
-        self._maybe_kill("train_bc", "after")
-        return out / "final.pt"
+        self.bc_datasets = [Path(d) for d in datasets]
+        for d in datasets:
+            assert (Path(d) / "manifest.json").is_file()
+        outs = []
+        for seed, out in runs:
+            _write(out / "final.pt", self.bc_strengths.get(seed, 0.5))
+            outs.append(out / "final.pt")
+            self._maybe_kill("train_bc", "after")
+        return outs
 
-    def train_dagger(self, plan, dataset, round, driver, out):
+    def train_dagger(self, plan, datasets, round, driver, out):
         self._enter("train_dagger")
-        assert (Path(dataset) / "manifest.json").is_file()
+        for d in datasets:
+            assert (Path(d) / "manifest.json").is_file()
         s = self.dagger_strengths[round - 1] if self.dagger_strengths else _strength(driver) + 0.1
         ckpt = Path(out).with_name(f"{Path(out).name}-dagger-{round}") / "bc" / "final.pt"
         _write(ckpt, s)

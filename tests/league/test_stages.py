@@ -163,11 +163,11 @@ def test_seat_swapped_venv_numbers_rows_and_envs_across_halves(plan_file):
 def test_phase_options_are_checked(plan_file, tmp_path):
     plan = load_plan(plan_file)
     assert demo_config(plan, tmp_path / "d").units == "harvesters"
-    assert bc_config(plan, tmp_path / "d", tmp_path / "b").hidden == (16, 16)
+    assert bc_config(plan, [tmp_path / "d"], tmp_path / "b").hidden == (16, 16)
     bad = tmp_path / "bad.toml"
     bad.write_text(TINY.replace("epochs = 2,", "epochs = 2, epoch = 3,"))
     with pytest.raises(PlanError, match=r"bc\.options\.epoch is not a setting of BCConfig"):
-        bc_config(load_plan(bad), tmp_path / "d", tmp_path / "b")
+        bc_config(load_plan(bad), [tmp_path / "d"], tmp_path / "b")
     bad.write_text(TINY.replace("masking = true,", "masking = true, seed = 4,"))
     with pytest.raises(PlanError, match=r"a2c\.options\.seed is set by the league"):
         run(LeagueConfig(str(bad), str(tmp_path / "B"), verbose=False))
@@ -755,7 +755,7 @@ def test_dagger_games_run_on_bcs_torch_threads(tmp_path, monkeypatch):
         torch.set_num_threads(2)  # as a fresh process on two cores: a league resumed at a DAgger round
         with pytest.raises(Stop):
             LocalBackend(verbose=False).train_dagger(
-                load_plan(plan_file), tmp_path / "d", 1, tmp_path / "bc.pt", tmp_path / "bc"
+                load_plan(plan_file), [tmp_path / "d"], 1, tmp_path / "bc.pt", tmp_path / "bc"
             )
     finally:
         torch.set_num_threads(before)
@@ -861,3 +861,52 @@ def test_the_focused_a2c_plan_trains_on_two_of_the_goal_maps_and_judges_all_thre
     finally:
         venv.close()
     assert names == [["8x8/basesWorkers8x8A.xml"] * 2, ["NoWhereToRun9x8.xml"] * 2]
+
+
+SEEDS = TINY.replace("generations = 2", "generations = 0").replace(
+    'options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }',
+    'options = { keep_types = ["move", "harvest", "return"], units = "harvesters" }\n'
+    "extra = [{ seed = 50, games = 1, options = { skip_prob = 0.2 } }]",
+)
+
+
+def _weights(path):
+    import torch
+
+    return torch.load(path, map_location="cpu", weights_only=False)["state_dict"]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_extra_demos_and_bc_seeds_train_every_member_on_every_dataset(tmp_path, workers):
+    import torch
+
+    p = tmp_path / "seeds.toml"
+    p.write_text(SEEDS.replace("[bc]\n", f"[bc]\nseeds = [4, 7]\nworkers = {workers}\n"))
+    plan = load_plan(p)
+    # the extra set: its own seed, games and withheld commands, the rest of [demos]
+    cfg = demo_config(plan, tmp_path / "x", 1)
+    assert (cfg.seed, cfg.games, cfg.skip_prob, cfg.units) == (50, 1, 0.2, "harvesters")
+    assert demo_config(plan, tmp_path / "x").skip_prob == 0.0
+    folder = tmp_path / "L"
+    run(LeagueConfig(str(p), str(folder), verbose=False))
+    state = load_state(folder)
+    assert state.stage == "done"
+    assert [m["name"] for m in state.members if m["kind"] == "bc"] == ["bc-s4", "bc-s7"]
+    backend = LocalBackend()
+    assert backend.dataset_matches(plan, folder / "demos-1", 1)
+    assert not backend.dataset_matches(plan, folder / "demos-1")  # withheld commands: not the plain demos
+    assert not backend.dataset_matches(plan, folder / "demos", 1)
+    for name, seed in (("bc-s4", 4), ("bc-s7", 7)):
+        summary = json.loads((folder / name / "summary.json").read_text())
+        assert summary["extra_data"] == [str(folder / "demos-1")]
+        assert torch.load(folder / name / "final.pt", weights_only=False)["meta"]["seed"] == seed
+        assert (folder / "games" / name / "results.jsonl").is_file()  # each member played its gauntlet
+    assert state.start in ("bc-s4", "bc-s7")
+    a, b = _weights(folder / "bc-s4" / "final.pt"), _weights(folder / "bc-s7" / "final.pt")
+    assert any(not torch.equal(a[k], b[k]) for k in a)  # two seeds, two networks
+    # a BC run in its own process trains the network this process would
+    alone = bc_config(plan, [folder / "demos", folder / "demos-1"], tmp_path / "alone", 7)
+    ckpt = LocalBackend(verbose=False).train_bc(plan, [folder / "demos", folder / "demos-1"], [(7, tmp_path / "alone")])
+    assert alone.seed == 7 and ckpt == [tmp_path / "alone" / "final.pt"]
+    c = _weights(ckpt[0])
+    assert all(torch.equal(b[k], c[k]) for k in b)
