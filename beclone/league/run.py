@@ -272,6 +272,8 @@ class League:
     def stage_bc_eval(self) -> None:
         if self.plan.evaluation.bc and self.plan.evaluation.games:
             for name, _ in self.plan.bc_runs():
+                if name in self.state.scores:
+                    continue  # played, rated and saved before a kill: its ratings are of the games before the next
                 self._gauntlet(name, generation=0)
                 self.save()
         self._after_bc_member()

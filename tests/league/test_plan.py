@@ -113,6 +113,34 @@ def test_round_trip_through_dict(tmp_path):
             ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponent_games = { Idle = "many" }'),
             "demos.opponent_games.Idle: expected an integer",
         ),
+        (('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nextra = 3'), "demos.extra: expected a list of tables"),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nextra = [{ games = 2 }]'),
+            "demos.extra[0] needs 'seed'",
+        ),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nextra = [{ seed = 1, gamez = 2 }]'),
+            "demos.extra[0] has unknown key 'gamez'; expected one of seed, opponents, games, opponent_games, options",
+        ),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nextra = [{ seed = 1 }, { seed = 2, games = 0 }]'),
+            "demos.extra[1].games must be at least 1, got 0",
+        ),
+        (
+            (
+                'experts = ["WorkerRush"]',
+                'experts = ["WorkerRush"]\nextra = [{ seed = 1, opponent_games = { Mayari = 2 } }]',
+            ),
+            "demos.extra[0].opponent_games names 'Mayari', which is not one of the opponents ['Idle']",
+        ),
+        (
+            ('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nextra = [{ seed = 1, options = 2 }]'),
+            "demos.extra[0].options: expected a table",
+        ),
+        (("[pool]", "[bc]\nseeds = [1, 1]\n[pool]"), "bc.seeds must be different seeds, each 0 or more, got [1, 1]"),
+        (("[pool]", '[bc]\nseeds = [1, "2"]\n[pool]'), "bc.seeds[1]: expected an integer"),
+        (("[pool]", "[bc]\nseeds = [1, 2]\ndagger_rounds = 1\n[pool]"), "set one of them, not both"),
+        (("[pool]", "[bc]\nworkers = 0\n[pool]"), "bc.workers must be at least 1"),
     ],
 )
 def test_bad_plans_name_file_and_field(tmp_path, edit, message):
@@ -357,3 +385,32 @@ def test_a_shipped_plan_without_a2c_maps_keeps_the_identity_its_league_recorded(
 
     agent = json.loads(Path("results/agent-evaluation/competition-clone-bc/agent.json").read_text())
     assert load_plan("tournaments/league-competition-clone.toml").identity() == agent["league"]["identity"]
+
+
+def test_extra_demonstrations_and_bc_seeds(tmp_path):
+    base = MINIMAL.replace('experts = ["WorkerRush"]', 'experts = ["WorkerRush"]\nopponents = ["Idle", "WorkerRush"]')
+    plan = load_plan(write(tmp_path, base))
+    assert plan.demos.extra == () and plan.bc.seeds == () and plan.bc.workers == 1
+    assert plan.bc_runs() == [("bc", 0)]
+    text = base.replace(
+        'opponents = ["Idle", "WorkerRush"]',
+        'opponents = ["Idle", "WorkerRush"]\ngames = 4\n'
+        'extra = [{ seed = 9 }, { seed = 10, opponents = ["Idle"], games = 1, options = { skip_prob = 0.1 } }]',
+    ).replace("[pool]", "[bc]\nseeds = [3, 1]\nworkers = 2\n[pool]")
+    extra = load_plan(write(tmp_path, text))
+    # every key filled in: the table's own, else [demos]'s
+    assert extra.demos.extra == (
+        {"seed": 9, "opponents": ["Idle", "WorkerRush"], "games": 4, "opponent_games": {}, "options": {}},
+        {"seed": 10, "opponents": ["Idle"], "games": 1, "opponent_games": {}, "options": {"skip_prob": 0.1}},
+    )
+    assert extra.bc_runs() == [("bc-s3", 3), ("bc-s1", 1)]
+    assert parse_plan(extra.to_dict(), "stored").to_dict() == extra.to_dict()
+    # the datasets and the seeds shape the league; how many BC runs train at once does not
+    fewer = load_plan(write(tmp_path, text.replace("workers = 2", "workers = 1")))
+    assert (
+        fewer.identity()
+        == extra.identity()
+        != load_plan(write(tmp_path, base.replace("[pool]", "[bc]\n[pool]"))).identity()
+    )
+    assert load_plan(write(tmp_path, text.replace("seed = 9", "seed = 8"))).identity() != extra.identity()
+    assert load_plan(write(tmp_path, text.replace("seeds = [3, 1]", "seeds = [3]"))).identity() != extra.identity()

@@ -356,3 +356,50 @@ def test_a_league_without_generations_ends_with_its_bc_members(tmp_path):
     assert "train_dagger" not in backend.calls and backend.calls["train"] >= 1
     assert state.stage == "done" and "main-g1" in [m["name"] for m in state.members]
     assert "opponent mix of main" in status_text(folder)
+
+
+SEEDS = PLAN.replace("games = 2", "games = 2\nextra = [{ seed = 20 }, { seed = 30, games = 1 }]").replace(
+    "[a2c]", "[bc]\nseeds = [3, 5, 9]\nworkers = 2\n[a2c]"
+)
+
+
+def test_extra_datasets_and_bc_seeds_make_one_member_each_and_the_best_is_the_start(tmp_path):
+    p = tmp_path / "seeds.toml"
+    p.write_text(SEEDS)
+    folder = tmp_path / "L"
+    backend = FakeBackend(bc_strengths={3: 0.4, 5: 0.7, 9: 0.6})
+    state = run(LeagueConfig(str(p), str(folder), verbose=False), backend)
+    assert state.stage == "done"
+    assert backend.calls["collect_demos"] == 3 and backend.calls["train_bc"] == 1
+    # BC trains on the demonstrations and both extra datasets, each recorded to its own settings
+    assert backend.bc_datasets == [folder / "demos", folder / "demos-1", folder / "demos-2"]
+    assert json.loads((folder / "demos-2" / "manifest.json").read_text())["games"] == 1
+    bcs = [m for m in state.members if m["kind"] == "bc"]
+    assert [(m["name"], m["checkpoint"]) for m in bcs] == [(f"bc-s{s}", f"bc-s{s}/final.pt") for s in (3, 5, 9)]
+    assert {"bc-s3", "bc-s5", "bc-s9"} <= set(state.scores)  # every member played its gauntlet
+    assert state.start == "bc-s5" and state.bc_checkpoint == "bc-s5/final.pt"
+    assert [r["after"] for r in state.ratings][:3] == ["bc-s3", "bc-s5", "bc-s9"]
+    # run again: nothing is recorded or trained again
+    again = FakeBackend(bc_strengths={3: 0.4, 5: 0.7, 9: 0.6})
+    run(LeagueConfig(str(p), str(folder), verbose=False), again)
+    assert "collect_demos" not in again.calls and "train_bc" not in again.calls
+
+
+@pytest.mark.parametrize(
+    "kill_at",
+    [("collect_demos", 2, "after"), ("collect_demos", 3, "before"), ("train_bc", 1, "after"), ("evaluate", 2, "after")],
+)
+def test_a_league_with_extra_datasets_and_bc_seeds_resumes_as_if_never_killed(tmp_path, kill_at):
+    p = tmp_path / "seeds.toml"
+    p.write_text(SEEDS)
+    strengths = {3: 0.4, 5: 0.7, 9: 0.6}
+    ref = tmp_path / "ref"
+    run(LeagueConfig(str(p), str(ref), verbose=False), FakeBackend(bc_strengths=strengths))
+    folder = tmp_path / "killed"
+    with pytest.raises(Killed):
+        run(LeagueConfig(str(p), str(folder), verbose=False), FakeBackend(kill_at, bc_strengths=strengths))
+    (folder / ".lock").unlink(missing_ok=True)
+    state = run(LeagueConfig(str(p), str(folder), verbose=False), FakeBackend(bc_strengths=strengths))
+    assert state.stage == "done"
+    assert comparable(folder) == comparable(ref)
+    assert results(folder) == results(ref)
