@@ -387,6 +387,18 @@ def _map_list(value: Any, where: str, default: str) -> tuple[tuple[str, ...], tu
     return tuple(m.path for m in entries), limits if any(limits) else ()
 
 
+def _demo_set_problem(where: str, opponents: tuple[str, ...], games: int, opponent_games: dict[str, int]) -> str:
+    """What is wrong with one set of demonstrations' opponents and games (``where``: its table), or ""."""
+    from beclone.learn.demos import opponent_games_problem
+
+    if not opponents:
+        return f"{where}.opponents must name at least one bot"
+    if games < 1:
+        return f"{where}.games must be at least 1, got {games}"
+    problem = opponent_games_problem(opponent_games, opponents)
+    return f"{where}.opponent_games {problem}" if problem else ""
+
+
 #: the keys of a ``demos.extra`` table; ``seed`` is required
 DEMO_EXTRA_KEYS = ("seed", "opponents", "games", "opponent_games", "options")
 
@@ -412,15 +424,11 @@ def _demo_extra(demos: DemoSettings, source: str) -> tuple[dict[str, Any], ...]:
         }
         if entry["seed"] < 0:
             raise PlanError(f"{where}.seed must be 0 or more, got {entry['seed']}")
-        if not entry["opponents"]:
-            raise PlanError(f"{where}.opponents must name at least one bot")
-        if entry["games"] < 1:
-            raise PlanError(f"{where}.games must be at least 1, got {entry['games']}")
-        from beclone.learn.demos import opponent_games_problem
-
-        problem = opponent_games_problem(entry["opponent_games"], tuple(entry["opponents"]))
+        problem = _demo_set_problem(
+            f"demos.extra[{i}]", tuple(entry["opponents"]), entry["games"], entry["opponent_games"]
+        )
         if problem:
-            raise PlanError(f"{where}.opponent_games {problem}")
+            raise PlanError(f"{source}: {problem}")
         out.append(entry)
     return tuple(out)
 
@@ -472,8 +480,10 @@ def _check(plan: Plan) -> None:
         raise PlanError(f"{s}: league.payoff_decay must be in (0, 1], got {lg.payoff_decay}")
     if not plan.demos.experts:
         raise PlanError(f"{s}: demos.experts must name at least one bot")
-    if not plan.demos.opponents or not all(o.strip() for o in plan.demos.opponents):
-        raise PlanError(f"{s}: demos.opponents must name at least one bot")
+    d = plan.demos
+    problem = _demo_set_problem("demos", d.opponents, d.games, d.opponent_games)
+    if problem:
+        raise PlanError(f"{s}: {problem}")
     if plan.bc.dagger_rounds < 0 or plan.bc.dagger_games < 1:
         raise PlanError(
             f"{s}: bc.dagger_rounds must be 0 or more and bc.dagger_games at least 1, "
@@ -500,13 +510,6 @@ def _check(plan: Plan) -> None:
     problem = bc_settings_problem(plan.bc.options)
     if problem:
         raise PlanError(f"{s}: bc.options: {problem}")
-    if plan.demos.games < 1:
-        raise PlanError(f"{s}: demos.games must be at least 1, got {plan.demos.games}")
-    from beclone.learn.demos import opponent_games_problem
-
-    problem = opponent_games_problem(plan.demos.opponent_games, plan.demos.opponents)
-    if problem:
-        raise PlanError(f"{s}: demos.opponent_games {problem}")
     a = plan.a2c
     if a.representation not in REPRESENTATIONS:
         raise PlanError(

@@ -223,28 +223,31 @@ class League:
         else:
             if plan.demos.dataset and not Path(plan.demos.dataset).exists():
                 self.log(f"demos: {plan.demos.dataset} does not exist; recording into {self.dir / 'demos'}")
-            out = self.dir / "demos"
-            if out.exists():
-                shutil.rmtree(out)  # an incomplete recording from a killed run
-            own = "".join(f", {n} against {o}" for o, n in plan.demos.opponent_games.items())
-            self.log(f"demos: recording {plan.demos.games} games per expert, opponent and map{own}")
-            self.backend.collect_demos(plan, out)
-            if not self.backend.dataset_matches(plan, out):
-                raise LeagueStateError(f"{out}: the recorded dataset does not match the plan's [demos] settings")
+            self._record_demos(self.dir / "demos", 0)
             self.state.dataset = "demos"
-        for k, table in enumerate(plan.demos.extra, start=1):
+        for k in range(1, len(plan.demos.extra) + 1):
             out = self.extra_dataset(k)
             if out.exists() and self.backend.dataset_matches(plan, out, k):
                 self.log(f"demos: reusing the matching dataset {out} (demos.extra[{k - 1}])")
-                continue
-            if out.exists():
-                shutil.rmtree(out)  # an incomplete recording, or one of another plan
-            own = "".join(f", {n} against {o}" for o, n in table["opponent_games"].items())
-            self.log(f"demos: recording demos.extra[{k - 1}], {table['games']} games per expert, opponent and map{own}")
-            self.backend.collect_demos(plan, out, k)
-            if not self.backend.dataset_matches(plan, out, k):
-                raise LeagueStateError(f"{out}: the recorded dataset does not match the plan's demos.extra[{k - 1}]")
+            else:
+                self._record_demos(out, k)
         self.state.stage = "bc"
+
+    def _record_demos(self, out: Path, part: int) -> None:
+        """Record demonstration set ``part`` (0: ``[demos]``; k: ``demos.extra[k-1]``) into ``out``, and check it."""
+        d = self.plan.demos
+        what, games, own_games = (
+            ("[demos]", d.games, d.opponent_games)
+            if not part
+            else (f"demos.extra[{part - 1}]", d.extra[part - 1]["games"], d.extra[part - 1]["opponent_games"])
+        )
+        if out.exists():
+            shutil.rmtree(out)  # an incomplete recording from a killed run, or one of another plan
+        own = "".join(f", {n} against {o}" for o, n in own_games.items())
+        self.log(f"demos: recording {what}, {games} games per expert, opponent and map{own}")
+        self.backend.collect_demos(self.plan, out, part)
+        if not self.backend.dataset_matches(self.plan, out, part):
+            raise LeagueStateError(f"{out}: the recorded dataset does not match the plan's {what} settings")
 
     def extra_dataset(self, k: int) -> Path:
         """The folder of the dataset of ``demos.extra[k-1]``."""
