@@ -39,3 +39,9 @@ for t in gauntlet-exact gauntlet-exact-20; do
     mkdir -p "$here/$t" && cp "$work/$t/results.jsonl" "$work/$t/report.md" "$here/$t/"
 done
 $py "$cfe/goal.py" "$here/gauntlet-exact" "$here/gauntlet-exact-20" seat-dart-full > "$here/goal.txt"
+# from opened starts: 20 cycles of seeded random play, 4 games per bot and map (results/clone-fit-exact/'s
+# template), beside the shipped clone's same games of results/clone-dart/
+sed "s#NAME#seat-dart-full#g; s#CKPT#$here/seat-dart-full.pt#" "$cfe/gauntlet-opened.toml" > "$work/gauntlet-opened.toml"
+$py -m beclone tournament run "$work/gauntlet-opened.toml" --workers 2 --out "$work/gauntlet-opened" --quiet
+mkdir -p "$here/gauntlet-opened" && cp "$work/gauntlet-opened/results.jsonl" "$work/gauntlet-opened/report.md" "$here/gauntlet-opened/"
+$py results/clone-dart/opened.py results/clone-dart/gauntlet-opened-dart-s1 "$here/gauntlet-opened" > "$here/opened.txt"
